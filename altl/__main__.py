@@ -1,0 +1,5 @@
+"""``python -m altl``: the same as the ``altl`` command."""
+
+from altl.cli import main
+
+main()

@@ -1,0 +1,53 @@
+"""The one family of errors altl raises; only ``cli.py`` turns them into messages and exit codes."""
+
+from __future__ import annotations
+
+
+class AltlError(Exception):
+    """Base class: every error altl raises on purpose carries a message a user can act on."""
+
+    exit_code = 1
+
+
+class InputError(AltlError):
+    """A task, domain or scene file (or a command-line value) is invalid.
+
+    ``where`` is ``file:line:column`` when known, ``field`` the dotted path of the offending field.
+    """
+
+    exit_code = 2
+
+    def __init__(self, message: str, *, where: str | None = None, field: str | None = None) -> None:
+        self.message = message
+        self.where = where
+        self.field = field
+        super().__init__(self.render())
+
+    def render(self) -> str:
+        parts = []
+        if self.where:
+            parts.append(self.where)
+        if self.field:
+            parts.append(self.field)
+        parts.append(self.message)
+        return ": ".join(parts)
+
+
+class SessionFileError(AltlError):
+    """A session file is not MCAP, is empty, or is corrupt beyond the part that can be read."""
+
+    exit_code = 2
+
+
+class ContradictionError(AltlError):
+    """An answer or demonstration would empty a version space (design §7)."""
+
+    def __init__(self, message: str, *, action: int) -> None:
+        self.action = action
+        super().__init__(message)
+
+
+class ReplayDivergence(AltlError):
+    """Replaying a session produced a query or update different from the recorded one."""
+
+    exit_code = 1

@@ -1,0 +1,220 @@
+"""The events a session emits, one type per MCAP topic (design §5).
+
+These dataclasses are the single source of the session file's content: the recorder serialises
+them to JSON and derives each channel's JSON Schema from them, and replay compares them.
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass, field
+from typing import Any
+
+
+@dataclass(frozen=True)
+class ObjectMsg:
+    """An object: its scene id (``None`` for one drawn from the domain), values and words."""
+
+    id: int | None
+    values: dict[str, str]
+    text: str
+
+
+@dataclass(frozen=True)
+class SessionMsg:
+    """``/altl/session``: everything needed to rebuild the learner and re-run the session."""
+
+    altl_version: str
+    task: dict[str, Any]
+    scene_name: str
+    scene: list[ObjectMsg]
+    options: dict[str, Any]
+    strategy: str
+    seed: int
+    trial: int
+    teacher: str
+    noise: float
+    demos: int
+    recovery: str = "none"
+
+
+@dataclass(frozen=True)
+class DemoStepMsg:
+    action: int
+    label: str
+    object: ObjectMsg
+    commanded: list[float]
+    settled: list[float]
+
+
+@dataclass(frozen=True)
+class DemonstrationMsg:
+    """``/altl/demonstration``: one whole demonstration of the task."""
+
+    iteration: int
+    index: int
+    requested: bool
+    steps: list[DemoStepMsg]
+
+
+@dataclass(frozen=True)
+class QueryMsg:
+    """``/altl/query``: a question the learner asks (criteria, location or demonstration)."""
+
+    iteration: int
+    kind: str  # label | feature | location | demo
+    action: int | None
+    label: str | None
+    object: ObjectMsg | None = None
+    feature: str | None = None
+    value: str | None = None
+    point: list[float] | None = None
+    deviation: float | None = None
+    info_gain: float | None = None
+    n_best: int | None = None
+    confidence: float | None = None
+    text: str = ""
+
+
+@dataclass(frozen=True)
+class AnswerMsg:
+    """``/altl/answer``: the teacher's answer to the latest query of ``kind`` in ``iteration``."""
+
+    iteration: int
+    kind: str
+    action: int | None
+    answer: bool
+    teacher: str
+    settled: list[float] | None = None
+
+
+@dataclass(frozen=True)
+class LocationStateMsg:
+    mean: list[float] | None
+    cov: list[list[float]]
+    n: int
+
+
+@dataclass(frozen=True)
+class UpdateMsg:
+    """``/altl/update``: one change to an action's models."""
+
+    iteration: int
+    action: int
+    cause: str
+    size_before: int
+    size_after: int
+    hypotheses: list[dict[str, str]]
+    location: LocationStateMsg
+    contradiction: str | None = None
+
+
+@dataclass(frozen=True)
+class IterationMsg:
+    """``/altl/iteration``: the state at the start of an iteration (and whether it stopped)."""
+
+    iteration: int
+    V: int
+    pairing: list[int | None]
+    confidence: float
+    stopped: bool
+
+
+@dataclass(frozen=True)
+class Vec3:
+    x: float
+    y: float
+    z: float
+
+
+@dataclass(frozen=True)
+class Quat:
+    x: float
+    y: float
+    z: float
+    w: float
+
+
+@dataclass(frozen=True)
+class Pose:
+    position: Vec3
+    orientation: Quat
+
+
+@dataclass(frozen=True)
+class Color:
+    r: float
+    g: float
+    b: float
+    a: float
+
+
+@dataclass(frozen=True)
+class Time:
+    sec: int
+    nsec: int
+
+
+@dataclass(frozen=True)
+class CubePrimitive:
+    pose: Pose
+    size: Vec3
+    color: Color
+
+
+@dataclass(frozen=True)
+class SceneEntity:
+    timestamp: Time
+    frame_id: str
+    id: str
+    lifetime: Time
+    frame_locked: bool
+    metadata: list[dict[str, str]]
+    cubes: list[CubePrimitive]
+    arrows: list[Any] = field(default_factory=list)
+    spheres: list[Any] = field(default_factory=list)
+    cylinders: list[Any] = field(default_factory=list)
+    lines: list[Any] = field(default_factory=list)
+    triangles: list[Any] = field(default_factory=list)
+    texts: list[Any] = field(default_factory=list)
+    models: list[Any] = field(default_factory=list)
+
+
+@dataclass(frozen=True)
+class SceneEntityDeletion:
+    timestamp: Time
+    type: int
+    id: str
+
+
+@dataclass(frozen=True)
+class SceneUpdateMsg:
+    """``/altl/table``: the table after a placement, as ``foxglove.SceneUpdate`` (cm → m)."""
+
+    deletions: list[SceneEntityDeletion]
+    entities: list[SceneEntity]
+
+
+TOPICS: dict[str, type] = {
+    "/altl/session": SessionMsg,
+    "/altl/demonstration": DemonstrationMsg,
+    "/altl/query": QueryMsg,
+    "/altl/answer": AnswerMsg,
+    "/altl/update": UpdateMsg,
+    "/altl/iteration": IterationMsg,
+    "/altl/table": SceneUpdateMsg,
+}
+
+SCHEMA_NAMES: dict[str, str] = {
+    "/altl/session": "altl.Session",
+    "/altl/demonstration": "altl.Demonstration",
+    "/altl/query": "altl.Query",
+    "/altl/answer": "altl.Answer",
+    "/altl/update": "altl.Update",
+    "/altl/iteration": "altl.Iteration",
+    "/altl/table": "foxglove.SceneUpdate",
+}
+
+
+def to_json(message: Any) -> dict[str, Any]:
+    """A message as plain JSON-able data."""
+    return asdict(message)

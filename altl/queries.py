@@ -1,0 +1,69 @@
+"""Query types and the information gain of criteria queries, as pure functions (bits)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+
+QueryKind = Literal["label", "feature", "demo"]
+
+GAIN_TIE_TOLERANCE = 1e-9  # gains closer than this count as equal (2/6 and 1/3 differ in the last bit)
+
+
+def binary_entropy(p: np.ndarray | float) -> np.ndarray:
+    """``H(p) = −p log2 p − (1−p) log2 (1−p)``, with ``H(0) = H(1) = 0``."""
+    p = np.asarray(p, dtype=float)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        h = -(p * np.log2(p) + (1 - p) * np.log2(1 - p))
+    return np.where((p <= 0) | (p >= 1), 0.0, h)
+
+
+def label_gain(positive_votes: np.ndarray, size: int) -> np.ndarray:
+    """Eq. 1: vote entropy of the committee for each object, in bits."""
+    return binary_entropy(np.asarray(positive_votes) / size)
+
+
+def feature_gain(constraining: np.ndarray, size: int) -> np.ndarray:
+    """Eq. 3: entropy of "does f matter" over the committee for each attribute, in bits."""
+    return binary_entropy(np.asarray(constraining) / size)
+
+
+@dataclass(frozen=True)
+class Candidate:
+    """A criteria query the learner could ask.
+
+    Attributes:
+        kind: ``label`` ("can I use object o for a_i?") or ``feature`` ("does f matter for a_i?").
+        action: index of the action, in execution order.
+        gain: information gain in bits (Eq. 1 or Eq. 3).
+        object_id: the object asked about (label), or the object the feature query is phrased
+            about (feature; ``None`` when no scene object carries the value).
+        attribute: the attribute index (feature queries).
+        value: the value index of that attribute the action's examples share (feature queries).
+    """
+
+    kind: QueryKind
+    action: int
+    gain: float
+    object_id: int | None = None
+    attribute: int | None = None
+    value: int | None = None
+
+
+@dataclass(frozen=True)
+class LocationQuery:
+    """"Can it go here?": the commanded point (cm) and its deviation ``dist/θ_dist`` (Eq. 2)."""
+
+    action: int
+    point: tuple[float, float]
+    deviation: float
+
+
+def best_candidates(candidates: list[Candidate]) -> list[Candidate]:
+    """The candidates whose gain equals the maximum (within ``GAIN_TIE_TOLERANCE``)."""
+    if not candidates:
+        return []
+    top = max(c.gain for c in candidates)
+    return [c for c in candidates if c.gain >= top - GAIN_TIE_TOLERANCE]

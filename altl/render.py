@@ -1,0 +1,207 @@
+"""Terminal drawings with rich: the side view of the table, the paper's Table II, summaries."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from typing import Any
+
+from rich.table import Table as RichTable
+from rich.text import Text
+
+from altl.domain import Domain, SceneObject
+
+_DEFAULT_COLOR = "grey62"
+
+
+def _style(domain: Domain, obj: SceneObject) -> str:
+    color = domain.color(obj) or _DEFAULT_COLOR
+    return f"bold white on {color}"
+
+
+def draw_table(
+    domain: Domain,
+    tiles: Sequence[Any],
+    parked: Sequence[tuple[SceneObject, float, float]] = (),
+    *,
+    half_width_cm: float = 20.0,
+    cm_per_col: float = 0.5,
+    cm_per_row: float = 1.0,
+    highlight: int | None = None,
+) -> Text:
+    """The assembly spot seen from the side, in colour, and the parked objects below it.
+
+    ``tiles`` are ``TileState``s (x, z, angle, width, thickness in cm); each is drawn as a coloured
+    box with its object id in the middle. ``highlight`` marks the tile of that index with ``▼``.
+    """
+    surface = domain.surface_cm
+    top = max([surface + 6.0] + [t.z + t.width_cm / 2 for t in tiles])
+    n_rows = int(math.ceil((top - surface) / cm_per_row)) + 1
+    n_cols = int(2 * half_width_cm / cm_per_col) + 1
+    cells: list[list[tuple[str, str]]] = [[(" ", "")] * n_cols for _ in range(n_rows)]
+    for k, t in enumerate(tiles):
+        style = _style(domain, t.obj)
+        c, s = math.cos(t.angle_rad), math.sin(t.angle_rad)
+        centre: tuple[int, int] | None = None
+        for r in range(n_rows):
+            z = top - (r + 0.5) * cm_per_row
+            for col in range(n_cols):
+                x = -half_width_cm + (col + 0.5) * cm_per_col
+                dx, dz = x - t.x, z - t.z
+                u, v = c * dx + s * dz, -s * dx + c * dz
+                if abs(u) <= t.width_cm / 2 and abs(v) <= t.thickness_cm / 2:
+                    cells[r][col] = (" ", style)
+        r0 = int((top - t.z) / cm_per_row)
+        c0 = int((t.x + half_width_cm) / cm_per_col)
+        if 0 <= r0 < n_rows and 0 <= c0 < n_cols:
+            centre = (r0, c0)
+            label = str(t.obj.id) if t.obj.id is not None else "•"
+            for j, ch in enumerate(label):
+                if c0 + j < n_cols:
+                    cells[r0][c0 + j] = (ch, style)
+        if highlight == k and centre and centre[0] > 0:
+            cells[0][centre[1]] = ("▼", "bold")
+    text = Text()
+    for row in cells:
+        for ch, style in row:
+            text.append(ch, style=style)
+        text.append("\n")
+    text.append("▔" * n_cols + "\n", style="color(94)")
+    if parked:
+        text.append("on the table: ")
+        for obj, _, _ in parked:
+            text.append(f" {obj.id} ", style=_style(domain, obj))
+            text.append(f" {domain.describe(obj)}  ")
+        text.append("\n")
+    return text
+
+
+def _query_text(q: dict[str, Any] | None) -> str:
+    if q is None:
+        return "NONE"
+    if q["kind"] == "demo":
+        return "<Demo>"
+    if q["kind"] == "label":
+        return f"<Label, Obj ID {q['object']}>"
+    obj = f"Obj ID {q['object']}, " if q["object"] is not None else ""
+    return f"<Feature, {obj}{q['feature']}: {q['value']}>"
+
+
+def _yes_no(answer: bool | None) -> str:
+    return "" if answer is None else ("Yes" if answer else "No")
+
+
+def table_two(run: dict[str, Any], *, title: str | None = None) -> RichTable:
+    """The paper's Table II for one run: iteration, |V|, action, label, query, response, gain."""
+    t = RichTable(title=title or f"{run['task']} — {run['strategy']}, scene {run['scene']}, "
+                  f"seed {run['seed']}, trial {run['trial']}", title_justify="left")
+    for col, kw in (
+        ("Iteration", {}),
+        ("|V|", {"justify": "right"}),
+        ("Action", {}),
+        ("Object label", {}),
+        ("Query generated", {}),
+        ("Response", {}),
+        ("Max info gain", {"justify": "right"}),
+        ("Can it go here?", {}),
+    ):
+        t.add_column(col, **kw)
+    vs = run["version_space"]
+    n_initial = len(vs) - len(run["trace"])
+    for k in range(n_initial):
+        t.add_row(f"Training demo {k + 1}", str(vs[k]), "", "", "", "", "", "")
+    al = 0
+    demos = n_initial
+    for e in run["trace"]:
+        q = e["query"]
+        if q is not None and q["kind"] == "demo":
+            demos += 1
+            t.add_row(f"Demo query ({demos})", str(e["V"]), "Task", "",
+                      f"<Demo, confidence {e['confidence']:.4f}>", "Yes", "n/a", "")
+            continue
+        al += 1
+        gain = "" if e["info_gain"] is None else f"{e['info_gain']:.6f}"
+        if e.get("n_best") and e["n_best"] > 1:
+            gain += f" ({e['n_best']} tied)"
+        loc = e.get("location")
+        loc_text = ""
+        if loc:
+            x, z = loc["settled"]
+            loc_text = f"x={x:.1f} z={z:.1f} dev {loc['deviation']:.2f}: {_yes_no(loc['answer'])}"
+        action = "" if e["action"] is None else f"Action {e['action'] + 1}"
+        t.add_row(f"AL iteration {al}", str(e["V"]), action, e["label"] or "", _query_text(q),
+                  _yes_no(e["answer"]), gain, loc_text)
+    return t
+
+
+def _ms(stats: dict[str, Any], digits: int = 1) -> str:
+    if stats["mean"] is None:
+        return "–"
+    return f"{stats['mean']:.{digits}f} ± {stats['sd']:.{digits}f}"
+
+
+def summary_table(summary: Sequence[dict[str, Any]]) -> RichTable:
+    """One row per (task, strategy, noise): rates, teacher answers, executions, bound, time."""
+    t = RichTable(title="altl evaluate — summary", title_justify="left")
+    for col in ("task", "strategy", "noise", "runs", "converged", "correct", "answers", "demo",
+                "label", "feature", "executions", "bound bits", "bits/answer", "hellinger", "s/run"):
+        t.add_column(col, justify="left" if col in ("task", "strategy") else "right")
+    for s in summary:
+        noise = f"{s['noise']:g}" + (f" ({s['recovery']})" if s["noise"] > 0 else "")
+        a = s["answers"]
+        t.add_row(
+            s["task"], s["strategy"], noise, str(s["runs"]), f"{s['converged']:.0%}", f"{s['correct']:.0%}",
+            _ms(a["total"]), _ms(a["demo"]), _ms(a["label"]), _ms(a["feature"]), _ms(s["executions"]),
+            _ms(s["bound_bits"]), _ms(s["efficiency"], 2), _ms(s["hellinger"], 2),
+            f"{s['seconds']['mean']:.3f}",
+        )
+    return t
+
+
+def render_check(report: Any) -> RichTable | Text:
+    """``altl validate``'s report of one file."""
+    head = Text()
+    head.append("ok ", style="bold green")
+    head.append(f"{report.path} — {report.kind} {report.name!r}\n")
+    for fact in report.facts:
+        head.append(f"  {fact}\n")
+    if not report.stack:
+        return head
+    t = RichTable(title=head, title_justify="left")
+    for col in ("action", "object", "expected (x, z)", "settled (x, z)", "distance (std)"):
+        t.add_column(col)
+    for s in report.stack:
+        style = "yellow" if s.distance > 1.0 else ""
+        t.add_row(s.label, s.object_text, f"({s.expected[0]:.2f}, {s.expected[1]:.2f})",
+                  f"({s.settled[0]:.2f}, {s.settled[1]:.2f})", f"{s.distance:.2f}", style=style)
+    if report.warnings:
+        t.caption = "\n".join(f"warning: {w}" for w in report.warnings)
+        t.caption_justify = "left"
+        t.caption_style = "yellow"
+    return t
+
+
+def render_show(task_name: str | None, scene: str | None, seed: int) -> Any:
+    """``altl show``: the scene parked on the table, the goal stack, and the ground truth."""
+    from rich.console import Group
+
+    from altl.checks import canonical_objects
+    from altl.rngs import make_rngs
+    from altl.session import default_scene, scene_objects
+    from altl.table import Table
+    from altl.taskfile import load_task, resolve_task
+
+    task = load_task(resolve_task(task_name))
+    name, objects = scene_objects(task, scene or default_scene(task), make_rngs(seed).scene)
+    table = Table(task.domain, objects)
+    for action, obj in zip(task.actions, canonical_objects(task), strict=True):
+        table.place(obj, action.expectation.mean)
+    t = RichTable(title=f"{task.name}: actions in execution order (bottom first)", title_justify="left")
+    for col in ("#", "label", "criteria (ground truth)", "location mean (x, z)", "std"):
+        t.add_column(col)
+    for k, a in enumerate(task.actions):
+        e = a.expectation
+        t.add_row(str(k + 1), a.label, a.criteria.describe(task.domain), f"({e.mean[0]:g}, {e.mean[1]:g})",
+                  f"({e.std[0]:g}, {e.std[1]:g})")
+    heading = Text(f"The goal stack of {task.name} (scene {name!r} parked beside it):\n", style="bold")
+    return Group(heading, draw_table(task.domain, table.tiles(), table.parked), t)

@@ -1,0 +1,24 @@
+"""Random scenes: objects drawn from the domain, each action guaranteed a usable object."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from altl.domain import SceneObject, Task
+from altl.options import Options
+
+
+def random_scene(task: Task, rng: np.random.Generator, n_objects: int | None = None) -> tuple[SceneObject, ...]:
+    """A scene of ``n_objects`` (default: the task's ``scene_objects`` option, else one per action).
+
+    For each action one object meeting its ground-truth criteria is drawn (the other attributes
+    uniformly); the rest are uniform over the domain; the order is shuffled and ids run from 1.
+    """
+    if n_objects is None:
+        n_objects = Options().with_overrides(task.options).scene_objects or task.n_actions
+    n_objects = max(n_objects, task.n_actions)
+    domain = task.domain
+    objects = [domain.random_object(rng, fixed=a.criteria.as_mapping(domain)) for a in task.actions]
+    objects += [domain.random_object(rng) for _ in range(n_objects - len(objects))]
+    order = rng.permutation(len(objects))
+    return tuple(objects[int(k)].with_id(n + 1) for n, k in enumerate(order))

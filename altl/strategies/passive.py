@@ -1,0 +1,19 @@
+"""``passive``: no questions; the teacher demonstrates again until the version spaces converge.
+
+The cap on demonstrations is the learner's ``max_iterations`` option.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from altl.queries import Candidate
+from altl.strategies.base import Choice
+
+
+class PassiveStrategy:
+    name = "passive"
+    asks = False
+
+    def choose(self, candidates: list[Candidate], rng: np.random.Generator) -> list[Choice]:
+        return []
