@@ -205,8 +205,9 @@ def _evaluate(tasks, trials, seed, scene, strategy, noise, recovery, demos, work
         out = _out()
         if trials == 1:
             for run in runs:
-                out.print(table_two(run))
-        out.print(summary_table(doc["summary"]))
+                out.print(table_two(run, locations=out.width >= 110))
+        else:
+            out.print(summary_table(doc["summary"]))
         if json_file:
             Path(json_file).write_text(json.dumps(doc, indent=1) + "\n")
             err.print(f"wrote {len(runs)} runs to {json_file}")

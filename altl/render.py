@@ -91,46 +91,53 @@ def _yes_no(answer: bool | None) -> str:
     return "" if answer is None else ("Yes" if answer else "No")
 
 
-def table_two(run: dict[str, Any], *, title: str | None = None) -> RichTable:
-    """The paper's Table II for one run: iteration, |V|, action, label, query, response, gain."""
+def table_two(run: dict[str, Any], *, title: str | None = None, locations: bool = True) -> RichTable:
+    """The paper's Table II for one run: iteration, |V|, action, label, query, response, gain.
+
+    The maximum gain is followed by how many queries tied for it; ``locations`` adds a column with
+    where the queried tile settled and whether the teacher accepted it.
+    """
     t = RichTable(title=title or f"{run['task']} — {run['strategy']}, scene {run['scene']}, "
                   f"seed {run['seed']}, trial {run['trial']}", title_justify="left")
     for col, kw in (
-        ("Iteration", {}),
-        ("|V|", {"justify": "right"}),
-        ("Action", {}),
-        ("Object label", {}),
-        ("Query generated", {}),
-        ("Response", {}),
-        ("Max info gain", {"justify": "right"}),
-        ("Can it go here?", {}),
+        ("Iteration", {"no_wrap": True}),
+        ("|V|", {"justify": "right", "min_width": 3}),
+        ("Action", {"min_width": 8, "no_wrap": True}),
+        ("Object label", {"min_width": 6}),
+        ("Query generated", {"min_width": 14}),
+        ("Response", {"min_width": 3}),
+        ("Max info gain", {"justify": "right", "no_wrap": True}),
+        ("Placed: ok?", {"min_width": 9}),
     ):
-        t.add_column(col, **kw)
+        if locations or col != "Placed: ok?":
+            t.add_column(col, **kw)
     vs = run["version_space"]
     n_initial = len(vs) - len(run["trace"])
     for k in range(n_initial):
-        t.add_row(f"Training demo {k + 1}", str(vs[k]), "", "", "", "", "", "")
+        t.add_row(*[f"Demo {k + 1}", str(vs[k]), "", "", "", "", "", ""][: len(t.columns)])
     al = 0
     demos = n_initial
     for e in run["trace"]:
         q = e["query"]
         if q is not None and q["kind"] == "demo":
             demos += 1
-            t.add_row(f"Demo query ({demos})", str(e["V"]), "Task", "",
-                      f"<Demo, confidence {e['confidence']:.4f}>", "Yes", "n/a", "")
+            row = [f"Demo {demos} (asked)", str(e["V"]), "Task", "",
+                   f"<Demo, confidence {e['confidence']:.4f}>", "Yes", "n/a", ""]
+            t.add_row(*row[: len(t.columns)])
             continue
         al += 1
         gain = "" if e["info_gain"] is None else f"{e['info_gain']:.6f}"
         if e.get("n_best") and e["n_best"] > 1:
-            gain += f" ({e['n_best']} tied)"
+            gain += f" ({e['n_best']})"
         loc = e.get("location")
         loc_text = ""
         if loc:
             x, z = loc["settled"]
-            loc_text = f"x={x:.1f} z={z:.1f} dev {loc['deviation']:.2f}: {_yes_no(loc['answer'])}"
+            loc_text = f"({x:.1f}, {z:.1f}) {_yes_no(loc['answer'])}"
         action = "" if e["action"] is None else f"Action {e['action'] + 1}"
-        t.add_row(f"AL iteration {al}", str(e["V"]), action, e["label"] or "", _query_text(q),
-                  _yes_no(e["answer"]), gain, loc_text)
+        row = [f"AL {al}", str(e["V"]), action, e["label"] or "", _query_text(q), _yes_no(e["answer"]), gain,
+               loc_text]
+        t.add_row(*row[: len(t.columns)])
     return t
 
 
@@ -140,20 +147,29 @@ def _ms(stats: dict[str, Any], digits: int = 1) -> str:
     return f"{stats['mean']:.{digits}f} ± {stats['sd']:.{digits}f}"
 
 
+def _mean(stats: dict[str, Any], digits: int = 1) -> str:
+    return "–" if stats["mean"] is None else f"{stats['mean']:.{digits}f}"
+
+
 def summary_table(summary: Sequence[dict[str, Any]]) -> RichTable:
-    """One row per (task, strategy, noise): rates, teacher answers, executions, bound, time."""
-    t = RichTable(title="altl evaluate — summary", title_justify="left")
-    for col in ("task", "strategy", "noise", "runs", "converged", "correct", "answers", "demo",
-                "label", "feature", "executions", "bound bits", "bits/answer", "hellinger", "s/run"):
-        t.add_column(col, justify="left" if col in ("task", "strategy") else "right")
+    """One row per (task, strategy, noise): rates, teacher answers, executions, the bound, time.
+
+    Answers are means over runs (``answers`` with its standard deviation); ``bits/ans`` is the
+    information bound divided by the criteria answers (label + feature).
+    """
+    t = RichTable(title="altl evaluate — summary (means over runs)", title_justify="left")
+    columns = ("task", "strategy", "noise", "runs", "correct", "answers", "label", "feature", "demo",
+               "execs", "bound", "bits/ans", "s/run")
+    for col in columns:
+        t.add_column(col, justify="left" if col in ("task", "strategy") else "right",
+                     no_wrap=col in ("answers", "noise"))
     for s in summary:
-        noise = f"{s['noise']:g}" + (f" ({s['recovery']})" if s["noise"] > 0 else "")
+        noise = f"{s['noise']:g}" + (f" {s['recovery']}" if s["noise"] > 0 else "")
         a = s["answers"]
         t.add_row(
-            s["task"], s["strategy"], noise, str(s["runs"]), f"{s['converged']:.0%}", f"{s['correct']:.0%}",
-            _ms(a["total"]), _ms(a["demo"]), _ms(a["label"]), _ms(a["feature"]), _ms(s["executions"]),
-            _ms(s["bound_bits"]), _ms(s["efficiency"], 2), _ms(s["hellinger"], 2),
-            f"{s['seconds']['mean']:.3f}",
+            s["task"], s["strategy"], noise, str(s["runs"]), f"{s['correct']:.0%}",
+            _ms(a["total"]), _mean(a["label"]), _mean(a["feature"]), _mean(a["demo"]), _mean(s["executions"]),
+            _mean(s["bound_bits"]), _mean(s["efficiency"], 2), f"{s['seconds']['mean']:.3f}",
         )
     return t
 
