@@ -259,6 +259,149 @@ def show(
         fail(e)
 
 
+# -- teach ---------------------------------------------------------------------------------------
+@app.command()
+def teach(
+    task: Annotated[str | None, typer.Argument(help="Task file or bundled task name (default: sandwich).")] = None,
+    scene: Annotated[
+        str | None, typer.Option(help="A scene named in the task file, or 'random'. Default: the first scene.")
+    ] = None,
+    demos: Annotated[int, typer.Option(min=0, help="Demonstrations you give before the robot asks.")] = 1,
+    seed: Annotated[int, typer.Option(help="Seed of the robot's random choices (tie-breaks, query points).")] = 0,
+    out: Annotated[
+        Path | None, typer.Option(metavar="FILE", help="Session file to write (default: sessions/<time>-<task>.mcap); "
+                                  "never overwritten.")
+    ] = None,
+    sets: SetOption = None,
+) -> None:
+    """Teach the robot a task by answering its questions in the terminal; the session is recorded.
+
+    Answer y or n; ? explains the question, u undoes the last answer, q ends the session (it is
+    saved). A demonstration step is a scene id (3) or a description (large green rectangle),
+    optionally with '@ X' for the x offset in cm. Without a terminal the same lines are read from
+    stdin: altl teach < answers.txt.
+    """
+    try:
+        _teach(task, scene, demos, seed, out, sets)
+    except AltlError as e:
+        fail(e)
+
+
+def _teach(task_name, scene, demos, seed, out, sets) -> None:
+    from altl.options import Options
+    from altl.recording import default_session_path, recorded_session
+    from altl.render import draw_table, learned_table
+    from altl.rngs import make_rngs
+    from altl.session import Session, SessionConfig, default_scene, scene_objects
+    from altl.table import Table
+    from altl.taskfile import load_task, resolve_task
+    from altl.terminal import HELP, TerminalTeacher
+
+    task = load_task(resolve_task(task_name))
+    options = Options().with_overrides(task.options).with_overrides(parse_sets(sets))
+    rngs = make_rngs(seed)
+    scene_name, objects = scene_objects(task, scene or default_scene(task), rngs.scene)
+    config = SessionConfig(task, scene_name, objects, options, seed=seed, demos=demos)
+    path = out or default_session_path(task.name)
+    console = _out()
+    interactive = sys.stdin.isatty()
+    teacher = TerminalTeacher(task, objects, console, echo=not interactive)
+    console.print(f"[bold]Teaching {task.name}[/] — {len(task.actions)} actions, bottom of the stack first: "
+                  + ", ".join(a.label for a in task.actions), highlight=False)
+    console.print(draw_table(task.domain, [], Table(task.domain, objects).parked))
+    console.print(f"[dim]{HELP}[/]", highlight=False)
+    console.print(f"[dim]recording to {path}[/]", highlight=False)
+    try:
+        with recorded_session(path) as emit:
+            session = Session(config, teacher, rngs, emit)
+            teacher.table_source = lambda: session.table
+            result = session.run()
+    except KeyboardInterrupt:
+        _err().print(f"interrupted; the session so far is saved in {path}")
+        raise typer.Exit(code=130) from None
+    console.print(learned_table(result))
+    if result.stopped_by.startswith("teacher"):
+        why = result.stopped_by.partition(": ")[2] or "stopped"
+        console.print(f"Session ended by the teacher ({why}) at iteration {session.iteration}, "
+                      f"after {result.queries['total']} answers.", highlight=False)
+    elif result.converged:
+        console.print("[green]The robot has learned every action's criteria.[/] No more questions.")
+    console.print(f"Saved to {path}  (replay it: altl replay {path})", highlight=False)
+
+
+# -- replay --------------------------------------------------------------------------------------
+@app.command()
+def replay(
+    session_file: Annotated[Path, typer.Argument(metavar="SESSION.mcap", help="A recorded session file.")],
+    json_out: Annotated[bool, typer.Option("--json", help="Write the session as an evaluate run (JSON) to stdout.")]
+    = False,
+    step: Annotated[bool, typer.Option("--step", help="Walk through the session one row at a time.")] = False,
+) -> None:
+    """Replay a recorded session: rebuild the learner, feed it the recorded demonstrations and answers,
+    print its Table II, and check that every query and update is the recorded one (exit 1 if not)."""
+    try:
+        _replay(session_file, json_out, step)
+    except AltlError as e:
+        fail(e)
+
+
+def _replay(path: Path, json_out: bool, step: bool) -> None:
+    from altl.evaluate import run_json
+    from altl.render import table_two
+    from altl.replay import check, replay
+
+    report = replay(path)
+    run = run_json(report.result)
+    run["session_file"] = str(path)
+    err = _err()
+    if json_out:
+        run["replay"] = {"matches": report.ok, "compared": report.compared, "divergence": report.divergence,
+                         "complete": report.record.complete, "end_note": report.record.end_note}
+        sys.stdout.write(json.dumps(run, indent=1) + "\n")
+    elif step:
+        _walk(run)
+    else:
+        _out().print(table_two(run, title=f"{path} — {run['task']}, scene {run['scene']}, seed {run['seed']}",
+                               locations=_out().width >= 110))
+    for note in report.notes:
+        err.print(f"[yellow]note:[/] {note}", highlight=False)
+    check(report)
+    err.print(f"[green]replay matches the record[/] ({report.compared} messages compared)", highlight=False)
+
+
+def _walk(run: dict[str, Any]) -> None:
+    from altl.render import table_two
+
+    out = _out()
+    n = len(run["trace"])
+    for k in range(1, n + 1):
+        shown = len(run["version_space"]) - n + k
+        part = dict(run, trace=run["trace"][:k], version_space=run["version_space"][:shown])
+        out.clear() if sys.stdout.isatty() else None
+        out.print(table_two(part, locations=out.width >= 110))
+        if k < n and sys.stdin.isatty():
+            out.input("[dim]Enter for the next row, q to stop[/] ")
+
+
+# -- recover -------------------------------------------------------------------------------------
+@app.command()
+def recover(
+    broken: Annotated[Path, typer.Argument(metavar="BROKEN.mcap", help="A session file cut off by a crash.")],
+    fixed: Annotated[Path, typer.Argument(metavar="FIXED.mcap", help="Where to write the repaired file (new).")],
+) -> None:
+    """Rewrite every complete record of a truncated session file into a valid MCAP file."""
+    from altl.recording import read_session
+    from altl.recording import recover as do_recover
+
+    try:
+        note = read_session(broken).end_note
+        n = do_recover(broken, fixed)  # noqa: F841 - used below
+    except AltlError as e:
+        fail(e)
+    _err().print(f"{broken}: {note}", highlight=False)
+    _out().print(f"wrote {n} messages to {fixed}", highlight=False)
+
+
 def main() -> None:
     """The console-script entry point."""
     app()

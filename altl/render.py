@@ -19,6 +19,10 @@ def _style(domain: Domain, obj: SceneObject) -> str:
     return f"bold white on {color}"
 
 
+def _fill(domain: Domain, obj: SceneObject) -> str:
+    return domain.color(obj) or _DEFAULT_COLOR
+
+
 def draw_table(
     domain: Domain,
     tiles: Sequence[Any],
@@ -35,12 +39,17 @@ def draw_table(
     box with its object id in the middle. ``highlight`` marks the tile of that index with ``▼``.
     """
     surface = domain.surface_cm
-    top = max([surface + 6.0] + [t.z + t.width_cm / 2 for t in tiles])
+
+    def reach(t: Any) -> float:  # the highest corner of a (possibly tilted) tile
+        return t.z + abs(math.sin(t.angle_rad)) * t.width_cm / 2 + abs(math.cos(t.angle_rad)) * t.thickness_cm / 2
+
+    top = max([surface + 6.0] + [reach(t) + cm_per_row for t in tiles])
     n_rows = int(math.ceil((top - surface) / cm_per_row)) + 1
     n_cols = int(2 * half_width_cm / cm_per_col) + 1
     cells: list[list[tuple[str, str]]] = [[(" ", "")] * n_cols for _ in range(n_rows)]
     for k, t in enumerate(tiles):
         style = _style(domain, t.obj)
+        fill = _fill(domain, t.obj)
         c, s = math.cos(t.angle_rad), math.sin(t.angle_rad)
         centre: tuple[int, int] | None = None
         for r in range(n_rows):
@@ -50,15 +59,19 @@ def draw_table(
                 dx, dz = x - t.x, z - t.z
                 u, v = c * dx + s * dz, -s * dx + c * dz
                 if abs(u) <= t.width_cm / 2 and abs(v) <= t.thickness_cm / 2:
-                    cells[r][col] = (" ", style)
+                    cells[r][col] = ("█" if k % 2 == 0 else "▓", fill)
         r0 = int((top - t.z) / cm_per_row)
         c0 = int((t.x + half_width_cm) / cm_per_col)
         if 0 <= r0 < n_rows and 0 <= c0 < n_cols:
             centre = (r0, c0)
-            label = str(t.obj.id) if t.obj.id is not None else "•"
+            words = domain.describe(t.obj)
+            label = f"{t.obj.id} {words}" if t.obj.id is not None else words
+            room = max(1, int(t.width_cm / cm_per_col) - 2)
+            label = label[:room]
+            start = c0 - len(label) // 2
             for j, ch in enumerate(label):
-                if c0 + j < n_cols:
-                    cells[r0][c0 + j] = (ch, style)
+                if 0 <= start + j < n_cols:
+                    cells[r0][start + j] = (ch, style)
         if highlight == k and centre and centre[0] > 0:
             cells[0][centre[1]] = ("▼", "bold")
     text = Text()
@@ -221,3 +234,24 @@ def render_show(task_name: str | None, scene: str | None, seed: int) -> Any:
                   f"({e.std[0]:g}, {e.std[1]:g})")
     heading = Text(f"The goal stack of {task.name} (scene {name!r} parked beside it):\n", style="bold")
     return Group(heading, draw_table(task.domain, table.tiles(), table.parked), t)
+
+
+def learned_table(result: Any) -> RichTable:
+    """What the robot knows at the end of a session, per action."""
+    task, learner = result.config.task, result.learner
+    t = RichTable(title="What the robot learned", title_justify="left")
+    for col in ("#", "action", "criteria", "hypotheses left", "location mean (x, z)"):
+        t.add_column(col)
+    for i, action in enumerate(task.actions):
+        crit = learner.learned_criteria(i)
+        space = learner.spaces[i]
+        loc = learner.locations[i]
+        if crit is not None:
+            what = crit.describe(task.domain)
+        else:
+            what = " | ".join(h.describe(task.domain) for h in space.hypotheses(limit=4)) or "(no example yet)"
+            if space.size > 4:
+                what += " | …"
+        mean = f"({loc.mean[0]:.1f}, {loc.mean[1]:.1f})" if loc.n else "–"
+        t.add_row(str(i + 1), action.label, what, str(space.size), mean)
+    return t

@@ -139,8 +139,6 @@ class Session:
         teacher: Teacher,
         rngs: Rngs,
         emit: Emit | None = None,
-        *,
-        on_contradiction: Callable[[str], bool] | None = None,
     ) -> None:
         from altl.table import Table  # physics only where a session runs
 
@@ -150,7 +148,6 @@ class Session:
         self.teacher = teacher
         self.rng = rngs.learner
         self.emit: Emit = emit or _ignore
-        self.on_contradiction = on_contradiction
         self.strategy = get_strategy(config.strategy)
         self.table = Table(self.task.domain, config.scene)
         self.scene = list(config.scene)
@@ -318,7 +315,9 @@ class Session:
             QueryMsg(self.iteration, c.kind, i, label, asked_obj, feature, value, info_gain=c.gain,
                      n_best=choice.n_best, confidence=confidence, text=text),
         )
-        answer = self._answer(Question(c.kind, i, text, obj=obj, attribute=c.attribute, value=c.value), c.kind)
+        question = Question(c.kind, i, text, obj=obj, attribute=c.attribute, value=c.value,
+                            explain=self._explain(c.kind, i, obj, c.attribute))
+        answer = self._answer(question, c.kind)
         if c.kind == "label":
             update = self._observe(i, Evidence("label", answer, obj=obj))
         else:
@@ -332,8 +331,12 @@ class Session:
             QueryMsg(self.iteration, "location", i, label, object_msg(self.task, obj),
                      point=[float(v) for v in point], deviation=float(deviation), text=loc_text),
         )
+        explain = (f"The robot placed object {obj.id} where it settled at x = {placement.settled[0]:.1f} cm, "
+                   f"z = {placement.settled[1]:.1f} cm (it aimed {deviation:.0%} of the way to the edge of what "
+                   f"it would consider). Say y if {label} may end up there, n if not.")
         loc_answer = self._answer(
-            Question("location", i, loc_text, obj=obj, placement=placement), "location", placement.settled
+            Question("location", i, loc_text, obj=obj, placement=placement, explain=explain),
+            "location", placement.settled,
         )
         if loc_answer:
             self.accepted += 1
@@ -349,6 +352,22 @@ class Session:
                 execution=self.executions,
             )
         )
+
+    def _explain(self, kind: str, action: int, obj: SceneObject, attribute: int | None) -> str:
+        """Why the robot asks: what its committee of hypotheses for the action says."""
+        space = self.learner.spaces[action]
+        label = self.task.actions[action].label
+        hyps = "; ".join(h.describe(self.task.domain) for h in space.hypotheses(limit=8))
+        more = "" if space.size <= 8 else f" (and {space.size - 8} more)"
+        head = f"For {label} the robot still has {space.size} hypotheses: {hyps}{more}. "
+        if kind == "label":
+            yes = int(space.positive_votes([obj])[0])
+            return head + (f"{yes} of them accept object {obj.id} ({self.task.domain.describe(obj)}). "
+                           f"Say y if it can be used for {label}, n if not.")
+        name = self.task.domain.attributes[attribute][0]
+        j = int(space.feature_counts()[attribute])
+        return head + (f"{j} of them require a particular {name}. Say y if the {name} matters for {label} "
+                       f"(only objects with this {name} will do), n if any {name} will do.")
 
     def _place(self, obj: SceneObject, point: tuple[float, float]):
         t = time.perf_counter()
@@ -377,7 +396,8 @@ class Session:
         except ContradictionError as e:
             message = str(e)
         self.contradictions.append(message)
-        keep = self.on_contradiction(message) if self.on_contradiction else True
+        keep = bool(self.teacher.confirm_contradiction(message))
+        self.emit("/altl/answer", AnswerMsg(self.iteration, "contradiction", action, keep, self.teacher.kind))
         if not keep:
             raise UndoRequested(message)
         if self.config.recovery == "none":

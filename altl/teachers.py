@@ -40,6 +40,7 @@ class Question:
     attribute: int | None = None
     value: int | None = None
     placement: Placement | None = None
+    explain: str = ""
 
 
 class Teacher(Protocol):
@@ -53,6 +54,10 @@ class Teacher(Protocol):
 
     def demonstrate(self, table: Table, index: int) -> tuple[Table, list[Placement]]:
         """Show the whole task on ``table`` (empty on entry); return the table and the placements."""
+        ...
+
+    def confirm_contradiction(self, message: str) -> bool:
+        """An answer contradicts earlier ones: keep it (``True``, the learner recovers) or take it back."""
         ...
 
 
@@ -86,6 +91,9 @@ class OracleTeacher:
         if self.noise > 0 and self.rng.random() < self.noise:
             return not truth
         return truth
+
+    def confirm_contradiction(self, message: str) -> bool:
+        return True  # a simulated teacher stands by its answer; the learner's recovery rule applies
 
     def demo_objects(self, index: int) -> list[tuple[SceneObject, tuple[float, float] | None]]:
         if index < len(self.task.demonstrations):
@@ -140,17 +148,26 @@ class ReplayTeacher:
     def exhausted(self) -> bool:
         return self.answered >= len(self._answers)
 
-    def answer(self, question: Question) -> bool:
+    def _next(self, kind_asked: str, text: str) -> bool:
         if self.answered >= len(self._answers):
             raise EndOfRecord(f"the record ends before answer {self.answered + 1}")
         kind, answer = self._answers[self.answered]
-        if kind != question.kind:
+        if kind == "undo":
+            self.answered += 1
+            raise UndoRequested("recorded undo")
+        if kind != kind_asked:
             raise ReplayDivergence(
                 f"answer {self.answered + 1}: the record answers a {kind} query, "
-                f"the learner asked a {question.kind} query ({question.text})"
+                f"the learner asked a {kind_asked} query ({text})"
             )
         self.answered += 1
         return answer
+
+    def answer(self, question: Question) -> bool:
+        return self._next(question.kind, question.text)
+
+    def confirm_contradiction(self, message: str) -> bool:
+        return self._next("contradiction", message)
 
     def demonstrate(self, table: Table, index: int) -> tuple[Table, list[Placement]]:
         if self.demonstrated >= len(self._demos):
