@@ -375,8 +375,7 @@ def _walk(run: dict[str, Any]) -> None:
     out = _out()
     n = len(run["trace"])
     for k in range(1, n + 1):
-        shown = len(run["version_space"]) - n + k
-        part = dict(run, trace=run["trace"][:k], version_space=run["version_space"][:shown])
+        part = dict(run, trace=run["trace"][:k])
         out.clear() if sys.stdout.isatty() else None
         out.print(table_two(part, locations=out.width >= 110))
         if k < n and sys.stdin.isatty():

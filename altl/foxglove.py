@@ -10,7 +10,7 @@ import math
 from typing import TYPE_CHECKING
 
 from altl.domain import Domain, SceneObject
-from altl.messages import Color, CubePrimitive, Pose, Quat, SceneEntity, SceneUpdateMsg, Time, Vec3
+from altl.messages import Color, CubePrimitive, KeyValuePair, Pose, Quat, SceneEntity, SceneUpdateMsg, Time, Vec3
 
 if TYPE_CHECKING:
     from altl.table import Table
@@ -42,7 +42,7 @@ def _entity(id: str, cubes: list[CubePrimitive], meta: dict[str, str]) -> SceneE
         id=id,
         lifetime=Time(0, 0),
         frame_locked=False,
-        metadata=[{"key": k, "value": v} for k, v in meta.items()],
+        metadata=[KeyValuePair(k, v) for k, v in meta.items()],
         cubes=cubes,
     )
 

@@ -162,21 +162,27 @@ class CubePrimitive:
 
 
 @dataclass(frozen=True)
+class KeyValuePair:
+    key: str
+    value: str
+
+
+@dataclass(frozen=True)
 class SceneEntity:
     timestamp: Time
     frame_id: str
     id: str
     lifetime: Time
     frame_locked: bool
-    metadata: list[dict[str, str]]
+    metadata: list[KeyValuePair]
     cubes: list[CubePrimitive]
-    arrows: list[Any] = field(default_factory=list)
-    spheres: list[Any] = field(default_factory=list)
-    cylinders: list[Any] = field(default_factory=list)
-    lines: list[Any] = field(default_factory=list)
-    triangles: list[Any] = field(default_factory=list)
-    texts: list[Any] = field(default_factory=list)
-    models: list[Any] = field(default_factory=list)
+    arrows: list[dict[str, Any]] = field(default_factory=list)
+    spheres: list[dict[str, Any]] = field(default_factory=list)
+    cylinders: list[dict[str, Any]] = field(default_factory=list)
+    lines: list[dict[str, Any]] = field(default_factory=list)
+    triangles: list[dict[str, Any]] = field(default_factory=list)
+    texts: list[dict[str, Any]] = field(default_factory=list)
+    models: list[dict[str, Any]] = field(default_factory=list)
 
 
 @dataclass(frozen=True)

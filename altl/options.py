@@ -23,7 +23,6 @@ class Options:
         allow_empty: admit the empty conjunction ("anything goes") as a hypothesis.
         location_prior_std: the floor of the location model, in cm (x, z): added as a diagonal
             covariance to the sample covariance, since two demonstrations give a singular one.
-        queries_per_execution: query pairs asked in one execution of the task.
         scene_objects: objects in a random scene; 0 means one per action.
         max_iterations: a safety cap on iterations in one session.
     """
@@ -35,7 +34,6 @@ class Options:
     accept_radius: float = 2.0
     allow_empty: bool = False
     location_prior_std: tuple[float, float] = (1.0, 0.5)
-    queries_per_execution: int = 1
     scene_objects: int = 0
     max_iterations: int = 200
 
@@ -48,7 +46,6 @@ class Options:
             "accept_radius": self.accept_radius > 0,
             "location_prior_std": len(self.location_prior_std) == 2
             and all(s > 0 for s in self.location_prior_std),
-            "queries_per_execution": self.queries_per_execution >= 1,
             "scene_objects": self.scene_objects >= 0,
             "max_iterations": self.max_iterations >= 1,
         }

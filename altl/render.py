@@ -125,7 +125,7 @@ def table_two(run: dict[str, Any], *, title: str | None = None, locations: bool 
         if locations or col != "Placed: ok?":
             t.add_column(col, **kw)
     vs = run["version_space"]
-    n_initial = len(vs) - len(run["trace"])
+    n_initial = run.get("demos", len(vs) - len(run["trace"]))
     for k in range(n_initial):
         t.add_row(*[f"Demo {k + 1}", str(vs[k]), "", "", "", "", "", ""][: len(t.columns)])
     al = 0

@@ -15,7 +15,7 @@ import numpy as np
 
 from altl import __version__
 from altl.domain import SceneObject, Task
-from altl.errors import AltlError, ContradictionError
+from altl.errors import AltlError, ContradictionError, InputError
 from altl.foxglove import table_message
 from altl.learner import Evidence, Learner, Update
 from altl.messages import (
@@ -60,11 +60,11 @@ class SessionConfig:
 
     def __post_init__(self) -> None:
         if self.demos < 0:
-            raise AltlError("--demos must be 0 or more")
+            raise InputError("must be 0 or more", field="--demos")
         if self.recovery not in RECOVERY_RULES:
-            raise AltlError(f"unknown recovery rule {self.recovery!r} ({', '.join(RECOVERY_RULES)})")
+            raise InputError(f"unknown rule {self.recovery!r} ({', '.join(RECOVERY_RULES)})", field="--recovery")
         if not self.scene:
-            raise AltlError(f"scene {self.scene_name!r} has no objects")
+            raise InputError(f"scene {self.scene_name!r} has no objects", field="--scene")
 
 
 @dataclass
@@ -176,8 +176,7 @@ class Session:
         stopped_by = "converged"
         try:
             for _ in range(self.config.demos):
-                self.version_space.append(self.learner.total_size)
-                self._demonstrate(requested=False)
+                self._initial_demonstration()
             while True:
                 if self.iteration >= self.options.max_iterations:
                     stopped_by = "max-iterations"
@@ -254,6 +253,20 @@ class Session:
         return True
 
     # -- demonstrations --------------------------------------------------------------------------
+    def _initial_demonstration(self) -> None:
+        """One demonstration before active learning; taken back (a rejected contradiction), it is
+        given again."""
+        while True:
+            learner, given = self.learner, self.demos_given
+            self.version_space.append(self.learner.total_size)
+            try:
+                self._demonstrate(requested=False)
+                return
+            except UndoRequested:
+                self.learner, self.demos_given = learner, given
+                self.version_space.pop()
+                self.emit("/altl/answer", AnswerMsg(self.iteration, "undo", None, True, self.teacher.kind))
+
     def _demonstrate(self, requested: bool) -> None:
         self.table.reset()
         t = time.perf_counter()
@@ -397,6 +410,7 @@ class Session:
             message = str(e)
         self.contradictions.append(message)
         keep = bool(self.teacher.confirm_contradiction(message))
+        self._answers_this_iteration += 1  # so that taking it back undoes this iteration only
         self.emit("/altl/answer", AnswerMsg(self.iteration, "contradiction", action, keep, self.teacher.kind))
         if not keep:
             raise UndoRequested(message)
@@ -437,6 +451,7 @@ class Session:
                 "executions": self.executions,
                 "iteration": self.iteration - 1,
                 "demo_queries": self.demo_queries,
+                "demos_given": self.demos_given,
                 "answers": self._answers_this_iteration,
                 "accepted": self.accepted,
             }
@@ -456,6 +471,7 @@ class Session:
         self.executions = snap["executions"]
         self.iteration = snap["iteration"]
         self.demo_queries = snap["demo_queries"]
+        self.demos_given = snap["demos_given"]
         self.accepted = snap["accepted"]
         self._answers_this_iteration = 0
         self.emit("/altl/answer", AnswerMsg(self.iteration + 1, "undo", None, True, self.teacher.kind))
@@ -493,7 +509,7 @@ def scene_objects(task: Task, scene: str, rng: np.random.Generator) -> tuple[str
         return "random", random_scene(task, rng)
     if scene not in task.scenes:
         known = ", ".join([*task.scenes, "random"])
-        raise AltlError(f"task {task.name!r} has no scene {scene!r} (known: {known})")
+        raise InputError(f"task {task.name!r} has no scene {scene!r} (known: {known})", field="--scene")
     return scene, tuple(task.scenes[scene])
 
 

@@ -167,7 +167,10 @@ class ReplayTeacher:
         return self._next(question.kind, question.text)
 
     def confirm_contradiction(self, message: str) -> bool:
-        return self._next("contradiction", message)
+        keep = self._next("contradiction", message)
+        if not keep and self.answered < len(self._answers) and self._answers[self.answered][0] == "undo":
+            self.answered += 1  # the undo that taking the answer back caused, not one the teacher asked for
+        return keep
 
     def demonstrate(self, table: Table, index: int) -> tuple[Table, list[Placement]]:
         if self.demonstrated >= len(self._demos):
