@@ -10,7 +10,6 @@ from collections.abc import Sequence
 from dataclasses import dataclass, replace
 
 import numpy as np
-from scipy.optimize import linear_sum_assignment
 
 from altl.domain import Criteria, Domain, SceneObject, Task
 from altl.errors import AltlError, ContradictionError
@@ -120,6 +119,8 @@ class Learner:
         if len(scene) == 0:
             return Pairing((None,) * self.n_actions, (0.0,) * self.n_actions, 0.0)
         if len(scene) >= self.n_actions:
+            from scipy.optimize import linear_sum_assignment  # scipy.optimize costs ~0.6 s to import
+
             rows, cols = linear_sum_assignment(probs, maximize=True)
             chosen = dict(zip(rows.tolist(), cols.tolist(), strict=True))
         else:

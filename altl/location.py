@@ -10,7 +10,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import minimize_scalar
 
 from altl.errors import AltlError
 
@@ -88,6 +87,8 @@ class LocationModel:
         The direction rule: an angle drawn uniformly from ``rng`` in the whitened plane; along that
         ray the radius maximising U is found on a grid, then refined by a bounded scalar search.
         """
+        from scipy.optimize import minimize_scalar  # imported here: scipy.optimize is slow to import
+
         angle = rng.uniform(0.0, 2 * np.pi)
         chol = np.linalg.cholesky(self.cov)
         direction = chol @ np.array([np.cos(angle), np.sin(angle)])

@@ -97,26 +97,40 @@ def replay(path: str | Path) -> ReplayReport:
         if topic in COMPARED:
             produced.append((topic, to_json(message)))
 
-    result = Session(config, teacher, make_rngs(config.seed, config.trial), collect).run()
     recorded = [(t, m) for t, m in record.messages if t in COMPARED]
+    try:
+        result = Session(config, teacher, make_rngs(config.seed, config.trial), collect).run()
+    except ReplayDivergence as e:
+        # The learner asked something the record does not answer: the first differing message
+        # (usually an update just before) says more than the mismatch itself.
+        first = _first_difference(recorded, produced, partial=True)
+        raise ReplayDivergence(f"{record.path}: {first or e}") from None
     report = ReplayReport(record, result, compared=0)
     if not record.complete:
         report.notes.append(record.end_note)
-    for k, (topic, payload) in enumerate(recorded):
-        mine = produced[k] if k < len(produced) else None
-        if mine is None or mine[0] != topic or _strip(topic, mine[1]) != _strip(topic, payload):
-            report.divergence = (
-                f"message {k + 1} differs: recorded {_describe(topic, payload)}, "
-                f"replayed {_describe(*mine) if mine else 'nothing'}"
-            )
-            return report
-        report.compared += 1
+    report.divergence = _first_difference(recorded, produced)
+    if report.divergence:
+        return report
+    report.compared = len(recorded)
     extra = produced[len(recorded):]
     # A session ends where its record ends: the replay may ask one more question (the one left
     # unanswered), but it must not go on answering.
     if record.complete and any(t == "/altl/answer" for t, _ in extra):
         report.divergence = f"the replay went on past the record: {_describe(*extra[0])}"
     return report
+
+
+def _first_difference(recorded: list, produced: list, partial: bool = False) -> str | None:
+    """The first recorded message the replay did not reproduce (``partial``: the replay stopped
+    early, so running out of replayed messages is not itself a difference)."""
+    for k, (topic, payload) in enumerate(recorded):
+        mine = produced[k] if k < len(produced) else None
+        if mine is None and partial:
+            return None
+        if mine is None or mine[0] != topic or _strip(topic, mine[1]) != _strip(topic, payload):
+            return (f"message {k + 1} differs: recorded {_describe(topic, payload)}, "
+                    f"replayed {_describe(*mine) if mine else 'nothing'}")
+    return None
 
 
 def check(report: ReplayReport) -> None:
