@@ -36,7 +36,8 @@ from altl.teachers import Question, SessionEnded, Teacher, UndoRequested
 
 Emit = Callable[[str, Any], None]
 
-RECOVERY_RULES = ("rebuild", "none")
+RECOVERY_RULES = ("rebuild", "verify", "none")
+MAX_VERIFY_DEMOS = 3  # verification demonstrations a ``verify`` session may ask for
 
 
 def _ignore(topic: str, message: Any) -> None:
@@ -167,6 +168,8 @@ class Session:
         self._snapshots: list[dict[str, Any]] = []
         self._answers_this_iteration = 0
         self.bound_bits: float | None = None
+        self.verify_demos = 0
+        self._contradictions_at_demo = 0
 
     # -- the loop --------------------------------------------------------------------------------
     def run(self) -> SessionResult:
@@ -223,11 +226,15 @@ class Session:
         if not wants_demo and self.strategy.asks:
             choices = self.strategy.choose(self.learner.candidates(self.scene), self.rng)
         stopped = not wants_demo and not choices
+        if stopped and self._wants_verification():
+            wants_demo, stopped = True, False
+            self.verify_demos += 1
         self.emit(
             "/altl/iteration",
             IterationMsg(self.iteration, V, list(pairing.object_ids), pairing.confidence, stopped),
         )
         if wants_demo:
+            self._contradictions_at_demo = len(self.contradictions)
             self.demo_queries += 1
             self.queries["demo"] += 1
             self.emit(
@@ -251,6 +258,15 @@ class Session:
             return False
         self._execute(choices, V, pairing.confidence)
         return True
+
+    def _wants_verification(self) -> bool:
+        """``verify`` recovery: before stopping, ask for a demonstration to check what was learned;
+        stop once one raises no contradiction (at most ``MAX_VERIFY_DEMOS``)."""
+        if self.config.recovery != "verify" or self.verify_demos >= MAX_VERIFY_DEMOS:
+            return False
+        if self.verify_demos == 0:
+            return True
+        return len(self.contradictions) > self._contradictions_at_demo  # the last check found something
 
     # -- demonstrations --------------------------------------------------------------------------
     def _initial_demonstration(self) -> None:
@@ -452,6 +468,7 @@ class Session:
                 "iteration": self.iteration - 1,
                 "demo_queries": self.demo_queries,
                 "demos_given": self.demos_given,
+                "verify_demos": self.verify_demos,
                 "answers": self._answers_this_iteration,
                 "accepted": self.accepted,
             }
@@ -472,6 +489,7 @@ class Session:
         self.iteration = snap["iteration"]
         self.demo_queries = snap["demo_queries"]
         self.demos_given = snap["demos_given"]
+        self.verify_demos = snap["verify_demos"]
         self.accepted = snap["accepted"]
         self._answers_this_iteration = 0
         self.emit("/altl/answer", AnswerMsg(self.iteration + 1, "undo", None, True, self.teacher.kind))

@@ -13,13 +13,14 @@ from typing import TYPE_CHECKING, Literal, Protocol
 import numpy as np
 
 from altl.domain import SceneObject, Task
-from altl.errors import ReplayDivergence
+from altl.errors import AltlError, ReplayDivergence
 from altl.options import Options
 
 if TYPE_CHECKING:
     from altl.table import Placement, Table
 
-MAX_DEMO_TRIES = 200  # draws from E_i before the oracle falls back to the expectation mean
+MAX_STEP_TRIES = 40  # draws from E_i for one step before the demonstration is started again
+MAX_DEMO_ATTEMPTS = 25  # whole demonstrations tried before the oracle gives up (an AltlError)
 
 
 @dataclass(frozen=True)
@@ -106,23 +107,37 @@ class OracleTeacher:
         return out
 
     def demonstrate(self, table: Table, index: int) -> tuple[Table, list[Placement]]:
+        objects = self.demo_objects(index)
+        for _ in range(MAX_DEMO_ATTEMPTS):
+            done = self._try_demonstration(table, objects)
+            if done is not None:
+                return done
+        raise AltlError(
+            f"the simulated teacher could not demonstrate {self.task.name!r}: in {MAX_DEMO_ATTEMPTS} attempts "
+            "no stack settled with every tile inside its accepted region (check the expectations with "
+            "altl validate)"
+        )
+
+    def _try_demonstration(self, table: Table, objects) -> tuple[Table, list[Placement]] | None:
+        """One attempt from the empty table; ``None`` when some step cannot be placed acceptably
+        on the stack built so far (the whole demonstration is then drawn again)."""
+        table = table.copy()
         placements = []
-        for action, (obj, at) in zip(self.task.actions, self.demo_objects(index), strict=True):
-            if at is not None:
+        for action, (obj, at) in zip(self.task.actions, objects, strict=True):
+            if at is not None:  # the task file says where: the teacher does just that
                 placements.append(table.place(obj, at))
                 continue
             e = action.expectation
-            for _ in range(MAX_DEMO_TRIES):
+            for _ in range(MAX_STEP_TRIES):
                 point = tuple(float(v) for v in self.rng.normal(e.mean, e.std))
                 trial = table.copy()
                 placement = trial.place(obj, point)
                 if e.mahalanobis(placement.settled) <= self.options.accept_radius:
                     table = trial
+                    placements.append(placement)
                     break
             else:
-                # Nothing drawn settled inside: the expectation cannot be met by this stack.
-                placement = table.place(obj, e.mean)
-            placements.append(placement)
+                return None
         return table, placements
 
 
