@@ -51,7 +51,7 @@ def task_to_dict(task: Task) -> dict[str, Any]:
         ],
         "scenes": {name: [_object_dict(d, o) for o in objs] for name, objs in task.scenes.items()},
         "options": dict(task.options),
-        "source": str(task.source) if task.source else None,
+        "source": task.source.name if task.source else None,
     }
 
 
