@@ -207,7 +207,7 @@ def _evaluate(tasks, trials, seed, scene, strategy, noise, recovery, demos, work
             for run in runs:
                 out.print(table_two(run, locations=out.width >= 110))
         else:
-            out.print(summary_table(doc["summary"]))
+            out.print(summary_table(doc["summary"], width=out.width))
         if json_file:
             Path(json_file).write_text(json.dumps(doc, indent=1) + "\n")
             err.print(f"wrote {len(runs)} runs to {json_file}")

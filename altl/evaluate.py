@@ -117,6 +117,7 @@ def run_json(result: SessionResult, task_path: str | None = None) -> dict[str, A
             "confidence": t.confidence,
             "location": t.location,
             "execution": t.execution,
+            "V_after": t.V_after,
         }
         for t in result.trace
     ]

@@ -164,26 +164,33 @@ def _mean(stats: dict[str, Any], digits: int = 1) -> str:
     return "–" if stats["mean"] is None else f"{stats['mean']:.{digits}f}"
 
 
-def summary_table(summary: Sequence[dict[str, Any]]) -> RichTable:
+def summary_table(summary: Sequence[dict[str, Any]], width: int = 200) -> RichTable:
     """One row per (task, strategy, noise): rates, teacher answers, executions, the bound, time.
 
     Answers are means over runs (``answers`` with its standard deviation); ``bits/ans`` is the
-    information bound divided by the criteria answers (label + feature).
+    information bound divided by the criteria answers (label + feature). Narrow terminals
+    (``width`` < 110) get the essential columns only.
     """
+    wide = width >= 110
+    noisy = any(s["noise"] > 0 for s in summary)
     t = RichTable(title="altl evaluate — summary (means over runs)", title_justify="left")
-    columns = ("task", "strategy", "noise", "runs", "correct", "answers", "label", "feature", "demo",
-               "execs", "bound", "bits/ans", "s/run")
+    columns = ["task", "strategy"] + (["noise"] if noisy else []) + ["runs", "correct", "answers"]
+    columns += ["label", "feature", "demo"] if wide else []
+    columns += ["execs"] + (["bound"] if wide else []) + ["bits/ans"] + (["s/run"] if wide else [])
     for col in columns:
         t.add_column(col, justify="left" if col in ("task", "strategy") else "right",
-                     no_wrap=col in ("answers", "noise"))
+                     no_wrap=col in ("answers", "noise", "task", "strategy"))
     for s in summary:
-        noise = f"{s['noise']:g}" + (f" {s['recovery']}" if s["noise"] > 0 else "")
         a = s["answers"]
-        t.add_row(
-            s["task"], s["strategy"], noise, str(s["runs"]), f"{s['correct']:.0%}",
-            _ms(a["total"]), _mean(a["label"]), _mean(a["feature"]), _mean(a["demo"]), _mean(s["executions"]),
-            _mean(s["bound_bits"]), _mean(s["efficiency"], 2), f"{s['seconds']['mean']:.3f}",
-        )
+        cells = {
+            "task": s["task"], "strategy": s["strategy"],
+            "noise": f"{s['noise']:g}" + (f" {s['recovery']}" if s["noise"] > 0 else ""),
+            "runs": str(s["runs"]), "correct": f"{s['correct']:.0%}", "answers": _ms(a["total"]),
+            "label": _mean(a["label"]), "feature": _mean(a["feature"]), "demo": _mean(a["demo"]),
+            "execs": _mean(s["executions"]), "bound": _mean(s["bound_bits"]),
+            "bits/ans": _mean(s["efficiency"], 2), "s/run": f"{s['seconds']['mean']:.3f}",
+        }
+        t.add_row(*[cells[c] for c in columns])
     return t
 
 

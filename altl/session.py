@@ -83,6 +83,7 @@ class TraceEntry:
     confidence: float
     location: dict[str, Any] | None = None
     execution: int | None = None
+    V_after: int | None = None
 
 
 @dataclass
@@ -379,6 +380,7 @@ class Session:
                 location={"point": [float(v) for v in point], "settled": list(placement.settled),
                           "answer": loc_answer, "deviation": float(deviation)},
                 execution=self.executions,
+                V_after=self.learner.total_size,
             )
         )
 

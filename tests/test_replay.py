@@ -128,3 +128,14 @@ def test_recover_refuses_to_overwrite(recorded, tmp_path):
     target.write_bytes(b"keep")
     result = runner.invoke(app, ["recover", str(recorded[0]), str(target)])
     assert result.exit_code == 2 and target.read_bytes() == b"keep"
+
+
+@pytest.mark.parametrize(("name", "sizes"), [
+    ("paper-sandwich", [296, 28, 12, 11, 10, 9, 8, 7, 6, 4]),
+    ("paper-coffee", [222, 21, 9, 8, 7, 5, 3]),
+])
+def test_committed_example_sessions_replay_the_papers_path(name, sizes):
+    result = runner.invoke(app, ["replay", f"sessions/{name}.mcap", "--json"])
+    assert result.exit_code == 0, result.output
+    run = json.loads(result.stdout)
+    assert run["replay"]["matches"] and run["version_space"] == sizes and run["correct"]
