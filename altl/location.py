@@ -85,10 +85,9 @@ class LocationModel:
 
         U depends on q almost only through its Mahalanobis radius, so its maximisers form a ring.
         The direction rule: an angle drawn uniformly from ``rng`` in the whitened plane; along that
-        ray the radius maximising U is found on a grid, then refined by a bounded scalar search.
+        ray the radius maximising U is found on a grid, refined on a finer grid between the best
+        point's neighbours, and finished with the vertex of the parabola through the best three.
         """
-        from scipy.optimize import minimize_scalar  # imported here: scipy.optimize is slow to import
-
         angle = rng.uniform(0.0, 2 * np.pi)
         chol = np.linalg.cholesky(self.cov)
         direction = chol @ np.array([np.cos(angle), np.sin(angle)])
@@ -97,16 +96,32 @@ class LocationModel:
         def along(r: np.ndarray) -> np.ndarray:
             return mean + np.outer(r, direction)
 
-        radii = np.linspace(0.0, theta_dist, _GRID)
-        u = self.utility(along(radii))
-        k = int(np.argmax(u))
-        lo, hi = radii[max(k - 1, 0)], radii[min(k + 1, _GRID - 1)]
-        res = minimize_scalar(
-            lambda r: -float(self.utility(along(np.array([r])))[0]),
-            bounds=(lo, hi),
-            method="bounded",
-            options={"xatol": 1e-6},
-        )
-        r = float(res.x) if -res.fun >= u[k] else float(radii[k])
+        r = _argmax_along(lambda rs: self.utility(along(rs)), 0.0, theta_dist)
         point = along(np.array([r]))[0]
         return point, r / theta_dist
+
+
+def _argmax_along(f, lo: float, hi: float) -> float:
+    """The argmax of a smooth ``f`` on [lo, hi]: a coarse grid, a fine grid, a parabola vertex.
+
+    Vectorised grids instead of a scalar optimiser: two numpy calls, and no scipy.optimize import.
+    """
+    radii = np.linspace(lo, hi, _GRID)
+    for _ in range(2):
+        u = f(radii)
+        k = int(np.argmax(u))
+        if k == 0 or k == radii.size - 1:
+            return float(radii[k])
+        fine = np.linspace(radii[k - 1], radii[k + 1], 201)
+        radii = fine
+    u = f(radii)
+    k = int(np.argmax(u))
+    r = float(radii[k])
+    if 0 < k < radii.size - 1:
+        u0, u1, u2 = u[k - 1], u[k], u[k + 1]
+        curvature = u0 - 2 * u1 + u2
+        if curvature < 0:
+            candidate = r + 0.5 * (radii[1] - radii[0]) * (u0 - u2) / curvature
+            if f(np.array([candidate]))[0] >= u1:
+                r = float(candidate)
+    return r

@@ -25,6 +25,8 @@ class Options:
             covariance to the sample covariance, since two demonstrations give a singular one.
         scene_objects: objects in a random scene; 0 means one per action.
         max_iterations: a safety cap on iterations in one session.
+        passive_max_demos: demonstrations the ``passive`` strategy asks for at most (positive
+            examples alone cannot tell ``{red}`` from ``{red, circle}``, so it rarely converges).
     """
 
     confidence_threshold: float = 0.7
@@ -36,6 +38,7 @@ class Options:
     location_prior_std: tuple[float, float] = (1.0, 0.5)
     scene_objects: int = 0
     max_iterations: int = 200
+    passive_max_demos: int = 10
 
     def __post_init__(self) -> None:
         checks = {
@@ -48,6 +51,7 @@ class Options:
             and all(s > 0 for s in self.location_prior_std),
             "scene_objects": self.scene_objects >= 0,
             "max_iterations": self.max_iterations >= 1,
+            "passive_max_demos": self.passive_max_demos >= 0,
         }
         for name, ok in checks.items():
             if not ok:

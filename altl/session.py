@@ -150,6 +150,7 @@ class Session:
         self.teacher = teacher
         self.rng = rngs.learner
         self.emit: Emit = emit or _ignore
+        self.recording = emit is not None  # table snapshots are built only when someone listens
         self.strategy = get_strategy(config.strategy)
         self.table = Table(self.task.domain, config.scene)
         self.scene = list(config.scene)
@@ -221,7 +222,8 @@ class Session:
             and self.demo_queries < self.options.max_demo_queries
         )
         passive = not self.strategy.asks
-        if passive and not wants_demo and not self.learner.converged:
+        if (passive and not wants_demo and not self.learner.converged
+                and self.demo_queries < self.options.passive_max_demos):
             wants_demo = True
         choices: list[Choice] = []
         if not wants_demo and self.strategy.asks:
@@ -285,8 +287,8 @@ class Session:
                 self.emit("/altl/answer", AnswerMsg(self.iteration, "undo", None, True, self.teacher.kind))
 
     def _demonstrate(self, requested: bool) -> None:
-        self.table.reset()
         t = time.perf_counter()
+        self.table.reset()
         self.table, placements = self.teacher.demonstrate(self.table, self.demos_given)
         self.physics_s += time.perf_counter() - t
         if len(placements) != len(self.task.actions):
@@ -299,7 +301,8 @@ class Session:
             for i, (a, p) in enumerate(zip(self.task.actions, placements, strict=True))
         ]
         self.emit("/altl/demonstration", DemonstrationMsg(self.iteration, self.demos_given, requested, steps))
-        self.emit("/altl/table", table_message(self.task.domain, self.table, self.iteration))
+        if self.recording:
+            self.emit("/altl/table", table_message(self.task.domain, self.table, self.iteration))
         for i, p in enumerate(placements):
             update = self._observe(i, Evidence("demonstration", True, obj=p.obj))
             self.learner, _ = self.learner.observe_location(i, p.settled, "demonstration")
@@ -312,7 +315,9 @@ class Session:
             a: self.learner.locations[a].query_point(self.rng, self.options.distance_threshold)
             for a in sorted(queried)
         }
+        t = time.perf_counter()
         self.table.reset()
+        self.physics_s += time.perf_counter() - t
         self.executions += 1
         for i in range(len(self.task.actions)):
             if i in queried:
@@ -405,7 +410,8 @@ class Session:
         placement = self.table.place(obj, point)
         self.physics_s += time.perf_counter() - t
         self.placements += 1
-        self.emit("/altl/table", table_message(self.task.domain, self.table, self.iteration))
+        if self.recording:
+            self.emit("/altl/table", table_message(self.task.domain, self.table, self.iteration))
         return placement
 
     # -- answers, updates, contradictions ------------------------------------------------------------

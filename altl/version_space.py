@@ -11,7 +11,7 @@ array. Before the first positive example only the size of the full space is need
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -19,6 +19,7 @@ from altl.domain import Criteria, SceneObject
 from altl.errors import AltlError, ContradictionError
 
 MAX_ATTRIBUTES = 24  # 2**24 masks is 64 MiB as uint32: far beyond any task we know of
+ZETA_MAX_ATTRIBUTES = 20  # the subset-count table has 2^m entries (4 MiB at 20 attributes)
 
 
 @dataclass(frozen=True, eq=False)
@@ -37,6 +38,8 @@ class VersionSpace:
     allow_empty: bool = False
     anchor: tuple[int, ...] | None = None
     masks: np.ndarray | None = None
+    # Derived arrays, computed once per (immutable) space: subset counts, feature counts.
+    _cache: dict = field(default_factory=dict, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         if len(self.cardinalities) > MAX_ATTRIBUTES:
@@ -81,16 +84,37 @@ class VersionSpace:
             # Each attribute either "any" or o's own value: 2^m hypotheses, less the all-"any" one.
             accepting = 2**self.m - (0 if self.allow_empty else 1)
             return np.full(len(objects), accepting, dtype=np.int64)
-        misses = ~self.match(objects) & np.uint32(self._full_mask())
-        return _count_disjoint(self.masks, misses)
+        match = self.match(objects)
+        if self.m <= ZETA_MAX_ATTRIBUTES and self.masks.size * len(objects) > self.m << self.m:
+            # Many hypotheses: count, for every attribute pattern at once, the hypotheses inside
+            # it (a subset-sum transform, m·2^m adds), then look each object's pattern up.
+            return self._subset_counts()[match].astype(np.int64)
+        key = ("votes", match.tobytes())
+        if key not in self._cache:  # the pairing and the candidates ask for the same votes
+            self._cache[key] = _count_disjoint(self.masks, ~match & np.uint32(self._full_mask()))
+        return self._cache[key].copy()
+
+    def _subset_counts(self) -> np.ndarray:
+        """``c[s]`` = how many hypotheses are subsets of the attribute pattern ``s`` (cached)."""
+        if "subset" not in self._cache:
+            c = np.zeros(1 << self.m, dtype=np.int32)
+            c[self.masks] = 1
+            for bit in range(self.m):
+                view = c.reshape(-1, 2, 1 << bit)
+                view[:, 1, :] += view[:, 0, :]
+            c.setflags(write=False)
+            self._cache["subset"] = c
+        return self._cache["subset"]
 
     def feature_counts(self) -> np.ndarray:
         """j(f) for each attribute: how many hypotheses constrain it (Eq. 3)."""
         if self.masks is None:
             total = np.prod([k + 1 for k in self.cardinalities], dtype=np.int64)
             return np.array([total // (k + 1) * k for k in self.cardinalities], dtype=np.int64)
-        bits = (self.masks[:, None] >> np.arange(self.m, dtype=np.uint32)) & np.uint32(1)
-        return bits.sum(axis=0, dtype=np.int64)
+        if "features" not in self._cache:
+            counts = [np.count_nonzero(self.masks & np.uint32(1 << a)) for a in range(self.m)]
+            self._cache["features"] = np.array(counts, dtype=np.int64)
+        return self._cache["features"].copy()
 
     def accepts(self, obj: SceneObject) -> np.ndarray:
         """For each hypothesis, whether it accepts ``obj``."""
@@ -161,7 +185,7 @@ def _count_disjoint(masks: np.ndarray, misses: np.ndarray) -> np.ndarray:
     step = max(1, 2_000_000 // max(1, masks.size))
     for start in range(0, misses.size, step):
         block = misses[start : start + step]
-        out[start : start + step] = ((masks[:, None] & block[None, :]) == 0).sum(axis=0)
+        out[start : start + step] = np.count_nonzero((block[:, None] & masks[None, :]) == 0, axis=1)
     return out
 
 

@@ -1,6 +1,7 @@
 """``passive``: no questions; the teacher demonstrates again until the version spaces converge.
 
-The cap on demonstrations is the learner's ``max_iterations`` option.
+The cap on demonstrations is the ``passive_max_demos`` option: positive examples alone cannot tell
+``{red}`` from ``{red, circle}``, so passive learning of conjunctions rarely converges.
 """
 
 from __future__ import annotations
