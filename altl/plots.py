@@ -68,14 +68,19 @@ def plot_runs(runs: Sequence[dict[str, Any]], path: Path) -> None:
         ax = axes[0][-1]
         groups: dict[tuple, dict[float, list[bool]]] = defaultdict(lambda: defaultdict(list))
         for r in runs:
-            groups[(r["strategy"], r["recovery"] if r["noise"] > 0 else None)][r["noise"]].append(r["correct"])
-        labels = sorted({k[0] for k in groups})
-        recoveries = sorted({k[1] for k in groups if k[1] is not None})
-        for strategy in labels:
-            for rec in recoveries:
-                xs = sorted(set(groups[(strategy, None)]) | set(groups[(strategy, rec)]))
-                ys = [np.mean(groups[(strategy, None if x == 0 else rec)][x]) for x in xs]
-                ax.plot(xs, ys, marker="o", label=f"{strategy}, {rec}")
+            key = (r["task"], r["strategy"], r["recovery"] if r["noise"] > 0 else None)
+            groups[key][r["noise"]].append(r["correct"])
+        recoveries = sorted({k[2] for k in groups if k[2] is not None})
+        styles = ["-", "--", ":", "-."]
+        for t_index, task in enumerate(tasks):
+            for strategy in sorted({k[1] for k in groups if k[0] == task}):
+                for rec in recoveries:
+                    clean = groups.get((task, strategy, None), {})
+                    noisy = groups.get((task, strategy, rec), {})
+                    xs = sorted(set(clean) | set(noisy))
+                    ys = [np.mean((clean if x == 0 else noisy)[x]) for x in xs]
+                    ax.plot(xs, ys, marker="o", linestyle=styles[t_index % len(styles)],
+                            label=f"{task}, {strategy}, {rec}")
         ax.set_title("learned criteria correct vs. answer noise")
         ax.set_xlabel("probability a yes/no answer is flipped")
         ax.set_ylabel("share of runs correct")
