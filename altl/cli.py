@@ -12,7 +12,6 @@ from pathlib import Path
 from typing import Annotated, Any
 
 import typer
-import yaml
 from rich.console import Console
 
 from altl import __version__
@@ -78,19 +77,16 @@ def parse_noise(text: str) -> list[float]:
 
 
 def parse_sets(items: list[str] | None) -> dict[str, Any]:
-    """``--set name=value`` options: values read as YAML scalars or lists (``[1.0, 0.5]``)."""
+    """``--set name=value`` options: values read as in a task file (``[1.0, 0.5]``, ``true``)."""
     from altl.options import Options
+    from altl.yamlnodes import plain_value
 
     out: dict[str, Any] = {}
     for item in items or []:
         if "=" not in item:
             raise InputError(f"expected NAME=VALUE, got {item!r}", field="--set")
         name, _, raw = item.partition("=")
-        try:
-            value = yaml.safe_load(raw)
-        except yaml.YAMLError:
-            raise InputError(f"cannot read the value {raw!r}", field=f"--set {name}") from None
-        out[name.strip()] = value
+        out[name.strip()] = plain_value(raw, f"--set {name.strip()}")
     Options().with_overrides(out)  # validate now: one clear message before any work
     return out
 

@@ -1,28 +1,21 @@
 """YAML → validated ``Domain`` and ``Task`` (design §2), every error located as ``file:line:column``.
 
-A file is only *composed* into PyYAML's node tree, never constructed by PyYAML: every value is read off
-its node, so an error can point at the node it is about. Two PyYAML traps are closed on the way:
-duplicate keys (PyYAML silently keeps the last one) are caught on the tree, and plain scalars are
-resolved by YAML 1.2's core schema, so ``no``/``yes``/``on``/``off`` stay strings (YAML 1.1 reads a
-value named ``no`` as ``False``). Nothing but ``InputError`` leaves ``load_*``.
+The node tree and its typed readers are in ``altl.yamlnodes``; this module knows the two formats.
+Nothing but ``InputError`` leaves ``load_*``.
 """
 
 from __future__ import annotations
 
-import math
 import re
-from collections.abc import Iterator, Sequence
-from contextlib import contextmanager
 from dataclasses import fields
 from pathlib import Path
-from typing import ClassVar, NoReturn
 
-import yaml
-from yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
+from yaml.nodes import MappingNode, Node, ScalarNode
 
 from altl.domain import Action, Criteria, DemoStep, Domain, Expectation, SceneObject, Task, Tile
 from altl.errors import InputError
 from altl.options import Options
+from altl.yamlnodes import NULL, YamlDoc, is_path, join_field, read_yaml, shown
 
 __all__ = [
     "bundled_task_paths",
@@ -33,54 +26,25 @@ __all__ = [
     "resolve_task",
 ]
 
-_T = "tag:yaml.org,2002:"
-_STR, _INT, _FLOAT, _BOOL, _NULL = (_T + t for t in ("str", "int", "float", "bool", "null"))
-_KNOWN_TAGS = {_STR, _INT, _FLOAT, _BOOL, _NULL, _T + "seq", _T + "map"}
 # Keys an object or demonstration step may carry besides its attributes: no attribute may be named so.
 _RESERVED = ("id", "object", "at")
 _OPTION_NAMES = {f.name for f in fields(Options)}
-_MAX_DEPTH = 32  # for options values; aliases can make a node contain itself
-
-
-class _StrictLoader(yaml.SafeLoader):
-    """A SafeLoader whose plain scalars follow YAML 1.2's core schema.
-
-    YAML 1.1, PyYAML's default, reads yes/no/on/off as booleans, 017 as octal, 1:30 as 90 and
-    2024-01-02 as a date; here they all stay strings. Merge keys (``<<``) are plain keys too, hence
-    unknown keys.
-    """
-
-    yaml_implicit_resolvers: ClassVar[dict] = {}
-
-
-for _tag, _regexp, _first in (
-    (_BOOL, r"true|True|TRUE|false|False|FALSE", "tTfF"),
-    (_INT, r"[-+]?[0-9]+", "-+0123456789"),
-    (
-        _FLOAT,
-        r"[-+]?(?:\.[0-9]+|[0-9]+(?:\.[0-9]*)?)(?:[eE][-+]?[0-9]+)?|[-+]?\.(?:inf|Inf|INF)|\.(?:nan|NaN|NAN)",
-        "-+0123456789.",
-    ),
-    (_NULL, r"~|null|Null|NULL|", ["~", "n", "N", ""]),
-):
-    _StrictLoader.add_implicit_resolver(_tag, re.compile(f"^(?:{_regexp})$"), list(_first))
-del _tag, _regexp, _first
 
 
 # -- public API ------------------------------------------------------------------------------------
 def load_domain(path: str | Path) -> Domain:
     """Read and validate a domain file (attributes, tiles, table, colours, phrase order)."""
-    return _build_domain(_read(Path(path)))
+    return _build_domain(read_yaml(Path(path)))
 
 
 def load_task(path: str | Path) -> Task:
     """Read and validate a task file and the domain file it names (relative to the task file)."""
-    return _build_task(_read(Path(path)))
+    return _build_task(read_yaml(Path(path)))
 
 
 def load_any(path: str | Path) -> Domain | Task:
     """Read a task file (it has ``actions``) or a domain file (it has ``attributes``), for ``validate``."""
-    doc = _read(Path(path))
+    doc = read_yaml(Path(path))
     keys = doc.top_keys()
     if "actions" in keys:
         return _build_task(doc)
@@ -110,12 +74,12 @@ def resolve_task(name_or_path: str | None) -> Path:
     if name_or_path is None:
         return folder / "sandwich.yaml"
     path = Path(name_or_path)
-    if _is(path, "file"):
+    if is_path(path, "file"):
         return path
-    if _is(path, "dir"):
+    if is_path(path, "dir"):
         raise InputError("is a folder, not a task file", where=name_or_path)
     stem = name_or_path.removesuffix(".yaml")
-    if re.fullmatch(r"[\w.-]+", stem) and _is(folder / f"{stem}.yaml", "file"):
+    if re.fullmatch(r"[\w.-]+", stem) and is_path(folder / f"{stem}.yaml", "file"):
         return folder / f"{stem}.yaml"
     names = ", ".join(p.stem for p in bundled_task_paths()) or "none"
     raise InputError(f"no such task file, and no bundled task of that name (bundled: {names})",
@@ -123,215 +87,9 @@ def resolve_task(name_or_path: str | None) -> Path:
 
 
 # -- reading nodes -----------------------------------------------------------------------------------
-def _is(path: Path, kind: str) -> bool:
-    # Path.is_file raises on some OS errors (a name too long); to a user that is "not there".
-    try:
-        return path.is_file() if kind == "file" else path.is_dir()
-    except (OSError, ValueError):
-        return False
-
-
-def _read(path: Path) -> _Doc:
-    label = str(path)
-    try:
-        data = path.read_bytes()
-    except (OSError, ValueError) as e:
-        raise InputError(f"cannot read the file: {getattr(e, 'strerror', None) or e}", where=label) from None
-    try:
-        text = data.decode("utf-8-sig")
-    except UnicodeDecodeError as e:
-        line = data.count(b"\n", 0, e.start) + 1
-        column = e.start - (data.rfind(b"\n", 0, e.start) + 1) + 1
-        raise InputError(f"not UTF-8 text (byte 0x{data[e.start]:02x})",
-                         where=f"{label}:{line}:{column}") from None
-    loader = None
-    try:
-        loader = _StrictLoader(text)
-        return _Doc(path, loader.get_single_node())
-    except yaml.MarkedYAMLError as e:
-        mark = e.problem_mark or e.context_mark
-        where = f"{label}:{mark.line + 1}:{mark.column + 1}" if mark else label
-        problem = ", ".join(p for p in (e.context, e.problem) if p)
-        raise InputError(f"invalid YAML: {problem}", where=where) from None
-    except yaml.YAMLError as e:  # a ReaderError: a control character; it has a position, not a mark
-        position = getattr(e, "position", 0)
-        line = text.count("\n", 0, position) + 1
-        column = position - (text.rfind("\n", 0, position) + 1) + 1
-        character = getattr(e, "character", None)
-        shown = f"#x{character:04x}" if isinstance(character, int) else "a character"
-        raise InputError(f"invalid YAML: {shown} is not allowed (a control character)",
-                         where=f"{label}:{line}:{column}") from None
-    except RecursionError:
-        raise InputError("invalid YAML: nested too deeply", where=label) from None
-    finally:
-        if loader is not None:
-            loader.dispose()
-
-
-def _join(field: str, key: str | int) -> str:
-    if isinstance(key, int):
-        return f"{field}[{key}]"
-    return f"{field}.{key}" if field else key
-
-
-def _shown(node: Node) -> str:
-    if isinstance(node, SequenceNode):
-        return "a list"
-    if isinstance(node, MappingNode):
-        return "a mapping"
-    if node.tag == _NULL:
-        return "nothing"
-    text = node.value if len(node.value) <= 40 else node.value[:37] + "..."
-    return text if node.tag in (_INT, _FLOAT, _BOOL) else repr(text)
-
-
-class _Doc:
-    """One composed file: reads typed values off its nodes, and fails at the node concerned."""
-
-    def __init__(self, path: Path, root: Node | None) -> None:
-        self.path = path
-        self.label = str(path)
-        self.root = root
-
-    def where(self, node: Node) -> str:
-        mark = node.start_mark
-        return f"{self.label}:{mark.line + 1}:{mark.column + 1}"
-
-    def fail(self, node: Node | None, field: str, message: str) -> NoReturn:
-        where = self.where(node) if node is not None else f"{self.label}:1:1"
-        raise InputError(message, where=where, field=field or None)
-
-    @contextmanager
-    def located(self, node: Node, field: str) -> Iterator[None]:
-        """Give an unlocated ``InputError`` from the model (``domain.py``) this node's place."""
-        try:
-            yield
-        except InputError as e:
-            if e.where is not None:
-                raise
-            raise InputError(e.message, where=self.where(node), field=e.field or field or None) from None
-
-    def top_keys(self) -> set[str]:
-        if self.root is None:
-            self.fail(None, "", "the file is empty")
-        if not isinstance(self.root, MappingNode):
-            self.fail(self.root, "", f"expected a mapping at the top level, got {_shown(self.root)}")
-        return {k.value for k, _ in self.root.value if isinstance(k, ScalarNode)}
-
-    def _tag(self, node: Node, field: str) -> None:
-        if node.tag not in _KNOWN_TAGS:
-            self.fail(node, field, f"unsupported YAML tag {node.tag}")
-
-    def mapping(self, node: Node, field: str, required: Sequence[str] = (),
-                optional: Sequence[str] | None = ()) -> dict[str, tuple[Node, Node]]:
-        """``{key: (key node, value node)}`` in file order; ``optional=None`` admits any key."""
-        self._tag(node, field)
-        if not isinstance(node, MappingNode):
-            self.fail(node, field, f"expected a mapping, got {_shown(node)}")
-        entries: dict[str, tuple[Node, Node]] = {}
-        for key, value in node.value:
-            if not isinstance(key, ScalarNode) or key.tag not in _KNOWN_TAGS:
-                self.fail(key, field, "a key must be a plain word")
-            name = self._text(key, field)
-            if name in entries:
-                first = entries[name][0].start_mark.line + 1
-                self.fail(key, _join(field, name), f"duplicate key {name!r} (first at line {first})")
-            entries[name] = (key, value)
-        if optional is not None:
-            allowed = [*required, *optional]
-            for name, (key, _) in entries.items():
-                if name not in allowed:
-                    self.fail(key, _join(field, name), f"unknown key (expected {', '.join(allowed)})")
-        for name in required:
-            if name not in entries:
-                self.fail(node, _join(field, name), "required key is missing")
-        return entries
-
-    def sequence(self, node: Node, field: str) -> list[Node]:
-        self._tag(node, field)
-        if not isinstance(node, SequenceNode):
-            self.fail(node, field, f"expected a list, got {_shown(node)}")
-        return list(node.value)
-
-    def _text(self, node: ScalarNode, field: str) -> str:
-        try:
-            node.value.encode("utf-8")
-        except UnicodeEncodeError:
-            self.fail(node, field, "not valid text (a lone surrogate escape)")
-        return node.value
-
-    def string(self, node: Node, field: str, *, word: bool = False) -> str:
-        """A non-empty string; ``word`` also forbids spaces (values are split on them)."""
-        self._tag(node, field)
-        if not isinstance(node, ScalarNode) or node.tag in (_NULL, _BOOL):
-            hint = " (quote it to mean the word)" if node.tag == _BOOL else ""
-            self.fail(node, field, f"expected a string, got {_shown(node)}{hint}")
-        text = self._text(node, field)
-        if not text.strip():
-            self.fail(node, field, "must not be empty")
-        if word and re.search(r"\s", text):
-            self.fail(node, field, f"must be one word, got {text!r}")
-        return text
-
-    def number(self, node: Node, field: str, *, positive: bool = False) -> float:
-        self._tag(node, field)
-        if not isinstance(node, ScalarNode) or node.tag not in (_INT, _FLOAT):
-            self.fail(node, field, f"expected a number, got {_shown(node)}")
-        text = node.value.lower()
-        if text.endswith(".inf") or text == ".nan":
-            self.fail(node, field, f"must be a finite number, got {node.value}")
-        try:
-            value = float(text)
-        except ValueError:  # an explicit tag: !!float abc
-            self.fail(node, field, f"expected a number, got {_shown(node)}")
-        if not math.isfinite(value):
-            self.fail(node, field, f"must be a finite number, got {node.value}")
-        if positive and value <= 0:
-            self.fail(node, field, f"must be positive, got {node.value}")
-        return value
-
-    def integer(self, node: Node, field: str, *, positive: bool = False) -> int:
-        self._tag(node, field)
-        if not isinstance(node, ScalarNode) or node.tag != _INT:
-            self.fail(node, field, f"expected a whole number, got {_shown(node)}")
-        try:
-            value = int(node.value)
-        except ValueError:  # an explicit tag (!!int abc), or more digits than Python converts
-            self.fail(node, field, f"expected a whole number, got {_shown(node)}")
-        if positive and value <= 0:
-            self.fail(node, field, f"must be positive, got {node.value}")
-        return value
-
-    def pair(self, node: Node, field: str, *, positive: bool = False) -> tuple[float, float]:
-        items = self.sequence(node, field)
-        if len(items) != 2:
-            self.fail(node, field, f"expected a list of two numbers [x, z], got {len(items)} items")
-        x, z = (self.number(n, _join(field, i), positive=positive) for i, n in enumerate(items))
-        return (x, z)
-
-    def plain(self, node: Node, field: str, depth: int = 0) -> object:
-        """Plain Python data (for ``options``): str, int, float, bool, None, list, dict."""
-        self._tag(node, field)
-        if depth > _MAX_DEPTH:
-            self.fail(node, field, "nested too deeply")
-        if isinstance(node, SequenceNode):
-            return [self.plain(n, _join(field, i), depth + 1) for i, n in enumerate(node.value)]
-        if isinstance(node, MappingNode):
-            entries = self.mapping(node, field, optional=None)
-            return {k: self.plain(v, _join(field, k), depth + 1) for k, (_, v) in entries.items()}
-        if node.tag == _NULL:
-            return None
-        if node.tag == _BOOL:
-            return node.value.lower() == "true"
-        if node.tag == _INT:
-            return self.integer(node, field)
-        if node.tag == _FLOAT:
-            return self.number(node, field)
-        return self._text(node, field)
-
 
 # -- domain files ------------------------------------------------------------------------------------
-def _build_domain(doc: _Doc) -> Domain:
+def _build_domain(doc: YamlDoc) -> Domain:
     keys = doc.top_keys()
     if "attributes" not in keys and "actions" in keys:
         doc.fail(doc.root, "attributes", "this is a task file, not a domain file (it has no 'attributes')")
@@ -341,16 +99,16 @@ def _build_domain(doc: _Doc) -> Domain:
     attributes: list[tuple[str, tuple[str, ...]]] = []
     node = top["attributes"][1]
     for attr, (key, value) in doc.mapping(node, "attributes", optional=None).items():
-        field = _join("attributes", attr)
+        field = join_field("attributes", attr)
         doc.string(key, field, word=True)
         if attr in _RESERVED:
             doc.fail(key, field, f"{', '.join(map(repr, _RESERVED))} are reserved keys of objects, "
                                  "not attribute names")
         values: list[str] = []
         for i, item in enumerate(doc.sequence(value, field)):
-            text = doc.string(item, _join(field, i), word=True)
+            text = doc.string(item, join_field(field, i), word=True)
             if text in values:
-                doc.fail(item, _join(field, i), f"{text!r} is listed twice")
+                doc.fail(item, join_field(field, i), f"{text!r} is listed twice")
             values.append(text)
         if not values:
             doc.fail(value, field, "an attribute needs at least one value")
@@ -369,18 +127,18 @@ def _build_domain(doc: _Doc) -> Domain:
     by_values = dict(attributes)[by]
     tiles: dict[str, Tile] = {}
     for value, (key, geometry) in tiles_entries.items():
-        field = _join("tiles", value)
+        field = join_field("tiles", value)
         if value == "by":
             continue
         if value not in by_values:
             doc.fail(key, field, f"{value!r} is not a value of {by} ({', '.join(by_values)})")
         g = doc.mapping(geometry, field, ("width", "thickness"))
-        tiles[value] = Tile(width_cm=doc.number(g["width"][1], _join(field, "width"), positive=True),
-                            thickness_cm=doc.number(g["thickness"][1], _join(field, "thickness"),
+        tiles[value] = Tile(width_cm=doc.number(g["width"][1], join_field(field, "width"), positive=True),
+                            thickness_cm=doc.number(g["thickness"][1], join_field(field, "thickness"),
                                                     positive=True))
     missing = [v for v in by_values if v not in tiles]
     if missing:
-        doc.fail(node, _join("tiles", missing[0]), f"no tile geometry for {by} {', '.join(missing)}")
+        doc.fail(node, join_field("tiles", missing[0]), f"no tile geometry for {by} {', '.join(missing)}")
 
     table = doc.mapping(top["table"][1], "table", ("surface",))
     surface = doc.number(table["surface"][1], "table.surface")
@@ -389,10 +147,10 @@ def _build_domain(doc: _Doc) -> Domain:
     if "colors" in top:
         every_value = {v for _, vs in attributes for v in vs}
         for value, (key, color) in doc.mapping(top["colors"][1], "colors", optional=None).items():
-            field = _join("colors", value)
+            field = join_field("colors", value)
             if value not in every_value:
                 doc.fail(key, field, "not a value of any attribute")
-            if isinstance(color, ScalarNode) and color.tag == _NULL:
+            if isinstance(color, ScalarNode) and color.tag == NULL:
                 doc.fail(color, field, 'expected a colour like "#d62728" in quotes (an unquoted # starts '
                                        "a YAML comment)")
             text = doc.string(color, field)
@@ -404,9 +162,9 @@ def _build_domain(doc: _Doc) -> Domain:
     if "phrase" in top:
         node = top["phrase"][1]
         for i, item in enumerate(doc.sequence(node, "phrase")):
-            attr = doc.string(item, _join("phrase", i))
+            attr = doc.string(item, join_field("phrase", i))
             if attr not in names or attr in phrase:
-                doc.fail(item, _join("phrase", i), f"{attr!r} is not an attribute or is named twice")
+                doc.fail(item, join_field("phrase", i), f"{attr!r} is not an attribute or is named twice")
             phrase.append(attr)
         left = [a for a in names if a not in phrase]
         if left:
@@ -418,7 +176,7 @@ def _build_domain(doc: _Doc) -> Domain:
 
 
 # -- task files --------------------------------------------------------------------------------------
-def _build_task(doc: _Doc) -> Task:
+def _build_task(doc: YamlDoc) -> Task:
     keys = doc.top_keys()
     if "actions" not in keys and "attributes" in keys:
         doc.fail(doc.root, "actions", "this is a domain file, not a task file (it has no 'actions')")
@@ -427,7 +185,7 @@ def _build_task(doc: _Doc) -> Task:
 
     node = top["domain"][1]
     domain_path = doc.path.parent / doc.string(node, "domain")
-    if not _is(domain_path, "file"):
+    if not is_path(domain_path, "file"):
         doc.fail(node, "domain", f"domain file not found: {domain_path}")
     domain = load_domain(domain_path)
 
@@ -439,10 +197,10 @@ def _build_task(doc: _Doc) -> Task:
         doc.fail(node, "actions", "a task needs at least one action")
     actions: list[Action] = []
     for i, action_node in enumerate(action_nodes):
-        action = _action(doc, domain, action_node, _join("actions", i), settings.allow_empty)
+        action = _action(doc, domain, action_node, join_field("actions", i), settings.allow_empty)
         for j, other in enumerate(actions):
             if other.label == action.label:
-                doc.fail(action_node, _join(_join("actions", i), "label"),
+                doc.fail(action_node, join_field(join_field("actions", i), "label"),
                          f"label {action.label!r} is also that of actions[{j}]")
         actions.append(action)
 
@@ -457,10 +215,10 @@ def _build_task(doc: _Doc) -> Task:
                     scenes=scenes, options=options, source=source)
 
 
-def _options(doc: _Doc, node: Node) -> tuple[dict[str, object], Options]:
+def _options(doc: YamlDoc, node: Node) -> tuple[dict[str, object], Options]:
     """The raw overrides (kept for the task), and the defaults with them applied (to check them now)."""
     entries = doc.mapping(node, "options", optional=None)
-    raw = {name: doc.plain(value, _join("options", name)) for name, (_, value) in entries.items()}
+    raw = {name: doc.plain(value, join_field("options", name)) for name, (_, value) in entries.items()}
     try:
         return raw, Options().with_overrides(raw)
     except InputError as e:
@@ -471,7 +229,7 @@ def _options(doc: _Doc, node: Node) -> tuple[dict[str, object], Options]:
         raise InputError(e.message, where=doc.where(at), field=e.field) from None
 
 
-def _value(doc: _Doc, domain: Domain, key: Node, node: Node, field: str, attr: str, also: str = "") -> str:
+def _value(doc: YamlDoc, domain: Domain, key: Node, node: Node, field: str, attr: str, also: str = "") -> str:
     """The value ``node`` gives attribute ``attr`` (named by ``key``): both must be in the domain."""
     if attr not in domain.names:
         doc.fail(key, field, f"unknown attribute (the domain has {', '.join(domain.names)}{also})")
@@ -482,27 +240,27 @@ def _value(doc: _Doc, domain: Domain, key: Node, node: Node, field: str, attr: s
     return value
 
 
-def _action(doc: _Doc, domain: Domain, node: Node, field: str, allow_empty: bool) -> Action:
+def _action(doc: YamlDoc, domain: Domain, node: Node, field: str, allow_empty: bool) -> Action:
     entries = doc.mapping(node, field, ("label", "criteria", "expectations"))
-    label = doc.string(entries["label"][1], _join(field, "label"))
-    criteria_field = _join(field, "criteria")
+    label = doc.string(entries["label"][1], join_field(field, "label"))
+    criteria_field = join_field(field, "criteria")
     criteria_node = entries["criteria"][1]
     criteria = {
-        attr: _value(doc, domain, key, value, _join(criteria_field, attr), attr)
+        attr: _value(doc, domain, key, value, join_field(criteria_field, attr), attr)
         for attr, (key, value) in doc.mapping(criteria_node, criteria_field, optional=None).items()
     }
     if not criteria and not allow_empty:
         doc.fail(criteria_node, criteria_field, "empty criteria accept any object; the learner can only "
                                                 "learn that with options: {allow_empty: true}")
-    ex_field = _join(field, "expectations")
+    ex_field = join_field(field, "expectations")
     ex = doc.mapping(entries["expectations"][1], ex_field, ("mean", "std"))
-    mean = doc.pair(ex["mean"][1], _join(ex_field, "mean"))
-    std = doc.pair(ex["std"][1], _join(ex_field, "std"), positive=True)
+    mean = doc.pair(ex["mean"][1], join_field(ex_field, "mean"))
+    std = doc.pair(ex["std"][1], join_field(ex_field, "std"), positive=True)
     return Action(label=label, criteria=Criteria.from_mapping(domain, criteria),
                   expectation=Expectation(mean=mean, std=std))
 
 
-def _object(doc: _Doc, domain: Domain, node: Node, field: str,
+def _object(doc: YamlDoc, domain: Domain, node: Node, field: str,
             extra: str) -> tuple[SceneObject, Node | None]:
     """An object written as a mapping of attributes, as ``{object: "small blue rectangle"}`` or (for a
     demonstration step, ``extra == "at"``) as that string alone; also returns the ``extra`` key's node."""
@@ -512,40 +270,40 @@ def _object(doc: _Doc, domain: Domain, node: Node, field: str,
             return domain.parse_object(text), None
     if not isinstance(node, MappingNode):
         kind = "an object like 'small blue rectangle' or a mapping" if extra == "at" else "a mapping"
-        doc.fail(node, field, f"expected {kind}, got {_shown(node)}")
+        doc.fail(node, field, f"expected {kind}, got {shown(node)}")
     entries = doc.mapping(node, field, optional=None)
     extra_node = entries.pop(extra)[1] if extra in entries else None
     if "object" in entries:
         key, value = entries.pop("object")
         if entries:
             other, (other_key, _) = next(iter(entries.items()))
-            doc.fail(other_key, _join(field, other), "give either 'object' or the attributes, not both")
-        text = doc.string(value, _join(field, "object"))
-        with doc.located(value, _join(field, "object")):
+            doc.fail(other_key, join_field(field, other), "give either 'object' or the attributes, not both")
+        text = doc.string(value, join_field(field, "object"))
+        with doc.located(value, join_field(field, "object")):
             return domain.parse_object(text), extra_node
     also = f"; an object may also have '{extra}' or 'object'"
-    values = {attr: _value(doc, domain, key, value, _join(field, attr), attr, also)
+    values = {attr: _value(doc, domain, key, value, join_field(field, attr), attr, also)
               for attr, (key, value) in entries.items()}
     missing = [a for a in domain.names if a not in values]
     if missing:
-        doc.fail(node, _join(field, missing[0]), f"the object lacks {', '.join(missing)}")
+        doc.fail(node, join_field(field, missing[0]), f"the object lacks {', '.join(missing)}")
     return domain.make_object(values), extra_node
 
 
-def _demonstrations(doc: _Doc, domain: Domain, actions: list[Action],
+def _demonstrations(doc: YamlDoc, domain: Domain, actions: list[Action],
                     node: Node) -> tuple[tuple[DemoStep, ...], ...]:
     demos = []
     for d, demo_node in enumerate(doc.sequence(node, "demonstrations")):
-        field = _join("demonstrations", d)
+        field = join_field("demonstrations", d)
         step_nodes = doc.sequence(demo_node, field)
         if len(step_nodes) != len(actions):
             doc.fail(demo_node, field, f"has {len(step_nodes)} steps, but the task has {len(actions)} "
                                        "actions (one step per action, in execution order)")
         steps = []
         for s, (step_node, action) in enumerate(zip(step_nodes, actions, strict=True)):
-            step_field = _join(field, s)
+            step_field = join_field(field, s)
             obj, at_node = _object(doc, domain, step_node, step_field, "at")
-            at = doc.pair(at_node, _join(step_field, "at")) if at_node is not None else None
+            at = doc.pair(at_node, join_field(step_field, "at")) if at_node is not None else None
             if not action.criteria.accepts(obj):
                 doc.fail(step_node, step_field,
                          f"{domain.describe(obj)} does not meet the criteria of {action.label!r} "
@@ -556,11 +314,11 @@ def _demonstrations(doc: _Doc, domain: Domain, actions: list[Action],
     return tuple(demos)
 
 
-def _scenes(doc: _Doc, domain: Domain, actions: list[Action],
+def _scenes(doc: YamlDoc, domain: Domain, actions: list[Action],
             node: Node) -> dict[str, tuple[SceneObject, ...]]:
     scenes: dict[str, tuple[SceneObject, ...]] = {}
     for name, (key, value) in doc.mapping(node, "scenes", optional=None).items():
-        field = _join("scenes", name)
+        field = join_field("scenes", name)
         doc.string(key, field)
         if name == "random":
             doc.fail(key, field, "'random' is reserved: --scene random draws a fresh scene")
@@ -570,8 +328,8 @@ def _scenes(doc: _Doc, domain: Domain, actions: list[Action],
         objects: list[SceneObject] = []
         ids: dict[int, Node] = {}
         for j, item in enumerate(items):
-            obj, id_node = _object(doc, domain, item, _join(field, j), "id")
-            id_field = _join(_join(field, j), "id")
+            obj, id_node = _object(doc, domain, item, join_field(field, j), "id")
+            id_field = join_field(join_field(field, j), "id")
             if id_node is None:
                 doc.fail(item, id_field, "required key is missing (every scene object has an id)")
             oid = doc.integer(id_node, id_field, positive=True)
