@@ -257,10 +257,19 @@ def bench_altl(world: World, repeats: int, min_seconds: float) -> dict:
     strategy = get_strategy("paper")
     rng = np.random.default_rng(0)
     times = time_calls(lambda: select(world.learner, world.scene, strategy, rng), repeats, min_seconds)
+
+    def cold():
+        # Every version space as if new: nothing cached (the worst case, right after demonstrations).
+        for space in world.learner.spaces:
+            space._cache.clear()
+        select(world.learner, world.scene, strategy, rng)
+
+    cold_times = time_calls(cold, max(5, repeats // 4))
     parts = {}
     parts["pairing"] = median(time_calls(lambda: world.learner.pairing(world.scene), max(3, repeats // 4)))
     parts["candidates"] = median(time_calls(lambda: world.learner.candidates(world.scene), max(3, repeats // 4)))
-    return {"median_s": median(times), "min_s": min(times), "p10_s": pct(times, 10), "p90_s": pct(times, 90),
+    return {"median_s": median(times), "cold_median_s": median(cold_times),
+            "min_s": min(times), "p10_s": pct(times, 10), "p90_s": pct(times, 90),
             "calls": len(times),
             "pairing_s": parts["pairing"], "candidates_s": parts["candidates"]}
 
@@ -344,13 +353,14 @@ def main(argv: list[str] | None = None) -> int:
             r_naive = bench_naive(w, hyp_cap, perm_cap, naive_repeats)
             target = TARGETS_MS.get((a, o, m)) if answers == 0 else None
             med_ms = r_altl["median_s"] * 1e3
+            cold_ms = r_altl["cold_median_s"] * 1e3
             res = {"size": [a, o, m], "answers": w.answers, "V": sum(w.sizes), "altl": r_altl, "naive": r_naive,
                    "ratio": r_naive["seconds"] / r_altl["median_s"], "target_ms": target,
-                   "target_met": None if target is None else med_ms <= target}
+                   "target_met": None if target is None else cold_ms <= target}
             results.append(res)
             res["ratio_without_pairing"] = r_naive["seconds_votes"] / r_altl["candidates_s"]
             rows.append([
-                str((a, o, m)), w.answers, sum(w.sizes), med_ms, r_altl["min_s"] * 1e3, r_altl["p90_s"] * 1e3,
+                str((a, o, m)), w.answers, sum(w.sizes), cold_ms, med_ms, r_altl["min_s"] * 1e3, r_altl["p90_s"] * 1e3,
                 r_altl["calls"], r_altl["pairing_s"] * 1e3, r_altl["candidates_s"] * 1e3,
                 f"{target:g}" + (" met" if res["target_met"] else " MISSED") if target else "",
             ])
@@ -360,9 +370,10 @@ def main(argv: list[str] | None = None) -> int:
                 res["ratio_without_pairing"],
             ])
     print_table(
-        ["actions, objects, attributes", "answers", "Σ|V_i|", "median ms", "min ms", "p90 ms", "calls",
-         "pairing ms", "candidates ms", "target ms"],
-        rows, "altl query selection (one selection = pairing + candidates + paper choice)",
+        ["actions, objects, attributes", "answers", "Σ|V_i|", "cold median ms", "median ms", "min ms", "p90 ms",
+         "calls", "pairing ms", "candidates ms", "target ms (on cold)"],
+        rows, "altl query selection (one selection = pairing + candidates + paper choice; cold: nothing cached, "
+              "as right after the demonstrations; the others: an unchanged state selected again)",
     )
     print_table(
         ["actions, objects, attributes", "answers", "altl ms", "naive votes+gains ms", "naive pairing ms",
