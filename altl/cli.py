@@ -201,7 +201,7 @@ def _evaluate(tasks, trials, seed, scene, strategy, noise, recovery, demos, work
         out = _out()
         if trials == 1:
             for run in runs:
-                out.print(table_two(run, locations=out.width >= 110))
+                out.print(table_two(run, width=out.width))
         else:
             out.print(summary_table(doc["summary"], width=out.width))
         if json_file:
@@ -357,8 +357,9 @@ def _replay(path: Path, json_out: bool, step: bool) -> None:
     elif step:
         _walk(run)
     else:
-        _out().print(table_two(run, title=f"{path} — {run['task']}, scene {run['scene']}, seed {run['seed']}",
-                               locations=_out().width >= 110))
+        out = _out()
+        out.print(table_two(run, title=f"{path} — {run['task']}, scene {run['scene']}, seed {run['seed']}",
+                            width=out.width))
     for note in report.notes:
         err.print(f"[yellow]note:[/] {note}", highlight=False)
     check(report)
@@ -373,7 +374,7 @@ def _walk(run: dict[str, Any]) -> None:
     for k in range(1, n + 1):
         part = dict(run, trace=run["trace"][:k])
         out.clear() if sys.stdout.isatty() else None
-        out.print(table_two(part, locations=out.width >= 110))
+        out.print(table_two(part, width=out.width))
         if k < n and sys.stdin.isatty():
             out.input("[dim]Enter for the next row, q to stop[/] ")
 

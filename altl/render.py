@@ -89,14 +89,15 @@ def draw_table(
     return text
 
 
-def _query_text(q: dict[str, Any] | None) -> str:
+def _query_text(q: dict[str, Any] | None, compact: bool = False) -> str:
     if q is None:
         return "NONE"
     if q["kind"] == "demo":
         return "<Demo>"
+    ref = "obj " if compact else "Obj ID "
     if q["kind"] == "label":
-        return f"<Label, Obj ID {q['object']}>"
-    obj = f"Obj ID {q['object']}, " if q["object"] is not None else ""
+        return f"<Label, {ref}{q['object']}>"
+    obj = f"{ref}{q['object']}, " if q["object"] is not None else ""
     return f"<Feature, {obj}{q['feature']}: {q['value']}>"
 
 
@@ -104,42 +105,48 @@ def _yes_no(answer: bool | None) -> str:
     return "" if answer is None else ("Yes" if answer else "No")
 
 
-def table_two(run: dict[str, Any], *, title: str | None = None, locations: bool = True) -> RichTable:
+def table_two(run: dict[str, Any], *, title: str | None = None, width: int = 200) -> RichTable:
     """The paper's Table II for one run: iteration, |V|, action, label, query, response, gain.
 
-    The maximum gain is followed by how many queries tied for it; ``locations`` adds a column with
-    where the queried tile settled and whether the teacher accepted it.
+    The maximum gain is followed by how many queries tied for it. Wide terminals (``width`` ≥ 110)
+    also get where the queried tile settled and whether the teacher accepted it; narrow ones
+    (< 100) get short headings so that every column fits in 80.
     """
+    locations, compact = width >= 110, width < 100
     t = RichTable(title=title or f"{run['task']} — {run['strategy']}, scene {run['scene']}, "
                   f"seed {run['seed']}, trial {run['trial']}", title_justify="left")
-    for col, kw in (
-        ("Iteration", {"no_wrap": True}),
-        ("|V|", {"justify": "right", "min_width": 3}),
-        ("Action", {"min_width": 8, "no_wrap": True}),
-        ("Object label", {"min_width": 6}),
-        ("Query generated", {"min_width": 14}),
-        ("Response", {"min_width": 3}),
-        ("Max info gain", {"justify": "right", "no_wrap": True}),
-        ("Placed: ok?", {"min_width": 9}),
-    ):
-        if locations or col != "Placed: ok?":
-            t.add_column(col, **kw)
+    heads = (("Iter", "|V|", "Act", "Object", "Query", "Ans", "Gain (ties)") if compact else
+             ("Iteration", "|V|", "Action", "Object label", "Query generated", "Response", "Max info gain"))
+    for head, kw in zip(heads, (
+        {"no_wrap": True},
+        {"justify": "right", "min_width": 3},
+        {"no_wrap": True},
+        {"min_width": 6},
+        {"min_width": 14},
+        {"min_width": 3},
+        {"justify": "right", "no_wrap": True},
+    ), strict=True):
+        t.add_column(head, **kw)
+    if locations:
+        t.add_column("Placed: ok?", min_width=9)
+    n = len(t.columns)
     vs = run["version_space"]
     n_initial = run.get("demos", len(vs) - len(run["trace"]))
     for k in range(n_initial):
-        t.add_row(*[f"Demo {k + 1}", str(vs[k]), "", "", "", "", "", ""][: len(t.columns)])
+        t.add_row(*[f"Demo {k + 1}", str(vs[k]), "", "", "", "", "", ""][:n])
     al = 0
     demos = n_initial
     for e in run["trace"]:
         q = e["query"]
         if q is not None and q["kind"] == "demo":
             demos += 1
-            row = [f"Demo {demos} (asked)", str(e["V"]), "Task", "",
-                   f"<Demo, confidence {e['confidence']:.4f}>", "Yes", "n/a", ""]
-            t.add_row(*row[: len(t.columns)])
+            conf = f"<Demo, conf. {e['confidence']:.4f}>" if compact else f"<Demo, confidence {e['confidence']:.4f}>"
+            row = [f"Demo {demos}*" if compact else f"Demo {demos} (asked)", str(e["V"]), "Task", "", conf, "Yes",
+                   "n/a", ""]
+            t.add_row(*row[:n])
             continue
         al += 1
-        gain = "" if e["info_gain"] is None else f"{e['info_gain']:.6f}"
+        gain = "" if e["info_gain"] is None else f"{e['info_gain']:.{4 if compact else 6}f}"
         if e.get("n_best") and e["n_best"] > 1:
             gain += f" ({e['n_best']})"
         loc = e.get("location")
@@ -147,10 +154,12 @@ def table_two(run: dict[str, Any], *, title: str | None = None, locations: bool 
         if loc:
             x, z = loc["settled"]
             loc_text = f"({x:.1f}, {z:.1f}) {_yes_no(loc['answer'])}"
-        action = "" if e["action"] is None else f"Action {e['action'] + 1}"
-        row = [f"AL {al}", str(e["V"]), action, e["label"] or "", _query_text(q), _yes_no(e["answer"]), gain,
-               loc_text]
-        t.add_row(*row[: len(t.columns)])
+        action = "" if e["action"] is None else (str(e["action"] + 1) if compact else f"Action {e['action'] + 1}")
+        row = [f"AL {al}", str(e["V"]), action, e["label"] or "", _query_text(q, compact), _yes_no(e["answer"]),
+               gain, loc_text]
+        t.add_row(*row[:n])
+    if compact and demos > n_initial:
+        t.caption, t.caption_justify = "* asked for by the robot (a demonstration query)", "left"
     return t
 
 
