@@ -45,13 +45,14 @@ def draw_table(
 
     top = max([surface + 6.0] + [reach(t) + cm_per_row for t in tiles])
     n_rows = int(math.ceil((top - surface) / cm_per_row)) + 1
-    n_cols = int(2 * half_width_cm / cm_per_col) + 1
+    n_cols = int(2 * half_width_cm / cm_per_col)
     cells: list[list[tuple[str, str]]] = [[(" ", "")] * n_cols for _ in range(n_rows)]
     for k, t in enumerate(tiles):
         style = _style(domain, t.obj)
         fill = _fill(domain, t.obj)
         c, s = math.cos(t.angle_rad), math.sin(t.angle_rad)
         centre: tuple[int, int] | None = None
+        covered: dict[int, list[int]] = {}
         for r in range(n_rows):
             z = top - (r + 0.5) * cm_per_row
             for col in range(n_cols):
@@ -60,15 +61,15 @@ def draw_table(
                 u, v = c * dx + s * dz, -s * dx + c * dz
                 if abs(u) <= t.width_cm / 2 and abs(v) <= t.thickness_cm / 2:
                     cells[r][col] = ("█" if k % 2 == 0 else "▓", fill)
+                    covered.setdefault(r, []).append(col)
         r0 = int((top - t.z) / cm_per_row)
-        c0 = int((t.x + half_width_cm) / cm_per_col)
-        if 0 <= r0 < n_rows and 0 <= c0 < n_cols:
-            centre = (r0, c0)
+        if r0 in covered:
+            first, last = min(covered[r0]), max(covered[r0])
+            centre = (r0, (first + last) // 2)
             words = domain.describe(t.obj)
             label = f"{t.obj.id} {words}" if t.obj.id is not None else words
-            room = max(1, int(t.width_cm / cm_per_col) - 2)
-            label = label[:room]
-            start = c0 - len(label) // 2
+            label = label[: max(1, last - first - 1)]
+            start = first + (last - first + 1 - len(label)) // 2
             for j, ch in enumerate(label):
                 if 0 <= start + j < n_cols:
                     cells[r0][start + j] = (ch, style)

@@ -154,3 +154,22 @@ def test_teach_killed_with_sigkill_keeps_every_answer(tmp_path):
     assert runner.invoke(app, ["recover", str(out), str(fixed)]).exit_code == 0
     assert read_session(fixed).complete
     assert runner.invoke(app, ["replay", str(fixed)]).exit_code == 0
+
+
+def test_ctrl_c_finishes_the_session_file(tmp_path):
+    out = tmp_path / "interrupted.mcap"
+    env = dict(os.environ, COLUMNS="100", PYTHONUNBUFFERED="1")
+    proc = subprocess.Popen([sys.executable, "-m", "altl", "teach", "--out", str(out)], stdin=subprocess.PIPE,
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env)
+    proc.stdin.write(DEMOS + "y\n")
+    proc.stdin.flush()
+    _read_until(proc, PROMPT)  # demonstrations taken
+    _read_until(proc, PROMPT)  # the first answer taken: the second question is waiting
+    proc.send_signal(signal.SIGINT)
+    rest, _ = proc.communicate(timeout=20)
+    assert proc.returncode == 130 and "saved" in rest
+    record = read_session(out)
+    assert record.complete
+    assert [a["kind"] for a in record.by_topic("/altl/answer")] == ["label"] or \
+        [a["kind"] for a in record.by_topic("/altl/answer")] == ["feature"]
+    assert runner.invoke(app, ["replay", str(out)]).exit_code == 0
