@@ -354,9 +354,9 @@ def _replay(path: Path, json_out: bool, step: bool) -> None:
         run["replay"] = {"matches": report.ok, "compared": report.compared, "divergence": report.divergence,
                          "complete": report.record.complete, "end_note": report.record.end_note}
         sys.stdout.write(json.dumps(run, indent=1) + "\n")
-    elif step:
+    elif step and sys.stdin.isatty():
         _walk(run)
-    else:
+    else:  # --step without a terminal to step in: the whole table at once
         out = _out()
         out.print(table_two(run, title=f"{path} — {run['task']}, scene {run['scene']}, seed {run['seed']}",
                             width=out.width))
@@ -373,10 +373,10 @@ def _walk(run: dict[str, Any]) -> None:
     n = len(run["trace"])
     for k in range(1, n + 1):
         part = dict(run, trace=run["trace"][:k])
-        out.clear() if sys.stdout.isatty() else None
+        out.clear()
         out.print(table_two(part, width=out.width))
-        if k < n and sys.stdin.isatty():
-            out.input("[dim]Enter for the next row, q to stop[/] ")
+        if k < n and out.input("[dim]Enter for the next row, q to stop[/] ").strip().lower() == "q":
+            return
 
 
 # -- recover -------------------------------------------------------------------------------------

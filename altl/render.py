@@ -178,15 +178,19 @@ def summary_table(summary: Sequence[dict[str, Any]], width: int = 200) -> RichTa
     """One row per (task, strategy, noise): rates, teacher answers, executions, the bound, time.
 
     Answers are means over runs (``answers`` with its standard deviation); ``bits/ans`` is the
-    information bound divided by the criteria answers (label + feature). Narrow terminals
-    (``width`` < 110) get the essential columns only.
+    information bound divided by the criteria answers (label + feature); ``wrong`` the runs that
+    converged to criteria other than the truth; ``hellinger`` the learned location models' mean
+    distance from the truth and ``loc ok`` the share of their placements the oracle accepts.
+    Narrow terminals (``width`` < 110) get the essential columns only.
     """
     wide = width >= 110
     noisy = any(s["noise"] > 0 for s in summary)
     t = RichTable(title="altl evaluate — summary (means over runs)", title_justify="left")
-    columns = ["task", "strategy"] + (["noise"] if noisy else []) + ["runs", "correct", "answers"]
+    columns = ["task", "strategy"] + (["noise"] if noisy else []) + ["runs", "correct"]
+    columns += (["wrong"] if noisy else []) + ["answers"]
     columns += ["label", "feature", "demo"] if wide else []
-    columns += ["execs"] + (["bound"] if wide else []) + ["bits/ans"] + (["s/run"] if wide else [])
+    columns += ["execs"] + (["bound"] if wide else []) + ["bits/ans"]
+    columns += ["hellinger", "loc ok", "s/run"] if wide else []
     for col in columns:
         t.add_column(col, justify="left" if col in ("task", "strategy") else "right",
                      no_wrap=col in ("answers", "noise", "task", "strategy"))
@@ -195,7 +199,9 @@ def summary_table(summary: Sequence[dict[str, Any]], width: int = 200) -> RichTa
         cells = {
             "task": s["task"], "strategy": s["strategy"],
             "noise": f"{s['noise']:g}" + (f" {s['recovery']}" if s["noise"] > 0 else ""),
-            "runs": str(s["runs"]), "correct": f"{s['correct']:.0%}", "answers": _ms(a["total"]),
+            "runs": str(s["runs"]), "correct": f"{s['correct']:.0%}", "wrong": f"{s['wrong']:.0%}",
+            "answers": _ms(a["total"]), "hellinger": _mean(s["hellinger"], 2),
+            "loc ok": "–" if s["placement_accept"]["mean"] is None else f"{s['placement_accept']['mean']:.0%}",
             "label": _mean(a["label"]), "feature": _mean(a["feature"]), "demo": _mean(a["demo"]),
             "execs": _mean(s["executions"]), "bound": _mean(s["bound_bits"]),
             "bits/ans": _mean(s["efficiency"], 2), "s/run": f"{s['seconds']['mean']:.3f}",

@@ -302,7 +302,14 @@ class Session:
         ]
         self.emit("/altl/demonstration", DemonstrationMsg(self.iteration, self.demos_given, requested, steps))
         if self.recording:
-            self.emit("/altl/table", table_message(self.task.domain, self.table, self.iteration))
+            # One snapshot per placement, as in executions: the physics is deterministic, so placing
+            # the demonstration again on an empty table passes through the same states.
+            from altl.table import Table
+
+            again = Table(self.task.domain, self.config.scene)
+            for p in placements:
+                again.place(p.obj, p.commanded)
+                self.emit("/altl/table", table_message(self.task.domain, again, self.iteration))
         for i, p in enumerate(placements):
             update = self._observe(i, Evidence("demonstration", True, obj=p.obj))
             self.learner, _ = self.learner.observe_location(i, p.settled, "demonstration")

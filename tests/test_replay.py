@@ -139,3 +139,21 @@ def test_committed_example_sessions_replay_the_papers_path(name, sizes):
     assert result.exit_code == 0, result.output
     run = json.loads(result.stdout)
     assert run["replay"]["matches"] and run["version_space"] == sizes and run["correct"]
+
+
+def test_real_sessions_open_with_the_plain_reader_and_validate_against_their_schemas(recorded):
+    import jsonschema
+    from mcap.reader import make_reader
+
+    from altl.recording import JsonDecoderFactory
+
+    topics = set()
+    for path in recorded[:2]:
+        with path.open("rb") as f:
+            reader = make_reader(f, decoder_factories=[JsonDecoderFactory()])
+            for schema, channel, _, decoded in reader.iter_decoded_messages():
+                jsonschema.validate(decoded, json.loads(schema.data))
+                topics.add((channel.topic, schema.name))
+    assert ("/altl/table", "foxglove.SceneUpdate") in topics
+    assert {t for t, _ in topics} >= {"/altl/session", "/altl/demonstration", "/altl/query", "/altl/answer",
+                                      "/altl/update", "/altl/iteration"}
