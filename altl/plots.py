@@ -45,9 +45,11 @@ def plot_runs(runs: Sequence[dict[str, Any]], path: Path) -> None:
     fig, axes = plt.subplots(1, n_panels, figsize=(5.2 * n_panels, 4.2), squeeze=False)
     for ax, task in zip(axes[0], tasks, strict=False):
         by_strategy: dict[str, list] = defaultdict(list)
+        demos: dict[str, list[int]] = defaultdict(list)
         for r in runs:
             if r["task"] == task and r["noise"] == noises[0]:
                 by_strategy[r["strategy"]].append(_curve(r))
+                demos[r["strategy"]].append(r["demos"] + r["queries"]["demo"])
         for strategy, curves in sorted(by_strategy.items()):
             top = int(max(a.max() for a, _ in curves if a.size)) if any(a.size for a, _ in curves) else 0
             grid = np.arange(top + 1)
@@ -56,7 +58,10 @@ def plot_runs(runs: Sequence[dict[str, Any]], path: Path) -> None:
                            for a, v in curves])
             mean = np.nanmean(ys, axis=0)
             lo, hi = np.nanpercentile(ys, 10, axis=0), np.nanpercentile(ys, 90, axis=0)
-            line = ax.step(grid, mean, where="post", label=f"{strategy} (n={len(curves)})")[0]
+            label = f"{strategy} (n={len(curves)})"
+            if top == 0:
+                label += f": no questions, after {np.mean(demos[strategy]):.0f} demonstrations"
+            line = ax.step(grid, mean, where="post", label=label, marker="o" if top == 0 else None)[0]
             ax.fill_between(grid, lo, hi, step="post", alpha=0.10, color=line.get_color())
         ax.set_yscale("log")
         ax.set_title(f"{task}: hypotheses left" + (f" (noise {noises[0]:g})" if noises[0] else ""))
