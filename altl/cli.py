@@ -160,7 +160,7 @@ def _evaluate(tasks, trials, seed, scene, strategy, noise, recovery, demos, work
               record, plot, sets) -> None:
     from altl.evaluate import Progress, make_specs, report, run_trials
     from altl.render import summary_table, table_two
-    from altl.session import RECOVERY_RULES
+    from altl.runs import RECOVERY_RULES
     from altl.strategies import get_strategy
     from altl.taskfile import bundled_task_paths, load_task, resolve_task
 
@@ -288,7 +288,9 @@ def _teach(task_name, scene, demos, seed, out, sets) -> None:
     from altl.recording import default_session_path, recorded_session
     from altl.render import draw_table, learned_table
     from altl.rngs import make_rngs
-    from altl.session import Session, SessionConfig, default_scene, scene_objects
+    from altl.runs import SessionConfig
+    from altl.scenes import default_scene, scene_objects
+    from altl.session import Session
     from altl.table import Table
     from altl.taskfile import load_task, resolve_task
     from altl.terminal import HELP, TerminalTeacher

@@ -19,7 +19,9 @@ from altl.domain import Task
 from altl.options import Options
 from altl.quality import location_quality
 from altl.rngs import make_rngs
-from altl.session import Session, SessionConfig, SessionResult, default_scene, scene_objects
+from altl.runs import SessionConfig, SessionResult
+from altl.scenes import default_scene, scene_objects
+from altl.session import Session
 from altl.teachers import OracleTeacher
 
 ANSWER_KINDS = ("demo", "label", "feature", "location", "total")

@@ -10,7 +10,7 @@ from scipy.stats import norm
 from altl.domain import Expectation
 
 if TYPE_CHECKING:
-    from altl.session import SessionResult
+    from altl.runs import SessionResult
 
 # A fixed 20 × 20 grid of standard-normal quantiles: the acceptance share is a deterministic
 # quadrature, so it draws nothing from any generator.

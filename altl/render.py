@@ -239,7 +239,7 @@ def render_show(task_name: str | None, scene: str | None, seed: int) -> Any:
 
     from altl.checks import canonical_objects
     from altl.rngs import make_rngs
-    from altl.session import default_scene, scene_objects
+    from altl.scenes import default_scene, scene_objects
     from altl.table import Table
     from altl.taskfile import load_task, resolve_task
 

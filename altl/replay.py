@@ -18,7 +18,8 @@ from altl.messages import to_json
 from altl.options import Options
 from altl.recording import SessionRecord, read_session
 from altl.rngs import make_rngs
-from altl.session import Session, SessionConfig, SessionResult
+from altl.runs import SessionConfig, SessionResult
+from altl.session import Session
 from altl.taskdata import task_from_dict
 from altl.teachers import RecordedDemo, ReplayTeacher
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from altl.domain import SceneObject, Task
+from altl.errors import InputError
 from altl.options import Options
 
 
@@ -22,3 +23,18 @@ def random_scene(task: Task, rng: np.random.Generator, n_objects: int | None = N
     objects += [domain.random_object(rng) for _ in range(n_objects - len(objects))]
     order = rng.permutation(len(objects))
     return tuple(objects[int(k)].with_id(n + 1) for n, k in enumerate(order))
+
+
+def scene_objects(task: Task, scene: str, rng: np.random.Generator) -> tuple[str, tuple[SceneObject, ...]]:
+    """The named scene, or a fresh random one (``random``) drawn with ``rng``."""
+    if scene == "random":
+        return "random", random_scene(task, rng)
+    if scene not in task.scenes:
+        known = ", ".join([*task.scenes, "random"])
+        raise InputError(f"task {task.name!r} has no scene {scene!r} (known: {known})", field="--scene")
+    return scene, tuple(task.scenes[scene])
+
+
+def default_scene(task: Task) -> str:
+    """The task file's first scene, or ``random`` when it has none."""
+    return next(iter(task.scenes), "random")

@@ -8,14 +8,11 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, field
 from typing import Any
-
-import numpy as np
 
 from altl import __version__
 from altl.domain import SceneObject, Task
-from altl.errors import AltlError, ContradictionError, InputError
+from altl.errors import AltlError, ContradictionError
 from altl.foxglove import table_message
 from altl.learner import Evidence, Learner, Update
 from altl.messages import (
@@ -29,14 +26,14 @@ from altl.messages import (
     SessionMsg,
     UpdateMsg,
 )
-from altl.options import Options
 from altl.rngs import Rngs
+from altl.runs import SessionConfig, SessionResult, TraceEntry
 from altl.strategies import Choice, get_strategy
 from altl.teachers import Question, SessionEnded, Teacher, UndoRequested
+from altl.wording import explain_criteria, explain_location, question_text
 
 Emit = Callable[[str, Any], None]
 
-RECOVERY_RULES = ("rebuild", "verify", "none")
 MAX_VERIFY_DEMOS = 3  # verification demonstrations a ``verify`` session may ask for
 
 
@@ -44,92 +41,8 @@ def _ignore(topic: str, message: Any) -> None:
     return None
 
 
-@dataclass(frozen=True)
-class SessionConfig:
-    """What defines a session; recorded whole in ``/altl/session``."""
-
-    task: Task
-    scene_name: str
-    scene: tuple[SceneObject, ...]
-    options: Options
-    strategy: str = "paper"
-    seed: int = 0
-    trial: int = 0
-    demos: int = 1
-    noise: float = 0.0
-    recovery: str = "rebuild"
-
-    def __post_init__(self) -> None:
-        if self.demos < 0:
-            raise InputError("must be 0 or more", field="--demos")
-        if self.recovery not in RECOVERY_RULES:
-            raise InputError(f"unknown rule {self.recovery!r} ({', '.join(RECOVERY_RULES)})", field="--recovery")
-        if not self.scene:
-            raise InputError(f"scene {self.scene_name!r} has no objects", field="--scene")
-
-
-@dataclass
-class TraceEntry:
-    """One row of the paper's Table II (design §6 ``trace``)."""
-
-    iteration: int
-    V: int
-    action: int | None
-    label: str | None
-    query: dict[str, Any] | None
-    answer: bool | None
-    info_gain: float | None
-    n_best: int | None
-    confidence: float
-    location: dict[str, Any] | None = None
-    execution: int | None = None
-    V_after: int | None = None
-
-
-@dataclass
-class SessionResult:
-    """What a session did and learned."""
-
-    config: SessionConfig
-    learner: Learner
-    trace: list[TraceEntry]
-    version_space: list[int]
-    queries: dict[str, int]
-    executions: int
-    bound_bits: float
-    stopped_by: str
-    contradictions: list[str] = field(default_factory=list)
-    seconds: float = 0.0
-    physics_seconds: float = 0.0
-    placements: int = 0
-    accepted_placements: int = 0
-
-    @property
-    def converged(self) -> bool:
-        return self.learner.converged
-
-    @property
-    def correct(self) -> bool:
-        """The learned criteria equal the ground truth for every action."""
-        return all(
-            self.learner.learned_criteria(i) == action.criteria
-            for i, action in enumerate(self.config.task.actions)
-        )
-
-
 def object_msg(task: Task, obj: SceneObject) -> ObjectMsg:
     return ObjectMsg(obj.id, task.domain.object_values(obj), task.domain.describe(obj))
-
-
-def question_text(task: Task, kind: str, action: int, obj=None, attribute=None, value=None, point=None) -> str:
-    """The question in plain words, as the terminal asks it."""
-    label = task.actions[action].label
-    if kind == "label":
-        return f"Can I use object {obj.id} ({task.domain.describe(obj)}) for {label}?"
-    if kind == "feature":
-        name, values = task.domain.attributes[attribute]
-        return f"Does the {name} ({values[value]}) matter for {label}?"
-    return f"Can it go here? x = {point[0]:.1f} cm, z = {point[1]:.1f} cm"
 
 
 class Session:
@@ -358,7 +271,7 @@ class Session:
                      n_best=choice.n_best, confidence=confidence, text=text),
         )
         question = Question(c.kind, i, text, obj=obj, attribute=c.attribute, value=c.value,
-                            explain=self._explain(c.kind, i, obj, c.attribute))
+                            explain=explain_criteria(self.task, self.learner.spaces[i], c.kind, i, obj, c.attribute))
         answer = self._answer(question, c.kind)
         if c.kind == "label":
             update = self._observe(i, Evidence("label", answer, obj=obj))
@@ -373,9 +286,7 @@ class Session:
             QueryMsg(self.iteration, "location", i, label, object_msg(self.task, obj),
                      point=[float(v) for v in point], deviation=float(deviation), text=loc_text),
         )
-        explain = (f"The robot placed object {obj.id} where it settled at x = {placement.settled[0]:.1f} cm, "
-                   f"z = {placement.settled[1]:.1f} cm (it aimed {deviation:.0%} of the way to the edge of what "
-                   f"it would consider). Say y if {label} may end up there, n if not.")
+        explain = explain_location(label, obj, placement.settled, deviation)
         loc_answer = self._answer(
             Question("location", i, loc_text, obj=obj, placement=placement, explain=explain),
             "location", placement.settled,
@@ -395,22 +306,6 @@ class Session:
                 V_after=self.learner.total_size,
             )
         )
-
-    def _explain(self, kind: str, action: int, obj: SceneObject, attribute: int | None) -> str:
-        """Why the robot asks: what its committee of hypotheses for the action says."""
-        space = self.learner.spaces[action]
-        label = self.task.actions[action].label
-        hyps = "; ".join(h.describe(self.task.domain) for h in space.hypotheses(limit=8))
-        more = "" if space.size <= 8 else f" (and {space.size - 8} more)"
-        head = f"For {label} the robot still has {space.size} hypotheses: {hyps}{more}. "
-        if kind == "label":
-            yes = int(space.positive_votes([obj])[0])
-            return head + (f"{yes} of them accept object {obj.id} ({self.task.domain.describe(obj)}). "
-                           f"Say y if it can be used for {label}, n if not.")
-        name = self.task.domain.attributes[attribute][0]
-        j = int(space.feature_counts()[attribute])
-        return head + (f"{j} of them require a particular {name}. Say y if the {name} matters for {label} "
-                       f"(only objects with this {name} will do), n if any {name} will do.")
 
     def _place(self, obj: SceneObject, point: tuple[float, float]):
         t = time.perf_counter()
@@ -532,20 +427,3 @@ class Session:
 
 def _query_dict(kind: str, obj: int | None = None, feature: str | None = None, value: str | None = None):
     return {"kind": kind, "object": obj, "feature": feature, "value": value}
-
-
-def scene_objects(task: Task, scene: str, rng: np.random.Generator) -> tuple[str, tuple[SceneObject, ...]]:
-    """The named scene, or a fresh random one (``random``) drawn with ``rng``."""
-    from altl.scenes import random_scene
-
-    if scene == "random":
-        return "random", random_scene(task, rng)
-    if scene not in task.scenes:
-        known = ", ".join([*task.scenes, "random"])
-        raise InputError(f"task {task.name!r} has no scene {scene!r} (known: {known})", field="--scene")
-    return scene, tuple(task.scenes[scene])
-
-
-def default_scene(task: Task) -> str:
-    """The task file's first scene, or ``random`` when it has none."""
-    return next(iter(task.scenes), "random")

@@ -10,7 +10,8 @@ from altl.learner import Evidence, Learner
 from altl.options import Options
 from altl.queries import best_candidates
 from altl.rngs import make_rngs
-from altl.session import Session, SessionConfig
+from altl.runs import SessionConfig
+from altl.session import Session
 from altl.strategies.base import Choice
 from altl.teachers import OracleTeacher
 
