@@ -9,7 +9,7 @@ from __future__ import annotations
 import json
 import sys
 from pathlib import Path
-from typing import Annotated, Any
+from typing import Annotated, Any, NoReturn
 
 import typer
 from rich.console import Console
@@ -35,7 +35,7 @@ def _err() -> Console:
     return Console(stderr=True)
 
 
-def fail(error: AltlError) -> None:
+def fail(error: AltlError) -> NoReturn:
     """Print one clear line for ``error`` on stderr and exit with its code."""
     _err().print(f"[bold red]altl: error:[/] {error}", markup=True, highlight=False, soft_wrap=True)
     raise typer.Exit(code=error.exit_code)
@@ -393,7 +393,7 @@ def recover(
 
     try:
         note = read_session(broken).end_note
-        n = do_recover(broken, fixed)  # noqa: F841 - used below
+        n = do_recover(broken, fixed)
     except AltlError as e:
         fail(e)
     _err().print(f"{broken}: {note}", highlight=False)
