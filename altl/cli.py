@@ -161,15 +161,14 @@ def _evaluate(tasks, trials, seed, scene, strategy, noise, recovery, demos, work
     from altl.evaluate import Progress, make_specs, report, run_trials
     from altl.render import summary_table, table_two
     from altl.runs import RECOVERY_RULES
+    from altl.scenes import check_scene
     from altl.strategies import get_strategy
     from altl.taskfile import bundled_task_paths, load_task, resolve_task
 
     paths = [resolve_task(t) for t in tasks] if tasks else bundled_task_paths()
     for p in paths:
-        task = load_task(p)
-        if scene not in (None, "random") and scene not in task.scenes:
-            known = ", ".join([*task.scenes, "random"])
-            raise InputError(f"task {task.name!r} has no scene {scene!r} (known: {known})", field="--scene")
+        if scene is not None:
+            check_scene(load_task(p), scene)
     strategies = _split(strategy, "--strategy")
     for s in strategies:
         get_strategy(s)
@@ -284,7 +283,7 @@ def teach(
 
 
 def _teach(task_name, scene, demos, seed, out, sets) -> None:
-    from altl.options import Options
+    from altl.options import task_options
     from altl.recording import default_session_path, recorded_session
     from altl.render import draw_table, learned_table
     from altl.rngs import make_rngs
@@ -296,7 +295,7 @@ def _teach(task_name, scene, demos, seed, out, sets) -> None:
     from altl.terminal import HELP, TerminalTeacher
 
     task = load_task(resolve_task(task_name))
-    options = Options().with_overrides(task.options).with_overrides(parse_sets(sets))
+    options = task_options(task, parse_sets(sets))
     rngs = make_rngs(seed)
     scene_name, objects = scene_objects(task, scene or default_scene(task), rngs.scene)
     config = SessionConfig(task, scene_name, objects, options, seed=seed, demos=demos)

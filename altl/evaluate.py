@@ -16,7 +16,7 @@ import numpy as np
 
 from altl import __version__
 from altl.domain import Task
-from altl.options import Options
+from altl.options import task_options
 from altl.quality import location_quality
 from altl.rngs import make_rngs
 from altl.runs import SessionConfig, SessionResult
@@ -56,7 +56,7 @@ def _task(path: str) -> Task:
 
 def build_config(spec: TrialSpec, task: Task) -> tuple[SessionConfig, Any]:
     """The session config of a trial, and its generators."""
-    options = Options().with_overrides(task.options).with_overrides(dict(spec.overrides))
+    options = task_options(task, dict(spec.overrides))
     rngs = make_rngs(spec.seed, spec.trial)
     scene_name, scene = scene_objects(task, spec.scene or default_scene(task), rngs.scene)
     config = SessionConfig(

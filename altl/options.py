@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import asdict, dataclass, fields, replace
+from typing import Any
 
 from altl.errors import InputError
 
@@ -96,3 +97,8 @@ def _coerce(name: str, default: object, value: object) -> object:
             raise InputError(f"expected numbers, got {value!r}", field=where)
         return tuple(float(v) for v in value)
     return value
+
+
+def task_options(task: Any, overrides: Mapping[str, object] | None = None) -> Options:
+    """The defaults, then the task file's ``options:``, then ``overrides`` (the command line)."""
+    return Options().with_overrides(task.options).with_overrides(overrides or {})

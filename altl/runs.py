@@ -70,8 +70,6 @@ class SessionResult:
     contradictions: list[str] = field(default_factory=list)
     seconds: float = 0.0
     physics_seconds: float = 0.0
-    placements: int = 0
-    accepted_placements: int = 0
 
     @property
     def converged(self) -> bool:

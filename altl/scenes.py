@@ -6,7 +6,7 @@ import numpy as np
 
 from altl.domain import SceneObject, Task
 from altl.errors import InputError
-from altl.options import Options
+from altl.options import task_options
 
 
 def random_scene(task: Task, rng: np.random.Generator, n_objects: int | None = None) -> tuple[SceneObject, ...]:
@@ -16,7 +16,7 @@ def random_scene(task: Task, rng: np.random.Generator, n_objects: int | None = N
     uniformly); the rest are uniform over the domain; the order is shuffled and ids run from 1.
     """
     if n_objects is None:
-        n_objects = Options().with_overrides(task.options).scene_objects or task.n_actions
+        n_objects = task_options(task).scene_objects or task.n_actions
     n_objects = max(n_objects, task.n_actions)
     domain = task.domain
     objects = [domain.random_object(rng, fixed=a.criteria.as_mapping(domain)) for a in task.actions]
@@ -25,13 +25,18 @@ def random_scene(task: Task, rng: np.random.Generator, n_objects: int | None = N
     return tuple(objects[int(k)].with_id(n + 1) for n, k in enumerate(order))
 
 
-def scene_objects(task: Task, scene: str, rng: np.random.Generator) -> tuple[str, tuple[SceneObject, ...]]:
-    """The named scene, or a fresh random one (``random``) drawn with ``rng``."""
-    if scene == "random":
-        return "random", random_scene(task, rng)
-    if scene not in task.scenes:
+def check_scene(task: Task, scene: str) -> None:
+    """``InputError`` unless ``scene`` is one of the task's scenes or ``random``."""
+    if scene != "random" and scene not in task.scenes:
         known = ", ".join([*task.scenes, "random"])
         raise InputError(f"task {task.name!r} has no scene {scene!r} (known: {known})", field="--scene")
+
+
+def scene_objects(task: Task, scene: str, rng: np.random.Generator) -> tuple[str, tuple[SceneObject, ...]]:
+    """The named scene, or a fresh random one (``random``) drawn with ``rng``."""
+    check_scene(task, scene)
+    if scene == "random":
+        return "random", random_scene(task, rng)
     return scene, tuple(task.scenes[scene])
 
 

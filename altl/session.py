@@ -78,8 +78,6 @@ class Session:
         self.iteration = 0
         self.contradictions: list[str] = []
         self.physics_s = 0.0
-        self.placements = 0
-        self.accepted = 0
         self._snapshots: list[dict[str, Any]] = []
         self._answers_this_iteration = 0
         self.bound_bits: float | None = None
@@ -119,8 +117,6 @@ class Session:
             contradictions=self.contradictions,
             seconds=time.perf_counter() - t0,
             physics_seconds=self.physics_s,
-            placements=self.placements,
-            accepted_placements=self.accepted,
         )
 
     def _iterate(self) -> bool:
@@ -292,7 +288,6 @@ class Session:
             "location", placement.settled,
         )
         if loc_answer:
-            self.accepted += 1
             self.learner, update = self.learner.observe_location(i, placement.settled, "location")
             self._emit_update(update)
         self.trace.append(
@@ -311,7 +306,6 @@ class Session:
         t = time.perf_counter()
         placement = self.table.place(obj, point)
         self.physics_s += time.perf_counter() - t
-        self.placements += 1
         if self.recording:
             self.emit("/altl/table", table_message(self.task.domain, self.table, self.iteration))
         return placement
@@ -380,7 +374,6 @@ class Session:
                 "demos_given": self.demos_given,
                 "verify_demos": self.verify_demos,
                 "answers": self._answers_this_iteration,
-                "accepted": self.accepted,
             }
         )
         self._answers_this_iteration = 0
@@ -400,7 +393,6 @@ class Session:
         self.demo_queries = snap["demo_queries"]
         self.demos_given = snap["demos_given"]
         self.verify_demos = snap["verify_demos"]
-        self.accepted = snap["accepted"]
         self._answers_this_iteration = 0
         self.emit("/altl/answer", AnswerMsg(self.iteration + 1, "undo", None, True, self.teacher.kind))
 
