@@ -8,13 +8,12 @@ recorder (mcap) are imported where they are used.
 
 from __future__ import annotations
 
-__version__ = "0.1.0"
-
-from altl.domain import Action, Criteria, Domain, Expectation, SceneObject, Task, Tile
+from altl.core.domain import Action, Criteria, Domain, Expectation, SceneObject, Task, Tile
+from altl.core.options import Options
+from altl.core.version import __version__
 from altl.errors import AltlError, ContradictionError, InputError, ReplayDivergence, SessionFileError
-from altl.learner import Learner
-from altl.options import Options
-from altl.version_space import VersionSpace
+from altl.learning.learner import Learner
+from altl.learning.version_space import VersionSpace
 
 __all__ = [
     "Action",

@@ -1,5 +1,5 @@
 """``python -m altl``: the same as the ``altl`` command."""
 
-from altl.cli import main
+from altl.cli.app import main
 
 main()

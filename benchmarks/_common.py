@@ -18,11 +18,11 @@ from typing import Any
 
 import numpy as np
 
-from altl.domain import Action, Criteria, Domain, Expectation, SceneObject, Task, Tile
-from altl.learner import Evidence, Learner
-from altl.options import Options
-from altl.scenes import random_scene
-from altl.strategies import get_strategy
+from altl.core.domain import Action, Criteria, Domain, Expectation, SceneObject, Task, Tile
+from altl.core.options import Options
+from altl.learning.learner import Evidence, Learner
+from altl.learning.strategies import get_strategy
+from altl.world.scenes import random_scene
 
 VALUES_PER_ATTRIBUTE = 4
 
@@ -101,7 +101,7 @@ def make_world(n_actions: int, n_objects: int, m: int, seed: int, answers: int =
 
 
 def select(learner: Learner, scene, strategy, rng: np.random.Generator):
-    """What one iteration of the learner does to choose a query (``altl.session.Session._iterate``):
+    """What one iteration of the learner does to choose a query (``altl.sessions.loop.Session._iterate``):
     the pairing (for the confidence), the candidate queries, and the strategy's choice."""
     pairing = learner.pairing(scene)
     choices = strategy.choose(learner.candidates(scene), rng)

@@ -1,6 +1,6 @@
 """``altl evaluate`` throughput with physics, 1 and 2 workers, and where the time goes (issue point (b)).
 
-Runs ``altl.evaluate.make_specs`` + ``run_trials`` on the bundled tasks with random scenes (the paper
+Runs ``altl.evaluation.runner.make_specs`` + ``run_trials`` on the bundled tasks with random scenes (the paper
 strategy, no noise, one demonstration), as ``altl evaluate --scene random --trials N`` does, and reports:
 
 - trials per second with 1 and with 2 workers (wall clock of ``run_trials``, process start-up included),
@@ -31,8 +31,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from _common import machine, median, print_machine, print_table, write_json  # noqa: E402
 
-from altl.evaluate import make_specs, run_trials  # noqa: E402
-from altl.taskfile import bundled_task_paths  # noqa: E402
+from altl.evaluation.runner import make_specs, run_trials  # noqa: E402
+from altl.files.taskfile import bundled_task_paths  # noqa: E402
 
 
 def _children_cpu() -> float:

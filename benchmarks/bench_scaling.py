@@ -23,7 +23,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from _common import machine, make_world, median, print_machine, print_table, select, time_calls, write_json  # noqa: E402
 
-from altl.strategies import get_strategy  # noqa: E402
+from altl.learning.strategies import get_strategy  # noqa: E402
 
 ANCHORS = {"small": (8, 12, 8), "large": (16, 32, 16)}
 SWEEPS = {

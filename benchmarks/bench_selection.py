@@ -45,8 +45,8 @@ from _common import (  # noqa: E402
     write_json,
 )
 
-from altl.queries import GAIN_TIE_TOLERANCE  # noqa: E402
-from altl.strategies import get_strategy  # noqa: E402
+from altl.learning.queries import GAIN_TIE_TOLERANCE  # noqa: E402
+from altl.learning.strategies import get_strategy  # noqa: E402
 
 TARGETS_MS = {(8, 12, 8): 5.0, (16, 32, 16): 100.0}
 SIZES = [(4, 6, 4), (6, 9, 6), (8, 12, 8), (16, 32, 16)]  # (actions, objects, attributes)

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from altl.taskfile import load_task
+from altl.files.taskfile import load_task
 
 TASKS = Path(__file__).resolve().parent.parent / "tasks"
 

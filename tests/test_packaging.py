@@ -18,4 +18,4 @@ def test_the_wheel_carries_the_bundled_tasks(tmp_path):
     names = set(zipfile.ZipFile(wheel).namelist())
     for task in ("sandwich.yaml", "coffee.yaml", "domains/blocks.yaml"):
         assert f"altl/_tasks/{task}" in names
-    assert "altl/cli.py" in names and not any(n.startswith("tests/") for n in names)
+    assert "altl/cli/app.py" in names and not any(n.startswith("tests/") for n in names)

@@ -1,0 +1,280 @@
+"""Terminal drawings with rich: the side view of the table, the paper's Table II, summaries."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from typing import Any
+
+from rich.table import Table as RichTable
+from rich.text import Text
+
+from altl.core.domain import Domain, SceneObject
+
+_DEFAULT_COLOR = "grey62"
+
+
+def _style(domain: Domain, obj: SceneObject) -> str:
+    color = domain.color(obj) or _DEFAULT_COLOR
+    return f"bold white on {color}"
+
+
+def _fill(domain: Domain, obj: SceneObject) -> str:
+    return domain.color(obj) or _DEFAULT_COLOR
+
+
+def draw_table(
+    domain: Domain,
+    tiles: Sequence[Any],
+    parked: Sequence[tuple[SceneObject, float, float]] = (),
+    *,
+    half_width_cm: float = 20.0,
+    cm_per_col: float = 0.5,
+    cm_per_row: float = 1.0,
+    highlight: int | None = None,
+) -> Text:
+    """The assembly spot seen from the side, in colour, and the parked objects below it.
+
+    ``tiles`` are ``TileState``s (x, z, angle, width, thickness in cm); each is drawn as a coloured
+    box with its object id in the middle. ``highlight`` marks the tile of that index with ``▼``.
+    """
+    surface = domain.surface_cm
+
+    def reach(t: Any) -> float:  # the highest corner of a (possibly tilted) tile
+        return t.z + abs(math.sin(t.angle_rad)) * t.width_cm / 2 + abs(math.cos(t.angle_rad)) * t.thickness_cm / 2
+
+    top = max([surface + 6.0] + [reach(t) + cm_per_row for t in tiles])
+    n_rows = int(math.ceil((top - surface) / cm_per_row)) + 1
+    n_cols = int(2 * half_width_cm / cm_per_col)
+    cells: list[list[tuple[str, str]]] = [[(" ", "")] * n_cols for _ in range(n_rows)]
+    for k, t in enumerate(tiles):
+        style = _style(domain, t.obj)
+        fill = _fill(domain, t.obj)
+        c, s = math.cos(t.angle_rad), math.sin(t.angle_rad)
+        centre: tuple[int, int] | None = None
+        covered: dict[int, list[int]] = {}
+        for r in range(n_rows):
+            z = top - (r + 0.5) * cm_per_row
+            for col in range(n_cols):
+                x = -half_width_cm + (col + 0.5) * cm_per_col
+                dx, dz = x - t.x, z - t.z
+                u, v = c * dx + s * dz, -s * dx + c * dz
+                if abs(u) <= t.width_cm / 2 and abs(v) <= t.thickness_cm / 2:
+                    cells[r][col] = ("█" if k % 2 == 0 else "▓", fill)
+                    covered.setdefault(r, []).append(col)
+        r0 = int((top - t.z) / cm_per_row)
+        if r0 in covered:
+            first, last = min(covered[r0]), max(covered[r0])
+            centre = (r0, (first + last) // 2)
+            words = domain.describe(t.obj)
+            label = f"{t.obj.id} {words}" if t.obj.id is not None else words
+            label = label[: max(1, last - first - 1)]
+            start = first + (last - first + 1 - len(label)) // 2
+            for j, ch in enumerate(label):
+                if 0 <= start + j < n_cols:
+                    cells[r0][start + j] = (ch, style)
+        if highlight == k and centre and centre[0] > 0:
+            cells[0][centre[1]] = ("▼", "bold")
+    text = Text()
+    for row in cells:
+        for ch, style in row:
+            text.append(ch, style=style)
+        text.append("\n")
+    text.append("▔" * n_cols + "\n", style="color(94)")
+    if parked:
+        text.append("on the table: ")
+        for obj, _, _ in parked:
+            text.append(f" {obj.id} ", style=_style(domain, obj))
+            text.append(f" {domain.describe(obj)}  ")
+        text.append("\n")
+    return text
+
+
+def _query_text(q: dict[str, Any] | None, compact: bool = False) -> str:
+    if q is None:
+        return "NONE"
+    if q["kind"] == "demo":
+        return "<Demo>"
+    ref = "obj " if compact else "Obj ID "
+    if q["kind"] == "label":
+        return f"<Label, {ref}{q['object']}>"
+    obj = f"{ref}{q['object']}, " if q["object"] is not None else ""
+    return f"<Feature, {obj}{q['feature']}: {q['value']}>"
+
+
+def _yes_no(answer: bool | None) -> str:
+    return "" if answer is None else ("Yes" if answer else "No")
+
+
+def table_two(run: dict[str, Any], *, title: str | None = None, width: int = 200) -> RichTable:
+    """The paper's Table II for one run: iteration, |V|, action, label, query, response, gain.
+
+    The maximum gain is followed by how many queries tied for it. Wide terminals (``width`` ≥ 110)
+    also get where the queried tile settled and whether the teacher accepted it; narrow ones
+    (< 100) get short headings so that every column fits in 80.
+    """
+    locations, compact = width >= 110, width < 100
+    t = RichTable(title=title or f"{run['task']} — {run['strategy']}, scene {run['scene']}, "
+                  f"seed {run['seed']}, trial {run['trial']}", title_justify="left")
+    heads = (("Iter", "|V|", "Act", "Object", "Query", "Ans", "Gain (ties)") if compact else
+             ("Iteration", "|V|", "Action", "Object label", "Query generated", "Response", "Max info gain"))
+    for head, kw in zip(heads, (
+        {"no_wrap": True},
+        {"justify": "right", "min_width": 3},
+        {"no_wrap": True},
+        {"min_width": 6},
+        {"min_width": 14},
+        {"min_width": 3},
+        {"justify": "right", "no_wrap": True},
+    ), strict=True):
+        t.add_column(head, **kw)
+    if locations:
+        t.add_column("Placed: ok?", min_width=9)
+    n = len(t.columns)
+    vs = run["version_space"]
+    n_initial = run.get("demos", len(vs) - len(run["trace"]))
+    for k in range(n_initial):
+        t.add_row(*[f"Demo {k + 1}", str(vs[k]), "", "", "", "", "", ""][:n])
+    al = 0
+    demos = n_initial
+    for e in run["trace"]:
+        q = e["query"]
+        if q is not None and q["kind"] == "demo":
+            demos += 1
+            conf = f"<Demo, conf. {e['confidence']:.4f}>" if compact else f"<Demo, confidence {e['confidence']:.4f}>"
+            row = [f"Demo {demos}*" if compact else f"Demo {demos} (asked)", str(e["V"]), "Task", "", conf, "Yes",
+                   "n/a", ""]
+            t.add_row(*row[:n])
+            continue
+        al += 1
+        gain = "" if e["info_gain"] is None else f"{e['info_gain']:.{4 if compact else 6}f}"
+        if e.get("n_best") and e["n_best"] > 1:
+            gain += f" ({e['n_best']})"
+        loc = e.get("location")
+        loc_text = ""
+        if loc:
+            x, z = loc["settled"]
+            loc_text = f"({x:.1f}, {z:.1f}) {_yes_no(loc['answer'])}"
+        action = "" if e["action"] is None else (str(e["action"] + 1) if compact else f"Action {e['action'] + 1}")
+        row = [f"AL {al}", str(e["V"]), action, e["label"] or "", _query_text(q, compact), _yes_no(e["answer"]),
+               gain, loc_text]
+        t.add_row(*row[:n])
+    if compact and demos > n_initial:
+        t.caption, t.caption_justify = "* asked for by the robot (a demonstration query)", "left"
+    return t
+
+
+def _ms(stats: dict[str, Any], digits: int = 1) -> str:
+    if stats["mean"] is None:
+        return "–"
+    return f"{stats['mean']:.{digits}f} ± {stats['sd']:.{digits}f}"
+
+
+def _mean(stats: dict[str, Any], digits: int = 1) -> str:
+    return "–" if stats["mean"] is None else f"{stats['mean']:.{digits}f}"
+
+
+def summary_table(summary: Sequence[dict[str, Any]], width: int = 200) -> RichTable:
+    """One row per (task, strategy, noise): rates, teacher answers, executions, the bound, time.
+
+    Answers are means over runs (``answers`` with its standard deviation); ``bits/ans`` is the
+    information bound divided by the criteria answers (label + feature); ``wrong`` the runs that
+    converged to criteria other than the truth; ``hellinger`` the learned location models' mean
+    distance from the truth and ``loc ok`` the share of their placements the oracle accepts.
+    Narrow terminals (``width`` < 110) get the essential columns only.
+    """
+    wide = width >= 110
+    noisy = any(s["noise"] > 0 for s in summary)
+    t = RichTable(title="altl evaluate — summary (means over runs)", title_justify="left")
+    columns = ["task", "strategy"] + (["noise"] if noisy else []) + ["runs", "correct"]
+    columns += (["wrong"] if noisy else []) + ["answers"]
+    columns += ["label", "feature", "demo"] if wide else []
+    columns += ["execs"] + (["bound"] if wide else []) + ["bits/ans"]
+    columns += ["hellinger", "loc ok", "s/run"] if wide else []
+    for col in columns:
+        t.add_column(col, justify="left" if col in ("task", "strategy") else "right",
+                     no_wrap=col in ("answers", "noise", "task", "strategy"))
+    for s in summary:
+        a = s["answers"]
+        cells = {
+            "task": s["task"], "strategy": s["strategy"],
+            "noise": f"{s['noise']:g}" + (f" {s['recovery']}" if s["noise"] > 0 else ""),
+            "runs": str(s["runs"]), "correct": f"{s['correct']:.0%}", "wrong": f"{s['wrong']:.0%}",
+            "answers": _ms(a["total"]), "hellinger": _mean(s["hellinger"], 2),
+            "loc ok": "–" if s["placement_accept"]["mean"] is None else f"{s['placement_accept']['mean']:.0%}",
+            "label": _mean(a["label"]), "feature": _mean(a["feature"]), "demo": _mean(a["demo"]),
+            "execs": _mean(s["executions"]), "bound": _mean(s["bound_bits"]),
+            "bits/ans": _mean(s["efficiency"], 2), "s/run": f"{s['seconds']['mean']:.3f}",
+        }
+        t.add_row(*[cells[c] for c in columns])
+    return t
+
+
+def render_check(report: Any) -> RichTable | Text:
+    """``altl validate``'s report of one file."""
+    head = Text()
+    head.append("ok ", style="bold green")
+    head.append(f"{report.path} — {report.kind} {report.name!r}\n")
+    for fact in report.facts:
+        head.append(f"  {fact}\n")
+    if not report.stack:
+        return head
+    t = RichTable(title=head, title_justify="left")
+    for col in ("action", "object", "expected (x, z)", "settled (x, z)", "distance (std)"):
+        t.add_column(col)
+    for s in report.stack:
+        style = "yellow" if s.distance > 1.0 else ""
+        t.add_row(s.label, s.object_text, f"({s.expected[0]:.2f}, {s.expected[1]:.2f})",
+                  f"({s.settled[0]:.2f}, {s.settled[1]:.2f})", f"{s.distance:.2f}", style=style)
+    if report.warnings:
+        t.caption = "\n".join(f"warning: {w}" for w in report.warnings)
+        t.caption_justify = "left"
+        t.caption_style = "yellow"
+    return t
+
+
+def render_show(task_name: str | None, scene: str | None, seed: int) -> Any:
+    """``altl show``: the scene parked on the table, the goal stack, and the ground truth."""
+    from rich.console import Group
+
+    from altl.core.rngs import make_rngs
+    from altl.files.taskfile import load_task, resolve_task
+    from altl.world.checks import canonical_objects
+    from altl.world.scenes import default_scene, scene_objects
+    from altl.world.table import Table
+
+    task = load_task(resolve_task(task_name))
+    name, objects = scene_objects(task, scene or default_scene(task), make_rngs(seed).scene)
+    table = Table(task.domain, objects)
+    for action, obj in zip(task.actions, canonical_objects(task), strict=True):
+        table.place(obj, action.expectation.mean)
+    t = RichTable(title=f"{task.name}: actions in execution order (bottom first)", title_justify="left")
+    for col in ("#", "label", "criteria (ground truth)", "location mean (x, z)", "std"):
+        t.add_column(col)
+    for k, a in enumerate(task.actions):
+        e = a.expectation
+        t.add_row(str(k + 1), a.label, a.criteria.describe(task.domain), f"({e.mean[0]:g}, {e.mean[1]:g})",
+                  f"({e.std[0]:g}, {e.std[1]:g})")
+    heading = Text(f"The goal stack of {task.name} (scene {name!r} parked beside it):\n", style="bold")
+    return Group(heading, draw_table(task.domain, table.tiles(), table.parked), t)
+
+
+def learned_table(result: Any) -> RichTable:
+    """What the robot knows at the end of a session, per action."""
+    task, learner = result.config.task, result.learner
+    t = RichTable(title="What the robot learned", title_justify="left")
+    for col in ("#", "action", "criteria", "hypotheses left", "location mean (x, z)"):
+        t.add_column(col)
+    for i, action in enumerate(task.actions):
+        crit = learner.learned_criteria(i)
+        space = learner.spaces[i]
+        loc = learner.locations[i]
+        if crit is not None:
+            what = crit.describe(task.domain)
+        else:
+            what = " | ".join(h.describe(task.domain) for h in space.hypotheses(limit=4)) or "(no example yet)"
+            if space.size > 4:
+                what += " | …"
+        mean = f"({loc.mean[0]:.1f}, {loc.mean[1]:.1f})" if loc.n else "–"
+        t.add_row(str(i + 1), action.label, what, str(space.size), mean)
+    return t

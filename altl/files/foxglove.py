@@ -1,0 +1,87 @@
+"""The table as a ``foxglove.SceneUpdate`` message, so Foxglove's 3D panel draws a session.
+
+The side view's (x, z) in cm maps to Foxglove's (x, 0, z) in metres; a tile's roll about the
+view axis becomes a rotation about y.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from typing import Protocol
+
+from altl.core.domain import Domain, SceneObject
+from altl.files.messages import Color, CubePrimitive, KeyValuePair, Pose, Quat, SceneEntity, SceneUpdateMsg, Time, Vec3
+
+
+class TileView(Protocol):
+    """A tile on the table as the message needs it (centre and roll, size in cm)."""
+
+    obj: SceneObject
+    x: float
+    z: float
+    angle_rad: float
+    width_cm: float
+    thickness_cm: float
+
+
+class TableView(Protocol):
+    """What the message reads of the table: its tiles and its parked objects."""
+
+    parked: Sequence[tuple[SceneObject, float, float]]
+
+    def tiles(self) -> Sequence[TileView]: ...
+
+_GREY = "#9a9a9a"
+_TABLE_COLOR = "#8c6d46"
+_CM = 0.01
+
+
+def _color(hex_color: str | None, alpha: float = 1.0) -> Color:
+    h = (hex_color or _GREY).lstrip("#")
+    r, g, b = (int(h[i : i + 2], 16) / 255 for i in (0, 2, 4))
+    return Color(r, g, b, alpha)
+
+
+def _cube(x_cm: float, z_cm: float, angle_rad: float, w_cm: float, t_cm: float, color: Color) -> CubePrimitive:
+    half = -angle_rad / 2
+    return CubePrimitive(
+        pose=Pose(Vec3(x_cm * _CM, 0.0, z_cm * _CM), Quat(0.0, math.sin(half), 0.0, math.cos(half))),
+        size=Vec3(w_cm * _CM, w_cm * _CM, t_cm * _CM),
+        color=color,
+    )
+
+
+def _entity(id: str, cubes: list[CubePrimitive], meta: dict[str, str]) -> SceneEntity:
+    return SceneEntity(
+        timestamp=Time(0, 0),
+        frame_id="world",
+        id=id,
+        lifetime=Time(0, 0),
+        frame_locked=False,
+        metadata=[KeyValuePair(k, v) for k, v in meta.items()],
+        cubes=cubes,
+    )
+
+
+def _describe(domain: Domain, obj: SceneObject) -> dict[str, str]:
+    return {"object": domain.describe(obj), "id": "" if obj.id is None else str(obj.id)}
+
+
+def table_message(domain: Domain, table: TableView, iteration: int) -> SceneUpdateMsg:
+    """Every tile on the table, the parked objects and the table top, as one SceneUpdate."""
+    entities = [
+        _entity(
+            "table",
+            [_cube(0.0, domain.surface_cm - 0.5, 0.0, 120.0, 1.0, _color(_TABLE_COLOR))],
+            {"iteration": str(iteration)},
+        )
+    ]
+    for k, t in enumerate(table.tiles()):
+        cube = _cube(t.x, t.z, t.angle_rad, t.width_cm, t.thickness_cm, _color(domain.color(t.obj)))
+        entities.append(_entity(f"placed-{k}", [cube], _describe(domain, t.obj)))
+    for obj, x, z in table.parked:
+        tile = domain.tile(obj)
+        cube = _cube(x, z, 0.0, tile.width_cm, tile.thickness_cm, _color(domain.color(obj), 0.6))
+        entities.append(_entity(f"parked-{obj.id}", [cube], _describe(domain, obj)))
+    return SceneUpdateMsg(deletions=[], entities=entities)

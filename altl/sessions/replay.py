@@ -1,0 +1,140 @@
+"""Replaying a recorded session: rebuild the learner, feed it the record, compare (design §5).
+
+The learner is rebuilt from ``/altl/session`` alone (the task definition is inlined there), the
+recorded demonstrations are placed again on a fresh table and the recorded answers are given in
+order. Every query, answer, update, demonstration and iteration message the replay produces must
+equal the recorded one; the first difference is a ``ReplayDivergence``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from altl.core.domain import SceneObject, Task
+from altl.core.options import Options
+from altl.core.rngs import make_rngs
+from altl.errors import ReplayDivergence, SessionFileError
+from altl.files.messages import to_json
+from altl.files.recording import SessionRecord, read_session
+from altl.files.taskdata import task_from_dict
+from altl.sessions.loop import Session
+from altl.sessions.runs import SessionConfig, SessionResult
+from altl.teachers import RecordedDemo, ReplayTeacher
+
+COMPARED = ("/altl/demonstration", "/altl/query", "/altl/answer", "/altl/update", "/altl/iteration")
+_IGNORED_FIELDS = {"teacher"}  # the replay teacher is not the one that answered
+
+
+@dataclass
+class ReplayReport:
+    """What a replay found."""
+
+    record: SessionRecord
+    result: SessionResult
+    compared: int
+    divergence: str | None = None
+    notes: list[str] = field(default_factory=list)
+
+    @property
+    def ok(self) -> bool:
+        return self.divergence is None
+
+
+def _object(task: Task, msg: dict[str, Any]) -> SceneObject:
+    return task.domain.make_object(msg["values"], id=msg.get("id"))
+
+
+def config_from_record(record: SessionRecord) -> tuple[SessionConfig, Task]:
+    """The session's config, rebuilt from its ``/altl/session`` message."""
+    s = record.session
+    try:
+        task = task_from_dict(s["task"])
+        scene = tuple(_object(task, o) for o in s["scene"])
+        options = Options().with_overrides(s["options"])
+        config = SessionConfig(
+            task=task, scene_name=s["scene_name"], scene=scene, options=options, strategy=s["strategy"],
+            seed=int(s["seed"]), trial=int(s["trial"]), demos=int(s["demos"]), noise=float(s["noise"]),
+            recovery=s.get("recovery", "rebuild"),
+        )
+    except (KeyError, TypeError, ValueError) as e:
+        raise SessionFileError(f"{record.path}: the /altl/session message is malformed ({e})") from None
+    return config, task
+
+
+def teacher_from_record(record: SessionRecord, task: Task) -> ReplayTeacher:
+    answers = [(a["kind"], bool(a["answer"])) for a in record.by_topic("/altl/answer")]
+    demos = []
+    for d in record.by_topic("/altl/demonstration"):
+        steps = tuple((_object(task, st["object"]), tuple(st["commanded"])) for st in d["steps"])
+        demos.append(RecordedDemo(steps))
+    return ReplayTeacher(answers, demos)
+
+
+def _strip(topic: str, payload: dict[str, Any]) -> dict[str, Any]:
+    return {k: v for k, v in payload.items() if k not in _IGNORED_FIELDS} if topic == "/altl/answer" else payload
+
+
+def _describe(topic: str, payload: dict[str, Any] | None) -> str:
+    if payload is None:
+        return "nothing"
+    keys = ("iteration", "kind", "action", "label", "object", "feature", "value", "answer", "size_before",
+            "size_after", "V", "info_gain", "n_best")
+    brief = {k: payload[k] for k in keys if k in payload}
+    if "object" in brief and isinstance(brief["object"], dict):
+        brief["object"] = brief["object"].get("text")
+    return f"{topic} {brief}"
+
+
+def replay(path: str | Path) -> ReplayReport:
+    """Replay the session file at ``path`` and compare; truncated files replay what was written."""
+    record = read_session(path)
+    config, task = config_from_record(record)
+    teacher = teacher_from_record(record, task)
+    produced: list[tuple[str, dict[str, Any]]] = []
+
+    def collect(topic: str, message: Any) -> None:
+        if topic in COMPARED:
+            produced.append((topic, to_json(message)))
+
+    recorded = [(t, m) for t, m in record.messages if t in COMPARED]
+    try:
+        result = Session(config, teacher, make_rngs(config.seed, config.trial), collect).run()
+    except ReplayDivergence as e:
+        # The learner asked something the record does not answer: the first differing message
+        # (usually an update just before) says more than the mismatch itself.
+        first = _first_difference(recorded, produced, partial=True)
+        raise ReplayDivergence(f"{record.path}: {first or e}") from None
+    report = ReplayReport(record, result, compared=0)
+    if not record.complete:
+        report.notes.append(record.end_note)
+    report.divergence = _first_difference(recorded, produced)
+    if report.divergence:
+        return report
+    report.compared = len(recorded)
+    extra = produced[len(recorded):]
+    # A session ends where its record ends: the replay may ask one more question (the one left
+    # unanswered), but it must not go on answering.
+    if record.complete and any(t == "/altl/answer" for t, _ in extra):
+        report.divergence = f"the replay went on past the record: {_describe(*extra[0])}"
+    return report
+
+
+def _first_difference(recorded: list, produced: list, partial: bool = False) -> str | None:
+    """The first recorded message the replay did not reproduce (``partial``: the replay stopped
+    early, so running out of replayed messages is not itself a difference)."""
+    for k, (topic, payload) in enumerate(recorded):
+        mine = produced[k] if k < len(produced) else None
+        if mine is None and partial:
+            return None
+        if mine is None or mine[0] != topic or _strip(topic, mine[1]) != _strip(topic, payload):
+            return (f"message {k + 1} differs: recorded {_describe(topic, payload)}, "
+                    f"replayed {_describe(*mine) if mine else 'nothing'}")
+    return None
+
+
+def check(report: ReplayReport) -> None:
+    """Raise ``ReplayDivergence`` when the replay differed from the record."""
+    if report.divergence:
+        raise ReplayDivergence(f"{report.record.path}: {report.divergence}")

@@ -1,0 +1,84 @@
+"""What defines a session and what it yields: its config, its Table II rows, its result."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+from altl.core.domain import SceneObject, Task
+from altl.core.options import Options
+from altl.errors import InputError
+from altl.learning.learner import Learner
+
+RECOVERY_RULES = ("rebuild", "verify", "none")
+
+
+@dataclass(frozen=True)
+class SessionConfig:
+    """What defines a session; recorded whole in ``/altl/session``."""
+
+    task: Task
+    scene_name: str
+    scene: tuple[SceneObject, ...]
+    options: Options
+    strategy: str = "paper"
+    seed: int = 0
+    trial: int = 0
+    demos: int = 1
+    noise: float = 0.0
+    recovery: str = "rebuild"
+
+    def __post_init__(self) -> None:
+        if self.demos < 0:
+            raise InputError("must be 0 or more", field="--demos")
+        if self.recovery not in RECOVERY_RULES:
+            raise InputError(f"unknown rule {self.recovery!r} ({', '.join(RECOVERY_RULES)})", field="--recovery")
+        if not self.scene:
+            raise InputError(f"scene {self.scene_name!r} has no objects", field="--scene")
+
+
+@dataclass
+class TraceEntry:
+    """One row of the paper's Table II (design §6 ``trace``)."""
+
+    iteration: int
+    V: int
+    action: int | None
+    label: str | None
+    query: dict[str, Any] | None
+    answer: bool | None
+    info_gain: float | None
+    n_best: int | None
+    confidence: float
+    location: dict[str, Any] | None = None
+    execution: int | None = None
+    V_after: int | None = None
+
+
+@dataclass
+class SessionResult:
+    """What a session did and learned."""
+
+    config: SessionConfig
+    learner: Learner
+    trace: list[TraceEntry]
+    version_space: list[int]
+    queries: dict[str, int]
+    executions: int
+    bound_bits: float
+    stopped_by: str
+    contradictions: list[str] = field(default_factory=list)
+    seconds: float = 0.0
+    physics_seconds: float = 0.0
+
+    @property
+    def converged(self) -> bool:
+        return self.learner.converged
+
+    @property
+    def correct(self) -> bool:
+        """The learned criteria equal the ground truth for every action."""
+        return all(
+            self.learner.learned_criteria(i) == action.criteria
+            for i, action in enumerate(self.config.task.actions)
+        )

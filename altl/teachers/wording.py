@@ -1,0 +1,41 @@
+"""The robot's questions in plain words, and what it says when asked to explain one."""
+
+from __future__ import annotations
+
+from altl.core.domain import SceneObject, Task
+from altl.learning.version_space import VersionSpace
+
+
+def question_text(task: Task, kind: str, action: int, obj=None, attribute=None, value=None, point=None) -> str:
+    """The question in plain words, as the terminal asks it."""
+    label = task.actions[action].label
+    if kind == "label":
+        return f"Can I use object {obj.id} ({task.domain.describe(obj)}) for {label}?"
+    if kind == "feature":
+        name, values = task.domain.attributes[attribute]
+        return f"Does the {name} ({values[value]}) matter for {label}?"
+    return f"Can it go here? x = {point[0]:.1f} cm, z = {point[1]:.1f} cm"
+
+
+def explain_criteria(task: Task, space: VersionSpace, kind: str, action: int, obj: SceneObject,
+                     attribute: int | None) -> str:
+    """Why the robot asks: what its committee of hypotheses for the action says."""
+    label = task.actions[action].label
+    hyps = "; ".join(h.describe(task.domain) for h in space.hypotheses(limit=8))
+    more = "" if space.size <= 8 else f" (and {space.size - 8} more)"
+    head = f"For {label} the robot still has {space.size} hypotheses: {hyps}{more}. "
+    if kind == "label":
+        yes = int(space.positive_votes([obj])[0])
+        return head + (f"{yes} of them accept object {obj.id} ({task.domain.describe(obj)}). "
+                       f"Say y if it can be used for {label}, n if not.")
+    name = task.domain.attributes[attribute][0]
+    j = int(space.feature_counts()[attribute])
+    return head + (f"{j} of them require a particular {name}. Say y if the {name} matters for {label} "
+                   f"(only objects with this {name} will do), n if any {name} will do.")
+
+
+def explain_location(label: str, obj: SceneObject, settled: tuple[float, float], deviation: float) -> str:
+    """What "Can it go here?" asks about."""
+    return (f"The robot placed object {obj.id} where it settled at x = {settled[0]:.1f} cm, "
+            f"z = {settled[1]:.1f} cm (it aimed {deviation:.0%} of the way to the edge of what "
+            f"it would consider). Say y if {label} may end up there, n if not.")

@@ -1,0 +1,175 @@
+"""``altl teach`` as a person (or a script) uses it, and its sessions replayed."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+from typer.testing import CliRunner
+
+from altl.cli.app import app
+from altl.files.recording import read_session
+
+runner = CliRunner()
+DEMOS = "\n" * 8  # accept the task file's two demonstrations, step by step
+PROMPT = "[y/n/?/u/q] "
+
+
+def _teach(tmp_path: Path, answers: str, *args: str):
+    out = tmp_path / "s.mcap"
+    result = runner.invoke(app, ["teach", *args, "--out", str(out)], input=answers, env={"COLUMNS": "100"})
+    return result, out
+
+
+def _replay_json(path: Path) -> dict:
+    result = runner.invoke(app, ["replay", str(path), "--json"])
+    assert result.exit_code == 0, result.output
+    return json.loads(result.stdout)
+
+
+def test_piped_session_learns_and_replays_exactly(tmp_path):
+    # Answer every question truthfully for the sandwich by asking the oracle's ground truth? A person
+    # would; here a scripted "yes" to everything is enough to drive the robot to one hypothesis each.
+    result, out = _teach(tmp_path, DEMOS + "y\n" * 40)
+    assert result.exit_code == 0, result.output
+    assert "Can I use object" in result.output or "Does the" in result.output
+    assert "Can it go here? x =" in result.output
+    assert "No more questions" in result.output and str(out) in result.output
+    run = _replay_json(out)
+    assert run["replay"]["matches"] and run["converged"]
+    assert run["version_space"][:3] == [296, 28, 12]
+
+
+def test_quit_saves_and_says_where_it_stopped(tmp_path):
+    result, out = _teach(tmp_path, DEMOS + "y\ny\nq\n")
+    assert result.exit_code == 0, result.output
+    assert "ended by the teacher (quit)" in result.output
+    record = read_session(out)
+    assert record.complete
+    answers = [a for a in record.by_topic("/altl/answer") if a["kind"] in ("label", "feature", "location")]
+    assert len(answers) == 2
+    assert runner.invoke(app, ["replay", str(out)]).exit_code == 0
+
+
+def test_end_of_input_saves_the_session(tmp_path):
+    result, out = _teach(tmp_path, DEMOS + "n\n")
+    assert result.exit_code == 0, result.output
+    assert "end of input" in result.output
+    assert read_session(out).complete
+
+
+def test_invalid_input_reprompts_and_records_nothing_of_it(tmp_path):
+    result, out = _teach(tmp_path, "purple thing\n42\n" + DEMOS + "maybe\ny\nq\n")
+    assert result.exit_code == 0, result.output
+    assert "'purple' is not a value of any attribute" in result.output
+    assert "there is no object 42" in result.output
+    assert "Please answer y or n" in result.output
+    record = read_session(out)
+    answers = record.by_topic("/altl/answer")
+    assert len(answers) == 1 and answers[0]["answer"] is True  # "maybe" left no trace
+    assert len(record.by_topic("/altl/demonstration")) == 2
+    assert runner.invoke(app, ["replay", str(out)]).exit_code == 0
+
+
+def test_explain_shows_the_committee(tmp_path):
+    result, _ = _teach(tmp_path, DEMOS + "?\nq\n")
+    assert "the robot still has 3 hypotheses" in result.output
+
+
+def test_undo_takes_the_last_answer_back_and_replays(tmp_path):
+    result, out = _teach(tmp_path, DEMOS + "n\ny\nu\ny\ny\nq\n")
+    assert result.exit_code == 0, result.output
+    kinds = [a["kind"] for a in read_session(out).by_topic("/altl/answer")]
+    assert "undo" in kinds
+    run = _replay_json(out)
+    assert run["replay"]["matches"]
+    # After the undo the first question was asked again and answered y: two answers survive.
+    assert run["queries"]["label"] + run["queries"]["feature"] + run["queries"]["location"] == 2
+
+
+def test_contradicting_demonstration_asks_to_keep_or_take_back(tmp_path):
+    # The second demonstration's bottom bread shares no value with the first one's: V_1 would be empty.
+    contradicting = "\n" * 4 + "small red circle\n" + "\n" * 3
+    result, out = _teach(tmp_path, contradicting + "n\n" + "\n" * 4 + "q\n")
+    assert result.exit_code == 0, result.output
+    assert "contradicts" in result.output
+    kinds = [a["kind"] for a in read_session(out).by_topic("/altl/answer")]
+    assert kinds[:2] == ["contradiction", "undo"]
+    assert runner.invoke(app, ["replay", str(out)]).exit_code == 0
+
+
+def test_existing_session_file_is_never_overwritten(tmp_path):
+    out = tmp_path / "s.mcap"
+    out.write_bytes(b"precious")
+    result = runner.invoke(app, ["teach", "--out", str(out)], input=DEMOS)
+    assert result.exit_code != 0 and "exists" in result.output
+    assert out.read_bytes() == b"precious"
+
+
+def _read_until(proc, marker: str, timeout: float = 30.0) -> str:
+    seen = ""
+    deadline = time.monotonic() + timeout
+    while not seen.endswith(marker):
+        if time.monotonic() > deadline:
+            raise AssertionError(f"no {marker!r} in {seen[-500:]!r}")
+        ch = proc.stdout.read(1)
+        if not ch:
+            raise AssertionError(f"teach ended early: {seen[-500:]!r}")
+        seen += ch
+    return seen
+
+
+def test_teach_killed_with_sigkill_keeps_every_answer(tmp_path):
+    out = tmp_path / "killed.mcap"
+    env = dict(os.environ, COLUMNS="100", PYTHONUNBUFFERED="1")
+    proc = subprocess.Popen([sys.executable, "-m", "altl", "teach", "--out", str(out)], stdin=subprocess.PIPE,
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env)
+    try:
+        proc.stdin.write(DEMOS)
+        proc.stdin.flush()
+        k = 5
+        for _ in range(k):
+            _read_until(proc, PROMPT)
+            proc.stdin.write("y\n")
+            proc.stdin.flush()
+        _read_until(proc, PROMPT)  # the answer was taken: the next question is on screen
+    finally:
+        proc.send_signal(signal.SIGKILL)
+        proc.wait(timeout=10)
+    record = read_session(out)
+    assert not record.complete
+    answered = [a for a in record.by_topic("/altl/answer") if a["kind"] != "demo"]
+    assert len(answered) == k
+    result = runner.invoke(app, ["replay", str(out), "--json"])
+    assert result.exit_code == 0, result.output
+    run = json.loads(result.stdout)
+    assert run["replay"]["matches"] and not run["replay"]["complete"]
+    assert run["queries"]["total"] - run["queries"]["demo"] == k
+    fixed = tmp_path / "fixed.mcap"
+    assert runner.invoke(app, ["recover", str(out), str(fixed)]).exit_code == 0
+    assert read_session(fixed).complete
+    assert runner.invoke(app, ["replay", str(fixed)]).exit_code == 0
+
+
+def test_ctrl_c_finishes_the_session_file(tmp_path):
+    out = tmp_path / "interrupted.mcap"
+    env = dict(os.environ, COLUMNS="100", PYTHONUNBUFFERED="1")
+    proc = subprocess.Popen([sys.executable, "-m", "altl", "teach", "--out", str(out)], stdin=subprocess.PIPE,
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env)
+    proc.stdin.write(DEMOS + "y\n")
+    proc.stdin.flush()
+    _read_until(proc, PROMPT)  # demonstrations taken
+    _read_until(proc, PROMPT)  # the first answer taken: the second question is waiting
+    proc.send_signal(signal.SIGINT)
+    rest, _ = proc.communicate(timeout=20)
+    assert proc.returncode == 130 and "saved" in rest
+    record = read_session(out)
+    assert record.complete
+    assert [a["kind"] for a in record.by_topic("/altl/answer")] == ["label"] or \
+        [a["kind"] for a in record.by_topic("/altl/answer")] == ["feature"]
+    assert runner.invoke(app, ["replay", str(out)]).exit_code == 0

@@ -1,0 +1,91 @@
+"""Batch evaluation: workers, a Dask cluster, noise and recovery, plots, the summary."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+from typer.testing import CliRunner
+
+from altl.cli.app import app
+from altl.evaluation.runner import make_specs, run_trials, summarize
+
+runner = CliRunner()
+
+
+def _strip(runs):
+    return [{k: v for k, v in r.items() if k not in ("seconds", "physics_seconds")} for r in runs]
+
+
+@pytest.fixture(scope="module")
+def specs():
+    return make_specs(["tasks/coffee.yaml", "tasks/sandwich.yaml"], ["paper", "per-action"], [0.0, 0.1],
+                      trials=2, seed=11, scene="random", demos=1)
+
+
+@pytest.fixture(scope="module")
+def serial(specs):
+    return run_trials(specs, workers=1)
+
+
+def test_two_workers_give_the_same_runs_as_one(specs, serial):
+    assert _strip(run_trials(specs, workers=2)) == _strip(serial)
+
+
+def test_a_dask_local_cluster_gives_the_same_runs(specs, serial):
+    distributed = pytest.importorskip("dask.distributed")
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as c:
+        runs = run_trials(specs, dask_address=c.scheduler_address)
+    assert _strip(runs) == _strip(serial)
+
+
+def test_unreachable_dask_scheduler_is_a_clear_error():
+    result = runner.invoke(app, ["evaluate", "coffee", "--dask", "tcp://127.0.0.1:1"])
+    assert result.exit_code == 1 and "Dask scheduler" in result.output
+
+
+def test_same_trial_sees_the_same_scene_whatever_the_strategy(serial):
+    by = {}
+    for r in serial:
+        by.setdefault((r["task"], r["noise"], r["trial"]), set()).add(json.dumps(r["scene_objects"]))
+    assert all(len(scenes) == 1 for scenes in by.values())
+
+
+def test_summary_has_one_row_per_task_strategy_noise(serial):
+    rows = summarize(serial)
+    assert len(rows) == 2 * 2 * 2
+    for row in rows:
+        assert row["runs"] == 2 and 0.0 <= row["correct"] <= 1.0
+        assert row["answers"]["total"]["mean"] >= row["answers"]["label"]["mean"]
+
+
+def test_per_action_needs_no_more_executions_than_paper(serial):
+    for task in ("serve-coffee", "make-sandwich"):
+        ex = {s: [r["executions"] for r in serial if r["task"] == task and r["strategy"] == s and r["noise"] == 0]
+              for s in ("paper", "per-action")}
+        assert all(pa <= p for pa, p in zip(ex["per-action"], ex["paper"], strict=True))
+
+
+def test_verify_recovery_catches_wrong_answers_that_rebuild_alone_does_not():
+    def correct(recovery):
+        specs = make_specs(["tasks/coffee.yaml"], ["paper"], [0.2], trials=40, seed=3, scene="random", demos=1,
+                           recoveries=(recovery,))
+        return sum(r["correct"] for r in run_trials(specs))
+
+    assert correct("verify") > correct("none")
+
+
+def test_plot_draws_both_figures(tmp_path):
+    png = tmp_path / "noise.png"
+    result = runner.invoke(app, ["evaluate", "coffee", "--scene", "random", "--trials", "3", "--noise", "0,0.2",
+                                 "--recovery", "rebuild,verify", "--strategy", "paper,random", "--plot", str(png)])
+    assert result.exit_code == 0, result.output
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and png.stat().st_size > 20_000
+
+
+def test_record_dir_writes_one_session_per_run(tmp_path):
+    result = runner.invoke(app, ["evaluate", "coffee", "--trials", "3", "--record", str(tmp_path)])
+    assert result.exit_code == 0, result.output
+    assert len(list(tmp_path.glob("*.mcap"))) == 3
+    again = runner.invoke(app, ["evaluate", "coffee", "--trials", "3", "--record", str(tmp_path)])
+    assert again.exit_code == 2 and "exists" in again.output

@@ -1,0 +1,159 @@
+"""``altl replay`` and ``altl recover`` on recorded evaluate runs and on broken files."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+from mcap.writer import Writer
+from typer.testing import CliRunner
+
+from altl.cli.app import app
+from altl.files.recording import read_session
+
+runner = CliRunner()
+
+
+@pytest.fixture(scope="module")
+def recorded(tmp_path_factory) -> list[Path]:
+    """Six recorded evaluate runs: both tasks, paper and random scenes, two strategies, some noise."""
+    root = tmp_path_factory.mktemp("runs")
+    for args in (["sandwich", "--scene", "random", "--trials", "2", "--strategy", "paper,per-action"],
+                 ["coffee", "--trials", "1", "--noise", "0.2", "--seed", "4"]):
+        result = runner.invoke(app, ["evaluate", *args, "--record", str(root), "--json", str(root / "x.json")])
+        assert result.exit_code == 0, result.output
+    return sorted(root.glob("*.mcap"))
+
+
+def test_every_recorded_evaluate_run_replays_exactly(recorded):
+    assert len(recorded) == 5
+    for path in recorded:
+        result = runner.invoke(app, ["replay", str(path), "--json"])
+        assert result.exit_code == 0, (path, result.output)
+        run = json.loads(result.stdout)
+        assert run["replay"]["matches"] and run["replay"]["complete"]
+
+
+def test_replayed_run_equals_the_evaluated_run(recorded, tmp_path):
+    doc = json.loads((recorded[0].parent / "x.json").read_text())
+    by_file = {Path(r["session_file"]).name: r for r in doc["runs"]}
+    for path in recorded:
+        if path.name not in by_file:
+            continue
+        run = json.loads(runner.invoke(app, ["replay", str(path), "--json"]).stdout)
+        original = by_file[path.name]
+        for key in ("version_space", "trace", "learned", "queries", "executions", "correct"):
+            assert run[key] == original[key], key
+
+
+def _rewrite(src: Path, dst: Path, change) -> None:
+    """Copy a session through mcap's own writer, letting ``change(topic, message)`` edit messages."""
+    record = read_session(src)
+    with dst.open("wb") as f:
+        w = Writer(f)
+        w.start()
+        channels = {}
+        for t, (topic, msg) in enumerate(record.messages):
+            if topic not in channels:
+                sid = w.register_schema(topic, "jsonschema", b"{}")
+                channels[topic] = w.register_channel(topic, "json", sid)
+            msg = change(topic, msg)
+            w.add_message(channels[topic], log_time=t + 1, data=json.dumps(msg).encode(), publish_time=t + 1)
+        w.finish()
+
+
+def test_a_tampered_answer_is_reported_as_the_first_difference(recorded, tmp_path):
+    flipped = {"done": False}
+
+    def flip(topic, msg):
+        if topic == "/altl/answer" and msg["kind"] in ("label", "feature") and not flipped["done"]:
+            flipped["done"] = True
+            msg = dict(msg, answer=not msg["answer"])
+        return msg
+
+    bad = tmp_path / "tampered.mcap"
+    _rewrite(recorded[0], bad, flip)
+    result = runner.invoke(app, ["replay", str(bad)])
+    assert result.exit_code == 1
+    assert "differs" in result.output and "/altl/update" in result.output
+
+
+def test_a_changed_seed_diverges(recorded, tmp_path):
+    bad = tmp_path / "seed.mcap"
+    _rewrite(recorded[0], bad, lambda topic, m: dict(m, seed=m["seed"] + 1) if topic == "/altl/session" else m)
+    result = runner.invoke(app, ["replay", str(bad)])
+    assert result.exit_code == 1 and "differs" in result.output
+
+
+def test_truncated_file_replays_what_was_written_and_says_where_it_ended(recorded, tmp_path):
+    data = recorded[0].read_bytes()
+    cut = tmp_path / "cut.mcap"
+    cut.write_bytes(data[: len(data) * 2 // 3])
+    result = runner.invoke(app, ["replay", str(cut), "--json"])
+    assert result.exit_code == 0, result.output
+    run = json.loads(result.stdout)
+    assert run["replay"]["matches"] and not run["replay"]["complete"]
+    assert "the file ends after" in run["replay"]["end_note"]
+    full = json.loads(runner.invoke(app, ["replay", str(recorded[0]), "--json"]).stdout)
+    assert 0 < run["queries"]["total"] <= full["queries"]["total"]
+    fixed = tmp_path / "fixed.mcap"
+    rec = runner.invoke(app, ["recover", str(cut), str(fixed)])
+    assert rec.exit_code == 0 and "wrote" in rec.output
+    assert runner.invoke(app, ["replay", str(fixed)]).exit_code == 0
+
+
+@pytest.mark.parametrize(("content", "words"), [
+    (b"", "empty"),
+    (b"hello, this is not mcap", "not an MCAP file"),
+    (b"\x89MCAP0\r\n" + b"\x00" * 64, "session"),
+])
+def test_broken_files_get_one_clear_line_and_exit_2(tmp_path, content, words):
+    path = tmp_path / "broken.mcap"
+    path.write_bytes(content)
+    result = runner.invoke(app, ["replay", str(path)])
+    assert result.exit_code == 2
+    lines = [line for line in result.output.splitlines() if line.strip()]
+    assert len(lines) == 1 and str(path) in lines[0] and words in lines[0]
+    assert "Traceback" not in result.output
+
+
+def test_missing_session_file(tmp_path):
+    result = runner.invoke(app, ["replay", str(tmp_path / "nope.mcap")])
+    assert result.exit_code == 2 and "nope.mcap" in result.output
+
+
+def test_recover_refuses_to_overwrite(recorded, tmp_path):
+    target = tmp_path / "exists.mcap"
+    target.write_bytes(b"keep")
+    result = runner.invoke(app, ["recover", str(recorded[0]), str(target)])
+    assert result.exit_code == 2 and target.read_bytes() == b"keep"
+
+
+@pytest.mark.parametrize(("name", "sizes"), [
+    ("paper-sandwich", [296, 28, 12, 11, 10, 9, 8, 7, 6, 4]),
+    ("paper-coffee", [222, 21, 9, 8, 7, 5, 3]),
+])
+def test_committed_example_sessions_replay_the_papers_path(name, sizes):
+    result = runner.invoke(app, ["replay", f"sessions/{name}.mcap", "--json"])
+    assert result.exit_code == 0, result.output
+    run = json.loads(result.stdout)
+    assert run["replay"]["matches"] and run["version_space"] == sizes and run["correct"]
+
+
+def test_real_sessions_open_with_the_plain_reader_and_validate_against_their_schemas(recorded):
+    import jsonschema
+    from mcap.reader import make_reader
+
+    from altl.files.recording import JsonDecoderFactory
+
+    topics = set()
+    for path in recorded[:2]:
+        with path.open("rb") as f:
+            reader = make_reader(f, decoder_factories=[JsonDecoderFactory()])
+            for schema, channel, _, decoded in reader.iter_decoded_messages():
+                jsonschema.validate(decoded, json.loads(schema.data))
+                topics.add((channel.topic, schema.name))
+    assert ("/altl/table", "foxglove.SceneUpdate") in topics
+    assert {t for t, _ in topics} >= {"/altl/session", "/altl/demonstration", "/altl/query", "/altl/answer",
+                                      "/altl/update", "/altl/iteration"}
