@@ -209,8 +209,8 @@ def _evaluate(tasks, trials, seed, scene, strategy, noise, recovery, demos, work
     if plot is not None:
         from altl.evaluation.plots import plot_runs
 
-        plot_runs(runs, plot)
-        err.print(f"wrote {plot}")
+        data = plot_runs(runs, plot)
+        err.print(f"wrote {plot} and the data behind it, {data}")
     if not all(r["converged"] for r in runs) and all(p == 0 for p in parse_noise(noise)):
         failed = sum(not r["converged"] for r in runs)
         err.print(f"[yellow]{failed} of {len(runs)} runs did not converge[/]")

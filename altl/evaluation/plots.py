@@ -1,13 +1,18 @@
-"""Figures of an evaluation (matplotlib, the optional ``plot`` extra).
+"""Figures of an evaluation (matplotlib, the optional ``plot`` extra), and the data behind them.
 
-- ``|V|`` against teacher answers, per strategy: the mean over runs and the 10–90 % band, one panel
+- ``|V|`` against criteria answers, per strategy: the mean over runs and the 10–90 % band, one panel
   per task;
-- when several noise levels ran, the share of runs whose learned criteria are correct against the
-  noise, one line per (strategy, recovery rule).
+- when several conditions ran (answer noise, assumed teacher error), the share of runs whose learned
+  criteria are correct against the noise, with 95 % Wilson intervals and the number of runs, one line
+  per (task, strategy, recovery rule, assumed error).
+
+The format follows the file name (``.png``, ``.svg``, ``.pdf``); the numbers drawn are written beside
+the figure as CSV (``fig.png`` → ``fig.csv``), one row per plotted point.
 """
 
 from __future__ import annotations
 
+import csv
 from collections import defaultdict
 from collections.abc import Sequence
 from pathlib import Path
@@ -16,6 +21,10 @@ from typing import Any
 import numpy as np
 
 from altl.errors import AltlError
+from altl.evaluation.intervals import wilson
+
+CSV_COLUMNS = ("panel", "task", "strategy", "recovery", "noise", "teacher_error", "x", "y", "low", "high", "n")
+_HATCHES = ("////", "\\\\\\\\", "....", "xxxx", "oo", "++")
 
 
 def _curve(run: dict[str, Any]) -> tuple[np.ndarray, np.ndarray]:
@@ -30,8 +39,116 @@ def _curve(run: dict[str, Any]) -> tuple[np.ndarray, np.ndarray]:
     return np.arange(len(sizes), dtype=float), np.array(sizes, dtype=float)
 
 
-def plot_runs(runs: Sequence[dict[str, Any]], path: Path) -> None:
-    """Write the figure for ``runs`` to ``path`` (PNG, or any format matplotlib knows)."""
+def _plain_log_ticks(ax: Any) -> None:
+    """Log-scale ticks written as plain numbers (30, not 3×10^1)."""
+    from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
+
+    ax.yaxis.set_major_locator(LogLocator(base=10, subs=(1.0, 2.0, 5.0)))
+    ax.yaxis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
+    ax.yaxis.set_minor_formatter(NullFormatter())
+
+
+def _answers_panel(ax: Any, runs: Sequence[dict[str, Any]], task: str, rows: list[tuple]) -> None:
+    first = min((r["noise"], r.get("teacher_error", 0.0)) for r in runs if r["task"] == task)
+    by_strategy: dict[str, list] = defaultdict(list)
+    demos: dict[str, list[int]] = defaultdict(list)
+    for r in runs:
+        if r["task"] == task and (r["noise"], r.get("teacher_error", 0.0)) == first:
+            by_strategy[r["strategy"]].append(_curve(r))
+            demos[r["strategy"]].append(r["demos"] + r["queries"]["demo"])
+    for k, (strategy, curves) in enumerate(sorted(by_strategy.items())):
+        top = int(max((a.max() for a, _ in curves if a.size), default=0))
+        grid = np.arange(top + 1)
+        # |V| after k answers: the size at the last iteration that started with ≤ k answers given.
+        ys = np.array([[v[np.searchsorted(a, x, side="right") - 1] if a.size else np.nan for x in grid]
+                       for a, v in curves])
+        mean = np.nanmean(ys, axis=0)
+        lo, hi = np.nanpercentile(ys, 10, axis=0), np.nanpercentile(ys, 90, axis=0)
+        label = f"{strategy} (n={len(curves)})"
+        if top == 0:
+            label += f": no questions, {np.mean(demos[strategy]):.0f} demonstrations"
+        line = ax.step(grid, mean, where="post", label=label, marker="o" if top == 0 else None)[0]
+        # Bands of several strategies overlap: each gets its own hatch and edge so they stay apart.
+        ax.fill_between(grid, lo, hi, step="post", facecolor="none", edgecolor=line.get_color(),
+                        hatch=_HATCHES[k % len(_HATCHES)], linewidth=0.0, alpha=0.45)
+        for x, m, a, b in zip(grid, mean, lo, hi, strict=True):
+            rows.append(("hypotheses", task, strategy, "", first[0], first[1], x, m, a, b, len(curves)))
+    ax.set_yscale("log")
+    _plain_log_ticks(ax)
+    noise_note = f" (noise {first[0]:g})" if first[0] else ""
+    ax.set_title(f"{task}: hypotheses left{noise_note}")
+    ax.set_xlabel("criteria answers (label + feature)\nline: mean; hatched band: 10–90 % of runs")
+    ax.set_ylabel("|V| (sum over actions)")
+    ax.grid(alpha=0.3, which="major")
+    ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.28), ncol=1, frameon=False)
+
+
+def _correct_panel(ax: Any, runs: Sequence[dict[str, Any]], rows: list[tuple]) -> None:
+    # Runs without noise are made once, under the first recovery rule: they belong to every line.
+    groups: dict[tuple, dict[float, list[bool]]] = defaultdict(lambda: defaultdict(list))
+    for r in runs:
+        key = (r["task"], r["strategy"], r["recovery"] if r["noise"] > 0 else None, r.get("teacher_error", 0.0))
+        groups[key][r["noise"]].append(bool(r["correct"]))
+    tasks = sorted({k[0] for k in groups})
+    lines = sorted({k for k in groups if k[2] is not None}) or sorted(groups)
+    styles = ["-", "--", ":", "-."]
+    noises = sorted({r["noise"] for r in runs})
+    dodge = 0.006 * ((noises[-1] - noises[0]) or 1.0)  # side by side, so the bars do not hide each other
+    for k, (task, strategy, recovery, eps) in enumerate(lines):
+        by_noise = {**groups.get((task, strategy, None, eps), {}), **groups.get((task, strategy, recovery, eps), {})}
+        xs = sorted(by_noise)
+        ns = [len(by_noise[x]) for x in xs]
+        ys = [sum(by_noise[x]) / n for x, n in zip(xs, ns, strict=True)]
+        bounds = [wilson(sum(by_noise[x]), n) for x, n in zip(xs, ns, strict=True)]
+        err = np.array([[y - lo for y, (lo, _) in zip(ys, bounds, strict=True)],
+                        [hi - y for y, (_, hi) in zip(ys, bounds, strict=True)]]).clip(min=0.0)
+        n_text = f"n={ns[0]}" if len(set(ns)) == 1 else f"n={min(ns)}–{max(ns)}"
+        label = f"{task}, {strategy}, {recovery or 'no noise'}, assumed error {eps:g} ({n_text})"
+        shift = (k - (len(lines) - 1) / 2) * dodge
+        ax.errorbar([x + shift for x in xs], ys, yerr=err, marker="o", capsize=3,
+                    linestyle=styles[tasks.index(task) % 4], label=label)
+        for x, y, (lo, hi), n in zip(xs, ys, bounds, ns, strict=True):
+            rows.append(("correct", task, strategy, recovery or "", x, eps, x, y, lo, hi, n))
+    ax.set_title("learned criteria correct vs. answer noise")
+    ax.set_xlabel("probability a yes/no answer is flipped\nbars: 95 % Wilson intervals")
+    ax.set_ylabel("share of runs correct")
+    ax.set_ylim(-0.02, 1.02)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.28), ncol=1, frameon=False)
+
+
+def csv_path(path: Path) -> Path:
+    """Where the data behind the figure at ``path`` is written."""
+    return Path(path).with_suffix(".csv")
+
+
+def plot_runs(runs: Sequence[dict[str, Any]], path: Path) -> Path:
+    """Write the figure for ``runs`` to ``path`` and its data beside it; return the CSV's path."""
+    plt = load_pyplot()
+    tasks = sorted({r["task"] for r in runs})
+    conditions = {(r["noise"], r.get("teacher_error", 0.0), r["recovery"]) for r in runs}
+    several = len({c[:2] for c in conditions}) > 1
+    n_panels = len(tasks) + (1 if several else 0)
+    n_lines = len({(r["task"], r["strategy"], r["recovery"], r.get("teacher_error", 0.0)) for r in runs})
+    fig, axes = plt.subplots(1, n_panels, figsize=(5.6 * n_panels, 4.6 + 0.16 * n_lines), squeeze=False)
+    rows: list[tuple] = []
+    for ax, task in zip(axes[0], tasks, strict=False):
+        _answers_panel(ax, runs, task, rows)
+    if several:
+        _correct_panel(ax=axes[0][-1], runs=runs, rows=rows)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120, bbox_inches="tight")
+    plt.close(fig)
+    data = csv_path(path)
+    with open(data, "w", newline="") as f:
+        writer = csv.writer(f)
+        writer.writerow(CSV_COLUMNS)
+        writer.writerows(rows)
+    return data
+
+
+def load_pyplot() -> Any:
+    """matplotlib's pyplot on the file-only backend, or an ``AltlError`` naming the extra to install."""
     try:
         import matplotlib
 
@@ -39,59 +156,4 @@ def plot_runs(runs: Sequence[dict[str, Any]], path: Path) -> None:
         import matplotlib.pyplot as plt
     except ImportError:
         raise AltlError("--plot needs matplotlib: python -m pip install 'altl[plot]'") from None
-    tasks = sorted({r["task"] for r in runs})
-    noises = sorted({r["noise"] for r in runs})
-    n_panels = len(tasks) + (1 if len(noises) > 1 else 0)
-    fig, axes = plt.subplots(1, n_panels, figsize=(5.2 * n_panels, 4.2), squeeze=False)
-    for ax, task in zip(axes[0], tasks, strict=False):
-        by_strategy: dict[str, list] = defaultdict(list)
-        demos: dict[str, list[int]] = defaultdict(list)
-        for r in runs:
-            if r["task"] == task and r["noise"] == noises[0]:
-                by_strategy[r["strategy"]].append(_curve(r))
-                demos[r["strategy"]].append(r["demos"] + r["queries"]["demo"])
-        for strategy, curves in sorted(by_strategy.items()):
-            top = int(max(a.max() for a, _ in curves if a.size)) if any(a.size for a, _ in curves) else 0
-            grid = np.arange(top + 1)
-            # |V| after k answers: the size at the last iteration that started with ≤ k answers given.
-            ys = np.array([[v[np.searchsorted(a, k, side="right") - 1] if a.size else np.nan for k in grid]
-                           for a, v in curves])
-            mean = np.nanmean(ys, axis=0)
-            lo, hi = np.nanpercentile(ys, 10, axis=0), np.nanpercentile(ys, 90, axis=0)
-            label = f"{strategy} (n={len(curves)})"
-            if top == 0:
-                label += f": no questions, after {np.mean(demos[strategy]):.0f} demonstrations"
-            line = ax.step(grid, mean, where="post", label=label, marker="o" if top == 0 else None)[0]
-            ax.fill_between(grid, lo, hi, step="post", alpha=0.10, color=line.get_color())
-        ax.set_yscale("log")
-        ax.set_title(f"{task}: hypotheses left" + (f" (noise {noises[0]:g})" if noises[0] else ""))
-        ax.set_xlabel("criteria answers (label + feature); band: 10–90 % of runs")
-        ax.set_ylabel("|V| (sum over actions)")
-        ax.grid(alpha=0.3, which="both")
-        ax.legend(fontsize=8)
-    if len(noises) > 1:
-        ax = axes[0][-1]
-        groups: dict[tuple, dict[float, list[bool]]] = defaultdict(lambda: defaultdict(list))
-        for r in runs:
-            key = (r["task"], r["strategy"], r["recovery"] if r["noise"] > 0 else None)
-            groups[key][r["noise"]].append(r["correct"])
-        recoveries = sorted({k[2] for k in groups if k[2] is not None})
-        styles = ["-", "--", ":", "-."]
-        for t_index, task in enumerate(tasks):
-            for strategy in sorted({k[1] for k in groups if k[0] == task}):
-                for rec in recoveries:
-                    clean = groups.get((task, strategy, None), {})
-                    noisy = groups.get((task, strategy, rec), {})
-                    xs = sorted(set(clean) | set(noisy))
-                    ys = [np.mean((clean if x == 0 else noisy)[x]) for x in xs]
-                    ax.plot(xs, ys, marker="o", linestyle=styles[t_index % len(styles)],
-                            label=f"{task}, {strategy}, {rec}")
-        ax.set_title("learned criteria correct vs. answer noise")
-        ax.set_xlabel("probability a yes/no answer is flipped")
-        ax.set_ylabel("share of runs correct")
-        ax.set_ylim(-0.02, 1.02)
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    return plt

@@ -1,0 +1,43 @@
+"""Figures and their data: real runs, a real PNG/SVG, the CSV beside it, Wilson intervals."""
+
+from __future__ import annotations
+
+import csv
+
+import pytest
+
+from altl.evaluation.intervals import wilson
+from altl.evaluation.runner import make_specs, run_trials
+from tests.conftest import TASKS
+
+pytest.importorskip("matplotlib")
+
+
+def test_wilson_interval_matches_the_textbook_values():
+    # 0 of 10: the upper end is z²/(n + z²) (Wilson 1927); 5 of 10: 0.2366 … 0.7634 (published tables).
+    lo, hi = wilson(0, 10)
+    assert lo == 0.0 and hi == pytest.approx(1.959963984540054**2 / (10 + 1.959963984540054**2))
+    assert wilson(5, 10) == pytest.approx((0.2366, 0.7634), abs=1e-4)
+    assert wilson(10, 10)[1] == 1.0 and wilson(10, 10)[0] == pytest.approx(1 - hi)
+
+
+@pytest.mark.parametrize("suffix", [".png", ".svg"])
+def test_plot_writes_the_figure_and_the_numbers_behind_it(tmp_path, suffix):
+    from altl.evaluation.plots import plot_runs
+
+    specs = make_specs([str(TASKS / "coffee.yaml")], ["paper"], [0.0, 0.2], trials=4, seed=3,
+                       scene="random", demos=1, recoveries=("none",))
+    runs = run_trials(specs)
+    figure = tmp_path / f"fig{suffix}"
+    data = plot_runs(runs, figure)
+    assert figure.stat().st_size > 1000 and data == tmp_path / "fig.csv"
+    rows = list(csv.DictReader(data.open()))
+    correct = [r for r in rows if r["panel"] == "correct"]
+    assert {float(r["noise"]) for r in correct} == {0.0, 0.2}
+    for r in correct:
+        assert int(r["n"]) == 4
+        assert float(r["low"]) <= float(r["y"]) <= float(r["high"])
+    clean = next(r for r in correct if float(r["noise"]) == 0.0)
+    shares = sum(run["correct"] for run in runs if run["noise"] == 0.0) / 4
+    assert float(clean["y"]) == shares
+    assert any(r["panel"] == "hypotheses" for r in rows)
