@@ -6,6 +6,7 @@ import math
 from collections.abc import Sequence
 from typing import Any
 
+from rich.console import Group
 from rich.table import Table as RichTable
 from rich.text import Text
 
@@ -174,40 +175,55 @@ def _mean(stats: dict[str, Any], digits: int = 1) -> str:
     return "–" if stats["mean"] is None else f"{stats['mean']:.{digits}f}"
 
 
-def summary_table(summary: Sequence[dict[str, Any]], width: int = 200) -> RichTable:
-    """One row per (task, strategy, noise): rates, teacher answers, executions, the bound, time.
+def _condition(s: dict[str, Any]) -> str:
+    """Noise, recovery rule and assumed teacher error of a summary row, in few characters."""
+    text = f"{s['noise']:g}" + (f" {s['recovery']}" if s["noise"] > 0 else "")
+    eps = s.get("teacher_error", 0.0)
+    return text + (f" ε{eps:g}" if eps else "")
 
-    Answers are means over runs (``answers`` with its standard deviation); ``bits/ans`` is the
-    information bound divided by the criteria answers (label + feature); ``wrong`` the runs that
-    converged to criteria other than the truth; ``hellinger`` the learned location models' mean
-    distance from the truth and ``loc ok`` the share of their placements the oracle accepts.
-    Narrow terminals (``width`` < 110) get the essential columns only.
+
+def summary_table(summary: Sequence[dict[str, Any]], width: int = 200) -> Group:
+    """The summary of an evaluation as two tables that each fit 80 columns.
+
+    The first holds what a reader looks for first, one row per (task, strategy, noise, recovery,
+    assumed error): runs, the share correct (and wrong: converged to other criteria), and the teacher's
+    answers (mean ± sd, every kind). The second, keyed by the row number, holds the details: answers by
+    kind, executions, the information bound and bits per criteria answer, the learned location models'
+    Hellinger distance from the truth and the share of their placements the oracle accepts, seconds
+    per run. ``width`` is accepted for symmetry with the other tables; both always fit 80 columns.
     """
-    wide = width >= 110
-    noisy = any(s["noise"] > 0 for s in summary)
-    t = RichTable(title="altl evaluate — summary (means over runs)", title_justify="left")
-    columns = ["task", "strategy"] + (["noise"] if noisy else []) + ["runs", "correct"]
-    columns += (["wrong"] if noisy else []) + ["answers"]
-    columns += ["label", "feature", "demo"] if wide else []
-    columns += ["execs"] + (["bound"] if wide else []) + ["bits/ans"]
-    columns += ["hellinger", "loc ok", "s/run"] if wide else []
+    from rich import box
+
+    noisy = any(s["noise"] > 0 or s.get("teacher_error", 0.0) > 0 for s in summary)
+    sure = any(s.get("confidence", {}).get("mean") is not None for s in summary)
+    head = RichTable(title="altl evaluate — summary (means over runs)", title_justify="left",
+                     box=box.SIMPLE_HEAD, pad_edge=False, padding=(0, 1, 0, 1), collapse_padding=True)
+    columns = ["#", "task", "strategy"] + (["noise"] if noisy else []) + ["runs", "correct"]
+    columns += (["wrong"] if noisy else []) + (["sure"] if sure else []) + ["answers"]
     for col in columns:
-        t.add_column(col, justify="left" if col in ("task", "strategy") else "right",
-                     no_wrap=col in ("answers", "noise", "task", "strategy"))
-    for s in summary:
+        head.add_column(col, justify="left" if col in ("task", "strategy", "noise") else "right",
+                        no_wrap=col not in ("task",), overflow="fold")
+    detail = RichTable(title="details (label/feature/demo: answers of each kind)", title_justify="left",
+                       box=box.SIMPLE_HEAD, pad_edge=False, padding=(0, 1, 0, 1), collapse_padding=True)
+    more = ["#", "label", "feature", "demo", "execs", "bound", "bits/ans", "hellinger", "loc ok", "s/run"]
+    for col in more:
+        detail.add_column(col, justify="right", no_wrap=True)
+    for k, s in enumerate(summary, 1):
         a = s["answers"]
+        conf = s.get("confidence", {}).get("mean")
         cells = {
-            "task": s["task"], "strategy": s["strategy"],
-            "noise": f"{s['noise']:g}" + (f" {s['recovery']}" if s["noise"] > 0 else ""),
+            "#": str(k), "task": s["task"], "strategy": s["strategy"], "noise": _condition(s),
             "runs": str(s["runs"]), "correct": f"{s['correct']:.0%}", "wrong": f"{s['wrong']:.0%}",
-            "answers": _ms(a["total"]), "hellinger": _mean(s["hellinger"], 2),
+            "sure": "–" if conf is None else f"{conf:.0%}", "answers": _ms(a["total"]),
+            "hellinger": _mean(s["hellinger"], 2),
             "loc ok": "–" if s["placement_accept"]["mean"] is None else f"{s['placement_accept']['mean']:.0%}",
             "label": _mean(a["label"]), "feature": _mean(a["feature"]), "demo": _mean(a["demo"]),
             "execs": _mean(s["executions"]), "bound": _mean(s["bound_bits"]),
             "bits/ans": _mean(s["efficiency"], 2), "s/run": f"{s['seconds']['mean']:.3f}",
         }
-        t.add_row(*[cells[c] for c in columns])
-    return t
+        head.add_row(*[cells[c] for c in columns])
+        detail.add_row(*[cells[c] for c in more])
+    return Group(head, detail)
 
 
 def render_check(report: Any) -> RichTable | Text:
