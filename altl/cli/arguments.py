@@ -1,0 +1,64 @@
+"""Command-line values shared by several commands: comma lists, noise levels, ``--set`` options."""
+
+from __future__ import annotations
+
+from typing import Annotated, Any
+
+import typer
+
+from altl.errors import InputError
+
+
+def split_list(text: str, what: str) -> list[str]:
+    """``a,b,c`` → ``["a", "b", "c"]``; an ``InputError`` naming ``what`` when nothing is given."""
+    items = [s.strip() for s in text.split(",") if s.strip()]
+    if not items:
+        raise InputError(f"{what} needs at least one value", field=what)
+    return items
+
+
+def parse_probabilities(text: str, what: str, *, below: float = 1.0, closed: bool = True) -> list[float]:
+    """Comma-separated probabilities in ``[0, below]`` (``[0, below)`` when not ``closed``)."""
+    out = []
+    for item in split_list(text, what):
+        try:
+            p = float(item)
+        except ValueError:
+            raise InputError(f"{item!r} is not a number", field=what) from None
+        inside = 0.0 <= p <= below if closed else 0.0 <= p < below
+        if not inside:
+            bound = "]" if closed else ")"
+            raise InputError(f"{p} is not a probability in [0, {below:g}{bound}", field=what)
+        out.append(p)
+    return out
+
+
+def parse_noise(text: str) -> list[float]:
+    """``--noise``: probabilities that the simulated teacher flips a yes/no answer."""
+    return parse_probabilities(text, "--noise")
+
+
+def parse_sets(items: list[str] | None) -> dict[str, Any]:
+    """``--set name=value`` options: values read as in a task file (``[1.0, 0.5]``, ``true``)."""
+    from altl.core.options import Options
+    from altl.files.yamlnodes import plain_value
+
+    out: dict[str, Any] = {}
+    for item in items or []:
+        if "=" not in item:
+            raise InputError(f"expected NAME=VALUE, got {item!r}", field="--set")
+        name, _, raw = item.partition("=")
+        out[name.strip()] = plain_value(raw, f"--set {name.strip()}")
+    Options().with_overrides(out)  # validate now: one clear message before any work
+    return out
+
+
+SetOption = Annotated[
+    list[str] | None,
+    typer.Option(
+        "--set",
+        metavar="NAME=VALUE",
+        help="Override a learner/teacher option, e.g. --set confidence_threshold=0.6 "
+        "(see docs/options.md). Repeatable.",
+    ),
+]

@@ -1,0 +1,156 @@
+"""``altl evaluate``: simulated sessions with the oracle teacher, reported as tables, JSON and plots."""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+from typing import Annotated, Any
+
+import typer
+
+from altl.cli.arguments import SetOption, parse_noise, parse_sets, split_list
+from altl.cli.output import err, fail, out
+from altl.cli.writable import writable_file, writable_folder
+from altl.errors import AltlError, InputError
+
+
+def evaluate(
+    tasks: Annotated[
+        list[str] | None,
+        typer.Argument(help="Task files or bundled task names; default: every bundled task.",
+                       show_default=False),
+    ] = None,
+    trials: Annotated[int, typer.Option(min=1, help="Simulated sessions per task and strategy.")] = 1,
+    seed: Annotated[int, typer.Option(help="Seed of every random choice; same seed, same runs.")] = 0,
+    scene: Annotated[
+        str | None,
+        typer.Option(help="A scene named in the task file, or 'random' (a new scene per trial). "
+                     "Default: the task's first scene."),
+    ] = None,
+    strategy: Annotated[
+        str, typer.Option(help="Query strategies, comma-separated: paper, per-action, label-only, "
+                          "feature-only, random, passive.")
+    ] = "paper",
+    noise: Annotated[
+        str, typer.Option(help="Probabilities that the teacher flips a yes/no answer, comma-separated.")
+    ] = "0",
+    recovery: Annotated[
+        str, typer.Option(help="What the learner does on a contradiction: rebuild, verify or none "
+                          "(comma-separated to compare; see docs/evaluate.md).")
+    ] = "rebuild",
+    demos: Annotated[int, typer.Option(min=0, help="Demonstrations before active learning starts.")] = 1,
+    workers: Annotated[int, typer.Option(min=1, help="Worker processes.")] = 1,
+    dask: Annotated[
+        str | None, typer.Option(help="Run the trials on the Dask cluster at this address "
+                                 "(needs the extra altl\\[dask]).")
+    ] = None,
+    json_file: Annotated[
+        str | None, typer.Option("--json", metavar="FILE", help="Write every run as JSON to FILE "
+                                 "('-' for stdout).")
+    ] = None,
+    record: Annotated[
+        Path | None, typer.Option(metavar="DIR", help="Record every run as an MCAP session in DIR.")
+    ] = None,
+    plot: Annotated[
+        Path | None, typer.Option(metavar="FILE", help="Plot |V| against answers (and correctness "
+                                  "against noise) as PNG, SVG or PDF by the file name, with the data "
+                                  "beside it as CSV; needs the extra altl\\[plot].")
+    ] = None,
+    sets: SetOption = None,
+) -> None:
+    """Run simulated sessions with the oracle teacher and report them (Table II for one trial, a
+    summary for many).
+    """
+    try:
+        _evaluate(tasks, trials, seed, scene, strategy, noise, recovery, demos, workers, dask,
+                  json_file, record, plot, sets)
+    except AltlError as e:
+        fail(e)
+
+
+def _check_extras(plot: Path | None, dask: str | None) -> None:
+    """A missing optional extra is found before the first trial, not after the last."""
+    if plot is not None:
+        from altl.evaluation.plots import load_pyplot
+
+        load_pyplot()
+    if dask is not None:
+        try:
+            import dask.distributed  # noqa: F401
+        except ImportError:
+            raise AltlError("--dask needs dask.distributed: python -m pip install 'altl[dask]'") from None
+
+
+def _evaluate(tasks: list[str] | None, trials: int, seed: int, scene: str | None, strategy: str,
+              noise: str, recovery: str, demos: int, workers: int, dask: str | None,
+              json_file: str | None, record: Path | None, plot: Path | None,
+              sets: list[str] | None) -> None:
+    from altl.cli.render import summary_table, table_two
+    from altl.evaluation.runner import make_specs, report
+    from altl.files.taskfile import bundled_task_paths, load_task, resolve_task
+    from altl.learning.strategies import get_strategy
+    from altl.sessions.runs import RECOVERY_RULES
+    from altl.world.scenes import check_scene
+
+    paths = [resolve_task(t) for t in tasks] if tasks else bundled_task_paths()
+    for p in paths:
+        if scene is not None:
+            check_scene(load_task(p), scene)
+    strategies = split_list(strategy, "--strategy")
+    for s in strategies:
+        get_strategy(s)
+    recoveries = split_list(recovery, "--recovery")
+    for r in recoveries:
+        if r not in RECOVERY_RULES:
+            raise InputError(f"unknown recovery {r!r} (known: {', '.join(RECOVERY_RULES)})", field="--recovery")
+    noises = parse_noise(noise)
+    overrides = parse_sets(sets)
+    if json_file not in (None, "-"):
+        writable_file(Path(json_file), "--json")
+    if plot is not None:
+        writable_file(plot, "--plot")
+    if record is not None:
+        writable_folder(record, "--record")
+    _check_extras(plot, dask)
+    specs = make_specs(
+        [str(p) for p in paths], strategies, noises, trials=trials, seed=seed, scene=scene,
+        demos=demos, overrides=overrides, recoveries=recoveries,
+        record_dir=str(record) if record else None,
+    )
+    runs = _run(specs, workers, dask)
+    doc = report(runs)
+    messages = err()
+    if json_file == "-":
+        sys.stdout.write(json.dumps(doc, indent=1) + "\n")
+    else:
+        console = out()
+        if trials == 1:
+            for run in runs:
+                console.print(table_two(run, width=console.width))
+        else:
+            console.print(summary_table(doc["summary"], width=console.width))
+        if json_file:
+            Path(json_file).write_text(json.dumps(doc, indent=1) + "\n")
+            messages.print(f"wrote {len(runs)} runs to {json_file}", highlight=False, markup=False)
+    if plot is not None:
+        from altl.evaluation.plots import plot_runs
+
+        data = plot_runs(runs, plot)
+        messages.print(f"wrote {plot} and the data behind it, {data}", highlight=False, markup=False)
+    if not all(r["converged"] for r in runs) and all(p == 0 for p in noises):
+        failed = sum(not r["converged"] for r in runs)
+        messages.print(f"[yellow]{failed} of {len(runs)} runs did not converge[/]")
+
+
+def _run(specs: list[Any], workers: int, dask: str | None) -> list[dict[str, Any]]:
+    from rich.progress import BarColumn, MofNCompleteColumn, TextColumn, TimeRemainingColumn
+    from rich.progress import Progress as Bar
+
+    from altl.evaluation.runner import Progress, run_trials
+
+    with Bar(TextColumn("evaluating"), BarColumn(), MofNCompleteColumn(), TimeRemainingColumn(),
+             console=err(), transient=True, disable=len(specs) < 2) as bar:
+        job = bar.add_task("runs", total=len(specs))
+        return run_trials(specs, workers=workers, dask_address=dask,
+                          progress=Progress(lambda run: bar.advance(job)))

@@ -1,0 +1,86 @@
+"""``altl replay`` and ``altl recover``: look at a recorded session again, mend a cut-off one."""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+from typing import Annotated, Any
+
+import typer
+
+from altl.cli.output import err, fail, out, say
+from altl.errors import AltlError
+
+
+def replay(
+    session_file: Annotated[Path, typer.Argument(metavar="SESSION.mcap", help="A recorded session file.")],
+    json_out: Annotated[bool, typer.Option("--json", metavar="",
+                                           help="Write the session as an evaluate run (JSON) to stdout.")]
+    = False,
+    step: Annotated[bool, typer.Option("--step", metavar="", help="Walk through the session one row at a time.")]
+    = False,
+) -> None:
+    """Replay a recorded session: rebuild the learner, feed it the recorded demonstrations and answers,
+    print its Table II, and check that every query and update is the recorded one (exit 1 if not).
+    """
+    try:
+        _replay(session_file, json_out, step)
+    except AltlError as e:
+        fail(e)
+
+
+def _replay(path: Path, json_out: bool, step: bool) -> None:
+    from altl.cli.render import table_two
+    from altl.evaluation.runner import run_json
+    from altl.sessions.replay import check
+    from altl.sessions.replay import replay as run_replay
+
+    report = run_replay(path)
+    run = run_json(report.result)
+    run["session_file"] = str(path)
+    messages = err()
+    if json_out:
+        run["replay"] = {"matches": report.ok, "compared": report.compared, "divergence": report.divergence,
+                         "complete": report.record.complete, "end_note": report.record.end_note}
+        sys.stdout.write(json.dumps(run, indent=1) + "\n")
+    elif step and sys.stdin is not None and sys.stdin.isatty():
+        _walk(run)
+    else:  # --step without a terminal to step in: the whole table at once
+        console = out()
+        console.print(table_two(run, title=f"{path} — {run['task']}, scene {run['scene']}, seed {run['seed']}",
+                                width=console.width))
+    for note in report.notes:
+        say(messages, "yellow", f"note: {note}")
+    check(report)
+    say(messages, "green", f"replay matches the record ({report.compared} messages compared)")
+
+
+def _walk(run: dict[str, Any]) -> None:
+    from altl.cli.render import table_two
+
+    console = out()
+    n = len(run["trace"])
+    for k in range(1, n + 1):
+        part = dict(run, trace=run["trace"][:k])
+        console.clear()
+        console.print(table_two(part, width=console.width))
+        if k < n and console.input("[dim]Enter for the next row, q to stop[/] ").strip().lower() == "q":
+            return
+
+
+def recover(
+    broken: Annotated[Path, typer.Argument(metavar="BROKEN.mcap", help="A session file cut off by a crash.")],
+    fixed: Annotated[Path, typer.Argument(metavar="FIXED.mcap", help="Where to write the repaired file (new).")],
+) -> None:
+    """Rewrite every complete record of a truncated session file into a valid MCAP file."""
+    from altl.files.recording import read_session
+    from altl.files.recording import recover as do_recover
+
+    try:
+        note = read_session(broken).end_note
+        n = do_recover(broken, fixed)
+    except AltlError as e:
+        fail(e)
+    say(err(), "", f"{broken}: {note}")
+    say(out(), "", f"wrote {n} messages to {fixed}")

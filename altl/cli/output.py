@@ -1,0 +1,41 @@
+"""Where the command line writes: results on stdout, messages on stderr, errors as one line.
+
+Every string that comes from a user (a label, a path, a recorded value) is printed as text, never
+read as rich markup: ``[/]`` in a task label must neither crash nor vanish.
+"""
+
+from __future__ import annotations
+
+from typing import NoReturn
+
+import typer
+from rich.console import Console
+from rich.markup import escape
+
+from altl.errors import AltlError
+
+
+def out() -> Console:
+    """The console for results (stdout); made when needed, so that test runners capture it."""
+    return Console()
+
+
+def err() -> Console:
+    """The console for progress and messages (stderr)."""
+    return Console(stderr=True)
+
+
+def say(console: Console, style: str, text: str) -> None:
+    """Print ``text`` (taken literally) in ``style`` (rich markup, ours)."""
+    console.print(f"[{style}]{escape(text)}[/]" if style else escape(text), highlight=False, soft_wrap=True)
+
+
+def error_line(error: AltlError | str) -> str:
+    """The one line an error is printed as (markup already escaped)."""
+    return f"[bold red]altl: error:[/] {escape(str(error))}"
+
+
+def fail(error: AltlError) -> NoReturn:
+    """Print one clear line for ``error`` on stderr and exit with its code."""
+    err().print(error_line(error), highlight=False, soft_wrap=True)
+    raise typer.Exit(code=error.exit_code)

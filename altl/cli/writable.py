@@ -1,0 +1,47 @@
+"""Output paths checked before any work starts: a result is never computed only to be lost.
+
+Missing folders are created (as ``teach --out`` does); a target that cannot be written is an
+``InputError`` naming the option, found by really creating a file there (permission bits alone say
+nothing for root or a read-only mount).
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from pathlib import Path
+
+from altl.errors import InputError
+
+
+def _probe(folder: Path, what: str) -> None:
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        fd, name = tempfile.mkstemp(dir=folder, prefix=".altl-probe-")
+        os.close(fd)
+        os.unlink(name)
+    except FileExistsError:
+        raise InputError(f"cannot write into {str(folder)!r}: it is a file, not a folder", field=what) from None
+    except OSError as e:
+        reason = e.strerror or type(e).__name__
+        raise InputError(f"cannot write into {str(folder)!r}: {reason}", field=what) from None
+
+
+def writable_file(path: Path, what: str) -> Path:
+    """``path`` as a file that can be written (its folder created); ``what`` names the option."""
+    path = Path(path)
+    if path.is_dir():
+        raise InputError(f"{str(path)!r} is a folder; give a file name", field=what)
+    _probe(path.parent if str(path.parent) else Path("."), what)
+    if path.exists() and not os.access(path, os.W_OK):
+        raise InputError(f"cannot write {str(path)!r}: permission denied", field=what)
+    return path
+
+
+def writable_folder(path: Path, what: str) -> Path:
+    """``path`` as a folder that files can be written into (created when missing)."""
+    path = Path(path)
+    if path.exists() and not path.is_dir():
+        raise InputError(f"{str(path)!r} is a file; give a folder", field=what)
+    _probe(path, what)
+    return path

@@ -1,0 +1,125 @@
+"""What a new user hits first: output paths, closed stdin, missing extras, bugs, help texts.
+
+Run through a real ``python -m altl`` process where the fault is in the process (closed stdin,
+unwritable paths, a missing package).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from typer.testing import CliRunner
+
+from altl.cli import app
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def altl(*args: str, stdin: int | None = None, env: dict[str, str] | None = None,
+         cwd: Path | None = None) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([sys.executable, "-m", "altl", *args], capture_output=True, text=True, timeout=120,
+                          stdin=stdin, env={**os.environ, "COLUMNS": "100", **(env or {})}, cwd=cwd or ROOT)
+
+
+def one_error_line(result: subprocess.CompletedProcess[str]) -> str:
+    lines = [line for line in result.stderr.splitlines() if line.strip()]
+    assert len(lines) == 1, result.stderr
+    assert lines[0].startswith("altl: error:") and "Traceback" not in result.stderr
+    return lines[0]
+
+
+def test_json_into_a_missing_folder_creates_it(tmp_path):
+    target = tmp_path / "new" / "deeper" / "runs.json"
+    result = altl("evaluate", "coffee", "--json", str(target))
+    assert result.returncode == 0, result.stderr
+    assert len(json.loads(target.read_text())["runs"]) == 1
+
+
+@pytest.mark.parametrize("option", ["--json", "--plot"])
+def test_an_unwritable_output_is_one_line_before_any_trial(tmp_path, option):
+    blocker = tmp_path / "a-file"
+    blocker.write_text("not a folder")
+    result = altl("evaluate", "--scene", "random", "--trials", "500", option, str(blocker / "x.out"))
+    assert result.returncode == 2
+    line = one_error_line(result)
+    assert option in line and "a-file" in line
+    assert "evaluating" not in result.stderr  # refused before the first trial
+
+
+def test_record_into_a_file_is_one_line(tmp_path):
+    blocker = tmp_path / "a-file"
+    blocker.write_text("")
+    result = altl("evaluate", "coffee", "--record", str(blocker))
+    assert result.returncode == 2
+    assert "--record" in one_error_line(result)
+
+
+def test_teach_with_stdin_closed_saves_and_stops(tmp_path):
+    out = tmp_path / "closed.mcap"
+    result = subprocess.run(f"'{sys.executable}' -m altl teach coffee --out '{out}' <&-", shell=True,
+                            capture_output=True, text=True, timeout=120, cwd=ROOT)
+    assert result.returncode == 0, result.stderr
+    assert "Traceback" not in result.stderr and out.exists()
+    assert "end of input" in result.stdout
+
+
+def test_replay_step_with_stdin_closed_prints_the_table():
+    session = ROOT / "sessions" / "paper-coffee.mcap"
+    result = subprocess.run(f"'{sys.executable}' -m altl replay '{session}' --step <&-", shell=True,
+                            capture_output=True, text=True, timeout=120, cwd=ROOT)
+    assert result.returncode == 0, result.stderr
+    assert "replay matches the record" in result.stderr and "AL 1" in result.stdout
+
+
+def test_a_missing_plot_extra_is_named_whole_before_any_trial(tmp_path):
+    fake = tmp_path / "no-matplotlib" / "matplotlib"
+    fake.mkdir(parents=True)
+    (fake / "__init__.py").write_text("raise ImportError('matplotlib is not installed')\n")
+    env = {"PYTHONPATH": f"{fake.parent}{os.pathsep}{os.environ.get('PYTHONPATH', '')}"}
+    result = altl("evaluate", "--scene", "random", "--trials", "500", "--plot", str(tmp_path / "p.png"), env=env)
+    assert result.returncode == 1
+    assert "pip install 'altl[plot]'" in one_error_line(result)
+    assert "evaluating" not in result.stderr
+
+
+def test_a_bug_is_one_line_naming_debug_and_the_traceback_with_debug():
+    code = ("import altl.cli.commands.files as f\n"
+            "def broken(name):\n    raise KeyError('boom')\n"
+            "f._path = broken\n"
+            "from altl.cli.app import main\nmain()\n")
+    plain = subprocess.run([sys.executable, "-c", code, "validate", "sandwich"], capture_output=True,
+                           text=True, timeout=60, cwd=ROOT)
+    assert plain.returncode == 1
+    line = one_error_line(plain)
+    assert "internal error (KeyError" in line and "--debug" in line
+    debug = subprocess.run([sys.executable, "-c", code, "--debug", "validate", "sandwich"], capture_output=True,
+                           text=True, timeout=60, cwd=ROOT)
+    assert debug.returncode == 1 and "Traceback" in debug.stderr and "KeyError: 'boom'" in debug.stderr
+
+
+def test_validate_accepts_bundled_task_names():
+    result = CliRunner().invoke(app, ["validate", "sandwich", "coffee"])
+    assert result.exit_code == 0, result.output
+    assert "make-sandwich" in result.stdout and "serve-coffee" in result.stdout
+
+
+def test_markup_in_a_user_path_is_printed_as_text(tmp_path):
+    result = altl("validate", str(tmp_path / "odd[/]name[bold].yaml"))
+    assert result.returncode == 2
+    assert "odd[/]name[bold].yaml" in one_error_line(result)
+
+
+def test_help_names_every_recovery_rule_the_extras_and_no_bool_metavar():
+    runner = CliRunner()
+    evaluate = runner.invoke(app, ["evaluate", "--help"], env={"COLUMNS": "200"}).stdout
+    assert "rebuild, verify or none" in evaluate
+    assert "altl[dask]" in evaluate and "altl[plot]" in evaluate
+    for command in ("evaluate", "replay", "teach", "validate"):
+        assert "<bool>" not in runner.invoke(app, [command, "--help"], env={"COLUMNS": "200"}).stdout
+    root = runner.invoke(app, ["--help"], env={"COLUMNS": "200"}).stdout
+    assert "--install-completion" in root and "<bool>" not in root
