@@ -159,7 +159,8 @@ def evaluate(
 def _evaluate(tasks, trials, seed, scene, strategy, noise, recovery, demos, workers, dask, json_file,
               record, plot, sets) -> None:
     from altl.cli.render import summary_table, table_two
-    from altl.evaluation.runner import Progress, make_specs, report, run_trials
+    from altl.evaluation.runner import Progress, make_specs, run_trials
+    from altl.evaluation.summary import report
     from altl.files.taskfile import bundled_task_paths, load_task, resolve_task
     from altl.learning.strategies import get_strategy
     from altl.sessions.runs import RECOVERY_RULES
@@ -292,6 +293,7 @@ def _teach(task_name, scene, demos, seed, out, sets) -> None:
     from altl.files.taskfile import load_task, resolve_task
     from altl.sessions.loop import Session
     from altl.sessions.runs import SessionConfig
+    from altl.sessions.wire import EventRecorder
     from altl.world.scenes import default_scene, scene_objects
     from altl.world.table import Table
 
@@ -311,7 +313,7 @@ def _teach(task_name, scene, demos, seed, out, sets) -> None:
     console.print(f"[dim]recording to {path}[/]", highlight=False)
     try:
         with recorded_session(path) as emit:
-            session = Session(config, teacher, rngs, emit)
+            session = Session(config, teacher, rngs, EventRecorder(emit))
             teacher.table_source = lambda: session.table
             result = session.run()
     except KeyboardInterrupt:
@@ -345,8 +347,8 @@ def replay(
 
 def _replay(path: Path, json_out: bool, step: bool) -> None:
     from altl.cli.render import table_two
-    from altl.evaluation.runner import run_json
     from altl.sessions.replay import check, replay
+    from altl.sessions.runjson import run_json
 
     report = replay(path)
     run = run_json(report.result)
@@ -388,8 +390,8 @@ def recover(
     fixed: Annotated[Path, typer.Argument(metavar="FIXED.mcap", help="Where to write the repaired file (new).")],
 ) -> None:
     """Rewrite every complete record of a truncated session file into a valid MCAP file."""
-    from altl.files.recording import read_session
-    from altl.files.recording import recover as do_recover
+    from altl.files.sessionfile import read_session
+    from altl.files.sessionfile import recover as do_recover
 
     try:
         note = read_session(broken).end_note

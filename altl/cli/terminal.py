@@ -1,4 +1,4 @@
-"""The terminal teacher: a person at ``altl teach`` answering with rich prompts (design §4).
+"""The terminal teacher: a person at ``altl teach`` answering with rich prompts.
 
 Answers are ``y``/``n``; ``?`` explains the question, ``u`` takes the last answer back, ``q`` ends
 the session (it is saved). A demonstration is one line per action: a scene id (``3``) or a
@@ -16,12 +16,20 @@ from rich.console import Console
 from altl.cli.render import draw_table
 from altl.core.domain import SceneObject, Task
 from altl.errors import InputError
-from altl.teachers import Question, SessionEnded, UndoRequested
+from altl.teachers import Answer, Demonstration, No, Question, Quit, TableSnapshot, Undo, Yes
 
 if TYPE_CHECKING:
     from altl.world.table import Placement, Table
 
 HELP = "y = yes, n = no, ? = explain, u = undo the last answer, q = quit (the session is saved)"
+
+
+class _Ended(Exception):  # noqa: N818 - a signal inside this module, turned into ``Quit`` at its edge
+    """The person quit (``q``) or the input ended."""
+
+    def __init__(self, reason: str) -> None:
+        super().__init__(reason)
+        self.reason = reason
 
 
 class TerminalTeacher:
@@ -47,7 +55,7 @@ class TerminalTeacher:
             line = self._read()
         except EOFError:
             self.console.print()
-            raise SessionEnded("end of input") from None
+            raise _Ended("end of input") from None
         except KeyboardInterrupt:
             self.console.print()
             raise
@@ -55,17 +63,23 @@ class TerminalTeacher:
             self.console.print(line, markup=False, highlight=False)
         return line.strip()
 
-    def _yes_no(self, prompt: str, explain: str, allow_undo: bool = True) -> bool:
+    def _yes_no(self, prompt: str, explain: str, allow_undo: bool = True) -> Answer:
+        try:
+            return self._read_yes_no(prompt, explain, allow_undo)
+        except _Ended as e:
+            return Quit(e.reason)
+
+    def _read_yes_no(self, prompt: str, explain: str, allow_undo: bool) -> Answer:
         while True:
             word = self._ask(f"{prompt} [dim]\\[y/n/?/u/q][/] ").lower()
             if word in ("y", "yes"):
-                return True
+                return Yes()
             if word in ("n", "no"):
-                return False
+                return No()
             if word in ("q", "quit"):
-                raise SessionEnded("quit")
+                return Quit("quit")
             if word in ("u", "undo") and allow_undo:
-                raise UndoRequested("undo")
+                return Undo()
             if word in ("?", "h", "help"):
                 self.console.print(explain or "No more to say about this one.", style="cyan", highlight=False)
                 self.console.print(HELP, style="dim")
@@ -76,28 +90,35 @@ class TerminalTeacher:
     def show(self, table: Table, highlight: int | None = None) -> None:
         self.console.print(draw_table(self.task.domain, table.tiles(), table.parked, highlight=highlight))
 
-    def answer(self, question: Question) -> bool:
+    def answer(self, question: Question) -> Answer:
         table = self.table_source() if self.table_source else self.table
         if table is not None:
-            placed = question.kind == "location" and question.placement is not None
+            placed = question.kind == "location"
             self.show(table, highlight=len(table.tiles()) - 1 if placed else None)
         return self._yes_no(f"[bold]{question.text}[/]", question.explain)
 
-    def confirm_contradiction(self, message: str) -> bool:
+    def confirm_contradiction(self, message: str) -> Answer:
         self.console.print(f"[bold yellow]That contradicts your earlier answers:[/] {message}", highlight=False)
         explain = ("y keeps this answer: the robot rebuilds what it knows of this action from the "
                    "demonstrations and drops the older answers that conflict. n takes it back.")
         return self._yes_no("Keep this answer?", explain, allow_undo=False)
 
-    def demonstrate(self, table: Table, index: int) -> tuple[Table, list[Placement]]:
+    def demonstrate(self, table: Table, index: int) -> Demonstration | Quit:
         self.table = table
+        try:
+            return self._demonstrate(table, index)
+        except _Ended as e:
+            return Quit(e.reason)
+
+    def _demonstrate(self, table: Table, index: int) -> Demonstration:
         defaults = self.task.demonstrations[index] if index < len(self.task.demonstrations) else None
         self.console.print(
             f"[bold]Please show me the whole task[/] (demonstration {index + 1}): one object per action, "
             "bottom first — a scene id or a description, optionally '@ X' for the x offset in cm.",
             highlight=False,
         )
-        placements = []
+        placements: list[Placement] = []
+        snapshots: list[TableSnapshot] = []
         for i, action in enumerate(self.task.actions):
             default = None
             if defaults is not None:
@@ -107,15 +128,16 @@ class TerminalTeacher:
                     default += f" @ {step.at[0]:g}"
             obj, x = self._read_step(i, action.label, default)
             placements.append(table.place(obj, (x, self.task.domain.surface_cm)))
+            snapshots.append(TableSnapshot.of(table))
             self.show(table, highlight=len(table.tiles()) - 1)
-        return table, placements
+        return Demonstration(table, tuple(placements), tuple(snapshots))
 
     def _read_step(self, i: int, label: str, default: str | None) -> tuple[SceneObject, float]:
         hint = f" [dim]\\[{default}][/]" if default else ""
         while True:
             line = self._ask(f"  {i + 1}/{len(self.task.actions)} {label}{hint}: ")
             if line.lower() in ("q", "quit"):
-                raise SessionEnded("quit")
+                raise _Ended("quit")
             if not line and default:
                 line = default
             try:

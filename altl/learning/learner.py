@@ -13,7 +13,7 @@ import numpy as np
 
 from altl.core.domain import Criteria, Domain, SceneObject, Task
 from altl.core.options import Options
-from altl.errors import AltlError, ContradictionError
+from altl.errors import ContradictionError
 from altl.learning.location import LocationModel
 from altl.learning.queries import Candidate, feature_gain, label_gain
 from altl.learning.version_space import VersionSpace
@@ -64,7 +64,7 @@ class Learner:
     """The task model being learned: one version space and one location model per action.
 
     ``evidence`` keeps, per action, everything its version space was built from, so that a
-    contradiction can be recovered from by rebuilding (see ``recover``).
+    contradiction can be recovered from by rebuilding (see ``altl.learning.recovery``).
     """
 
     domain: Domain
@@ -181,31 +181,6 @@ class Learner:
         return self._replaced(action, space, evidence), Update(
             action, evidence.cause, before.size, space.size
         )
-
-    def recover(self, action: int, evidence: Evidence) -> tuple[Learner, Update, list[Evidence]]:
-        """The stated recovery rule for a contradiction (design §7), returning what it dropped.
-
-        Rebuild V_i from the action's demonstrations, then re-apply every other piece of evidence
-        in the order it came, the new one last, skipping each that would empty the space. The
-        demonstrations are trusted most; among answers, the older ones that conflict give way.
-        """
-        before = self.spaces[action].size
-        history = (*self.evidence[action], evidence)
-        ordered = [e for e in history if e.cause == "demonstration"] + [
-            e for e in history if e.cause != "demonstration"
-        ]
-        space = VersionSpace(self.spaces[action].cardinalities, self.options.allow_empty)
-        dropped = []
-        for e in ordered:
-            try:
-                space = e.apply(space)
-            except (ContradictionError, AltlError):
-                dropped.append(e)
-        kept = tuple(e for e in history if not any(e is d for d in dropped))
-        spaces = self.spaces[:action] + (space,) + self.spaces[action + 1 :]
-        ev = self.evidence[:action] + (kept,) + self.evidence[action + 1 :]
-        learner = replace(self, spaces=spaces, evidence=ev)
-        return learner, Update(action, evidence.cause, before, space.size), dropped
 
     def _replaced(self, action: int, space: VersionSpace, evidence: Evidence) -> Learner:
         spaces = self.spaces[:action] + (space,) + self.spaces[action + 1 :]

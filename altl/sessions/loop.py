@@ -1,60 +1,101 @@
 """The loop of one session: demonstrations, then iterations of query → execute → update, to the stop.
 
-The session owns the clock-free logic only; it reports every event to an ``emit(topic, message)``
-callback (the recorder, a collector, or nothing) and returns a ``SessionResult``.
+The loop decides and reports: every step is an event (``altl.sessions.events``) sent to the
+listeners (the recorder, a collector, or nobody) and folded into the session's ``Trace``, which
+becomes the ``SessionResult``. Everything an undo takes back is one frozen ``LoopState``.
 """
 
 from __future__ import annotations
 
 import time
 from collections.abc import Callable
+from dataclasses import dataclass, replace
 from typing import Any
 
-from altl.core.domain import SceneObject, Task
+from altl.core.domain import SceneObject
 from altl.core.rngs import Rngs
-from altl.core.version import __version__
 from altl.errors import AltlError, ContradictionError
-from altl.files.foxglove import table_message
-from altl.files.messages import (
-    AnswerMsg,
-    DemonstrationMsg,
-    DemoStepMsg,
-    IterationMsg,
-    LocationStateMsg,
-    ObjectMsg,
-    QueryMsg,
-    SessionMsg,
-    UpdateMsg,
-)
 from altl.learning.learner import Evidence, Learner, Update
+from altl.learning.recovery import get_policy
 from altl.learning.strategies import Choice, get_strategy
-from altl.sessions.runs import SessionConfig, SessionResult, TraceEntry
-from altl.teachers import Question, SessionEnded, Teacher, UndoRequested
+from altl.sessions.events import (
+    AnswerGiven,
+    ContradictionFound,
+    CriteriaAsked,
+    DemonstrationAsked,
+    DemonstrationGiven,
+    DemonstrationStarted,
+    Event,
+    ExecutionStarted,
+    IterationStarted,
+    LocationAsked,
+    ModelUpdated,
+    ObjectPlaced,
+    SessionStarted,
+    SessionStopped,
+    Undone,
+)
+from altl.sessions.runs import SessionConfig, SessionResult
+from altl.sessions.trace import Trace
+from altl.teachers import (
+    FeatureQuestion,
+    LabelQuestion,
+    LocationQuestion,
+    Question,
+    Quit,
+    TableSnapshot,
+    Teacher,
+    Undo,
+    Yes,
+)
 from altl.teachers.wording import explain_criteria, explain_location, question_text
 
-Emit = Callable[[str, Any], None]
-
-MAX_VERIFY_DEMOS = 3  # verification demonstrations a ``verify`` session may ask for
+Listener = Callable[[Event], None]
 
 
-def _ignore(topic: str, message: Any) -> None:
-    return None
+@dataclass(frozen=True)
+class LoopState:
+    """Everything the loop knows that an undo takes back.
+
+    Attributes:
+        learner: the task model learned so far.
+        trace: Table II and the counters, folded from the events.
+        iteration: the current iteration (0 during the first demonstrations).
+        demos_given: demonstrations the teacher has given.
+        demo_queries: demonstrations the learner has asked for.
+        checks: checking demonstrations asked for by the recovery policy.
+        contradictions_at_demo: contradictions found before the latest demonstration query.
+        answers: answers (and contradiction confirmations) given in the current iteration.
+        rng: the learner generator's state when this state was saved for an undo.
+    """
+
+    learner: Learner
+    trace: Trace = Trace()
+    iteration: int = 0
+    demos_given: int = 0
+    demo_queries: int = 0
+    checks: int = 0
+    contradictions_at_demo: int = 0
+    answers: int = 0
+    rng: dict[str, Any] | None = None
 
 
-def object_msg(task: Task, obj: SceneObject) -> ObjectMsg:
-    return ObjectMsg(obj.id, task.domain.object_values(obj), task.domain.describe(obj))
+@dataclass(frozen=True)
+class _Stop:
+    """The learner has nothing worth asking: the session stops."""
+
+
+Flow = Undo | Quit | _Stop | None  # what ends an iteration early (None: it went to its end)
 
 
 class Session:
-    """Runs one session of ``config`` with ``teacher``; see ``run``."""
+    """Runs one session of ``config`` with ``teacher``; see ``run``.
 
-    def __init__(
-        self,
-        config: SessionConfig,
-        teacher: Teacher,
-        rngs: Rngs,
-        emit: Emit | None = None,
-    ) -> None:
+    Args:
+        listen: called with every event as it happens (e.g. ``EventRecorder``); none by default.
+    """
+
+    def __init__(self, config: SessionConfig, teacher: Teacher, rngs: Rngs, listen: Listener | None = None) -> None:
         from altl.world.table import Table  # physics only where a session runs
 
         self.config = config
@@ -62,170 +103,126 @@ class Session:
         self.options = config.options
         self.teacher = teacher
         self.rng = rngs.learner
-        self.emit: Emit = emit or _ignore
-        self.recording = emit is not None  # table snapshots are built only when someone listens
+        self.listeners: list[Listener] = [listen] if listen is not None else []
         self.strategy = get_strategy(config.strategy)
+        self.policy = get_policy(config.recovery)
         self.table = Table(self.task.domain, config.scene)
         self.scene = list(config.scene)
         self.by_id = {o.id: o for o in self.scene}
-        self.learner = Learner.start(self.task, self.options)
-        self.trace: list[TraceEntry] = []
-        self.version_space: list[int] = []
-        self.queries = {"demo": 0, "label": 0, "feature": 0, "location": 0}
-        self.executions = 0
-        self.demos_given = 0
-        self.demo_queries = 0
-        self.iteration = 0
-        self.contradictions: list[str] = []
+        self.state = LoopState(Learner.start(self.task, self.options))
+        self._saved: list[LoopState] = []  # the state at the end of each iteration before this one
         self.physics_s = 0.0
-        self._snapshots: list[dict[str, Any]] = []
-        self._answers_this_iteration = 0
-        self.bound_bits: float | None = None
-        self.verify_demos = 0
-        self._contradictions_at_demo = 0
+
+    @property
+    def learner(self) -> Learner:
+        return self.state.learner
+
+    @property
+    def iteration(self) -> int:
+        return self.state.iteration
+
+    def _set(self, **changes: Any) -> None:
+        self.state = replace(self.state, **changes)
+
+    def _emit(self, event: Event) -> None:
+        self._set(trace=self.state.trace.fold(event))
+        for listen in self.listeners:
+            listen(event)
 
     # -- the loop --------------------------------------------------------------------------------
     def run(self) -> SessionResult:
         """Demonstrations, then iterations until no query is worth asking (or the teacher stops)."""
         t0 = time.perf_counter()
-        self.emit("/altl/session", self._session_msg())
-        stopped_by = "converged"
-        try:
-            for _ in range(self.config.demos):
-                self._initial_demonstration()
-            while True:
-                if self.iteration >= self.options.max_iterations:
-                    stopped_by = "max-iterations"
-                    break
-                try:
-                    if not self._iterate():
-                        stopped_by = "converged" if self.learner.converged else "no-query"
-                        break
-                except UndoRequested:
-                    self._undo()
-        except SessionEnded as e:
-            stopped_by = f"teacher: {e}" if str(e) else "teacher"
-        return SessionResult(
-            config=self.config,
-            learner=self.learner,
-            trace=self.trace,
-            version_space=self.version_space,
-            queries={**self.queries, "total": sum(self.queries.values())},
-            executions=self.executions,
-            bound_bits=self.bound_bits if self.bound_bits is not None else float("nan"),
-            stopped_by=stopped_by,
-            contradictions=self.contradictions,
-            seconds=time.perf_counter() - t0,
-            physics_seconds=self.physics_s,
-        )
+        self._emit(SessionStarted(self.config, self.teacher.kind))
+        stopped_by = self._run()
+        self._emit(SessionStopped(self.state.iteration, stopped_by))
+        return self.state.trace.result(self.config, self.learner, stopped_by, time.perf_counter() - t0,
+                                       self.physics_s)
 
-    def _iterate(self) -> bool:
-        """One iteration; ``False`` when the learner stops."""
-        self.iteration += 1
-        self._snapshot()
-        pairing = self.learner.pairing(self.scene)
-        V = self.learner.total_size
-        self.version_space.append(V)
-        wants_demo = self.learner.needs_demonstration or (
-            pairing.confidence < self.options.confidence_threshold
-            and self.demo_queries < self.options.max_demo_queries
+    def _run(self) -> str:
+        for _ in range(self.config.demos):
+            flow = self._initial_demonstration()
+            if isinstance(flow, Quit):
+                return f"teacher: {flow.reason}" if flow.reason else "teacher"
+        while self.state.iteration < self.options.max_iterations:
+            flow = self._iterate()
+            if isinstance(flow, Quit):
+                return f"teacher: {flow.reason}" if flow.reason else "teacher"
+            if isinstance(flow, Undo):
+                self._undo()
+            elif isinstance(flow, _Stop):
+                return "converged" if self.learner.converged else "no-query"
+        return "max-iterations"
+
+    def _iterate(self) -> Flow:
+        """One iteration, to its end or to what ended it."""
+        self._saved.append(replace(self.state, rng=self.rng.bit_generator.state))
+        self._set(iteration=self.state.iteration + 1, answers=0)
+        s, learner = self.state, self.state.learner
+        pairing = learner.pairing(self.scene)
+        V = learner.total_size
+        wants_demo = (
+            learner.needs_demonstration
+            or (pairing.confidence < self.options.confidence_threshold
+                and s.demo_queries < self.options.max_demo_queries)
+            or self.strategy.wants_demonstration(learner.converged, s.demo_queries, self.options)
         )
-        passive = not self.strategy.asks
-        if (passive and not wants_demo and not self.learner.converged
-                and self.demo_queries < self.options.passive_max_demos):
-            wants_demo = True
         choices: list[Choice] = []
-        if not wants_demo and self.strategy.asks:
-            choices = self.strategy.choose(self.learner.candidates(self.scene), self.rng)
+        if not wants_demo:
+            choices = self.strategy.choose(learner.candidates(self.scene), self.rng)
         stopped = not wants_demo and not choices
-        if stopped and self._wants_verification():
+        found = len(s.trace.contradictions) > s.contradictions_at_demo  # since the last demonstration query
+        if stopped and self.policy.wants_check(s.checks, found):
             wants_demo, stopped = True, False
-            self.verify_demos += 1
-        self.emit(
-            "/altl/iteration",
-            IterationMsg(self.iteration, V, list(pairing.object_ids), pairing.confidence, stopped),
-        )
+            self._set(checks=s.checks + 1)
+        self._emit(IterationStarted(s.iteration, V, pairing, wants_demo, stopped, learner.bound_bits()))
         if wants_demo:
-            self._contradictions_at_demo = len(self.contradictions)
-            self.demo_queries += 1
-            self.queries["demo"] += 1
-            self.emit(
-                "/altl/query",
-                QueryMsg(self.iteration, "demo", None, None, confidence=pairing.confidence,
-                         text="Please show me the whole task."),
-            )
-            self.trace.append(
-                TraceEntry(self.iteration, V, None, None, _query_dict("demo"), True, None, None,
-                           pairing.confidence)
-            )
-            self._demonstrate(requested=True)
-            return True
-        if self.bound_bits is None:
-            # Σ log2 |V_i| when the first criteria question is about to be asked (after any
-            # demonstration queries): what the answers still have to tell.
-            self.bound_bits = self.learner.bound_bits()
+            self._set(contradictions_at_demo=len(s.trace.contradictions), demo_queries=s.demo_queries + 1)
+            self._emit(DemonstrationAsked(s.iteration, V, pairing.confidence))
+            return self._demonstrate(requested=True)
         if stopped:
-            self.trace.append(TraceEntry(self.iteration, V, None, None, None, None, None, None,
-                                         pairing.confidence))
-            return False
-        self._execute(choices, V, pairing.confidence)
-        return True
-
-    def _wants_verification(self) -> bool:
-        """``verify`` recovery: before stopping, ask for a demonstration to check what was learned;
-        stop once one raises no contradiction (at most ``MAX_VERIFY_DEMOS``)."""
-        if self.config.recovery != "verify" or self.verify_demos >= MAX_VERIFY_DEMOS:
-            return False
-        if self.verify_demos == 0:
-            return True
-        return len(self.contradictions) > self._contradictions_at_demo  # the last check found something
+            return _Stop()
+        return self._execute(choices, pairing.confidence)
 
     # -- demonstrations --------------------------------------------------------------------------
-    def _initial_demonstration(self) -> None:
+    def _initial_demonstration(self) -> Quit | None:
         """One demonstration before active learning; taken back (a rejected contradiction), it is
         given again."""
         while True:
-            learner, given = self.learner, self.demos_given
-            self.version_space.append(self.learner.total_size)
-            try:
-                self._demonstrate(requested=False)
-                return
-            except UndoRequested:
-                self.learner, self.demos_given = learner, given
-                self.version_space.pop()
-                self.emit("/altl/answer", AnswerMsg(self.iteration, "undo", None, True, self.teacher.kind))
+            before = self.state
+            flow = self._demonstrate(requested=False)
+            if not isinstance(flow, Undo):
+                return flow if isinstance(flow, Quit) else None
+            self.state = before
+            self._emit(Undone(self.state.iteration, self.teacher.kind))
 
-    def _demonstrate(self, requested: bool) -> None:
+    def _demonstrate(self, requested: bool) -> Flow:
+        s = self.state
+        self._emit(DemonstrationStarted(s.iteration, s.learner.total_size, requested))
         t = time.perf_counter()
         self.table.reset()
-        self.table, placements = self.teacher.demonstrate(self.table, self.demos_given)
+        shown = self.teacher.demonstrate(self.table, s.demos_given)
         self.physics_s += time.perf_counter() - t
-        if len(placements) != len(self.task.actions):
+        if isinstance(shown, Quit):
+            return shown
+        if len(shown.placements) != len(self.task.actions):
             raise AltlError(
-                f"a demonstration has {len(placements)} steps, the task has {len(self.task.actions)}"
+                f"a demonstration has {len(shown.placements)} steps, the task has {len(self.task.actions)}"
             )
-        self.demos_given += 1
-        steps = [
-            DemoStepMsg(i, a.label, object_msg(self.task, p.obj), list(p.commanded), list(p.settled))
-            for i, (a, p) in enumerate(zip(self.task.actions, placements, strict=True))
-        ]
-        self.emit("/altl/demonstration", DemonstrationMsg(self.iteration, self.demos_given, requested, steps))
-        if self.recording:
-            # One snapshot per placement, as in executions: the physics is deterministic, so placing
-            # the demonstration again on an empty table passes through the same states.
-            from altl.world.table import Table
-
-            again = Table(self.task.domain, self.config.scene)
-            for p in placements:
-                again.place(p.obj, p.commanded)
-                self.emit("/altl/table", table_message(self.task.domain, again, self.iteration))
-        for i, p in enumerate(placements):
+        self.table = shown.table
+        self._set(demos_given=s.demos_given + 1)
+        self._emit(DemonstrationGiven(s.iteration, s.demos_given + 1, requested, shown.placements, shown.snapshots))
+        for i, p in enumerate(shown.placements):
             update = self._observe(i, Evidence("demonstration", True, obj=p.obj))
-            self.learner, _ = self.learner.observe_location(i, p.settled, "demonstration")
+            if not isinstance(update, Update):
+                return update
+            learner, _ = self.learner.observe_location(i, p.settled, "demonstration")
+            self._set(learner=learner)
             self._emit_update(update)
+        return None
 
     # -- executions ------------------------------------------------------------------------------
-    def _execute(self, choices: list[Choice], V: int, confidence: float) -> None:
+    def _execute(self, choices: list[Choice], confidence: float) -> Flow:
         queried = {c.candidate.action: c for c in choices}
         points = {
             a: self.learner.locations[a].query_point(self.rng, self.options.distance_threshold)
@@ -234,188 +231,125 @@ class Session:
         t = time.perf_counter()
         self.table.reset()
         self.physics_s += time.perf_counter() - t
-        self.executions += 1
+        self._emit(ExecutionStarted(self.state.iteration, self.state.trace.executions + 1))
         for i in range(len(self.task.actions)):
             if i in queried:
-                self._ask(queried[i], points[i], V, confidence)
+                point, deviation = points[i]
+                flow = self._ask(queried[i], (float(point[0]), float(point[1])), float(deviation), confidence)
+                if flow is not None:
+                    return flow
                 continue
             obj, prob = self.learner.best_object(i, self.scene)
             self._place(obj, tuple(self.learner.locations[i].mean))
             if prob >= self.options.update_threshold:
                 before = self.learner.spaces[i].size
                 update = self._observe(i, Evidence("execution", True, obj=obj))
+                if not isinstance(update, Update):
+                    return update
                 if update.size_after != before:
                     self._emit_update(update)
+        return None
 
-    def _ask(self, choice: Choice, query_point: tuple, V: int, confidence: float) -> None:
-        c = choice.candidate
-        i = c.action
+    def _ask(self, choice: Choice, point: tuple[float, float], deviation: float, confidence: float) -> Flow:
+        c, task = choice.candidate, self.task
+        i, label = c.action, task.actions[c.action].label
         obj = self.by_id.get(c.object_id) if c.object_id is not None else None
         if obj is None:
             obj, _ = self.learner.best_object(i, self.scene)
-        point, deviation = query_point
-        text = question_text(self.task, c.kind, i, obj, c.attribute, c.value)
+        text = question_text(task, c.kind, i, obj, c.attribute, c.value)
+        explain = explain_criteria(task, self.learner.spaces[i], c.kind, i, obj, c.attribute)
+        question: LabelQuestion | FeatureQuestion
         feature = value = None
-        if c.kind == "feature":
-            feature, values = self.task.domain.attributes[c.attribute]
+        if c.kind == "feature" and c.attribute is not None and c.value is not None:
+            feature, values = task.domain.attributes[c.attribute]
             value = values[c.value]
-        label = self.task.actions[i].label
-        asked_obj = object_msg(self.task, obj) if c.kind == "label" or c.object_id is not None else None
-        self.emit(
-            "/altl/query",
-            QueryMsg(self.iteration, c.kind, i, label, asked_obj, feature, value, info_gain=c.gain,
-                     n_best=choice.n_best, confidence=confidence, text=text),
-        )
-        question = Question(c.kind, i, text, obj=obj, attribute=c.attribute, value=c.value,
-                            explain=explain_criteria(self.task, self.learner.spaces[i], c.kind, i, obj, c.attribute))
-        answer = self._answer(question, c.kind)
-        if c.kind == "label":
-            update = self._observe(i, Evidence("label", answer, obj=obj))
+            question = FeatureQuestion(i, text, c.attribute, c.value, obj, explain)
         else:
-            update = self._observe(i, Evidence("feature", answer, attribute=c.attribute))
+            question = LabelQuestion(i, text, obj, explain)
+        names_object = c.kind == "label" or c.object_id is not None
+        self._emit(CriteriaAsked(self.state.iteration, question, label, feature, value, names_object, c.gain,
+                                 choice.n_best, confidence))
+        answer = self._answer(question)
+        if not isinstance(answer, bool):
+            return answer
+        if isinstance(question, FeatureQuestion):
+            evidence = Evidence("feature", answer, attribute=question.attribute)
+        else:
+            evidence = Evidence("label", answer, obj=obj)
+        update = self._observe(i, evidence)
+        if not isinstance(update, Update):
+            return update
         self._emit_update(update)
 
-        placement = self._place(obj, tuple(float(v) for v in point))
-        loc_text = question_text(self.task, "location", i, point=placement.settled)
-        self.emit(
-            "/altl/query",
-            QueryMsg(self.iteration, "location", i, label, object_msg(self.task, obj),
-                     point=[float(v) for v in point], deviation=float(deviation), text=loc_text),
-        )
-        explain = explain_location(label, obj, placement.settled, deviation)
-        loc_answer = self._answer(
-            Question("location", i, loc_text, obj=obj, placement=placement, explain=explain),
-            "location", placement.settled,
-        )
-        if loc_answer:
-            self.learner, update = self.learner.observe_location(i, placement.settled, "location")
+        placement = self._place(obj, point)
+        where = LocationQuestion(i, question_text(task, "location", i, point=placement.settled), obj, placement,
+                                 explain_location(label, obj, placement.settled, deviation))
+        self._emit(LocationAsked(self.state.iteration, where, label, point, deviation))
+        accepted = self._answer(where, placement.settled)
+        if not isinstance(accepted, bool):
+            return accepted
+        if accepted:
+            learner, update = self.learner.observe_location(i, placement.settled, "location")
+            self._set(learner=learner)
             self._emit_update(update)
-        self.trace.append(
-            TraceEntry(
-                self.iteration, V, i, label,
-                _query_dict(c.kind, obj.id if asked_obj else None, feature, value),
-                answer, c.gain, choice.n_best, confidence,
-                location={"point": [float(v) for v in point], "settled": list(placement.settled),
-                          "answer": loc_answer, "deviation": float(deviation)},
-                execution=self.executions,
-                V_after=self.learner.total_size,
-            )
-        )
+        return None
 
-    def _place(self, obj: SceneObject, point: tuple[float, float]):
+    def _place(self, obj: SceneObject, point: tuple[float, ...]) -> Any:
         t = time.perf_counter()
-        placement = self.table.place(obj, point)
+        placement = self.table.place(obj, (point[0], point[1]))
         self.physics_s += time.perf_counter() - t
-        if self.recording:
-            self.emit("/altl/table", table_message(self.task.domain, self.table, self.iteration))
+        self._emit(ObjectPlaced(self.state.iteration, placement, TableSnapshot.of(self.table)))
         return placement
 
     # -- answers, updates, contradictions ------------------------------------------------------------
-    def _answer(self, question: Question, kind: str, settled=None) -> bool:
-        answer = bool(self.teacher.answer(question))
-        self._answers_this_iteration += 1
-        self.queries[kind] += 1
-        self.emit(
-            "/altl/answer",
-            AnswerMsg(self.iteration, kind, question.action, answer, self.teacher.kind,
-                      list(settled) if settled is not None else None),
-        )
-        return answer
+    def _answer(self, question: Question, settled: tuple[float, float] | None = None) -> bool | Undo | Quit:
+        answer = self.teacher.answer(question)
+        if isinstance(answer, (Undo, Quit)):
+            return answer
+        self._set(answers=self.state.answers + 1)
+        self._emit(AnswerGiven(self.state.iteration, question.kind, question.action, answer.value,
+                               self.teacher.kind, settled))
+        return answer.value
 
-    def _observe(self, action: int, evidence: Evidence) -> Update:
+    def _observe(self, action: int, evidence: Evidence) -> Update | Undo | Quit:
         try:
-            self.learner, update = self.learner.observe(action, evidence)
+            learner, update = self.learner.observe(action, evidence)
+            self._set(learner=learner)
             return update
         except ContradictionError as e:
             message = str(e)
-        self.contradictions.append(message)
-        keep = bool(self.teacher.confirm_contradiction(message))
-        self._answers_this_iteration += 1  # so that taking it back undoes this iteration only
-        self.emit("/altl/answer", AnswerMsg(self.iteration, "contradiction", action, keep, self.teacher.kind))
-        if not keep:
-            raise UndoRequested(message)
-        if self.config.recovery == "none":
-            size = self.learner.spaces[action].size
-            self._emit_update(Update(action, evidence.cause, size, size), contradiction=message)
-            return Update(action, evidence.cause, size, size)
-        self.learner, update, dropped = self.learner.recover(action, evidence)
-        note = f"{message}; rebuilt, dropping {len(dropped)} earlier answer(s)"
-        self._emit_update(update, contradiction=note)
-        return Update(action, evidence.cause, update.size_after, update.size_after)
+        self._emit(ContradictionFound(self.state.iteration, action, message))
+        keep = self.teacher.confirm_contradiction(message)
+        if isinstance(keep, (Undo, Quit)):
+            return keep
+        self._set(answers=self.state.answers + 1)  # so that taking it back undoes this iteration only
+        self._emit(AnswerGiven(self.state.iteration, "contradiction", action, isinstance(keep, Yes),
+                               self.teacher.kind))
+        if not isinstance(keep, Yes):
+            return Undo()
+        resolved = self.policy.resolve(self.learner, action, evidence, message)
+        self._set(learner=resolved.learner)
+        self._emit_update(resolved.update, contradiction=resolved.note)
+        size = resolved.update.size_after
+        return Update(action, evidence.cause, size, size)
 
     def _emit_update(self, update: Update, contradiction: str | None = None) -> None:
-        i = update.action
-        loc = self.learner.locations[i]
-        space = self.learner.spaces[i]
-        hyps = [h.as_mapping(self.task.domain) for h in space.hypotheses(limit=64)]
-        self.emit(
-            "/altl/update",
-            UpdateMsg(
-                self.iteration, i, update.cause, update.size_before, update.size_after, hyps,
-                LocationStateMsg(
-                    loc.mean.tolist() if loc.n else None, loc.cov.tolist(), loc.n
-                ),
-                contradiction,
-            ),
-        )
+        i, learner = update.action, self.learner
+        loc = learner.locations[i]
+        self._emit(ModelUpdated(
+            self.state.iteration, i, update.cause, update.size_before, update.size_after,
+            tuple(learner.spaces[i].hypotheses(limit=64)),
+            tuple(loc.mean.tolist()) if loc.n else None, tuple(tuple(row) for row in loc.cov.tolist()), loc.n,
+            learner.total_size, contradiction,
+        ))
 
     # -- undo ------------------------------------------------------------------------------------
-    def _snapshot(self) -> None:
-        self._snapshots.append(
-            {
-                "learner": self.learner,
-                "rng": self.rng.bit_generator.state,
-                "trace": len(self.trace),
-                "version_space": len(self.version_space),
-                "queries": dict(self.queries),
-                "executions": self.executions,
-                "iteration": self.iteration - 1,
-                "demo_queries": self.demo_queries,
-                "demos_given": self.demos_given,
-                "verify_demos": self.verify_demos,
-                "answers": self._answers_this_iteration,
-            }
-        )
-        self._answers_this_iteration = 0
-
     def _undo(self) -> None:
         """Go back to the start of the iteration holding the last answer, and ask again."""
-        snap = self._snapshots.pop()
-        if self._answers_this_iteration == 0 and self._snapshots and snap["answers"] > 0:
-            snap = self._snapshots.pop()
-        self.learner = snap["learner"]
-        self.rng.bit_generator.state = snap["rng"]
-        del self.trace[snap["trace"] :]
-        del self.version_space[snap["version_space"] :]
-        self.queries = snap["queries"]
-        self.executions = snap["executions"]
-        self.iteration = snap["iteration"]
-        self.demo_queries = snap["demo_queries"]
-        self.demos_given = snap["demos_given"]
-        self.verify_demos = snap["verify_demos"]
-        self._answers_this_iteration = 0
-        self.emit("/altl/answer", AnswerMsg(self.iteration + 1, "undo", None, True, self.teacher.kind))
-
-    # -- records ---------------------------------------------------------------------------------
-    def _session_msg(self) -> SessionMsg:
-        from altl.files.taskdata import task_to_dict
-
-        c = self.config
-        return SessionMsg(
-            altl_version=__version__,
-            task=task_to_dict(c.task),
-            scene_name=c.scene_name,
-            scene=[object_msg(c.task, o) for o in c.scene],
-            options=c.options.to_dict(),
-            strategy=c.strategy,
-            seed=c.seed,
-            trial=c.trial,
-            teacher=self.teacher.kind,
-            noise=c.noise,
-            demos=c.demos,
-            recovery=c.recovery,
-        )
-
-
-def _query_dict(kind: str, obj: int | None = None, feature: str | None = None, value: str | None = None):
-    return {"kind": kind, "object": obj, "feature": feature, "value": value}
+        saved = self._saved.pop()
+        if self.state.answers == 0 and self._saved and saved.answers > 0:
+            saved = self._saved.pop()
+        if saved.rng is not None:
+            self.rng.bit_generator.state = saved.rng
+        self.state = replace(saved, answers=0, rng=None)
+        self._emit(Undone(self.state.iteration + 1, self.teacher.kind))

@@ -1,9 +1,10 @@
-"""Replaying a recorded session: rebuild the learner, feed it the record, compare (design §5).
+"""Replaying a recorded session: rebuild the learner, feed it the record, compare the event streams.
 
 The learner is rebuilt from ``/altl/session`` alone (the task definition is inlined there), the
 recorded demonstrations are placed again on a fresh table and the recorded answers are given in
-order. Every query, answer, update, demonstration and iteration message the replay produces must
-equal the recorded one; the first difference is a ``ReplayDivergence``.
+order, by a teacher of the recorded kind. The rerun's events, in the form the recorder writes them,
+must equal the recorded demonstration, query, answer, update and iteration messages one for one;
+the first difference is a ``ReplayDivergence``.
 """
 
 from __future__ import annotations
@@ -17,14 +18,19 @@ from altl.core.options import Options
 from altl.core.rngs import make_rngs
 from altl.errors import ReplayDivergence, SessionFileError
 from altl.files.messages import to_json
-from altl.files.recording import SessionRecord, read_session
+from altl.files.sessionfile import SessionRecord, read_session
 from altl.files.taskdata import task_from_dict
+from altl.sessions.events import Event
 from altl.sessions.loop import Session
 from altl.sessions.runs import SessionConfig, SessionResult
+from altl.sessions.wire import EventRecorder
 from altl.teachers import RecordedDemo, ReplayTeacher
 
+# The topics compared: what the learner and the teacher did. The session message is the input of
+# the replay, and the table snapshots are physics output already compared through the demonstrations'
+# settled points and the answers' settled points.
 COMPARED = ("/altl/demonstration", "/altl/query", "/altl/answer", "/altl/update", "/altl/iteration")
-_IGNORED_FIELDS = {"teacher"}  # the replay teacher is not the one that answered
+Stream = list[tuple[str, dict[str, Any]]]
 
 
 @dataclass
@@ -64,16 +70,27 @@ def config_from_record(record: SessionRecord) -> tuple[SessionConfig, Task]:
 
 
 def teacher_from_record(record: SessionRecord, task: Task) -> ReplayTeacher:
+    """A teacher that gives the recorded answers and demonstrations, as the recorded teacher."""
     answers = [(a["kind"], bool(a["answer"])) for a in record.by_topic("/altl/answer")]
     demos = []
     for d in record.by_topic("/altl/demonstration"):
-        steps = tuple((_object(task, st["object"]), tuple(st["commanded"])) for st in d["steps"])
+        steps = tuple((_object(task, st["object"]), (float(st["commanded"][0]), float(st["commanded"][1])))
+                      for st in d["steps"])
         demos.append(RecordedDemo(steps))
-    return ReplayTeacher(answers, demos)
+    return ReplayTeacher(answers, demos, kind=str(record.session.get("teacher", "replay")))
 
 
-def _strip(topic: str, payload: dict[str, Any]) -> dict[str, Any]:
-    return {k: v for k, v in payload.items() if k not in _IGNORED_FIELDS} if topic == "/altl/answer" else payload
+class _Collector:
+    """The rerun's event stream, as the recorder would write it (compared topics only)."""
+
+    def __init__(self) -> None:
+        self.stream: Stream = []
+        self._wire = EventRecorder(lambda topic, message: None, tables=False)
+
+    def __call__(self, event: Event) -> None:
+        for topic, message in self._wire.messages(event):
+            if topic in COMPARED:
+                self.stream.append((topic, to_json(message)))
 
 
 def _describe(topic: str, payload: dict[str, Any] | None) -> str:
@@ -92,12 +109,8 @@ def replay(path: str | Path) -> ReplayReport:
     record = read_session(path)
     config, task = config_from_record(record)
     teacher = teacher_from_record(record, task)
-    produced: list[tuple[str, dict[str, Any]]] = []
-
-    def collect(topic: str, message: Any) -> None:
-        if topic in COMPARED:
-            produced.append((topic, to_json(message)))
-
+    collect = _Collector()
+    produced = collect.stream
     recorded = [(t, m) for t, m in record.messages if t in COMPARED]
     try:
         result = Session(config, teacher, make_rngs(config.seed, config.trial), collect).run()
@@ -121,14 +134,14 @@ def replay(path: str | Path) -> ReplayReport:
     return report
 
 
-def _first_difference(recorded: list, produced: list, partial: bool = False) -> str | None:
+def _first_difference(recorded: Stream, produced: Stream, partial: bool = False) -> str | None:
     """The first recorded message the replay did not reproduce (``partial``: the replay stopped
     early, so running out of replayed messages is not itself a difference)."""
     for k, (topic, payload) in enumerate(recorded):
         mine = produced[k] if k < len(produced) else None
         if mine is None and partial:
             return None
-        if mine is None or mine[0] != topic or _strip(topic, mine[1]) != _strip(topic, payload):
+        if mine is None or mine != (topic, payload):
             return (f"message {k + 1} differs: recorded {_describe(topic, payload)}, "
                     f"replayed {_describe(*mine) if mine else 'nothing'}")
     return None

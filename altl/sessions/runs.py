@@ -9,8 +9,7 @@ from altl.core.domain import SceneObject, Task
 from altl.core.options import Options
 from altl.errors import InputError
 from altl.learning.learner import Learner
-
-RECOVERY_RULES = ("rebuild", "verify", "none")
+from altl.learning.recovery import RECOVERY_RULES
 
 
 @dataclass(frozen=True)
@@ -37,9 +36,23 @@ class SessionConfig:
             raise InputError(f"scene {self.scene_name!r} has no objects", field="--scene")
 
 
-@dataclass
+@dataclass(frozen=True)
 class TraceEntry:
-    """One row of the paper's Table II (design §6 ``trace``)."""
+    """One row of the paper's Table II.
+
+    Attributes:
+        iteration: the iteration it happened in.
+        V: |V| at the start of the iteration.
+        action, label: the action asked about (``None`` for a demonstration query or the stop).
+        query: ``{"kind", "object", "feature", "value"}`` of the question (``None`` at the stop).
+        answer: the teacher's answer to it.
+        info_gain, n_best: the query's information gain and how many candidates shared it.
+        confidence: the pairing's confidence at the start of the iteration.
+        location: the location question of the same step: query point, where the object settled,
+            the answer and how far towards the region's edge the point was.
+        execution: which execution of the task the step belonged to.
+        V_after: |V| after the answers.
+    """
 
     iteration: int
     V: int

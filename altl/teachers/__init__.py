@@ -1,16 +1,42 @@
-"""Teachers: the protocol, the oracle and the replay of a recorded session."""
+"""Teachers: the protocol, the oracle, the replay of a recorded session and the noise wrapper."""
 
+from altl.teachers.noisy import NoisyTeacher
 from altl.teachers.oracle import OracleTeacher
-from altl.teachers.protocol import EndOfRecord, Question, SessionEnded, Teacher, UndoRequested
+from altl.teachers.protocol import (
+    Answer,
+    Demonstration,
+    FeatureQuestion,
+    LabelQuestion,
+    LocationQuestion,
+    No,
+    Question,
+    Quit,
+    Reply,
+    TableSnapshot,
+    Teacher,
+    Undo,
+    Yes,
+    reply,
+)
 from altl.teachers.replay import RecordedDemo, ReplayTeacher
 
 __all__ = [
-    "EndOfRecord",
+    "Answer",
+    "Demonstration",
+    "FeatureQuestion",
+    "LabelQuestion",
+    "LocationQuestion",
+    "No",
+    "NoisyTeacher",
     "OracleTeacher",
     "Question",
+    "Quit",
     "RecordedDemo",
     "ReplayTeacher",
-    "SessionEnded",
+    "Reply",
+    "TableSnapshot",
     "Teacher",
-    "UndoRequested",
+    "Undo",
+    "Yes",
+    "reply",
 ]

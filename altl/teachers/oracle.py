@@ -9,7 +9,16 @@ import numpy as np
 from altl.core.domain import SceneObject, Task
 from altl.core.options import Options
 from altl.errors import AltlError
-from altl.teachers.protocol import Question
+from altl.teachers.protocol import (
+    Demonstration,
+    FeatureQuestion,
+    LabelQuestion,
+    Question,
+    Reply,
+    TableSnapshot,
+    Yes,
+    reply,
+)
 
 if TYPE_CHECKING:
     from altl.world.table import Placement, Table
@@ -19,7 +28,7 @@ MAX_DEMO_ATTEMPTS = 25  # whole demonstrations tried before the oracle gives up 
 
 
 class OracleTeacher:
-    """Answers from the ground truth (design §4), optionally flipping yes/no answers.
+    """Answers from the ground truth; wrap it in ``NoisyTeacher`` for one that errs.
 
     Demonstrations: the task file's demonstrations first, in order, then for each action an object
     drawn from the domain that meets the action's criteria. Each is released at a point drawn from
@@ -28,29 +37,26 @@ class OracleTeacher:
 
     kind = "oracle"
 
-    def __init__(self, task: Task, options: Options, rng: np.random.Generator, noise: float = 0.0):
+    def __init__(self, task: Task, options: Options, rng: np.random.Generator) -> None:
         self.task = task
         self.options = options
         self.rng = rng
-        self.noise = noise
 
     def truth(self, question: Question) -> bool:
+        """The true answer to ``question``."""
         action = self.task.actions[question.action]
-        if question.kind == "label":
+        if isinstance(question, LabelQuestion):
             return action.criteria.accepts(question.obj)
-        if question.kind == "feature":
+        if isinstance(question, FeatureQuestion):
             return action.criteria.constrains(question.attribute)
         settled = question.placement.settled
-        return action.expectation.mahalanobis(settled) <= self.options.accept_radius
+        return bool(action.expectation.mahalanobis(settled) <= self.options.accept_radius)
 
-    def answer(self, question: Question) -> bool:
-        truth = self.truth(question)
-        if self.noise > 0 and self.rng.random() < self.noise:
-            return not truth
-        return truth
+    def answer(self, question: Question) -> Reply:
+        return reply(self.truth(question))
 
-    def confirm_contradiction(self, message: str) -> bool:
-        return True  # a simulated teacher stands by its answer; the learner's recovery rule applies
+    def confirm_contradiction(self, message: str) -> Reply:
+        return Yes()  # a simulated teacher stands by its answer; the learner's recovery rule applies
 
     def demo_objects(self, index: int) -> list[tuple[SceneObject, tuple[float, float] | None]]:
         if index < len(self.task.demonstrations):
@@ -62,7 +68,7 @@ class OracleTeacher:
             out.append((domain.random_object(self.rng, fixed=fixed), None))
         return out
 
-    def demonstrate(self, table: Table, index: int) -> tuple[Table, list[Placement]]:
+    def demonstrate(self, table: Table, index: int) -> Demonstration:
         objects = self.demo_objects(index)
         for _ in range(MAX_DEMO_ATTEMPTS):
             done = self._try_demonstration(table, objects)
@@ -74,14 +80,18 @@ class OracleTeacher:
             "altl validate)"
         )
 
-    def _try_demonstration(self, table: Table, objects) -> tuple[Table, list[Placement]] | None:
+    def _try_demonstration(
+        self, table: Table, objects: list[tuple[SceneObject, tuple[float, float] | None]]
+    ) -> Demonstration | None:
         """One attempt from the empty table; ``None`` when some step cannot be placed acceptably
         on the stack built so far (the whole demonstration is then drawn again)."""
         table = table.copy()
-        placements = []
+        placements: list[Placement] = []
+        snapshots: list[TableSnapshot] = []
         for action, (obj, at) in zip(self.task.actions, objects, strict=True):
             if at is not None:  # the task file says where: the teacher does just that
                 placements.append(table.place(obj, at))
+                snapshots.append(TableSnapshot.of(table))
                 continue
             e = action.expectation
             for _ in range(MAX_STEP_TRIES):
@@ -91,9 +101,10 @@ class OracleTeacher:
                 if e.mahalanobis(placement.settled) <= self.options.accept_radius:
                     table = trial
                     placements.append(placement)
+                    snapshots.append(TableSnapshot.of(table))
                     break
             else:
                 return None
-        return table, placements
+        return Demonstration(table, tuple(placements), tuple(snapshots))
 
 

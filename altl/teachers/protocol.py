@@ -1,40 +1,165 @@
-"""The teacher protocol: the questions a session asks, and the signals a teacher sends back.
+"""The teacher protocol: the questions a session asks, and the answers a teacher gives back.
 
-A teacher answers yes/no questions and demonstrates the whole task on the table. The teachers are
-the oracle (``oracle.py``), the replay of a recorded session (``replay.py``) and the person at the
-terminal (``altl.cli.terminal``, since it prints and reads).
+A teacher answers yes/no questions and demonstrates the whole task on the table. Every reply is a
+value: ``Yes``/``No``, ``Undo`` (take the last answer back) or ``Quit`` (end the session). The
+teachers are the oracle (``oracle.py``), the replay of a recorded session (``replay.py``), the noise
+wrapper around either (``noisy.py``) and the person at the terminal (``altl.cli.terminal``, since it
+prints and reads).
 """
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Literal, Protocol
+from typing import TYPE_CHECKING, ClassVar, Protocol
 
 from altl.core.domain import SceneObject
 
 if TYPE_CHECKING:
-    from altl.world.table import Placement, Table
+    from altl.world.table import Placement, Table, TileState
+
+
+# -- questions -------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class LabelQuestion:
+    """Can ``obj`` be used for the action?
+
+    Attributes:
+        action: the action's index (execution order).
+        text: the question in words, as the terminal shows it.
+        obj: the object asked about.
+        explain: why the robot asks, in words (the terminal's ``?``).
+    """
+
+    kind: ClassVar[str] = "label"
+    action: int
+    text: str
+    obj: SceneObject
+    explain: str = ""
 
 
 @dataclass(frozen=True)
-class Question:
-    """A yes/no question, with everything a teacher needs to answer it.
+class FeatureQuestion:
+    """Does the attribute matter for the action (only objects with value ``value`` will do)?
 
     Attributes:
-        kind: ``label`` (can I use ``obj`` for the action?), ``feature`` (does ``attribute`` matter
-            for the action?) or ``location`` (can it go where ``placement`` settled?).
         action: the action's index (execution order).
-        text: the question in words, as the terminal shows it.
+        text: the question in words.
+        attribute: the attribute's index in the domain.
+        value: the value index the question names (the one the action's examples share).
+        obj: the object the robot then places for the action.
+        explain: why the robot asks, in words.
     """
 
-    kind: Literal["label", "feature", "location"]
+    kind: ClassVar[str] = "feature"
     action: int
     text: str
-    obj: SceneObject | None = None
-    attribute: int | None = None
-    value: int | None = None
-    placement: Placement | None = None
+    attribute: int
+    value: int
+    obj: SceneObject
     explain: str = ""
+
+
+@dataclass(frozen=True)
+class LocationQuestion:
+    """Can the object stay where ``placement`` settled?
+
+    Attributes:
+        action: the action's index (execution order).
+        text: the question in words.
+        obj: the object placed.
+        placement: where the robot placed it and where it settled.
+        explain: what the question is about, in words.
+    """
+
+    kind: ClassVar[str] = "location"
+    action: int
+    text: str
+    obj: SceneObject
+    placement: Placement
+    explain: str = ""
+
+
+Question = LabelQuestion | FeatureQuestion | LocationQuestion
+
+
+# -- answers ---------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class Yes:
+    """Yes (to a contradiction: keep the answer)."""
+
+    value: ClassVar[bool] = True
+
+
+@dataclass(frozen=True)
+class No:
+    """No (to a contradiction: take the answer back)."""
+
+    value: ClassVar[bool] = False
+
+
+@dataclass(frozen=True)
+class Undo:
+    """Take the last answer back and ask again."""
+
+
+@dataclass(frozen=True)
+class Quit:
+    """End the session here (it is saved). ``reason`` says why, e.g. ``quit`` or ``end of input``."""
+
+    reason: str = ""
+
+
+Reply = Yes | No
+Answer = Yes | No | Undo | Quit
+
+
+def reply(value: bool) -> Reply:
+    """``Yes()`` for ``True``, ``No()`` for ``False``."""
+    return Yes() if value else No()
+
+
+def flipped(answer: Answer) -> Answer:
+    """The opposite of a yes/no answer; ``Undo`` and ``Quit`` are left as they are."""
+    if isinstance(answer, (Yes, No)):
+        return reply(not answer.value)
+    return answer
+
+
+# -- demonstrations --------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class TableSnapshot:
+    """The table as it was at one moment: the placed tiles' poses and the parked objects.
+
+    Attributes:
+        placed: every placed tile, in placement order.
+        parked: the scene objects waiting beside the assembly spot, as ``(object, x, z)`` in cm.
+    """
+
+    placed: tuple[TileState, ...]
+    parked: tuple[tuple[SceneObject, float, float], ...]
+
+    @classmethod
+    def of(cls, table: Table) -> TableSnapshot:
+        return cls(tuple(table.tiles()), tuple(table.parked))
+
+    def tiles(self) -> Sequence[TileState]:
+        return self.placed
+
+
+@dataclass(frozen=True)
+class Demonstration:
+    """A whole demonstration: the table it ended on, each step's placement and the table after it.
+
+    Attributes:
+        table: the table with the demonstrated stack on it.
+        placements: one per action, in execution order.
+        snapshots: the table right after each placement (same length as ``placements``).
+    """
+
+    table: Table
+    placements: tuple[Placement, ...]
+    snapshots: tuple[TableSnapshot, ...]
 
 
 class Teacher(Protocol):
@@ -42,27 +167,15 @@ class Teacher(Protocol):
 
     kind: str
 
-    def answer(self, question: Question) -> bool:
-        """Yes (``True``) or no."""
+    def answer(self, question: Question) -> Answer:
+        """``Yes``/``No``, or ``Undo``/``Quit``."""
         ...
 
-    def demonstrate(self, table: Table, index: int) -> tuple[Table, list[Placement]]:
-        """Show the whole task on ``table`` (empty on entry); return the table and the placements."""
+    def demonstrate(self, table: Table, index: int) -> Demonstration | Quit:
+        """Show the whole task on ``table`` (empty on entry), or end the session."""
         ...
 
-    def confirm_contradiction(self, message: str) -> bool:
-        """An answer contradicts earlier ones: keep it (``True``, the learner recovers) or take it back."""
+    def confirm_contradiction(self, message: str) -> Answer:
+        """An answer contradicts earlier ones: keep it (``Yes``, the learner recovers), take it back
+        (``No``) or end the session (``Quit``)."""
         ...
-
-
-
-class SessionEnded(Exception):  # noqa: N818 - a signal, not an error
-    """The teacher ends the session (``q``, end of input): it is saved and stops there."""
-
-
-class EndOfRecord(SessionEnded):
-    """The replayed record has no more answers: the session stops there (not an error)."""
-
-
-class UndoRequested(Exception):  # noqa: N818 - a signal, not an error
-    """The teacher takes the last answer back (``u``)."""

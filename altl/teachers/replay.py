@@ -8,10 +8,10 @@ from typing import TYPE_CHECKING
 
 from altl.core.domain import SceneObject
 from altl.errors import ReplayDivergence
-from altl.teachers.protocol import EndOfRecord, Question, UndoRequested
+from altl.teachers.protocol import Answer, Demonstration, No, Question, Quit, TableSnapshot, Undo, reply
 
 if TYPE_CHECKING:
-    from altl.world.table import Placement, Table
+    from altl.world.table import Table
 
 
 @dataclass(frozen=True)
@@ -22,13 +22,19 @@ class RecordedDemo:
 
 
 class ReplayTeacher:
-    """The answers and demonstrations of a recorded session, in order (design §4)."""
+    """The answers and demonstrations of a recorded session, in order.
 
-    kind = "replay"
+    Args:
+        answers: every recorded ``(kind, answer)``, in order; kind ``undo`` is a taken-back answer.
+        demos: every recorded demonstration, in order.
+        kind: who answered in the record (``terminal``, ``oracle``…): a replay answers as they did.
+    """
 
-    def __init__(self, answers: Sequence[tuple[str, bool]], demos: Sequence[RecordedDemo]):
+    def __init__(self, answers: Sequence[tuple[str, bool]], demos: Sequence[RecordedDemo],
+                 kind: str = "replay") -> None:
         self._answers = list(answers)
         self._demos = list(demos)
+        self.kind = kind
         self.answered = 0
         self.demonstrated = 0
 
@@ -36,35 +42,40 @@ class ReplayTeacher:
     def exhausted(self) -> bool:
         return self.answered >= len(self._answers)
 
-    def _next(self, kind_asked: str, text: str) -> bool:
+    def _end(self, what: str) -> Quit:
+        return Quit(f"the record ends before {what}")
+
+    def _next(self, kind_asked: str, text: str) -> Answer:
         if self.answered >= len(self._answers):
-            raise EndOfRecord(f"the record ends before answer {self.answered + 1}")
+            return self._end(f"answer {self.answered + 1}")
         kind, answer = self._answers[self.answered]
         if kind == "undo":
             self.answered += 1
-            raise UndoRequested("recorded undo")
+            return Undo()
         if kind != kind_asked:
             raise ReplayDivergence(
                 f"answer {self.answered + 1}: the record answers a {kind} query, "
                 f"the learner asked a {kind_asked} query ({text})"
             )
         self.answered += 1
-        return answer
+        return reply(answer)
 
-    def answer(self, question: Question) -> bool:
+    def answer(self, question: Question) -> Answer:
         return self._next(question.kind, question.text)
 
-    def confirm_contradiction(self, message: str) -> bool:
+    def confirm_contradiction(self, message: str) -> Answer:
         keep = self._next("contradiction", message)
-        if not keep and self.answered < len(self._answers) and self._answers[self.answered][0] == "undo":
+        if isinstance(keep, No) and self.answered < len(self._answers) and self._answers[self.answered][0] == "undo":
             self.answered += 1  # the undo that taking the answer back caused, not one the teacher asked for
         return keep
 
-    def demonstrate(self, table: Table, index: int) -> tuple[Table, list[Placement]]:
+    def demonstrate(self, table: Table, index: int) -> Demonstration | Quit:
         if self.demonstrated >= len(self._demos):
-            raise EndOfRecord(f"the record ends before demonstration {self.demonstrated + 1}")
+            return self._end(f"demonstration {self.demonstrated + 1}")
         demo = self._demos[self.demonstrated]
         self.demonstrated += 1
-        return table, [table.place(obj, point) for obj, point in demo.steps]
-
-
+        placements, snapshots = [], []
+        for obj, point in demo.steps:
+            placements.append(table.place(obj, point))
+            snapshots.append(TableSnapshot.of(table))
+        return Demonstration(table, tuple(placements), tuple(snapshots))

@@ -13,7 +13,7 @@ from pathlib import Path
 from typer.testing import CliRunner
 
 from altl.cli.app import app
-from altl.files.recording import read_session
+from altl.files.sessionfile import read_session
 
 runner = CliRunner()
 DEMOS = "\n" * 8  # accept the task file's two demonstrations, step by step

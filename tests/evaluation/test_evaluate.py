@@ -8,7 +8,8 @@ import pytest
 from typer.testing import CliRunner
 
 from altl.cli.app import app
-from altl.evaluation.runner import make_specs, run_trials, summarize
+from altl.evaluation.runner import make_specs, run_trials
+from altl.evaluation.summary import summarize
 
 runner = CliRunner()
 

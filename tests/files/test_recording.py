@@ -40,16 +40,9 @@ from altl.files.messages import (
     UpdateMsg,
     Vec3,
 )
-from altl.files.recording import (
-    MAGIC,
-    JsonDecoderFactory,
-    Recorder,
-    default_session_path,
-    read_session,
-    recorded_session,
-    recover,
-    schema_for,
-)
+from altl.files.recording import Recorder, default_session_path, recorded_session
+from altl.files.schema import schema_for
+from altl.files.sessionfile import MAGIC, JsonDecoderFactory, read_session, recover
 
 BREAD = ObjectMsg(1, {"color": "yellow", "shape": "square", "size": "large"}, "a large yellow square")
 

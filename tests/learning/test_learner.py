@@ -12,7 +12,6 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from altl.core.domain import Criteria
 from altl.core.options import Options
 from altl.errors import ContradictionError
 from altl.learning.learner import Evidence, Learner
@@ -222,50 +221,6 @@ def test_observe_refuses_a_contradiction_and_names_the_action(one_demo, sandwich
         learner.observe(1, Evidence("feature", False, attribute=SHAPE))
     assert info.value.action == 1
     assert learner.spaces[1].size == 1
-
-
-def test_recover_drops_conflicting_older_answers_and_keeps_demonstrations(sandwich):
-    d = sandwich.domain
-    learner = Learner.start(sandwich, Options())
-    demo_a = Evidence("demonstration", True, obj=d.parse_object("large blue rectangle"))
-    wrong_no = Evidence("label", False, obj=d.parse_object("large red rectangle", id=2))  # a lie
-    size_no = Evidence("feature", False, attribute=SIZE)  # true: bread's size does not matter
-    demo_c = Evidence("demonstration", True, obj=d.parse_object("small green rectangle"))
-    for ev in (demo_a, wrong_no, size_no):
-        learner, _ = learner.observe(0, ev)
-    # {1,3,5,7} after the lie, {1,5} after "size does not matter": {color}, {color, shape}.
-    assert learner.spaces[0].size == 2
-    with pytest.raises(ContradictionError):
-        learner.observe(0, demo_c)  # a green one: only {shape} would accept it, and it is gone
-    others = learner.spaces[1:]
-    recovered, update, dropped = learner.recover(0, demo_c)
-    assert dropped == [wrong_no]
-    assert recovered.spaces[0].hypotheses() == [Criteria.from_mapping(d, {"shape": "rectangle"})]
-    assert recovered.evidence[0] == (demo_a, size_no, demo_c)
-    assert (update.size_before, update.size_after) == (2, 1)
-    assert recovered.spaces[1:] == others
-    assert learner.spaces[0].size == 2  # the learner it came from is unchanged
-
-
-def test_recover_keeps_every_answer_that_still_fits(sandwich):
-    d = sandwich.domain
-    learner = Learner.start(sandwich, Options())
-    demo_a = Evidence("demonstration", True, obj=d.parse_object("small yellow triangle"))
-    color_yes = Evidence("feature", True, attribute=COLOR)
-    wrong_size = Evidence("feature", False, attribute=SIZE)  # a lie: cheese must be small
-    for ev in (demo_a, color_yes, wrong_size):
-        learner, _ = learner.observe(1, ev)
-    assert learner.spaces[1].size == 2  # {color}, {color, shape}
-    # A later "yes, the small yellow square is fine" contradicts nothing: {color} accepts it.
-    square = Evidence("label", True, obj=d.parse_object("small yellow square", id=3))
-    learner, _ = learner.observe(1, square)
-    assert learner.spaces[1].size == 1
-    # A large yellow one, shown by the teacher, fits {color} too: a rebuild drops nothing.
-    big = Evidence("demonstration", True, obj=d.parse_object("large yellow square"))
-    recovered, _, dropped = learner.recover(1, big)
-    assert dropped == []
-    assert recovered.evidence[1] == (demo_a, color_yes, wrong_size, square, big)
-    assert recovered.spaces[1].hypotheses() == [Criteria.from_mapping(d, {"color": "yellow"})]
 
 
 def test_bound_bits_is_the_sum_of_log_sizes(one_demo):

@@ -10,7 +10,7 @@ from altl.core.options import Options
 from altl.core.rngs import make_rngs
 from altl.learning.learner import Evidence, Learner
 from altl.learning.queries import best_candidates
-from altl.learning.strategies.base import Choice
+from altl.learning.strategies.base import AskingStrategy, Choice
 from altl.sessions.loop import Session
 from altl.sessions.runs import SessionConfig
 from altl.teachers import OracleTeacher
@@ -95,7 +95,7 @@ def test_coffee_confidence_after_two_demos_is_five_ninths(coffee):
     assert learner.pairing(coffee.scenes["paper"]).confidence == pytest.approx(5 / 9, abs=1e-15)
 
 
-class ScriptedStrategy:
+class ScriptedStrategy(AskingStrategy):
     """Picks the paper's query among the best candidates (a test double of the *choice* only)."""
 
     name = "paper"

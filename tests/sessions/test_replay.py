@@ -10,7 +10,7 @@ from mcap.writer import Writer
 from typer.testing import CliRunner
 
 from altl.cli.app import app
-from altl.files.recording import read_session
+from altl.files.sessionfile import read_session
 
 runner = CliRunner()
 
@@ -145,7 +145,7 @@ def test_real_sessions_open_with_the_plain_reader_and_validate_against_their_sch
     import jsonschema
     from mcap.reader import make_reader
 
-    from altl.files.recording import JsonDecoderFactory
+    from altl.files.sessionfile import JsonDecoderFactory
 
     topics = set()
     for path in recorded[:2]:

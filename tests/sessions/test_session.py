@@ -12,11 +12,13 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from altl.evaluation.runner import TrialSpec, build_config, run_json, run_trial
+from altl.evaluation.runner import TrialSpec, build_config, run_trial
 from altl.learning.queries import binary_entropy
 from altl.learning.strategies import STRATEGIES
 from altl.sessions.loop import Session
-from altl.teachers import OracleTeacher
+from altl.sessions.runjson import run_json
+from altl.sessions.wire import EventRecorder
+from altl.teachers import NoisyTeacher, OracleTeacher
 
 TASKS = Path(__file__).resolve().parents[2] / "tasks"
 TIMING = ("seconds", "physics_seconds")
@@ -40,6 +42,7 @@ class GainChecker:
     def __init__(self, inner, session: Session):
         self.inner, self.session = inner, session
         self.name, self.asks = inner.name, inner.asks
+        self.wants_demonstration = inner.wants_demonstration
 
     def choose(self, candidates, rng):
         choices = self.inner.choose(candidates, rng)
@@ -61,9 +64,11 @@ class GainChecker:
 def run_session(s: TrialSpec, task, check_gains: bool = False):
     """One trial as ``run_trial`` runs it, but keeping every emitted message."""
     config, rngs = build_config(s, task)
-    teacher = OracleTeacher(task, config.options, rngs.teacher, noise=s.noise)
+    teacher = OracleTeacher(task, config.options, rngs.teacher)
+    if s.noise > 0:
+        teacher = NoisyTeacher(teacher, s.noise, rngs.teacher)
     messages: list[tuple[str, object]] = []
-    session = Session(config, teacher, rngs, lambda topic, msg: messages.append((topic, msg)))
+    session = Session(config, teacher, rngs, EventRecorder(lambda topic, msg: messages.append((topic, msg))))
     if check_gains:
         session.strategy = GainChecker(session.strategy, session)
     return session.run(), messages

@@ -7,6 +7,7 @@ from typing import Protocol
 
 import numpy as np
 
+from altl.core.options import Options
 from altl.learning.queries import Candidate, best_candidates
 
 
@@ -30,6 +31,23 @@ class Strategy(Protocol):
     def choose(self, candidates: list[Candidate], rng: np.random.Generator) -> list[Choice]:
         """The query pairs for one execution (empty: nothing worth asking, the learner stops)."""
         ...
+
+    def wants_demonstration(self, converged: bool, demos_asked: int, options: Options) -> bool:
+        """Whether to ask for a demonstration although the learner itself needs none.
+
+        Args:
+            converged: every action's version space has one hypothesis left.
+            demos_asked: demonstrations asked for so far in the session.
+            options: the session's options.
+        """
+        ...
+
+
+class AskingStrategy:
+    """The demonstration rule of a strategy that asks questions: only when the learner needs one."""
+
+    def wants_demonstration(self, converged: bool, demos_asked: int, options: Options) -> bool:
+        return False
 
 
 def pick_best(candidates: list[Candidate], rng: np.random.Generator) -> Choice | None:

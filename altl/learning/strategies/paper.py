@@ -5,10 +5,10 @@ from __future__ import annotations
 import numpy as np
 
 from altl.learning.queries import Candidate
-from altl.learning.strategies.base import Choice, pick_best
+from altl.learning.strategies.base import AskingStrategy, Choice, pick_best
 
 
-class PaperStrategy:
+class PaperStrategy(AskingStrategy):
     name = "paper"
     asks = True
 

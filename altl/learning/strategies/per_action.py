@@ -8,10 +8,10 @@ from __future__ import annotations
 import numpy as np
 
 from altl.learning.queries import Candidate
-from altl.learning.strategies.base import Choice, pick_best
+from altl.learning.strategies.base import AskingStrategy, Choice, pick_best
 
 
-class PerActionStrategy:
+class PerActionStrategy(AskingStrategy):
     name = "per-action"
     asks = True
 

@@ -5,10 +5,10 @@ from __future__ import annotations
 import numpy as np
 
 from altl.learning.queries import Candidate
-from altl.learning.strategies.base import Choice
+from altl.learning.strategies.base import AskingStrategy, Choice
 
 
-class RandomStrategy:
+class RandomStrategy(AskingStrategy):
     name = "random"
     asks = True
 

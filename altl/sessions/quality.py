@@ -1,4 +1,4 @@
-"""How good the learned location models are, against the ground truth (for ``evaluate``)."""
+"""How good a session's learned location models are, against the ground truth (in its run JSON)."""
 
 from __future__ import annotations
 

@@ -1,0 +1,57 @@
+"""Summaries of many runs: one row per (task, strategy, noise, recovery), and the ``--json`` document."""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Sequence
+from typing import Any
+
+import numpy as np
+
+from altl.core.version import __version__
+
+ANSWER_KINDS = ("demo", "label", "feature", "location", "total")
+
+
+def _stats(values: Iterable[float]) -> dict[str, float]:
+    v = np.array([x for x in values if x is not None], dtype=float)
+    if v.size == 0:
+        return {"mean": None, "sd": None, "max": None}
+    return {"mean": float(v.mean()), "sd": float(v.std(ddof=1)) if v.size > 1 else 0.0, "max": float(v.max())}
+
+
+def summarize(runs: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
+    """One row per (task, strategy, noise, recovery): rates, answers by kind, executions, time."""
+    groups: dict[tuple, list[dict[str, Any]]] = {}
+    for r in runs:
+        groups.setdefault((r["task"], r["strategy"], r["noise"], r["recovery"]), []).append(r)
+    out = []
+    for (task, strategy, noise, recovery), rs in groups.items():
+        n = len(rs)
+        quality = [r["location_quality"] for r in rs if r.get("location_quality")]
+        out.append(
+            {
+                "task": task,
+                "strategy": strategy,
+                "noise": noise,
+                "recovery": recovery,
+                "runs": n,
+                "converged": sum(r["converged"] for r in rs) / n,
+                "correct": sum(r["correct"] for r in rs) / n,
+                "wrong": sum(r["converged"] and not r["correct"] for r in rs) / n,
+                "answers": {k: _stats(r["queries"][k] for r in rs) for k in ANSWER_KINDS},
+                "criteria_answers": _stats(r["queries"]["label"] + r["queries"]["feature"] for r in rs),
+                "executions": _stats(r["executions"] for r in rs),
+                "bound_bits": _stats(r["bound_bits"] for r in rs),
+                "efficiency": _stats(r["efficiency"] for r in rs),
+                "contradictions": _stats(len(r["contradictions"]) for r in rs),
+                "hellinger": _stats(q["hellinger"] for q in quality),
+                "placement_accept": _stats(q["accepted_share"] for q in quality),
+                "seconds": _stats(r["seconds"] for r in rs),
+            }
+        )
+    return out
+
+
+def report(runs: Sequence[dict[str, Any]]) -> dict[str, Any]:
+    """The ``--json`` document: ``{"altl_version", "runs", "summary"}``."""
+    return {"altl_version": __version__, "runs": list(runs), "summary": summarize(runs)}

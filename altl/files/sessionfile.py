@@ -1,0 +1,180 @@
+"""Reading session files back, finished or cut off, and recovering cut-off ones.
+
+The reader reads records in file order and stops at the first one that is cut off or corrupt, so a
+file left by a crashed process gives every message written before the crash.
+"""
+
+from __future__ import annotations
+
+import io
+import json
+import struct
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, BinaryIO
+
+from mcap.decoder import DecoderFactory
+from mcap.exceptions import McapError
+from mcap.records import Channel, Message, Metadata, Schema
+from mcap.stream_reader import StreamReader
+from zstandard import ZstdError
+
+from altl.core.version import __version__
+from altl.errors import SessionFileError
+from altl.files.recording import open_new, os_error, writer_for
+
+MAGIC = b"\x89MCAP0\r\n"
+# What a cut-off or corrupt record can raise inside mcap's stream reader: its own errors, short reads
+# in struct.unpack, bad UTF-8 in a cut string, failed chunk decompression (zstd/lz4 raise these).
+_UNREADABLE = (McapError, struct.error, ValueError, EOFError, RuntimeError, MemoryError, OverflowError,
+               ZstdError)
+
+
+class JsonDecoderFactory(DecoderFactory):
+    """Decodes ``json`` channels for mcap's ``iter_decoded_messages`` (mcap ships no JSON decoder)."""
+
+    def decoder_for(self, message_encoding: str, schema: Schema | None) -> Callable[[bytes], Any] | None:
+        return json.loads if message_encoding == "json" else None
+
+
+@dataclass(frozen=True)
+class _Salvage:
+    """Every complete record of an MCAP file, in file order, and how the file ends."""
+
+    schemas: dict[int, Schema]
+    channels: dict[int, Channel]
+    messages: list[Message]
+    metadata: list[Metadata]
+    complete: bool
+    problem: str  # "" when complete
+
+
+def _salvage(data: bytes, name: str) -> _Salvage:
+    if not data:
+        raise SessionFileError(f"{name}: the file is empty (0 bytes); it is not a session file")
+    if not data.startswith(MAGIC):
+        raise SessionFileError(f"{name}: not an MCAP file (it does not start with the MCAP magic bytes)")
+    stream = io.BytesIO(data)
+    schemas: dict[int, Schema] = {}
+    channels: dict[int, Channel] = {}
+    messages: list[Message] = []
+    metadata: list[Metadata] = []
+    end = len(MAGIC)  # offset just past the last complete record
+    try:
+        # A record longer than the whole file is cut off or corrupt: don't allocate for it. The
+        # reader stops by itself after the footer and the closing magic.
+        for record in StreamReader(stream, validate_crcs=True, record_size_limit=len(data)).records:
+            if isinstance(record, Schema):
+                schemas.setdefault(record.id, record)  # the summary section repeats them
+            elif isinstance(record, Channel):
+                if record.schema_id and record.schema_id not in schemas:
+                    raise McapError(f"channel {record.id} names unknown schema {record.schema_id}")
+                channels.setdefault(record.id, record)
+            elif isinstance(record, Message):
+                if record.channel_id not in channels:
+                    raise McapError(f"message on unknown channel {record.channel_id}")
+                messages.append(record)
+            elif isinstance(record, Metadata):
+                metadata.append(record)
+            end = stream.tell()
+    except _UNREADABLE as e:
+        if stream.tell() < len(data):
+            problem = f"the record at byte {end} is corrupt ({type(e).__name__}: {e})"
+        elif end == len(data):
+            problem = "it stops between two records, without the MCAP footer (written by a process that did not finish)"
+        else:
+            problem = (f"it was cut off in the middle of a record at byte {end} "
+                       "(written by a process that did not finish)")
+        return _Salvage(schemas, channels, messages, metadata, False, problem)
+    return _Salvage(schemas, channels, messages, metadata, True, "")
+
+
+@dataclass(frozen=True)
+class SessionRecord:
+    """The readable part of a session file.
+
+    Attributes:
+        path: the file it was read from.
+        messages: ``(topic, decoded JSON)`` of every complete message, in file order.
+        complete: whether the file was finished (it ends with the MCAP footer and magic).
+        end_note: one sentence on how the file ends, for the user.
+    """
+
+    path: str
+    messages: list[tuple[str, dict[str, Any]]]
+    complete: bool
+    end_note: str
+
+    @property
+    def session(self) -> dict[str, Any]:
+        """The ``/altl/session`` message: task, scene, options, seed… (``read_session`` checks it exists)."""
+        return self.by_topic("/altl/session")[0]
+
+    def by_topic(self, topic: str) -> list[dict[str, Any]]:
+        """The messages of ``topic``, in file order."""
+        return [message for t, message in self.messages if t == topic]
+
+
+def _read_bytes(source: str | Path | BinaryIO) -> tuple[bytes, str]:
+    if isinstance(source, (str, Path)):
+        try:
+            return Path(source).read_bytes(), str(source)
+        except OSError as e:
+            raise os_error(source, "read the file", e) from None
+    return source.read(), getattr(source, "name", "<stream>")
+
+
+def read_session(source: str | Path | BinaryIO) -> SessionRecord:
+    """Read a session file, finished or cut off, keeping every complete message in file order.
+
+    Raises:
+        SessionFileError: the file is empty, not MCAP, or holds no ``/altl/session`` message.
+    """
+    data, name = _read_bytes(source)
+    found = _salvage(data, name)
+    messages: list[tuple[str, dict[str, Any]]] = []
+    problem = found.problem
+    for record in found.messages:
+        channel = found.channels[record.channel_id]
+        if channel.message_encoding != "json":
+            continue
+        try:
+            messages.append((channel.topic, json.loads(record.data)))
+        except ValueError:
+            problem = f"message {len(messages) + 1} ({channel.topic}) is not valid JSON; reading stopped there"
+            break
+    n, s = len(messages), "" if len(messages) == 1 else "s"
+    note = f"the file ends after {n} message{s}; {problem}" if problem else f"the file is complete: {n} message{s}"
+    if not any(topic == "/altl/session" for topic, _ in messages):
+        raise SessionFileError(f"{name}: holds no /altl/session message, so it is not a readable session ({note})")
+    return SessionRecord(name, messages, found.complete and not problem, note)
+
+
+def recover(broken: str | Path, fixed: str | Path) -> int:
+    """Copy every complete message of ``broken`` into a new, finished MCAP file at ``fixed``.
+
+    Schemas, channels, log and publish times, sequence numbers and metadata are kept. Returns the
+    number of messages copied. Raises ``SessionFileError`` if ``broken`` is empty or not MCAP, or
+    if ``fixed`` exists.
+    """
+    found = _salvage(*_read_bytes(broken))
+    stream = open_new(Path(fixed))
+    try:
+        writer = writer_for(stream)
+        writer.start(profile="", library=f"altl/{__version__} recover")
+        for record in found.metadata:
+            writer.add_metadata(record.name, record.metadata)
+        schema_ids = {old: writer.register_schema(s.name, s.encoding, s.data) for old, s in found.schemas.items()}
+        channel_ids = {
+            old: writer.register_channel(c.topic, c.message_encoding, schema_ids.get(c.schema_id, 0), c.metadata)
+            for old, c in found.channels.items()
+        }
+        for m in found.messages:
+            writer.add_message(channel_ids[m.channel_id], m.log_time, m.data, m.publish_time, m.sequence)
+        writer.finish()
+    except OSError as e:
+        raise os_error(fixed, "write the recovered file", e) from None
+    finally:
+        stream.close()
+    return len(found.messages)

@@ -1,0 +1,127 @@
+"""What the learner does when an answer contradicts the earlier ones: one policy object per rule.
+
+The rules, chosen by name (``--recovery``):
+
+* ``none``: keep the version space as it was and go on (the contradicting answer is ignored).
+* ``rebuild``: rebuild the action's version space from its evidence. Demonstrations are trusted
+  most; between answers that conflict, the newer one wins (the teacher corrected themself).
+* ``verify``: ``rebuild``, and before stopping ask for a demonstration to check what was learned,
+  again while the last check found a contradiction (at most ``MAX_VERIFY_DEMOS``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+from typing import Protocol
+
+from altl.errors import AltlError, ContradictionError, InputError
+from altl.learning.learner import Evidence, Learner, Update
+from altl.learning.version_space import VersionSpace
+
+MAX_VERIFY_DEMOS = 3  # verification demonstrations a ``verify`` session may ask for
+
+
+@dataclass(frozen=True)
+class Resolution:
+    """What a policy made of a contradiction.
+
+    Attributes:
+        learner: the learner to go on with.
+        update: the change to the action's version space (sizes before and after).
+        note: the contradiction as the record states it (the error, and what was done about it).
+    """
+
+    learner: Learner
+    update: Update
+    note: str
+
+
+class RecoveryPolicy(Protocol):
+    """One recovery rule."""
+
+    name: str
+
+    def resolve(self, learner: Learner, action: int, evidence: Evidence, message: str) -> Resolution:
+        """Deal with ``evidence`` for ``action``, which contradicts ``learner`` (``message`` says how)."""
+        ...
+
+    def wants_check(self, checks_done: int, last_check_found: bool) -> bool:
+        """Whether to ask for a checking demonstration instead of stopping, after ``checks_done``
+        of them (``last_check_found``: the latest one raised a contradiction)."""
+        ...
+
+
+def rebuild(learner: Learner, action: int, evidence: Evidence) -> tuple[Learner, Update, list[Evidence]]:
+    """Rebuild V_action from its evidence plus ``evidence``; return the learner, the update and
+    what was dropped (oldest first).
+
+    The demonstrations are applied first, in order; then the answers from the newest (``evidence``)
+    back to the oldest, each skipped when it would empty the space. So demonstrations are trusted
+    most, and of two answers that conflict the newer one stays.
+    """
+    before = learner.spaces[action]
+    history = (*learner.evidence[action], evidence)
+    demos = [e for e in history if e.cause == "demonstration"]
+    answers = [e for e in history if e.cause != "demonstration"]
+    space = VersionSpace(before.cardinalities, learner.options.allow_empty)
+    dropped: list[Evidence] = []
+    for e in [*demos, *reversed(answers)]:
+        try:
+            space = e.apply(space)
+        except (ContradictionError, AltlError):
+            dropped.append(e)
+    kept = tuple(e for e in history if not any(e is d for d in dropped))
+    dropped_in_order = [e for e in history if any(e is d for d in dropped)]
+    spaces = learner.spaces[:action] + (space,) + learner.spaces[action + 1 :]
+    evidence_by_action = learner.evidence[:action] + (kept,) + learner.evidence[action + 1 :]
+    rebuilt = replace(learner, spaces=spaces, evidence=evidence_by_action)
+    return rebuilt, Update(action, evidence.cause, before.size, space.size), dropped_in_order
+
+
+class NoRecovery:
+    """``none``: the contradicting answer changes nothing."""
+
+    name = "none"
+
+    def resolve(self, learner: Learner, action: int, evidence: Evidence, message: str) -> Resolution:
+        size = learner.spaces[action].size
+        return Resolution(learner, Update(action, evidence.cause, size, size), message)
+
+    def wants_check(self, checks_done: int, last_check_found: bool) -> bool:
+        return False
+
+
+class Rebuild:
+    """``rebuild``: see ``rebuild``."""
+
+    name = "rebuild"
+
+    def resolve(self, learner: Learner, action: int, evidence: Evidence, message: str) -> Resolution:
+        rebuilt, update, dropped = rebuild(learner, action, evidence)
+        return Resolution(rebuilt, update, f"{message}; rebuilt, dropping {len(dropped)} earlier answer(s)")
+
+    def wants_check(self, checks_done: int, last_check_found: bool) -> bool:
+        return False
+
+
+class Verify(Rebuild):
+    """``verify``: ``rebuild``, then checking demonstrations before the learner stops."""
+
+    name = "verify"
+
+    def wants_check(self, checks_done: int, last_check_found: bool) -> bool:
+        if checks_done >= MAX_VERIFY_DEMOS:
+            return False
+        return checks_done == 0 or last_check_found
+
+
+POLICIES: dict[str, type[RecoveryPolicy]] = {p.name: p for p in (Rebuild, Verify, NoRecovery)}
+RECOVERY_RULES = tuple(POLICIES)
+
+
+def get_policy(name: str) -> RecoveryPolicy:
+    """The recovery policy called ``name``; an ``InputError`` listing the known ones otherwise."""
+    try:
+        return POLICIES[name]()
+    except KeyError:
+        raise InputError(f"unknown rule {name!r} ({', '.join(RECOVERY_RULES)})", field="--recovery") from None

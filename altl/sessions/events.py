@@ -1,0 +1,207 @@
+"""What happens in a session, as typed events: the loop emits them, consumers fold them.
+
+The recorder (``wire.py``) turns them into the session file's messages, the trace (``trace.py``)
+into Table II and the result, and replay compares the events of a rerun with the record. Events
+hold values only (no learner, no table), so two runs that did the same thing emit equal streams.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+from altl.core.domain import Criteria
+from altl.learning.learner import Pairing
+from altl.teachers import FeatureQuestion, LabelQuestion, LocationQuestion, TableSnapshot
+
+if TYPE_CHECKING:
+    from altl.sessions.runs import SessionConfig
+    from altl.world.table import Placement
+
+
+@dataclass(frozen=True)
+class SessionStarted:
+    """The session begins: its whole config, and who teaches (``oracle``, ``terminal``…)."""
+
+    config: SessionConfig
+    teacher: str
+
+
+@dataclass(frozen=True)
+class IterationStarted:
+    """The state at the start of an iteration and what the learner decided to do in it.
+
+    Attributes:
+        iteration: its number, from 1.
+        V: |V|, the sum of the actions' version-space sizes.
+        pairing: the objects the learner would use now, and its confidence in them.
+        demonstration: the learner asks for a demonstration in this iteration.
+        stopping: the learner stops here (nothing worth asking).
+        bound_bits: Σ log2 |V_i| now: what the answers still have to tell, in bits.
+    """
+
+    iteration: int
+    V: int
+    pairing: Pairing
+    demonstration: bool
+    stopping: bool
+    bound_bits: float
+
+
+@dataclass(frozen=True)
+class DemonstrationAsked:
+    """The learner asks for the whole task to be shown (``confidence``: of its current pairing)."""
+
+    iteration: int
+    V: int
+    confidence: float
+
+
+@dataclass(frozen=True)
+class DemonstrationStarted:
+    """The table is cleared for a demonstration (``requested``: asked for, not one of the first)."""
+
+    iteration: int
+    V: int
+    requested: bool
+
+
+@dataclass(frozen=True)
+class DemonstrationGiven:
+    """The teacher showed the task: each step's placement and the table right after it.
+
+    Attributes:
+        index: the demonstration's number in the session, from 1.
+    """
+
+    iteration: int
+    index: int
+    requested: bool
+    placements: tuple[Placement, ...]
+    snapshots: tuple[TableSnapshot, ...]
+
+
+@dataclass(frozen=True)
+class ExecutionStarted:
+    """The table is cleared and the robot starts executing the task (``execution``: from 1)."""
+
+    iteration: int
+    execution: int
+
+
+@dataclass(frozen=True)
+class ObjectPlaced:
+    """The robot placed an object; ``table`` is the table right after it."""
+
+    iteration: int
+    placement: Placement
+    table: TableSnapshot
+
+
+@dataclass(frozen=True)
+class CriteriaAsked:
+    """A label or feature question.
+
+    Attributes:
+        label: the action's label.
+        feature, value: for a feature question, the attribute's name and the value's.
+        names_object: the question is about ``question.obj`` (always for a label question; for a
+            feature question, when some scene object carries the value asked about).
+        gain: its information gain in bits.
+        n_best: how many candidates shared the best gain.
+        confidence: the pairing's confidence at the start of the iteration.
+    """
+
+    iteration: int
+    question: LabelQuestion | FeatureQuestion
+    label: str
+    feature: str | None
+    value: str | None
+    names_object: bool
+    gain: float
+    n_best: int
+    confidence: float
+
+
+@dataclass(frozen=True)
+class LocationAsked:
+    """"Can it go here?" after placing at ``point``, ``deviation`` of the way to the region's edge."""
+
+    iteration: int
+    question: LocationQuestion
+    label: str
+    point: tuple[float, float]
+    deviation: float
+
+
+@dataclass(frozen=True)
+class AnswerGiven:
+    """A yes/no answer to the latest question of ``kind`` (label, feature, location, contradiction).
+
+    Attributes:
+        settled: for a location answer, where the object settled.
+    """
+
+    iteration: int
+    kind: str
+    action: int | None
+    answer: bool
+    teacher: str
+    settled: tuple[float, float] | None = None
+
+
+@dataclass(frozen=True)
+class ContradictionFound:
+    """An answer or demonstration would leave the action with no hypothesis (``message`` says how)."""
+
+    iteration: int
+    action: int
+    message: str
+
+
+@dataclass(frozen=True)
+class ModelUpdated:
+    """One change to an action's models, and the state they are in after it.
+
+    Attributes:
+        cause: demonstration, label, feature, location or execution.
+        hypotheses: the action's hypotheses left (at most 64 of them).
+        mean, cov, n: the action's location model (``mean`` ``None`` before any point).
+        total_size: |V| after the update.
+        contradiction: what the recovery rule made of a contradiction, if there was one.
+    """
+
+    iteration: int
+    action: int
+    cause: str
+    size_before: int
+    size_after: int
+    hypotheses: tuple[Criteria, ...]
+    mean: tuple[float, ...] | None
+    cov: tuple[tuple[float, ...], ...]
+    n: int
+    total_size: int
+    contradiction: str | None = None
+
+
+@dataclass(frozen=True)
+class Undone:
+    """The teacher took the last answer back; the session went back to before ``iteration``."""
+
+    iteration: int
+    teacher: str
+
+
+@dataclass(frozen=True)
+class SessionStopped:
+    """The session ended: converged, no-query, max-iterations or ``teacher: <why>``."""
+
+    iteration: int
+    reason: str
+
+
+Event = (
+    SessionStarted | IterationStarted | DemonstrationAsked | DemonstrationStarted | DemonstrationGiven
+    | ExecutionStarted | ObjectPlaced | CriteriaAsked | LocationAsked | AnswerGiven | ContradictionFound
+    | ModelUpdated | Undone | SessionStopped
+)

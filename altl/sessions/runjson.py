@@ -1,0 +1,87 @@
+"""A finished session as a run: the JSON object ``altl evaluate --json`` and ``altl replay --json`` write.
+
+It holds the session's config, what was learned, Table II (``trace``), the counters, the bound on
+the answers needed (``bound_bits``: Σ log2 |V_i| when the first criteria question was asked) and how
+well the location models match the ground truth.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+from altl.sessions.quality import location_quality
+from altl.sessions.runs import SessionResult
+
+
+def _learned(result: SessionResult) -> list[dict[str, Any]]:
+    task = result.config.task
+    out = []
+    for i, action in enumerate(task.actions):
+        crit = result.learner.learned_criteria(i)
+        loc = result.learner.locations[i]
+        out.append(
+            {
+                "label": action.label,
+                "criteria": crit.as_mapping(task.domain) if crit is not None else None,
+                "remaining": result.learner.spaces[i].size,
+                "mean": loc.mean.tolist() if loc.n else None,
+                "cov": loc.cov.tolist(),
+                "n": loc.n,
+            }
+        )
+    return out
+
+
+def run_json(result: SessionResult, task_path: str | None = None) -> dict[str, Any]:
+    """The run object of a finished session (``task_path``: the task file it was loaded from)."""
+    c = result.config
+    trace = [
+        {
+            "iteration": t.iteration,
+            "V": t.V,
+            "action": t.action,
+            "label": t.label,
+            "query": t.query,
+            "answer": t.answer,
+            "info_gain": t.info_gain,
+            "n_best": t.n_best,
+            "confidence": t.confidence,
+            "location": t.location,
+            "execution": t.execution,
+            "V_after": t.V_after,
+        }
+        for t in result.trace
+    ]
+    criteria_answers = result.queries["label"] + result.queries["feature"]
+    bound = result.bound_bits
+    return {
+        "task": c.task.name,
+        "task_file": task_path,
+        "strategy": c.strategy,
+        "noise": c.noise,
+        "recovery": c.recovery,
+        "scene": c.scene_name,
+        "scene_objects": [
+            {"id": o.id, **c.task.domain.object_values(o)} for o in c.scene
+        ],
+        "seed": c.seed,
+        "trial": c.trial,
+        "demos": c.demos,
+        "converged": result.converged,
+        "correct": result.correct,
+        "stopped_by": result.stopped_by,
+        "queries": dict(result.queries),
+        "executions": result.executions,
+        "version_space": result.version_space,
+        "trace": trace,
+        "learned": _learned(result),
+        "bound_bits": None if math.isnan(bound) else bound,
+        "efficiency": (bound / criteria_answers) if criteria_answers and not math.isnan(bound) else None,
+        "contradictions": result.contradictions,
+        "location_quality": location_quality(result),
+        "seconds": result.seconds,
+        "physics_seconds": result.physics_seconds,
+    }
+
+

@@ -1,0 +1,146 @@
+"""Table II and the session's counters, folded from its events.
+
+``Trace`` is a value: ``trace.fold(event)`` returns the next one, so the loop keeps it in its
+state and an undo takes it back with everything else.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+from typing import Any
+
+from altl.learning.learner import Learner
+from altl.sessions.events import (
+    AnswerGiven,
+    ContradictionFound,
+    CriteriaAsked,
+    DemonstrationAsked,
+    DemonstrationStarted,
+    Event,
+    ExecutionStarted,
+    IterationStarted,
+    LocationAsked,
+    ModelUpdated,
+)
+from altl.sessions.runs import SessionConfig, SessionResult, TraceEntry
+
+ANSWERED = ("label", "feature", "location")  # the kinds of answer counted in ``queries``
+
+
+def query_dict(kind: str, obj: int | None = None, feature: str | None = None,
+               value: str | None = None) -> dict[str, Any]:
+    """A Table II row's query: its kind, the object id and the feature and value asked about."""
+    return {"kind": kind, "object": obj, "feature": feature, "value": value}
+
+
+@dataclass(frozen=True)
+class _Row:
+    """The row of the query being asked, filled in as its answers come."""
+
+    V: int
+    asked: CriteriaAsked
+    answer: bool | None = None
+    location: LocationAsked | None = None
+
+
+@dataclass(frozen=True)
+class Trace:
+    """What a session did so far.
+
+    Attributes:
+        rows: the Table II rows: a demonstration query, a criteria query with its location
+            question, or the final row where the learner stopped.
+        version_space: |V| before each first demonstration and at the start of each iteration.
+        counts: answers by kind (``demo`` counts demonstration queries).
+        executions: how many times the robot executed the task.
+        bound_bits: Σ log2 |V_i| when the first criteria question was about to be asked.
+        contradictions: every contradiction found (and not taken back), in order.
+    """
+
+    rows: tuple[TraceEntry, ...] = ()
+    version_space: tuple[int, ...] = ()
+    counts: tuple[tuple[str, int], ...] = (("demo", 0), ("label", 0), ("feature", 0), ("location", 0))
+    executions: int = 0
+    bound_bits: float | None = None
+    contradictions: tuple[str, ...] = ()
+    V: int = 0
+    confidence: float = 0.0
+    size_now: int = 0
+    pending: _Row | None = None
+
+    @property
+    def queries(self) -> dict[str, int]:
+        return dict(self.counts)
+
+    def _count(self, kind: str) -> tuple[tuple[str, int], ...]:
+        return tuple((k, n + 1 if k == kind else n) for k, n in self.counts)
+
+    def fold(self, event: Event) -> Trace:
+        """The trace after ``event``."""
+        if isinstance(event, IterationStarted):
+            out = replace(self, version_space=(*self.version_space, event.V), V=event.V,
+                          confidence=event.pairing.confidence)
+            if not event.demonstration and out.bound_bits is None:
+                out = replace(out, bound_bits=event.bound_bits)
+            if event.stopping:
+                row = TraceEntry(event.iteration, event.V, None, None, None, None, None, None,
+                                 event.pairing.confidence)
+                out = replace(out, rows=(*out.rows, row))
+            return out
+        if isinstance(event, DemonstrationStarted) and not event.requested:
+            return replace(self, version_space=(*self.version_space, event.V))
+        if isinstance(event, DemonstrationAsked):
+            row = TraceEntry(event.iteration, event.V, None, None, query_dict("demo"), True, None, None,
+                             event.confidence)
+            return replace(self, rows=(*self.rows, row), counts=self._count("demo"))
+        if isinstance(event, ExecutionStarted):
+            return replace(self, executions=event.execution)
+        if isinstance(event, ModelUpdated):
+            return replace(self, size_now=event.total_size)
+        if isinstance(event, ContradictionFound):
+            return replace(self, contradictions=(*self.contradictions, event.message))
+        if isinstance(event, CriteriaAsked):
+            return replace(self, pending=_Row(self.V, event))
+        if isinstance(event, LocationAsked) and self.pending is not None:
+            return replace(self, pending=replace(self.pending, location=event))
+        if isinstance(event, AnswerGiven) and event.kind in ANSWERED:
+            return self._answered(event)
+        return self
+
+    def _answered(self, event: AnswerGiven) -> Trace:
+        out = replace(self, counts=self._count(event.kind))
+        row = self.pending
+        if row is None:
+            return out
+        if event.kind != "location":
+            return replace(out, pending=replace(row, answer=event.answer))
+        asked, loc = row.asked, row.location
+        q = asked.question
+        entry = TraceEntry(
+            event.iteration, row.V, q.action, asked.label,
+            query_dict(q.kind, q.obj.id if asked.names_object else None, asked.feature, asked.value),
+            row.answer, asked.gain, asked.n_best, asked.confidence,
+            location={"point": list(loc.point) if loc else None, "settled": list(event.settled or ()),
+                      "answer": event.answer, "deviation": loc.deviation if loc else None},
+            execution=self.executions,
+            V_after=self.size_now,
+        )
+        return replace(out, rows=(*out.rows, entry), pending=None)
+
+    def result(self, config: SessionConfig, learner: Learner, stopped_by: str, seconds: float,
+               physics_seconds: float) -> SessionResult:
+        """The finished session."""
+        queries = self.queries
+        return SessionResult(
+            config=config,
+            learner=learner,
+            trace=list(self.rows),
+            version_space=list(self.version_space),
+            queries={**queries, "total": sum(queries.values())},
+            executions=self.executions,
+            bound_bits=self.bound_bits if self.bound_bits is not None else float("nan"),
+            stopped_by=stopped_by,
+            contradictions=list(self.contradictions),
+            seconds=seconds,
+            physics_seconds=physics_seconds,
+        )
