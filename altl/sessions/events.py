@@ -11,7 +11,7 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 from altl.core.domain import Criteria
-from altl.learning.learner import Pairing
+from altl.learning.learner import Learner, Pairing, Update
 from altl.teachers import FeatureQuestion, LabelQuestion, LocationQuestion, TableSnapshot
 
 if TYPE_CHECKING:
@@ -182,6 +182,18 @@ class ModelUpdated:
     n: int
     total_size: int
     contradiction: str | None = None
+
+
+def model_updated(iteration: int, update: Update, learner: Learner, contradiction: str | None = None) -> ModelUpdated:
+    """The event of ``update``, with the models of its action as they are in ``learner`` now."""
+    i = update.action
+    loc = learner.locations[i]
+    return ModelUpdated(
+        iteration, i, update.cause, update.size_before, update.size_after,
+        tuple(learner.spaces[i].hypotheses(limit=64)),
+        tuple(loc.mean.tolist()) if loc.n else None, tuple(tuple(row) for row in loc.cov.tolist()), loc.n,
+        learner.total_size, contradiction,
+    )
 
 
 @dataclass(frozen=True)

@@ -18,66 +18,13 @@ from altl.errors import AltlError, ContradictionError
 from altl.learning.learner import Evidence, Learner, Update
 from altl.learning.recovery import get_policy
 from altl.learning.strategies import Choice, get_strategy
-from altl.sessions.events import (
-    AnswerGiven,
-    ContradictionFound,
-    CriteriaAsked,
-    DemonstrationAsked,
-    DemonstrationGiven,
-    DemonstrationStarted,
-    Event,
-    ExecutionStarted,
-    IterationStarted,
-    LocationAsked,
-    ModelUpdated,
-    ObjectPlaced,
-    SessionStarted,
-    SessionStopped,
-    Undone,
-)
+from altl.sessions import events as ev
+from altl.sessions.questions import criteria_question, location_question
 from altl.sessions.runs import SessionConfig, SessionResult
-from altl.sessions.trace import Trace
-from altl.teachers import (
-    FeatureQuestion,
-    LabelQuestion,
-    LocationQuestion,
-    Question,
-    Quit,
-    TableSnapshot,
-    Teacher,
-    Undo,
-    Yes,
-)
-from altl.teachers.wording import explain_criteria, explain_location, question_text
+from altl.sessions.state import LoopState, undo_target
+from altl.teachers import FeatureQuestion, Question, Quit, TableSnapshot, Teacher, Undo, Yes
 
-Listener = Callable[[Event], None]
-
-
-@dataclass(frozen=True)
-class LoopState:
-    """Everything the loop knows that an undo takes back.
-
-    Attributes:
-        learner: the task model learned so far.
-        trace: Table II and the counters, folded from the events.
-        iteration: the current iteration (0 during the first demonstrations).
-        demos_given: demonstrations the teacher has given.
-        demo_queries: demonstrations the learner has asked for.
-        checks: checking demonstrations asked for by the recovery policy.
-        contradictions_at_demo: contradictions found before the latest demonstration query.
-        answers: answers (and contradiction confirmations) given in the current iteration.
-        rng: the learner generator's state when this state was saved for an undo.
-    """
-
-    learner: Learner
-    trace: Trace = Trace()
-    iteration: int = 0
-    demos_given: int = 0
-    demo_queries: int = 0
-    checks: int = 0
-    contradictions_at_demo: int = 0
-    answers: int = 0
-    rng: dict[str, Any] | None = None
+Listener = Callable[[ev.Event], None]
 
 
 @dataclass(frozen=True)
@@ -124,7 +71,7 @@ class Session:
     def _set(self, **changes: Any) -> None:
         self.state = replace(self.state, **changes)
 
-    def _emit(self, event: Event) -> None:
+    def _emit(self, event: ev.Event) -> None:
         self._set(trace=self.state.trace.fold(event))
         for listen in self.listeners:
             listen(event)
@@ -133,9 +80,9 @@ class Session:
     def run(self) -> SessionResult:
         """Demonstrations, then iterations until no query is worth asking (or the teacher stops)."""
         t0 = time.perf_counter()
-        self._emit(SessionStarted(self.config, self.teacher.kind))
+        self._emit(ev.SessionStarted(self.config, self.teacher.kind))
         stopped_by = self._run()
-        self._emit(SessionStopped(self.state.iteration, stopped_by))
+        self._emit(ev.SessionStopped(self.state.iteration, stopped_by))
         return self.state.trace.result(self.config, self.learner, stopped_by, time.perf_counter() - t0,
                                        self.physics_s)
 
@@ -175,10 +122,10 @@ class Session:
         if stopped and self.policy.wants_check(s.checks, found):
             wants_demo, stopped = True, False
             self._set(checks=s.checks + 1)
-        self._emit(IterationStarted(s.iteration, V, pairing, wants_demo, stopped, learner.bound_bits()))
+        self._emit(ev.IterationStarted(s.iteration, V, pairing, wants_demo, stopped, learner.bound_bits()))
         if wants_demo:
             self._set(contradictions_at_demo=len(s.trace.contradictions), demo_queries=s.demo_queries + 1)
-            self._emit(DemonstrationAsked(s.iteration, V, pairing.confidence))
+            self._emit(ev.DemonstrationAsked(s.iteration, V, pairing.confidence))
             return self._demonstrate(requested=True)
         if stopped:
             return _Stop()
@@ -194,11 +141,11 @@ class Session:
             if not isinstance(flow, Undo):
                 return flow if isinstance(flow, Quit) else None
             self.state = before
-            self._emit(Undone(self.state.iteration, self.teacher.kind))
+            self._emit(ev.Undone(self.state.iteration, self.teacher.kind))
 
     def _demonstrate(self, requested: bool) -> Flow:
         s = self.state
-        self._emit(DemonstrationStarted(s.iteration, s.learner.total_size, requested))
+        self._emit(ev.DemonstrationStarted(s.iteration, s.learner.total_size, requested))
         t = time.perf_counter()
         self.table.reset()
         shown = self.teacher.demonstrate(self.table, s.demos_given)
@@ -211,7 +158,7 @@ class Session:
             )
         self.table = shown.table
         self._set(demos_given=s.demos_given + 1)
-        self._emit(DemonstrationGiven(s.iteration, s.demos_given + 1, requested, shown.placements, shown.snapshots))
+        self._emit(ev.DemonstrationGiven(s.iteration, s.demos_given + 1, requested, shown.placements, shown.snapshots))
         for i, p in enumerate(shown.placements):
             update = self._observe(i, Evidence("demonstration", True, obj=p.obj))
             if not isinstance(update, Update):
@@ -231,7 +178,7 @@ class Session:
         t = time.perf_counter()
         self.table.reset()
         self.physics_s += time.perf_counter() - t
-        self._emit(ExecutionStarted(self.state.iteration, self.state.trace.executions + 1))
+        self._emit(ev.ExecutionStarted(self.state.iteration, self.state.trace.executions + 1))
         for i in range(len(self.task.actions)):
             if i in queried:
                 point, deviation = points[i]
@@ -251,45 +198,32 @@ class Session:
         return None
 
     def _ask(self, choice: Choice, point: tuple[float, float], deviation: float, confidence: float) -> Flow:
-        c, task = choice.candidate, self.task
-        i, label = c.action, task.actions[c.action].label
+        c = choice.candidate
         obj = self.by_id.get(c.object_id) if c.object_id is not None else None
         if obj is None:
-            obj, _ = self.learner.best_object(i, self.scene)
-        text = question_text(task, c.kind, i, obj, c.attribute, c.value)
-        explain = explain_criteria(task, self.learner.spaces[i], c.kind, i, obj, c.attribute)
-        question: LabelQuestion | FeatureQuestion
-        feature = value = None
-        if c.kind == "feature" and c.attribute is not None and c.value is not None:
-            feature, values = task.domain.attributes[c.attribute]
-            value = values[c.value]
-            question = FeatureQuestion(i, text, c.attribute, c.value, obj, explain)
-        else:
-            question = LabelQuestion(i, text, obj, explain)
-        names_object = c.kind == "label" or c.object_id is not None
-        self._emit(CriteriaAsked(self.state.iteration, question, label, feature, value, names_object, c.gain,
-                                 choice.n_best, confidence))
-        answer = self._answer(question)
+            obj, _ = self.learner.best_object(c.action, self.scene)
+        asked = criteria_question(self.task, self.learner, choice, obj, self.state.iteration, confidence)
+        self._emit(asked)
+        answer = self._answer(asked.question)
         if not isinstance(answer, bool):
             return answer
-        if isinstance(question, FeatureQuestion):
-            evidence = Evidence("feature", answer, attribute=question.attribute)
+        if isinstance(asked.question, FeatureQuestion):
+            evidence = Evidence("feature", answer, attribute=asked.question.attribute)
         else:
             evidence = Evidence("label", answer, obj=obj)
-        update = self._observe(i, evidence)
+        update = self._observe(c.action, evidence)
         if not isinstance(update, Update):
             return update
         self._emit_update(update)
 
         placement = self._place(obj, point)
-        where = LocationQuestion(i, question_text(task, "location", i, point=placement.settled), obj, placement,
-                                 explain_location(label, obj, placement.settled, deviation))
-        self._emit(LocationAsked(self.state.iteration, where, label, point, deviation))
-        accepted = self._answer(where, placement.settled)
+        where = location_question(self.task, c.action, obj, placement, point, deviation, self.state.iteration)
+        self._emit(where)
+        accepted = self._answer(where.question, placement.settled)
         if not isinstance(accepted, bool):
             return accepted
         if accepted:
-            learner, update = self.learner.observe_location(i, placement.settled, "location")
+            learner, update = self.learner.observe_location(c.action, placement.settled, "location")
             self._set(learner=learner)
             self._emit_update(update)
         return None
@@ -298,7 +232,7 @@ class Session:
         t = time.perf_counter()
         placement = self.table.place(obj, (point[0], point[1]))
         self.physics_s += time.perf_counter() - t
-        self._emit(ObjectPlaced(self.state.iteration, placement, TableSnapshot.of(self.table)))
+        self._emit(ev.ObjectPlaced(self.state.iteration, placement, TableSnapshot.of(self.table)))
         return placement
 
     # -- answers, updates, contradictions ------------------------------------------------------------
@@ -307,7 +241,7 @@ class Session:
         if isinstance(answer, (Undo, Quit)):
             return answer
         self._set(answers=self.state.answers + 1)
-        self._emit(AnswerGiven(self.state.iteration, question.kind, question.action, answer.value,
+        self._emit(ev.AnswerGiven(self.state.iteration, question.kind, question.action, answer.value,
                                self.teacher.kind, settled))
         return answer.value
 
@@ -318,12 +252,12 @@ class Session:
             return update
         except ContradictionError as e:
             message = str(e)
-        self._emit(ContradictionFound(self.state.iteration, action, message))
+        self._emit(ev.ContradictionFound(self.state.iteration, action, message))
         keep = self.teacher.confirm_contradiction(message)
         if isinstance(keep, (Undo, Quit)):
             return keep
         self._set(answers=self.state.answers + 1)  # so that taking it back undoes this iteration only
-        self._emit(AnswerGiven(self.state.iteration, "contradiction", action, isinstance(keep, Yes),
+        self._emit(ev.AnswerGiven(self.state.iteration, "contradiction", action, isinstance(keep, Yes),
                                self.teacher.kind))
         if not isinstance(keep, Yes):
             return Undo()
@@ -334,22 +268,13 @@ class Session:
         return Update(action, evidence.cause, size, size)
 
     def _emit_update(self, update: Update, contradiction: str | None = None) -> None:
-        i, learner = update.action, self.learner
-        loc = learner.locations[i]
-        self._emit(ModelUpdated(
-            self.state.iteration, i, update.cause, update.size_before, update.size_after,
-            tuple(learner.spaces[i].hypotheses(limit=64)),
-            tuple(loc.mean.tolist()) if loc.n else None, tuple(tuple(row) for row in loc.cov.tolist()), loc.n,
-            learner.total_size, contradiction,
-        ))
+        self._emit(ev.model_updated(self.state.iteration, update, self.learner, contradiction))
 
     # -- undo ------------------------------------------------------------------------------------
     def _undo(self) -> None:
         """Go back to the start of the iteration holding the last answer, and ask again."""
-        saved = self._saved.pop()
-        if self.state.answers == 0 and self._saved and saved.answers > 0:
-            saved = self._saved.pop()
+        saved = undo_target(self._saved, self.state)
         if saved.rng is not None:
             self.rng.bit_generator.state = saved.rng
         self.state = replace(saved, answers=0, rng=None)
-        self._emit(Undone(self.state.iteration + 1, self.teacher.kind))
+        self._emit(ev.Undone(self.state.iteration + 1, self.teacher.kind))

@@ -100,7 +100,9 @@ def test_contradicting_demonstration_asks_to_keep_or_take_back(tmp_path):
     assert "contradicts" in result.output
     kinds = [a["kind"] for a in read_session(out).by_topic("/altl/answer")]
     assert kinds[:2] == ["contradiction", "undo"]
-    assert runner.invoke(app, ["replay", str(out)]).exit_code == 0
+    run = _replay_json(out)
+    assert run["replay"]["matches"]
+    assert run["contradictions"] == []  # taken back: it is not one of the session's contradictions
 
 
 def test_existing_session_file_is_never_overwritten(tmp_path):

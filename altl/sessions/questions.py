@@ -1,0 +1,48 @@
+"""The questions of one execution step, in words, as the events that ask them."""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+from altl.core.domain import SceneObject, Task
+from altl.learning.learner import Learner
+from altl.learning.strategies import Choice
+from altl.sessions.events import CriteriaAsked, LocationAsked
+from altl.teachers import FeatureQuestion, LabelQuestion, LocationQuestion
+from altl.teachers.wording import explain_criteria, explain_location, question_text
+
+if TYPE_CHECKING:
+    from altl.world.table import Placement
+
+
+def criteria_question(task: Task, learner: Learner, choice: Choice, obj: SceneObject, iteration: int,
+                      confidence: float) -> CriteriaAsked:
+    """The label or feature question of ``choice``, about (or placing) ``obj``.
+
+    Args:
+        confidence: the pairing's confidence at the start of the iteration, recorded with it.
+    """
+    c = choice.candidate
+    i = c.action
+    text = question_text(task, c.kind, i, obj, c.attribute, c.value)
+    explain = explain_criteria(task, learner.spaces[i], c.kind, i, obj, c.attribute)
+    question: LabelQuestion | FeatureQuestion
+    feature = value = None
+    if c.kind == "feature" and c.attribute is not None and c.value is not None:
+        feature, values = task.domain.attributes[c.attribute]
+        value = values[c.value]
+        question = FeatureQuestion(i, text, c.attribute, c.value, obj, explain)
+    else:
+        question = LabelQuestion(i, text, obj, explain)
+    names_object = c.kind == "label" or c.object_id is not None
+    return CriteriaAsked(iteration, question, task.actions[i].label, feature, value, names_object, c.gain,
+                         choice.n_best, confidence)
+
+
+def location_question(task: Task, action: int, obj: SceneObject, placement: Placement, point: tuple[float, float],
+                      deviation: float, iteration: int) -> LocationAsked:
+    """"Can it go here?" about ``obj`` placed at ``point`` (``deviation`` of the way to the edge)."""
+    label = task.actions[action].label
+    where = LocationQuestion(action, question_text(task, "location", action, point=placement.settled), obj,
+                             placement, explain_location(label, obj, placement.settled, deviation))
+    return LocationAsked(iteration, where, label, point, deviation)

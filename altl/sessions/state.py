@@ -1,0 +1,49 @@
+"""What an undo takes back: the session loop's state as one frozen value, and which one to go back to."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+from altl.learning.learner import Learner
+from altl.sessions.trace import Trace
+
+
+@dataclass(frozen=True)
+class LoopState:
+    """Everything the loop knows that an undo takes back.
+
+    Attributes:
+        learner: the task model learned so far.
+        trace: Table II and the counters, folded from the events.
+        iteration: the current iteration (0 during the first demonstrations).
+        demos_given: demonstrations the teacher has given.
+        demo_queries: demonstrations the learner has asked for.
+        checks: checking demonstrations asked for by the recovery policy.
+        contradictions_at_demo: contradictions found before the latest demonstration query.
+        answers: answers (and contradiction confirmations) given in the current iteration.
+        rng: the learner generator's state when this state was saved for an undo.
+    """
+
+    learner: Learner
+    trace: Trace = Trace()
+    iteration: int = 0
+    demos_given: int = 0
+    demo_queries: int = 0
+    checks: int = 0
+    contradictions_at_demo: int = 0
+    answers: int = 0
+    rng: dict[str, Any] | None = None
+
+
+def undo_target(saved: list[LoopState], current: LoopState) -> LoopState:
+    """The state to go back to for an undo, taken off ``saved`` (the state at the end of each
+    iteration so far, the latest last; never empty while an iteration runs).
+
+    That is the start of the iteration holding the last answer: the current one, or the one before
+    when nothing was answered in this one yet.
+    """
+    target = saved.pop()
+    if current.answers == 0 and saved and target.answers > 0:
+        target = saved.pop()
+    return target
