@@ -12,7 +12,7 @@ from altl.core.version import __version__
 ANSWER_KINDS = ("demo", "label", "feature", "location", "total")
 
 
-def _stats(values: Iterable[float]) -> dict[str, float]:
+def _stats(values: Iterable[float | None]) -> dict[str, float | None]:
     v = np.array([x for x in values if x is not None], dtype=float)
     if v.size == 0:
         return {"mean": None, "sd": None, "max": None}

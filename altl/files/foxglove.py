@@ -17,18 +17,25 @@ from altl.files.messages import Color, CubePrimitive, KeyValuePair, Pose, Quat, 
 class TileView(Protocol):
     """A tile on the table as the message needs it (centre and roll, size in cm)."""
 
-    obj: SceneObject
-    x: float
-    z: float
-    angle_rad: float
-    width_cm: float
-    thickness_cm: float
+    @property
+    def obj(self) -> SceneObject: ...
+    @property
+    def x(self) -> float: ...
+    @property
+    def z(self) -> float: ...
+    @property
+    def angle_rad(self) -> float: ...
+    @property
+    def width_cm(self) -> float: ...
+    @property
+    def thickness_cm(self) -> float: ...
 
 
 class TableView(Protocol):
-    """What the message reads of the table: its tiles and its parked objects."""
+    """What the message reads of the table, live or a snapshot: its tiles and its parked objects."""
 
-    parked: Sequence[tuple[SceneObject, float, float]]
+    @property
+    def parked(self) -> Sequence[tuple[SceneObject, float, float]]: ...
 
     def tiles(self) -> Sequence[TileView]: ...
 

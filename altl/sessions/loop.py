@@ -88,9 +88,9 @@ class Session:
 
     def _run(self) -> str:
         for _ in range(self.config.demos):
-            flow = self._initial_demonstration()
-            if isinstance(flow, Quit):
-                return f"teacher: {flow.reason}" if flow.reason else "teacher"
+            quit_ = self._initial_demonstration()
+            if quit_ is not None:
+                return f"teacher: {quit_.reason}" if quit_.reason else "teacher"
         while self.state.iteration < self.options.max_iterations:
             flow = self._iterate()
             if isinstance(flow, Quit):

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
@@ -33,7 +34,7 @@ class LoopState:
     checks: int = 0
     contradictions_at_demo: int = 0
     answers: int = 0
-    rng: dict[str, Any] | None = None
+    rng: Mapping[str, Any] | None = None
 
 
 def undo_target(saved: list[LoopState], current: LoopState) -> LoopState:

@@ -106,10 +106,10 @@ class EventRecorder:
                                              event.value, info_gain=event.gain, n_best=event.n_best,
                                              confidence=event.confidence, text=q.text))]
         if isinstance(event, LocationAsked):
-            q = event.question
-            return [("/altl/query", QueryMsg(event.iteration, "location", q.action, event.label,
-                                             object_msg(task, q.obj), point=list(event.point),
-                                             deviation=event.deviation, text=q.text))]
+            where = event.question
+            return [("/altl/query", QueryMsg(event.iteration, "location", where.action, event.label,
+                                             object_msg(task, where.obj), point=list(event.point),
+                                             deviation=event.deviation, text=where.text))]
         if isinstance(event, AnswerGiven):
             settled = list(event.settled) if event.settled is not None else None
             return [("/altl/answer",

@@ -62,7 +62,7 @@ class OracleTeacher:
         if index < len(self.task.demonstrations):
             return [(step.obj, step.at) for step in self.task.demonstrations[index]]
         domain = self.task.domain
-        out = []
+        out: list[tuple[SceneObject, tuple[float, float] | None]] = []
         for action in self.task.actions:
             fixed = action.criteria.as_mapping(domain)
             out.append((domain.random_object(self.rng, fixed=fixed), None))
@@ -95,7 +95,8 @@ class OracleTeacher:
                 continue
             e = action.expectation
             for _ in range(MAX_STEP_TRIES):
-                point = tuple(float(v) for v in self.rng.normal(e.mean, e.std))
+                x, z = (float(v) for v in self.rng.normal(e.mean, e.std))
+                point = (x, z)
                 trial = table.copy()
                 placement = trial.place(obj, point)
                 if e.mahalanobis(placement.settled) <= self.options.accept_radius:
