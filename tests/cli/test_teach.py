@@ -13,7 +13,7 @@ from pathlib import Path
 from typer.testing import CliRunner
 
 from altl.cli.app import app
-from altl.files.recording import read_session
+from altl.files.sessionfile import read_session
 
 runner = CliRunner()
 DEMOS = "\n" * 8  # accept the task file's two demonstrations, step by step
@@ -100,7 +100,9 @@ def test_contradicting_demonstration_asks_to_keep_or_take_back(tmp_path):
     assert "contradicts" in result.output
     kinds = [a["kind"] for a in read_session(out).by_topic("/altl/answer")]
     assert kinds[:2] == ["contradiction", "undo"]
-    assert runner.invoke(app, ["replay", str(out)]).exit_code == 0
+    run = _replay_json(out)
+    assert run["replay"]["matches"]
+    assert run["contradictions"] == []  # taken back: it is not one of the session's contradictions
 
 
 def test_existing_session_file_is_never_overwritten(tmp_path):

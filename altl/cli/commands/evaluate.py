@@ -87,10 +87,11 @@ def _evaluate(tasks: list[str] | None, trials: int, seed: int, scene: str | None
               json_file: str | None, record: Path | None, plot: Path | None,
               sets: list[str] | None) -> None:
     from altl.cli.render import summary_table, table_two
-    from altl.evaluation.runner import make_specs, report
+    from altl.evaluation.runner import make_specs
+    from altl.evaluation.summary import report
     from altl.files.taskfile import bundled_task_paths, load_task, resolve_task
+    from altl.learning.recovery import RECOVERY_RULES
     from altl.learning.strategies import get_strategy
-    from altl.sessions.runs import RECOVERY_RULES
     from altl.world.scenes import check_scene
 
     paths = [resolve_task(t) for t in tasks] if tasks else bundled_task_paths()

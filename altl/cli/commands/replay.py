@@ -32,9 +32,9 @@ def replay(
 
 def _replay(path: Path, json_out: bool, step: bool) -> None:
     from altl.cli.render import table_two
-    from altl.evaluation.runner import run_json
     from altl.sessions.replay import check
     from altl.sessions.replay import replay as run_replay
+    from altl.sessions.runjson import run_json
 
     report = run_replay(path)
     run = run_json(report.result)
@@ -74,8 +74,8 @@ def recover(
     fixed: Annotated[Path, typer.Argument(metavar="FIXED.mcap", help="Where to write the repaired file (new).")],
 ) -> None:
     """Rewrite every complete record of a truncated session file into a valid MCAP file."""
-    from altl.files.recording import read_session
-    from altl.files.recording import recover as do_recover
+    from altl.files.sessionfile import read_session
+    from altl.files.sessionfile import recover as do_recover
 
     try:
         note = read_session(broken).end_note

@@ -51,6 +51,7 @@ def _teach(task_name: str | None, scene: str | None, demos: int, seed: int, out_
     from altl.files.taskfile import load_task, resolve_task
     from altl.sessions.loop import Session
     from altl.sessions.runs import SessionConfig
+    from altl.sessions.wire import EventRecorder
     from altl.world.scenes import default_scene, scene_objects
     from altl.world.table import Table
 
@@ -72,7 +73,7 @@ def _teach(task_name: str | None, scene: str | None, demos: int, seed: int, out_
     say(console, "dim", f"recording to {path}")
     try:
         with recorded_session(path) as emit:
-            session = Session(config, teacher, rngs, emit)
+            session = Session(config, teacher, rngs, EventRecorder(emit))
             teacher.table_source = lambda: session.table
             result = session.run()
     except KeyboardInterrupt:
