@@ -1,0 +1,154 @@
+"""The terminal teacher's demonstration step: ``3``, ``large green rectangle``, optionally ``@ X``."""
+
+from __future__ import annotations
+
+import io
+
+import pytest
+from rich.console import Console
+
+from altl.cli.terminal import TerminalTeacher, parse_step
+from altl.errors import InputError
+from altl.teachers import SessionEnded
+from altl.world.table import Table
+
+
+@pytest.fixture
+def by_id(sandwich):
+    """The sandwich's ``paper`` scene by id: 1 small blue rectangle, 2 small red circle,
+    3 small yellow circle, 4 large green rectangle."""
+    return {o.id: o for o in sandwich.scenes["paper"]}
+
+
+def _words(task, obj) -> str:
+    return task.domain.describe(obj)
+
+
+# -- accepted steps ----------------------------------------------------------------------------------
+
+def test_a_scene_id_picks_that_object_at_the_assembly_spot(sandwich, by_id):
+    obj, x = parse_step(sandwich, by_id, "3")
+    assert obj is by_id[3] and x == 0.0
+    assert _words(sandwich, obj) == "small yellow circle"
+
+
+def test_a_description_names_an_object_without_an_id(sandwich, by_id):
+    obj, x = parse_step(sandwich, by_id, "large green rectangle")
+    assert _words(sandwich, obj) == "large green rectangle"
+    assert obj.id is None and x == 0.0
+
+
+def test_a_description_may_give_the_values_in_any_order(sandwich, by_id):
+    obj, _ = parse_step(sandwich, by_id, "rectangle green large")
+    assert sandwich.domain.object_values(obj) == {"color": "green", "size": "large", "shape": "rectangle"}
+
+
+@pytest.mark.parametrize(("line", "x"), [
+    ("large green rectangle @ 1.5", 1.5),
+    ("large green rectangle@-2", -2.0),
+    ("large green rectangle @ 100", 100.0),
+    ("large green rectangle @ -100", -100.0),
+    ("large green rectangle @ 1e1", 10.0),
+])
+def test_an_offset_after_the_at_sign_is_the_x_in_cm(sandwich, by_id, line, x):
+    obj, got = parse_step(sandwich, by_id, line)
+    assert _words(sandwich, obj) == "large green rectangle"
+    assert got == x
+
+
+def test_an_id_takes_an_offset_too(sandwich, by_id):
+    obj, x = parse_step(sandwich, by_id, "4 @ -3.25")
+    assert obj is by_id[4] and x == -3.25
+
+
+def test_spaces_around_the_parts_do_not_matter(sandwich, by_id):
+    obj, x = parse_step(sandwich, by_id, "  2   @   0.5 ")
+    assert obj is by_id[2] and x == 0.5
+
+
+# -- rejected steps ----------------------------------------------------------------------------------
+
+@pytest.mark.parametrize(("line", "message"), [
+    ("", "no object given"),
+    ("   ", "no object given"),
+    ("@ 2", "no object given"),
+    ("9", "there is no object 9 on the table (ids: 1, 2, 3, 4)"),
+    ("0", "there is no object 0 on the table (ids: 1, 2, 3, 4)"),
+    ("3 @ abc", "'abc' is not a number of cm"),
+    ("3 @ 1 @ 2", "'1 @ 2' is not a number of cm"),
+    ("3 @ 100.5", "100.5 cm is off the assembly spot (at most 100 cm either side)"),
+    ("3 @ -250", "-250 cm is off the assembly spot (at most 100 cm either side)"),
+    ("3 @ inf", "inf cm is off the assembly spot (at most 100 cm either side)"),
+    ("purple circle", "'purple' is not a value of any attribute"),
+    ("large rectangle", "object lacks color"),
+    ("large small red circle", "size given twice (large, small)"),
+    ("-3", "'-3' is not a value of any attribute"),
+])
+def test_invalid_steps_say_what_is_wrong(sandwich, by_id, line, message):
+    with pytest.raises(InputError) as caught:
+        parse_step(sandwich, by_id, line)
+    assert caught.value.message == message
+
+
+@pytest.mark.xfail(strict=True, reason="parse_step: float('nan') is accepted as an offset "
+                                       "(abs(nan) > 100 is False), so the object is placed at x = nan")
+def test_nan_is_not_an_offset(sandwich, by_id):
+    with pytest.raises(InputError):
+        parse_step(sandwich, by_id, "3 @ nan")
+
+
+@pytest.mark.xfail(strict=True, reason="parse_step: '3 @' with no number silently means x = 0")
+def test_an_at_sign_without_a_number_is_an_error(sandwich, by_id):
+    with pytest.raises(InputError):
+        parse_step(sandwich, by_id, "3 @")
+
+
+@pytest.mark.xfail(strict=True, reason="parse_step: str.isdigit accepts '³', which int() rejects with a "
+                                       "ValueError instead of an InputError (the teacher would crash)")
+def test_a_superscript_digit_is_an_input_error(sandwich, by_id):
+    with pytest.raises(InputError):
+        parse_step(sandwich, by_id, "³")
+
+
+# -- the steps at the terminal -------------------------------------------------------------------------
+
+def _teacher(task, lines: list[str]):
+    """A terminal teacher reading ``lines`` (then end of input) and printing into a string."""
+    out = io.StringIO()
+    console = Console(file=out, width=80, color_system=None)
+    pending = iter(lines)
+
+    def read() -> str:
+        line = next(pending, None)
+        if line is None:
+            raise EOFError
+        return line
+
+    return TerminalTeacher(task, task.scenes["paper"], console, read=read), out
+
+
+def test_a_demonstration_reprompts_after_an_invalid_step_and_uses_the_defaults(sandwich):
+    # 9 is not on the table; then 4; two empty lines take the task file's first demonstration
+    # (small yellow triangle, small red circle); the last step gives an offset.
+    teacher, out = _teacher(sandwich, ["9", "4", "", "", "1 @ 2"])
+    table, placements = teacher.demonstrate(Table(sandwich.domain, sandwich.scenes["paper"]), 0)
+    assert [_words(sandwich, p.obj) for p in placements] == [
+        "large green rectangle", "small yellow triangle", "small red circle", "small blue rectangle"]
+    assert placements[3].commanded[0] == 2.0
+    text = " ".join(out.getvalue().split())  # the console wraps long lines at 80 columns
+    assert "there is no object 9 on the table (ids: 1, 2, 3, 4). Try e.g. '3', 'large green rectangle'" in text
+    assert "1/4 bread (bottom) [large blue rectangle]: " in text  # the default is offered
+    assert text.count("1/4 bread (bottom)") == 2  # asked again after the invalid step
+    assert "4/4 bread (top) [small green rectangle]: " in text
+
+
+def test_q_during_a_demonstration_ends_the_session(sandwich):
+    teacher, _ = _teacher(sandwich, ["4", "q"])
+    with pytest.raises(SessionEnded):
+        teacher.demonstrate(Table(sandwich.domain, sandwich.scenes["paper"]), 0)
+
+
+def test_end_of_input_during_a_demonstration_ends_the_session(sandwich):
+    teacher, _ = _teacher(sandwich, ["4"])
+    with pytest.raises(SessionEnded):
+        teacher.demonstrate(Table(sandwich.domain, sandwich.scenes["paper"]), 0)
