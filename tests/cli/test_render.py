@@ -1,0 +1,301 @@
+"""What a user sees in the terminal: the table drawing, Table II and the evaluation summary."""
+
+from __future__ import annotations
+
+import io
+import re
+from pathlib import Path
+
+import pytest
+from rich.cells import cell_len
+from rich.console import Console
+
+from altl.cli.render import draw_table, learned_table, summary_table, table_two
+from altl.evaluation.runner import run_json
+from altl.sessions.replay import replay
+from altl.world.table import Table, TileState
+
+SESSIONS = Path(__file__).resolve().parents[2] / "sessions"
+TILE = "█▓"  # tiles alternate these two blocks, so that neighbours stay apart without colour
+
+
+def _render(renderable, width: int, color_system: str | None = None) -> str:
+    console = Console(file=io.StringIO(), width=width, color_system=color_system, legacy_windows=False)
+    console.print(renderable)
+    return console.file.getvalue()
+
+
+def _fits(text: str, width: int) -> bool:
+    return all(cell_len(line) <= width for line in text.splitlines())
+
+
+def _flat(text: str) -> str:
+    """The text with every run of whitespace (line breaks included) made one space."""
+    return " ".join(text.split())
+
+
+# -- the table drawing ---------------------------------------------------------------------------------
+
+@pytest.fixture(scope="module")
+def stack(sandwich):
+    """The paper's scene parked, and a sandwich stacked on the real table: 4, an id-less small
+    yellow circle, 2 and 1, each dropped onto the one below."""
+    scene = sandwich.scenes["paper"]
+    by_id = {o.id: o for o in scene}
+    table = Table(sandwich.domain, scene)
+    for obj in (by_id[4], sandwich.domain.parse_object("small yellow circle"), by_id[2], by_id[1]):
+        table.place(obj, (0.0, 40.0))
+    return table
+
+
+@pytest.mark.parametrize("width", [80, 120])
+def test_the_drawing_fits_the_terminal_and_has_one_surface_line(sandwich, stack, width):
+    text = _render(draw_table(sandwich.domain, stack.tiles(), stack.parked), width)
+    assert _fits(text, width)
+    surface = [line for line in text.splitlines() if "▔" in line]
+    assert surface == ["▔" * 80]  # 40 cm of table at half a centimetre a column
+
+
+@pytest.mark.parametrize("width", [80, 120])
+def test_every_placed_tile_shows_its_id_and_description_inside_its_box(sandwich, stack, width):
+    text = _render(draw_table(sandwich.domain, stack.tiles(), stack.parked), width)
+    for start in ("1 small blue", "2 small red", "small yellow", "4 large green rectangl"):
+        assert re.search(f"[{TILE}]{re.escape(start)}[^{TILE}\n]*[{TILE}]", text), start
+    labels = [line for line in text.splitlines() if re.search(f"[{TILE}][^{TILE}]+[{TILE}]", line)]
+    assert len(labels) == 4  # one label row per tile, bottom (4) last
+    assert "4 large green" in labels[-1] and "1 small blue" in labels[0]
+
+
+def test_a_wide_enough_drawing_shows_every_label_whole(sandwich, stack):
+    text = _render(draw_table(sandwich.domain, stack.tiles(), stack.parked, cm_per_col=0.25), 200)
+    for label in ("1 small blue rectangle", "2 small red circle", "small yellow circle", "4 large green rectangle"):
+        assert label in text
+
+
+@pytest.mark.parametrize("width", [80, 120])
+def test_the_parked_objects_are_listed_by_id_and_description(sandwich, stack, width):
+    text = _render(draw_table(sandwich.domain, stack.tiles(), stack.parked), width)
+    assert _fits(text, width)
+    assert ("on the table: 1 small blue rectangle 2 small red circle 3 small yellow circle "
+            "4 large green rectangle") in _flat(text)
+
+
+def test_the_highlight_marks_the_column_of_that_tile_on_the_top_row(sandwich):
+    # Two flat tiles on the table top (z 21 cm): one centred at x = -10 cm, one at x = 10 cm.
+    # At 0.5 cm a column from x = -20 cm, x = 10 cm is column 60.
+    blue, red = sandwich.scenes["paper"][0], sandwich.scenes["paper"][1]
+    tiles = [TileState(blue, -10.0, 22.5, 0.0, 8.0, 3.0), TileState(red, 10.0, 22.5, 0.0, 8.0, 3.0)]
+    lines = _render(draw_table(sandwich.domain, tiles, highlight=1), 80).splitlines()
+    assert lines[0].count("▼") == 1
+    assert abs(lines[0].index("▼") - 60) <= 1
+    assert "▼" not in "".join(lines[1:])
+    unmarked = _render(draw_table(sandwich.domain, tiles), 80)
+    assert "▼" not in unmarked
+
+
+def test_a_tilted_tile_is_drawn_tilted(sandwich):
+    # A 12 × 4 cm tile tilted by 30°: its top and bottom rows are further apart than 4 rows.
+    big = sandwich.scenes["paper"][3]
+    flat = _render(draw_table(sandwich.domain, [TileState(big, 0.0, 25.0, 0.0, 12.0, 4.0)]), 80)
+    tilted = _render(draw_table(sandwich.domain, [TileState(big, 0.0, 25.0, 0.5236, 12.0, 4.0)]), 80)
+
+    def rows_with_tile(text: str) -> int:
+        return sum(1 for line in text.splitlines() if "█" in line)
+
+    assert rows_with_tile(flat) == 4
+    assert rows_with_tile(tilted) > 4
+
+
+def test_tiles_are_drawn_in_their_domain_colour(sandwich):
+    red_circle = sandwich.scenes["paper"][1]  # the domain draws red as #d62728 = rgb(214, 39, 40)
+    text = _render(draw_table(sandwich.domain, [TileState(red_circle, 0.0, 22.5, 0.0, 8.0, 3.0)]), 80,
+                   color_system="truecolor")
+    assert "38;2;214;39;40" in text  # the block characters
+    assert "48;2;214;39;40" in text  # the label's background
+
+
+def test_an_empty_table_is_the_surface_and_the_parked_objects(sandwich):
+    table = Table(sandwich.domain, sandwich.scenes["paper"])
+    text = _render(draw_table(sandwich.domain, table.tiles(), table.parked), 80)
+    assert not re.search(f"[{TILE}]", text)
+    assert "▔" * 80 in text and "on the table:" in text
+
+
+# -- Table II ------------------------------------------------------------------------------------------
+
+@pytest.fixture(scope="module")
+def paper_run():
+    """The committed sandwich session, replayed: the paper's Table II."""
+    return run_json(replay(SESSIONS / "paper-sandwich.mcap").result)
+
+
+def _rows(text: str) -> list[list[str]]:
+    """The body rows of a rich table, with cells that wrapped onto further lines joined back."""
+    rows: list[list[str]] = []
+    for line in text.splitlines():
+        if not line.startswith("│"):
+            continue
+        cells = [c.strip() for c in line.strip("│").split("│")]
+        if rows and not cells[0]:
+            rows[-1] = [f"{a} {b}".strip() for a, b in zip(rows[-1], cells, strict=True)]
+        else:
+            rows.append(cells)
+    return rows
+
+
+def _header(text: str) -> list[str]:
+    lines = [line for line in text.splitlines() if line.startswith("┃")]
+    cells = [[c.strip() for c in line.strip("┃").split("┃")] for line in lines]
+    return [" ".join(p for p in parts if p) for parts in zip(*cells, strict=True)]
+
+
+# (iteration, |V|, action label, response) of the paper's Table II for the sandwich
+PAPER_ROWS = [
+    ("AL 1", "12", "meat", "Yes"), ("AL 2", "11", "meat", "Yes"), ("AL 3", "10", "bread (top)", "No"),
+    ("AL 4", "9", "bread (top)", "No"), ("AL 5", "8", "cheese", "Yes"), ("AL 6", "7", "cheese", "No"),
+    ("AL 7", "6", "bread (bottom)", "Yes"),
+]
+
+
+def test_table_two_at_80_columns_has_short_headings_and_fits(paper_run):
+    text = _render(table_two(paper_run, width=80), 80)
+    assert _fits(text, 80)
+    assert "…" not in text
+    assert _header(text) == ["Iter", "|V|", "Act", "Object", "Query", "Ans", "Gain (ties)"]
+    rows = _rows(text)
+    assert rows[0] == ["Demo 1", "296", "", "", "", "", ""]
+    assert rows[1] == ["Demo 2*", "28", "Task", "", "<Demo, conf. 0.5714>", "Yes", "n/a"]
+    assert [(r[0], r[1], r[3], r[5]) for r in rows[2:9]] == PAPER_ROWS
+    assert rows[2][4] == "<Feature, obj 2, color: red>" and rows[2][6] == "0.9183 (15)"
+    assert rows[3][6] == "1.0000"  # a single best query: no tie count
+    assert rows[4][4] == "<Label, obj 3>"
+    assert rows[9] == ["AL 8", "4", "", "", "NONE", "", ""]
+    assert "* asked for by the robot (a demonstration query)" in text
+
+
+def test_table_two_at_120_columns_has_the_paper_headings_and_placements(paper_run):
+    text = _render(table_two(paper_run, width=120), 120)
+    assert _fits(text, 120)
+    assert "…" not in text
+    assert _header(text) == ["Iteration", "|V|", "Action", "Object label", "Query generated", "Response",
+                             "Max info gain", "Placed: ok?"]
+    rows = _rows(text)
+    assert rows[1][:5] == ["Demo 2 (asked)", "28", "Task", "", "<Demo, confidence 0.5714>"]
+    assert [(r[0], r[1], r[3], r[5]) for r in rows[2:9]] == PAPER_ROWS
+    assert rows[2][2] == "Action 3" and rows[2][4] == "<Feature, Obj ID 2, color: red>"
+    assert rows[2][6] == "0.918296 (15)" and rows[2][7] == "(-3.2, 29.4) Yes"
+    assert rows[4][7] == "(10.5, 22.5) No"  # the label query's object fell off the stack
+    assert "make-sandwich — paper, scene paper, seed 2370, trial 0" in text
+
+
+def test_table_two_in_between_has_long_headings_without_placements(paper_run):
+    text = _render(table_two(paper_run, width=100), 100)
+    assert _fits(text, 100)
+    assert _header(text)[-1] == "Max info gain"
+    assert "Placed" not in text
+
+
+# -- the evaluation summary ------------------------------------------------------------------------------
+
+def _stats(mean, sd=0.0):
+    return {"mean": mean, "sd": sd, "max": mean}
+
+
+def _summary_row(task: str, strategy: str, noise: float = 0.0, **kw) -> dict:
+    row = {
+        "task": task, "strategy": strategy, "noise": noise, "recovery": "rebuild", "runs": 4,
+        "converged": 1.0, "correct": 1.0, "wrong": 0.0,
+        "answers": {"demo": _stats(1.0), "label": _stats(3.0), "feature": _stats(4.0), "location": _stats(7.0),
+                    "total": _stats(15.5, 0.5774)},
+        "criteria_answers": _stats(7.0), "executions": _stats(7.0), "bound_bits": _stats(6.3399),
+        "efficiency": _stats(0.9057), "contradictions": _stats(0.0), "hellinger": _stats(0.6438),
+        "placement_accept": _stats(0.9875), "seconds": _stats(0.0712),
+    }
+    row.update(kw)
+    return row
+
+
+SUMMARY = [
+    _summary_row("make-sandwich", "paper"),
+    _summary_row("serve-coffee", "per-action", correct=0.5, hellinger=_stats(None, None),
+                 placement_accept=_stats(None, None)),
+]
+NOISY = [*SUMMARY, _summary_row("make-sandwich", "paper", noise=0.1, correct=0.75, wrong=0.25)]
+
+
+def test_the_summary_at_80_columns_shows_the_essential_columns_whole():
+    text = _render(summary_table(SUMMARY, width=80), 80)
+    assert _fits(text, 80)
+    assert "…" not in text
+    assert _header(text) == ["task", "strategy", "runs", "correct", "answers", "execs", "bits/ans"]
+    assert _rows(text) == [
+        ["make-sandwich", "paper", "4", "100%", "15.5 ± 0.6", "7.0", "0.91"],
+        ["serve-coffee", "per-action", "4", "50%", "15.5 ± 0.6", "7.0", "0.91"],
+    ]
+
+
+@pytest.mark.xfail(strict=True, reason="summary_table adds all 14 columns from 110 columns on; at 120 rich "
+                                       "cuts the headings and values to 'cor…', 'bits…', '0.0…'")
+def test_the_summary_at_120_columns_shows_every_column_whole():
+    text = _render(summary_table(SUMMARY, width=120), 120)
+    assert _fits(text, 120)
+    assert "…" not in text
+    assert _header(text) == ["task", "strategy", "runs", "correct", "answers", "label", "feature", "demo",
+                             "execs", "bound", "bits/ans", "hellinger", "loc ok", "s/run"]
+    assert _rows(text)[0] == ["make-sandwich", "paper", "4", "100%", "15.5 ± 0.6", "3.0", "4.0", "1.0", "7.0",
+                              "6.3", "0.91", "0.64", "99%", "0.071"]
+    assert _rows(text)[1][11:13] == ["–", "–"]  # no location model to judge
+
+
+def test_the_wide_summary_has_the_quality_columns_and_fits():
+    # What the 120-column summary does show today, whatever rich has to cut to make it fit.
+    text = _render(summary_table(SUMMARY, width=120), 120)
+    assert _fits(text, 120)
+    assert len(_header(text)) == 14
+    assert "99%" in text and "make-sandwich" in text and "per-action" in text
+
+
+@pytest.mark.xfail(strict=True, reason="with noisy runs the 80-column summary gets 'noise' and 'wrong' "
+                                       "too and rich cuts 'runs', 'correct', 'execs' to 'r…', 'c…', 'e…'")
+def test_a_noisy_summary_at_80_columns_shows_the_essential_columns_whole():
+    text = _render(summary_table(NOISY, width=80), 80)
+    assert _fits(text, 80)
+    assert "…" not in text
+    assert _header(text) == ["task", "strategy", "noise", "runs", "correct", "wrong", "answers", "execs",
+                             "bits/ans"]
+    assert _rows(text)[2][:6] == ["make-sandwich", "paper", "0.1 rebuild", "4", "75%", "25%"]
+
+
+def test_a_noisy_summary_names_the_noise_and_the_recovery_rule_and_fits():
+    text = _render(summary_table(NOISY, width=80), 80)
+    assert _fits(text, 80)
+    rows = _rows(text)
+    assert [r[2] for r in rows] == ["0", "0", "0.1 rebuild"]  # noise is never cut (no_wrap)
+    assert [r[0] for r in rows] == ["make-sandwich", "serve-coffee", "make-sandwich"]
+
+
+def test_the_summary_of_real_runs_renders_at_80_columns(paper_run):
+    from altl.evaluation.runner import summarize
+
+    coffee = run_json(replay(SESSIONS / "paper-coffee.mcap").result)
+    text = _render(summary_table(summarize([paper_run, coffee]), width=80), 80)
+    assert _fits(text, 80)
+    assert "…" not in text
+    assert [r[:4] for r in _rows(text)] == [["make-sandwich", "paper", "1", "100%"],
+                                            ["serve-coffee", "paper", "1", "100%"]]
+
+
+# -- what the robot learned ------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("width", [80, 120])
+def test_the_learned_table_names_each_action_and_its_criteria(width):
+    result = replay(SESSIONS / "paper-sandwich.mcap").result
+    text = _render(learned_table(result), width)
+    assert _fits(text, width)
+    rows = _rows(text)
+    assert [(r[0], r[1], r[2], r[3]) for r in rows] == [
+        ("1", "bread (bottom)", "shape: rectangle", "1"),
+        ("2", "cheese", "color: yellow, size: small", "1"),
+        ("3", "meat", "color: red, shape: circle", "1"),
+        ("4", "bread (top)", "shape: rectangle", "1"),
+    ]
