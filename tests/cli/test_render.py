@@ -11,7 +11,7 @@ from rich.cells import cell_len
 from rich.console import Console
 
 from altl.cli.render import draw_table, learned_table, summary_table, table_two
-from altl.evaluation.runner import run_json
+from altl.evaluation.runner import run_json, summarize
 from altl.sessions.replay import replay
 from altl.world.table import Table, TileState
 
@@ -275,8 +275,6 @@ def test_a_noisy_summary_names_the_noise_and_the_recovery_rule_and_fits():
 
 
 def test_the_summary_of_real_runs_renders_at_80_columns(paper_run):
-    from altl.evaluation.runner import summarize
-
     coffee = run_json(replay(SESSIONS / "paper-coffee.mcap").result)
     text = _render(summary_table(summarize([paper_run, coffee]), width=80), 80)
     assert _fits(text, 80)

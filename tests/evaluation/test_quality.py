@@ -3,13 +3,18 @@
 from __future__ import annotations
 
 import math
+from dataclasses import replace
+from pathlib import Path
 
 import numpy as np
 import pytest
 from scipy.stats import multivariate_normal
 
 from altl.core.domain import Expectation
-from altl.evaluation.quality import accepted_share, hellinger
+from altl.core.options import Options
+from altl.evaluation.quality import accepted_share, hellinger, location_quality
+from altl.learning.learner import Learner
+from altl.sessions.replay import replay
 
 # The sandwich's bottom bread: x ~ N(0, 5²), z ~ N(22.96, 2²), in cm.
 TRUTH = Expectation(mean=(0.0, 22.96), std=(5.0, 2.0))
@@ -134,3 +139,25 @@ def test_share_matches_seeded_monte_carlo(mean, cov):
     mean, cov = np.array(mean), np.array(cov)
     expected, sampling_error = _monte_carlo_share(mean, cov, 2.0, n=400_000)
     assert accepted_share(mean, cov, TRUTH, 2.0) == pytest.approx(expected, abs=SHARE_TOLERANCE + sampling_error)
+
+
+# -- over a session ----------------------------------------------------------------------------------
+
+@pytest.fixture(scope="module")
+def sandwich_result():
+    return replay(Path(__file__).resolve().parents[2] / "sessions" / "paper-sandwich.mcap").result
+
+
+def test_location_quality_of_a_session_matches_integration_per_action(sandwich_result):
+    quality = location_quality(sandwich_result)
+    task, learner = sandwich_result.config.task, sandwich_result.learner
+    expected = [_hellinger_by_quadrature(loc.mean, loc.cov, a.expectation)
+                for a, loc in zip(task.actions, learner.locations, strict=True)]
+    assert quality["per_action_hellinger"] == pytest.approx(expected, abs=1e-4)
+    assert quality["hellinger"] == pytest.approx(sum(expected) / len(expected), abs=1e-4)
+    assert 0.9 <= quality["accepted_share"] <= 1.0  # the oracle accepted most of the robot's placements
+
+
+def test_location_quality_is_none_before_any_demonstration(sandwich_result):
+    untaught = replace(sandwich_result, learner=Learner.start(sandwich_result.config.task, Options()))
+    assert location_quality(untaught) is None
