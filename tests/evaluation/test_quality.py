@@ -30,8 +30,8 @@ def _hellinger_by_quadrature(mean: np.ndarray, cov: np.ndarray, truth: Expectati
     spread = np.maximum(np.sqrt(np.diag(cov)), st)
     lo = np.minimum(mean, mt) - 9 * spread
     hi = np.maximum(mean, mt) + 9 * spread
-    xs = np.linspace(lo[0], hi[0], 1201)
-    zs = np.linspace(lo[1], hi[1], 1201)
+    xs = np.linspace(lo[0], hi[0], 401)
+    zs = np.linspace(lo[1], hi[1], 401)
     gx, gz = np.meshgrid(xs, zs, indexing="ij")
     pts = np.stack([gx.ravel(), gz.ravel()], axis=1)
     p = multivariate_normal(mean, cov).pdf(pts)
@@ -72,7 +72,7 @@ def test_hellinger_of_a_far_away_model_approaches_one():
 ])
 def test_hellinger_matches_numerical_integration(mean, cov):
     mean, cov = np.array(mean), np.array(cov)
-    assert hellinger(mean, cov, TRUTH) == pytest.approx(_hellinger_by_quadrature(mean, cov, TRUTH), abs=1e-4)
+    assert hellinger(mean, cov, TRUTH) == pytest.approx(_hellinger_by_quadrature(mean, cov, TRUTH), abs=1e-6)
 
 
 def test_hellinger_is_symmetric_between_two_diagonal_gaussians():
@@ -153,8 +153,8 @@ def test_location_quality_of_a_session_matches_integration_per_action(sandwich_r
     task, learner = sandwich_result.config.task, sandwich_result.learner
     expected = [_hellinger_by_quadrature(loc.mean, loc.cov, a.expectation)
                 for a, loc in zip(task.actions, learner.locations, strict=True)]
-    assert quality["per_action_hellinger"] == pytest.approx(expected, abs=1e-4)
-    assert quality["hellinger"] == pytest.approx(sum(expected) / len(expected), abs=1e-4)
+    assert quality["per_action_hellinger"] == pytest.approx(expected, abs=1e-6)
+    assert quality["hellinger"] == pytest.approx(sum(expected) / len(expected), abs=1e-6)
     assert 0.9 <= quality["accepted_share"] <= 1.0  # the oracle accepted most of the robot's placements
 
 
