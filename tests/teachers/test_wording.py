@@ -16,7 +16,7 @@ from altl.teachers.wording import explain_criteria, explain_location, question_t
 TASKS = Path(__file__).resolve().parents[2] / "tasks"
 BREAD_BOTTOM, CHEESE, MEAT, BREAD_TOP = range(4)  # the sandwich's actions, bottom of the stack first
 COLOR, SIZE, SHAPE = range(3)  # the blocks domain's attributes in file order
-RED, CIRCLE, SMALL = 0, 0, 0  # first values of color, shape and size in the blocks domain
+RED, SMALL = 0, 0  # the first values of color and size in the blocks domain
 
 
 def _paper(task, obj_id):
