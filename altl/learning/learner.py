@@ -215,7 +215,8 @@ class Learner:
     def observe_location(self, action: int, point: tuple[float, float], cause: str) -> tuple[Learner, Update]:
         """A settled point the teacher accepted (demonstration, or "yes" to "can it go here?")."""
         locs = list(self.locations)
-        locs[action] = locs[action].with_point(point)
+        # Only an answer can be a teacher's mistake: demonstrations are never down-weighted.
+        locs[action] = locs[action].with_point(point, trusted=cause == "demonstration")
         size = self.spaces[action].size
         return replace(self, locations=tuple(locs)), Update(action, cause, size, size)
 

@@ -3,46 +3,114 @@
 Two demonstrations give a singular sample covariance (the stack puts every tile of an action at the
 same height), so the model's covariance is the maximum-likelihood sample covariance plus a stated
 prior: ``Σ = S + diag(prior_std²)``. The prior is recorded in every session.
+
+A teacher may say "yes" by mistake. With ``outlier_radius`` set, each point that came from an answer
+(not a demonstration) is weighted by how far it lies from the model built from all the *other*
+points (leave-one-out Mahalanobis distance ``d``): weight 1 up to ``outlier_radius`` = k, ``(k/d)²``
+beyond. The mean and sample covariance are then the weighted ones, and Eq. 2 counts the weights'
+sum as the number of points. With no point beyond k, or with the rule off (the default), the model
+is exactly the unweighted one.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
 from altl.errors import AltlError
+from altl.learning.location_query import RULES, QueryRule, exact_query, ray_query
 
-_GRID = 241  # radii tried before the local refinement of the Eq. 2 maximum
+# The leave-one-out model of the others needs this many points before it may outvote one: with
+# fewer, the floor dominates it and a correct "yes" at the edge of the query disk would look far.
+MIN_OTHERS = 2
 
 
 @dataclass(frozen=True, eq=False)
 class LocationModel:
-    """Settled points ``D_i`` (n × 2, cm) and the prior floor (σ_x, σ_z) in cm."""
+    """Settled points ``D_i`` and the prior floor of the location model.
+
+    Attributes:
+        points: n × 2 settled (x, z) points in cm, in the order they were accepted.
+        prior_std: the floor (σ_x, σ_z) in cm, added as ``diag(σ²)`` to the sample covariance.
+        trusted: n booleans, True for a demonstration (never down-weighted), False for a point the
+            teacher accepted by answering "yes". None means every point is trusted.
+        outlier_radius: k, the leave-one-out Mahalanobis distance beyond which an untrusted point is
+            down-weighted by ``(k/d)²``; None (the default) turns the robust rule off.
+    """
 
     points: np.ndarray
     prior_std: tuple[float, float]
+    trusted: np.ndarray | None = None
+    outlier_radius: float | None = None
 
     @classmethod
-    def empty(cls, prior_std: tuple[float, float]) -> LocationModel:
-        return cls(np.zeros((0, 2)), tuple(float(s) for s in prior_std))
+    def empty(cls, prior_std: tuple[float, float], outlier_radius: float | None = None) -> LocationModel:
+        std = (float(prior_std[0]), float(prior_std[1]))
+        return cls(np.zeros((0, 2)), std, np.zeros(0, dtype=bool), outlier_radius)
 
     def __post_init__(self) -> None:
+        if self.trusted is None:
+            object.__setattr__(self, "trusted", np.ones(self.points.shape[0], dtype=bool))
+        if self.trusted_mask.shape != (self.points.shape[0],):
+            raise AltlError("a location model needs one trusted flag per point")
+        if self.outlier_radius is not None and not self.outlier_radius > 0:
+            raise AltlError(f"the outlier radius must be positive, not {self.outlier_radius}")
         self.points.setflags(write=False)
+        self.trusted_mask.setflags(write=False)
 
     @property
     def n(self) -> int:
         return int(self.points.shape[0])
 
-    def with_point(self, point: tuple[float, float]) -> LocationModel:
-        """The model after a "yes" (or a demonstration) at ``point``."""
+    @property
+    def trusted_mask(self) -> np.ndarray:
+        """The ``trusted`` flags as an array (set in ``__post_init__``, so never None here)."""
+        mask = self.trusted
+        if mask is None:  # pragma: no cover - __post_init__ fills it
+            raise AltlError("the location model has no trusted flags")
+        return mask
+
+    def with_point(self, point: tuple[float, float], trusted: bool = True) -> LocationModel:
+        """The model after a demonstration (``trusted``) or a "yes" (not trusted) at ``point``."""
         pts = np.vstack([self.points, np.asarray(point, dtype=float).reshape(1, 2)])
-        return LocationModel(pts, self.prior_std)
+        flags = np.append(self.trusted_mask, bool(trusted))
+        return LocationModel(pts, self.prior_std, flags, self.outlier_radius)
+
+    @cached_property
+    def weights(self) -> np.ndarray:
+        """Each point's weight in the model: all 1 unless the robust rule down-weights one."""
+        w = np.ones(self.n)
+        k = self.outlier_radius
+        if k is None or self.n - 1 < MIN_OTHERS:
+            return w
+        for i in np.flatnonzero(~self.trusted_mask):
+            others = np.delete(self.points, i, axis=0)
+            d = others - others.mean(axis=0)
+            cov = d.T @ d / others.shape[0] + self.prior
+            x = self.points[i] - others.mean(axis=0)
+            dist = float(np.sqrt(x @ np.linalg.solve(cov, x)))
+            if dist > k:
+                w[i] = (k / dist) ** 2
+        return w
+
+    @property
+    def weighted(self) -> bool:
+        """True when the robust rule down-weights at least one point."""
+        return bool(np.any(self.weights < 1.0))
+
+    @property
+    def effective_n(self) -> float:
+        """The number of points Eq. 2 counts: ``n``, or the weights' sum when some are down-weighted."""
+        return float(self.weights.sum()) if self.weighted else self.n
 
     @property
     def mean(self) -> np.ndarray:
         if self.n == 0:
             raise AltlError("the location model has no points yet")
+        if self.weighted:
+            return self.weights @ self.points / self.weights.sum()
         return self.points.mean(axis=0)
 
     @property
@@ -51,10 +119,12 @@ class LocationModel:
 
     @property
     def cov(self) -> np.ndarray:
-        """Σ_D: maximum-likelihood sample covariance plus the prior floor."""
+        """Σ_D: maximum-likelihood (weighted) sample covariance plus the prior floor."""
         if self.n == 0:
             return self.prior
         d = self.points - self.mean
+        if self.weighted:
+            return (self.weights[:, None] * d).T @ d / self.weights.sum() + self.prior
         return d.T @ d / self.n + self.prior
 
     def mahalanobis(self, point: np.ndarray) -> np.ndarray:
@@ -69,9 +139,9 @@ class LocationModel:
         return np.exp(-0.5 * d2) / (2 * np.pi * np.sqrt(np.linalg.det(self.cov)))
 
     def utility(self, points: np.ndarray) -> np.ndarray:
-        """Eq. 2: ``U(q) = P(q|D)(|Σ_{D∪{q}}| − |Σ_D|)`` for each row of ``points``."""
+        """Eq. 2: ``U(q) = P(q|D)(|Σ_{D∪{q}}| − |Σ_D|)`` for each row of ``points`` (1/cm² · cm⁴)."""
         q = np.atleast_2d(points)
-        n, m = self.n, self.mean
+        n, m = self.effective_n, self.mean
         s = self.cov - self.prior
         diff = q - m
         # Σ_{D∪{q}} = (n S + n/(n+1) (q−m)(q−m)ᵀ)/(n+1) + prior, vectorised over q.
@@ -80,48 +150,27 @@ class LocationModel:
         det_new = new[:, 0, 0] * new[:, 1, 1] - new[:, 0, 1] * new[:, 1, 0]
         return self.density(q) * (det_new - np.linalg.det(self.cov))
 
-    def query_point(self, rng: np.random.Generator, theta_dist: float) -> tuple[np.ndarray, float]:
+    def query_point(
+        self, rng: np.random.Generator, theta_dist: float, rule: QueryRule = "ray"
+    ) -> tuple[np.ndarray, float]:
         """The Eq. 2 query point within Mahalanobis radius ``theta_dist``, and its deviation.
 
-        U depends on q almost only through its Mahalanobis radius, so its maximisers form a ring.
-        The direction rule: an angle drawn uniformly from ``rng`` in the whitened plane; along that
-        ray the radius maximising U is found on a grid, refined on a finer grid between the best
-        point's neighbours, and finished with the vertex of the parabola through the best three.
+        Args:
+            rng: the session's generator; exactly one ``uniform(0, 2π)`` is drawn, whatever the rule.
+            theta_dist: θ_dist, the largest Mahalanobis radius of a query point.
+            rule: ``"exact"``, the closed-form maximiser over the disk, or ``"ray"``, the best point
+                along a random whitened ray (the rule earlier sessions were recorded with).
+
+        Returns:
+            The point (cm) and its deviation ``dist(q, D_i)/θ_dist`` in [0, 1].
         """
-        angle = rng.uniform(0.0, 2 * np.pi)
-        chol = np.linalg.cholesky(self.cov)
-        direction = chol @ np.array([np.cos(angle), np.sin(angle)])
-        mean = self.mean
-
-        def along(r: np.ndarray) -> np.ndarray:
-            return mean + np.outer(r, direction)
-
-        r = _argmax_along(lambda rs: self.utility(along(rs)), 0.0, theta_dist)
-        point = along(np.array([r]))[0]
+        if rule not in RULES:
+            raise AltlError(f"unknown location query rule {rule!r}; expected one of {', '.join(RULES)}")
+        if self.n == 0:
+            raise AltlError("the location model has no points yet: no query point without a mean")
+        angle = float(rng.uniform(0.0, 2 * np.pi))
+        if rule == "exact":
+            point, r = exact_query(self.mean, self.cov - self.prior, self.prior, self.effective_n, angle, theta_dist)
+        else:
+            point, r = ray_query(self.utility, self.mean, self.cov, angle, theta_dist)
         return point, r / theta_dist
-
-
-def _argmax_along(f, lo: float, hi: float) -> float:
-    """The argmax of a smooth ``f`` on [lo, hi]: a coarse grid, a fine grid, a parabola vertex.
-
-    Vectorised grids instead of a scalar optimiser: two numpy calls, and no scipy.optimize import.
-    """
-    radii = np.linspace(lo, hi, _GRID)
-    for _ in range(2):
-        u = f(radii)
-        k = int(np.argmax(u))
-        if k == 0 or k == radii.size - 1:
-            return float(radii[k])
-        fine = np.linspace(radii[k - 1], radii[k + 1], 201)
-        radii = fine
-    u = f(radii)
-    k = int(np.argmax(u))
-    r = float(radii[k])
-    if 0 < k < radii.size - 1:
-        u0, u1, u2 = u[k - 1], u[k], u[k + 1]
-        curvature = u0 - 2 * u1 + u2
-        if curvature < 0:
-            candidate = r + 0.5 * (radii[1] - radii[0]) * (u0 - u2) / curvature
-            if f(np.array([candidate]))[0] >= u1:
-                r = float(candidate)
-    return r
