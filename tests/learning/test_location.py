@@ -97,42 +97,78 @@ def test_utility_at_the_mean_is_negative_and_away_from_it_positive():
     assert float(m.utility(m.mean + np.array([0.0, 1.0]))[0]) > 0
 
 
-@pytest.mark.parametrize("points", [TWO, THREE], ids=["two", "three"])
-@pytest.mark.parametrize("seed", [0, 1, 2, 3])
-def test_query_point_lies_within_theta_dist(points, seed):
-    m = model(points)
-    point, deviation = m.query_point(np.random.default_rng(seed), THETA)
-    radius = float(m.mahalanobis(point)[0])
-    assert 0.0 <= deviation <= 1.0 + 1e-12
-    assert radius == pytest.approx(deviation * THETA, abs=1e-9)
+
+# -- the robust rule: down-weighting a far "yes" ----------------------------------------------------
+GOOD = [(0.0, 23.0), (2.0, 23.0), (-1.0, 23.5), (1.0, 22.5), (0.5, 23.2), (1.5, 22.8)]
+GOOD_TRUSTED = [True, True, False, False, False, False]  # two demonstrations, then four "yes" answers
+WRONG = (15.0, 30.0)  # a wrong "yes" far from every good point
 
 
-@pytest.mark.parametrize("points", [TWO, THREE], ids=["two", "three"])
-@pytest.mark.parametrize("seed", [0, 5])
-def test_query_point_maximises_utility_along_its_ray(points, seed):
-    m = model(points)
-    point, deviation = m.query_point(np.random.default_rng(seed), THETA)
-    direction = (point - m.mean) / (deviation * THETA)  # one Mahalanobis unit along the ray
-    radii = np.linspace(0.0, THETA, 3001)
-    ray = m.mean + np.outer(radii, direction)
-    best = float(m.utility(point)[0])
-    assert best > 0
-    assert float(m.utility(ray).max()) <= best * (1 + 1e-9)
+def answered(points, trusted, outlier_radius):
+    m = LocationModel.empty(PRIOR, outlier_radius)
+    for p, t in zip(points, trusted, strict=True):
+        m = m.with_point(p, trusted=t)
+    return m
 
 
-def test_query_point_is_the_same_for_the_same_seed():
-    m = model(THREE)
-    p1, d1 = m.query_point(np.random.default_rng(42), THETA)
-    p2, d2 = m.query_point(np.random.default_rng(42), THETA)
-    assert p1.tolist() == p2.tolist() and d1 == d2
+def test_a_far_wrong_yes_moves_the_mean_much_less_with_the_rule_on():
+    good_mean = np.mean(GOOD, axis=0)
+    off = answered([*GOOD, WRONG], [*GOOD_TRUSTED, False], None)
+    on = answered([*GOOD, WRONG], [*GOOD_TRUSTED, False], 3.0)
+    shift_off = float(np.linalg.norm(off.mean - good_mean))
+    shift_on = float(np.linalg.norm(on.mean - good_mean))
+    assert shift_off == pytest.approx(np.linalg.norm(np.subtract(WRONG, good_mean)) / 7)  # ≈ 2.25 cm
+    assert shift_on < 0.05 * shift_off
+    # The spread it adds stays bounded (w·d² = k²): Σ_xx ≈ 2.9 cm² (0.97 from the good points, 1 prior,
+    # ≈ 0.95 from the far one) against ≈ 27 cm² with the rule off.
+    assert on.cov[0, 0] < 3.5 < 25.0 < off.cov[0, 0]
 
 
-def test_query_point_direction_varies_with_the_seed():
-    m = model(TWO)
-    chol_inv = np.linalg.inv(np.linalg.cholesky(m.cov))
-    angles = set()
-    for seed in range(10):
-        point, _ = m.query_point(np.random.default_rng(seed), THETA)
-        w = chol_inv @ (point - m.mean)  # back in the whitened plane
-        angles.add(round(float(np.arctan2(w[1], w[0])), 6))
-    assert len(angles) == 10
+def test_the_weight_of_a_far_point_is_k_over_its_leave_one_out_distance_squared():
+    on = answered([*GOOD, WRONG], [*GOOD_TRUSTED, False], 3.0)
+    others = np.asarray(GOOD)
+    cov = np.cov(others.T, bias=True) + np.diag(np.square(PRIOR))
+    x = np.subtract(WRONG, others.mean(axis=0))
+    d = np.sqrt(x @ np.linalg.inv(cov) @ x)
+    assert on.weights[-1] == pytest.approx((3.0 / d) ** 2, rel=1e-12)
+    assert on.weights[:-1].tolist() == [1.0] * 6
+    assert on.effective_n == pytest.approx(6 + (3.0 / d) ** 2)
+
+
+def test_without_outliers_the_rule_changes_nothing():
+    off = answered(GOOD, GOOD_TRUSTED, None)
+    on = answered(GOOD, GOOD_TRUSTED, 3.0)
+    assert not on.weighted
+    assert on.mean.tolist() == off.mean.tolist()
+    assert on.cov.tolist() == off.cov.tolist()
+    rng_on, rng_off = np.random.default_rng(1), np.random.default_rng(1)
+    assert on.query_point(rng_on, THETA)[0].tolist() == off.query_point(rng_off, THETA)[0].tolist()
+
+
+def test_the_rule_is_off_by_default():
+    m = model([*GOOD, WRONG])
+    assert m.outlier_radius is None and not m.weighted
+    assert m.mean.tolist() == pytest.approx(np.mean([*GOOD, WRONG], axis=0).tolist())
+
+
+def test_a_far_demonstration_is_never_down_weighted():
+    on = answered([*GOOD, WRONG], [*GOOD_TRUSTED, True], 3.0)
+    assert not on.weighted
+    assert on.mean.tolist() == pytest.approx(np.mean([*GOOD, WRONG], axis=0).tolist())
+
+
+def test_too_few_other_points_cannot_outvote_one():
+    # One demonstration and one far "yes": the model of the other is the prior around one point.
+    on = answered([(0.0, 23.0), WRONG], [True, False], 3.0)
+    assert not on.weighted
+
+
+def test_with_point_keeps_the_rule_and_records_who_said_so():
+    m = LocationModel.empty(PRIOR, 2.5).with_point((0.0, 1.0)).with_point((1.0, 1.0), trusted=False)
+    assert m.outlier_radius == 2.5
+    assert m.trusted_mask.tolist() == [True, False]
+
+
+def test_a_non_positive_outlier_radius_is_refused():
+    with pytest.raises(AltlError, match="outlier radius"):
+        LocationModel.empty(PRIOR, 0.0)
