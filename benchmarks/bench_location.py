@@ -11,7 +11,7 @@ Two families of models:
 
 The time per query point is the median wall-clock time of ``LocationModel.query_point`` over the models.
 
-    python benchmarks/bench_location.py [--quick] [--json FILE]
+    python benchmarks/bench_location.py [--quick] [--json FILE]   # about 3 min; --quick about 5 s
 """
 
 from __future__ import annotations
@@ -90,7 +90,7 @@ def main() -> None:
     parser.add_argument("--quick", action="store_true", help="fewer models, a coarser grid (a smoke run)")
     parser.add_argument("--json", help="write the figures to this file")
     args = parser.parse_args()
-    count, grid = (50, (201, 360)) if args.quick else (500, (601, 1440))
+    count, grid = (50, (201, 360)) if args.quick else (200, (401, 1440))
     info = machine()
     print_machine(info)
     rows = measure("session", list(session_models(count, np.random.default_rng(1))), grid)
