@@ -298,7 +298,7 @@ def _teach(task_name, scene, demos, seed, out, sets) -> None:
     task = load_task(resolve_task(task_name))
     options = task_options(task, parse_sets(sets))
     rngs = make_rngs(seed)
-    scene_name, objects = scene_objects(task, scene or default_scene(task), rngs.scene)
+    scene_name, objects = scene_objects(task, scene or default_scene(task), rngs.scene, options.scene_objects)
     config = SessionConfig(task, scene_name, objects, options, seed=seed, demos=demos)
     path = out or default_session_path(task.name)
     console = _out()

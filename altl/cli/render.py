@@ -237,6 +237,7 @@ def render_show(task_name: str | None, scene: str | None, seed: int) -> Any:
     """``altl show``: the scene parked on the table, the goal stack, and the ground truth."""
     from rich.console import Group
 
+    from altl.core.options import task_options
     from altl.core.rngs import make_rngs
     from altl.files.taskfile import load_task, resolve_task
     from altl.world.checks import canonical_objects
@@ -244,7 +245,8 @@ def render_show(task_name: str | None, scene: str | None, seed: int) -> Any:
     from altl.world.table import Table
 
     task = load_task(resolve_task(task_name))
-    name, objects = scene_objects(task, scene or default_scene(task), make_rngs(seed).scene)
+    name, objects = scene_objects(task, scene or default_scene(task), make_rngs(seed).scene,
+                                  task_options(task).scene_objects)
     table = Table(task.domain, objects)
     for action, obj in zip(task.actions, canonical_objects(task), strict=True):
         table.place(obj, action.expectation.mean)

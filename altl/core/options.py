@@ -1,17 +1,31 @@
-"""The learner's and teacher's settings, their defaults, and how they are overridden."""
+"""The learner's and teacher's settings, their defaults and ranges, and how they are overridden."""
 
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import asdict, dataclass, fields, replace
-from typing import Any
+from typing import Annotated, Any
 
+from pydantic import AfterValidator, ConfigDict, Field, Strict, TypeAdapter, ValidationError
+from pydantic.dataclasses import dataclass
+
+from altl.core.validation import Number, Positive, field_name, problem
 from altl.errors import InputError
 
 
-@dataclass(frozen=True)
+def _fraction(value: float) -> float:
+    if not 0.0 <= value <= 1.0:
+        raise ValueError(f"must be between 0 and 1, got {value:g}")
+    return value
+
+
+Fraction = Annotated[Number, AfterValidator(_fraction)]
+Count = Annotated[int, Strict(), Field(ge=0)]
+
+
+@dataclass(frozen=True, config=ConfigDict(extra="forbid"))
 class Options:
-    """Every threshold of design §3–§4. A task file's ``options:`` and the command line override them.
+    """Every threshold of the learner and the simulated teacher. A task file's ``options:`` and the
+    command line override them; the types above say each one's range.
 
     Attributes:
         confidence_threshold: θ_conf; below it the learner asks for a demonstration.
@@ -30,73 +44,36 @@ class Options:
             examples alone cannot tell ``{red}`` from ``{red, circle}``, so it rarely converges).
     """
 
-    confidence_threshold: float = 0.7
-    max_demo_queries: int = 1
-    update_threshold: float = 1.0
-    distance_threshold: float = 3.0
-    accept_radius: float = 2.0
-    allow_empty: bool = False
-    location_prior_std: tuple[float, float] = (1.0, 0.5)
-    scene_objects: int = 0
-    max_iterations: int = 200
-    passive_max_demos: int = 10
-
-    def __post_init__(self) -> None:
-        checks = {
-            "confidence_threshold": 0.0 <= self.confidence_threshold <= 1.0,
-            "max_demo_queries": self.max_demo_queries >= 0,
-            "update_threshold": 0.0 <= self.update_threshold <= 1.0,
-            "distance_threshold": self.distance_threshold > 0,
-            "accept_radius": self.accept_radius > 0,
-            "location_prior_std": len(self.location_prior_std) == 2
-            and all(s > 0 for s in self.location_prior_std),
-            "scene_objects": self.scene_objects >= 0,
-            "max_iterations": self.max_iterations >= 1,
-            "passive_max_demos": self.passive_max_demos >= 0,
-        }
-        for name, ok in checks.items():
-            if not ok:
-                raise InputError(f"invalid value {getattr(self, name)!r}", field=f"options.{name}")
+    confidence_threshold: Fraction = 0.7
+    max_demo_queries: Count = 1
+    update_threshold: Fraction = 1.0
+    distance_threshold: Positive = 3.0
+    accept_radius: Positive = 2.0
+    allow_empty: Annotated[bool, Strict()] = False
+    location_prior_std: tuple[Positive, Positive] = (1.0, 0.5)
+    scene_objects: Count = 0
+    max_iterations: Annotated[int, Strict(), Field(ge=1)] = 200
+    passive_max_demos: Count = 10
 
     def with_overrides(self, overrides: Mapping[str, object]) -> Options:
-        """A copy with ``overrides`` applied; unknown names and wrong types are ``InputError``s."""
-        known = {f.name: f for f in fields(self)}
-        clean: dict[str, object] = {}
-        for name, value in overrides.items():
-            if name not in known:
-                raise InputError(
-                    f"unknown option (known: {', '.join(sorted(known))})", field=f"options.{name}"
-                )
-            clean[name] = _coerce(name, getattr(self, name), value)
-        return replace(self, **clean)
+        """A copy with ``overrides`` applied; an unknown name or a bad value is an ``InputError``."""
+        try:
+            return parse_options({**self.to_dict(), **overrides})
+        except ValidationError as e:
+            found = problem(e.errors()[0], Options, "option")
+            raise InputError(found.message, field=field_name(("options", *found.loc))) from None
 
-    def to_dict(self) -> dict[str, object]:
-        d = asdict(self)
-        d["location_prior_std"] = list(self.location_prior_std)
-        return d
+    def to_dict(self) -> dict[str, Any]:
+        """The options as JSON data (``location_prior_std`` a list)."""
+        return _ADAPTER.dump_python(self, mode="json")
 
 
-def _coerce(name: str, default: object, value: object) -> object:
-    where = f"options.{name}"
-    if isinstance(default, bool):
-        if not isinstance(value, bool):
-            raise InputError(f"expected true or false, got {value!r}", field=where)
-        return value
-    if isinstance(default, int):
-        if isinstance(value, bool) or not isinstance(value, int):
-            raise InputError(f"expected a whole number, got {value!r}", field=where)
-        return value
-    if isinstance(default, float):
-        if isinstance(value, bool) or not isinstance(value, int | float):
-            raise InputError(f"expected a number, got {value!r}", field=where)
-        return float(value)
-    if isinstance(default, tuple):
-        if not isinstance(value, list | tuple) or len(value) != len(default):
-            raise InputError(f"expected a list of {len(default)} numbers, got {value!r}", field=where)
-        if any(isinstance(v, bool) or not isinstance(v, int | float) for v in value):
-            raise InputError(f"expected numbers, got {value!r}", field=where)
-        return tuple(float(v) for v in value)
-    return value
+_ADAPTER = TypeAdapter(Options)
+
+
+def parse_options(values: Mapping[str, object]) -> Options:
+    """The defaults with ``values`` applied; pydantic's ``ValidationError`` says what is wrong where."""
+    return _ADAPTER.validate_python(dict(values))
 
 
 def task_options(task: Any, overrides: Mapping[str, object] | None = None) -> Options:

@@ -58,7 +58,8 @@ def build_config(spec: TrialSpec, task: Task) -> tuple[SessionConfig, Any]:
     """The session config of a trial, and its generators."""
     options = task_options(task, dict(spec.overrides))
     rngs = make_rngs(spec.seed, spec.trial)
-    scene_name, scene = scene_objects(task, spec.scene or default_scene(task), rngs.scene)
+    scene_name, scene = scene_objects(task, spec.scene or default_scene(task), rngs.scene,
+                                     options.scene_objects)
     config = SessionConfig(
         task=task, scene_name=scene_name, scene=scene, options=options, strategy=spec.strategy,
         seed=spec.seed, trial=spec.trial, demos=spec.demos, noise=spec.noise, recovery=spec.recovery,

@@ -7,7 +7,9 @@ them to JSON and derives each channel's JSON Schema from them, and replay compar
 from __future__ import annotations
 
 from dataclasses import asdict, dataclass, field
-from typing import Any
+from typing import Annotated, Any
+
+from altl.files.schema import SessionTaskSchema
 
 
 @dataclass(frozen=True)
@@ -24,7 +26,7 @@ class SessionMsg:
     """``/altl/session``: everything needed to rebuild the learner and re-run the session."""
 
     altl_version: str
-    task: dict[str, Any]
+    task: Annotated[dict[str, Any], SessionTaskSchema]  # the task (domain inlined) as taskdata writes it
     scene_name: str
     scene: list[ObjectMsg]
     options: dict[str, Any]

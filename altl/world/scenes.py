@@ -5,18 +5,16 @@ from __future__ import annotations
 import numpy as np
 
 from altl.core.domain import SceneObject, Task
-from altl.core.options import task_options
 from altl.errors import InputError
 
 
-def random_scene(task: Task, rng: np.random.Generator, n_objects: int | None = None) -> tuple[SceneObject, ...]:
-    """A scene of ``n_objects`` (default: the task's ``scene_objects`` option, else one per action).
+def random_scene(task: Task, rng: np.random.Generator, n_objects: int) -> tuple[SceneObject, ...]:
+    """A scene of ``n_objects`` objects, and at least one per action (the ``scene_objects`` option: the
+    caller passes the options in force, command line included, so that the value used is the one recorded).
 
     For each action one object meeting its ground-truth criteria is drawn (the other attributes
     uniformly); the rest are uniform over the domain; the order is shuffled and ids run from 1.
     """
-    if n_objects is None:
-        n_objects = task_options(task).scene_objects or task.n_actions
     n_objects = max(n_objects, task.n_actions)
     domain = task.domain
     objects = [domain.random_object(rng, fixed=a.criteria.as_mapping(domain)) for a in task.actions]
@@ -32,11 +30,12 @@ def check_scene(task: Task, scene: str) -> None:
         raise InputError(f"task {task.name!r} has no scene {scene!r} (known: {known})", field="--scene")
 
 
-def scene_objects(task: Task, scene: str, rng: np.random.Generator) -> tuple[str, tuple[SceneObject, ...]]:
-    """The named scene, or a fresh random one (``random``) drawn with ``rng``."""
+def scene_objects(task: Task, scene: str, rng: np.random.Generator,
+                  n_random: int) -> tuple[str, tuple[SceneObject, ...]]:
+    """The named scene, or a fresh random one (``random``) of ``n_random`` objects drawn with ``rng``."""
     check_scene(task, scene)
     if scene == "random":
-        return "random", random_scene(task, rng)
+        return "random", random_scene(task, rng, n_random)
     return scene, tuple(task.scenes[scene])
 
 

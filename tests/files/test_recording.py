@@ -50,6 +50,8 @@ from altl.files.recording import (
     recover,
     schema_for,
 )
+from altl.files.taskdata import task_to_dict
+from altl.files.taskfile import load_task, resolve_task
 
 BREAD = ObjectMsg(1, {"color": "yellow", "shape": "square", "size": "large"}, "a large yellow square")
 
@@ -61,7 +63,7 @@ def _events() -> list[tuple[str, object]]:
     entity = SceneEntity(Time(0, 0), "world", "placed-0", Time(0, 0), False,
                          [{"key": "object", "value": "bread"}], [cube])
     return [
-        ("/altl/session", SessionMsg(__version__, {"name": "sandwich", "actions": [{"label": "bread"}]}, "paper",
+        ("/altl/session", SessionMsg(__version__, task_to_dict(load_task(resolve_task("sandwich"))), "paper",
                                      [BREAD], {"epsilon": 0.5}, "paper", 7, 0, "oracle", 0.0, 1)),
         ("/altl/iteration", IterationMsg(1, 12, [1, None], 0.25, False)),
         ("/altl/query", QueryMsg(1, "label", 0, "bread", object=BREAD, info_gain=0.918, n_best=2)),

@@ -230,7 +230,7 @@ def test_options_are_validated_and_kept_raw(tmp_path):
         _write(tmp_path, bad),
         _line(bad, "confidence_threshold"),
         "options.confidence_threshold",
-        "invalid value",
+        "must be between 0 and 1, got 1.5",
     )
     assert error.where.endswith(":25")  # the value's column, not the key's
 

@@ -1,0 +1,272 @@
+"""The domain and task formats as pydantic models, and their conversion to the core dataclasses.
+
+A model checks a document's shape (keys, types, ranges); ``build_domain``/``build_task`` then check what
+needs the domain (attribute names and values, objects, demonstrations, scenes). Every problem is raised
+as ``Invalid`` with the path to the offending value, so that a YAML reader can point at its line.
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Annotated, Any
+
+from pydantic import (
+    AfterValidator,
+    BaseModel,
+    BeforeValidator,
+    ConfigDict,
+    Field,
+    GetPydanticSchema,
+    Strict,
+    ValidationError,
+)
+
+from altl.core.domain import Action, Criteria, DemoStep, Domain, Expectation, SceneObject, Task, Tile
+from altl.core.options import Options, parse_options
+from altl.core.validation import Kind, Loc, Number, Positive, Problem, problem
+from altl.errors import InputError
+
+
+class Invalid(Exception):
+    """What is wrong with a document, as ``Problem``s (the first is reported)."""
+
+    def __init__(self, *problems: Problem) -> None:
+        super().__init__(problems[0].message)
+        self.problems = problems
+
+
+def _check(ok: bool, loc: Loc, message: str, kind: Kind = "value") -> None:
+    if not ok:
+        raise Invalid(Problem(loc, message, kind))
+
+
+def _rule(test: Any, message: str) -> AfterValidator:
+    """A validator that passes a value when ``test(value)`` holds; ``message`` may name it as {}."""
+    def check(value: Any) -> Any:
+        if not test(value):
+            raise ValueError(message.format(value))
+        return value
+    return AfterValidator(check)
+
+
+def _colour(value: object) -> object:
+    if value is None:
+        raise ValueError('expected a colour like "#d62728" in quotes (an unquoted # starts a YAML comment)')
+    if not (isinstance(value, str) and re.fullmatch(r"#[0-9a-fA-F]{6}", value)):
+        raise ValueError(f'expected a colour like "#d62728", got {value!r}')
+    return value
+
+
+def _step(value: object) -> object:
+    """A step written as the string form alone is ``{object: "small red circle"}``."""
+    if not isinstance(value, str | dict):
+        raise ValueError(f"expected an object like 'small blue rectangle' or a mapping, got {value!r}")
+    return {"object": value} if isinstance(value, str) else value
+
+
+_RESERVED = ("id", "object", "at")  # keys an object or a step has besides its attributes
+def _text(value: object) -> object:
+    """A number where text is meant is the text it was written as (``017``, ``1.50``), if it remembers it."""
+    return getattr(value, "text", value) if isinstance(value, int | float) and not isinstance(value, bool) else value
+
+
+Text = Annotated[str, BeforeValidator(_text), Strict(), _rule(str.strip, "must not be empty")]
+Word = Annotated[Text, _rule(lambda s: not re.search(r"\s", s), "must be one word, got {!r}")]
+Pair = tuple[Number, Number]
+
+
+class _Doc(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+
+class TileDoc(_Doc):
+    width: Positive
+    thickness: Positive
+
+
+class TilesDoc(BaseModel):
+    """``by`` names the attribute whose value picks the geometry; every other key is one of its values."""
+
+    model_config = ConfigDict(extra="allow")
+    by: Text
+    __pydantic_extra__: dict[str, TileDoc] = Field(init=False)
+
+
+class TableDoc(_Doc):
+    surface: Number
+
+
+class DomainDoc(_Doc):
+    name: Text
+    attributes: Annotated[dict[Annotated[Word, _rule(lambda a: a not in _RESERVED, "'id', 'object' and 'at' are "
+                                                     "reserved keys of objects, not attribute names")],
+                               Annotated[list[Word], _rule(len, "an attribute needs at least one value")]],
+                          _rule(len, "a domain needs at least one attribute")]
+    tiles: TilesDoc
+    table: TableDoc
+    colors: dict[str, Annotated[str, BeforeValidator(_colour)]] = {}
+    phrase: list[Text] = []
+
+
+class ExpectationDoc(_Doc):
+    mean: Pair
+    std: tuple[Positive, Positive]
+
+
+class ActionDoc(_Doc):
+    label: Text
+    criteria: dict[str, Text]
+    expectations: ExpectationDoc
+
+
+class ObjectDoc(BaseModel):
+    """An object: every attribute as a key, or ``object`` with the string form ("small red circle")."""
+
+    model_config = ConfigDict(extra="allow")
+    object: Text | None = None
+    __pydantic_extra__: dict[str, Text] = Field(init=False)
+
+
+class StepDoc(ObjectDoc):
+    at: Pair | None = None
+
+
+class SceneObjectDoc(ObjectDoc):
+    id: Annotated[int, Strict(), Field(gt=0)]
+
+
+class _TaskBody(_Doc):
+    name: Text
+    actions: Annotated[list[ActionDoc], _rule(len, "a task needs at least one action")]
+    demonstrations: list[list[Annotated[StepDoc, BeforeValidator(_step)]]] = []
+    scenes: dict[str, Annotated[list[SceneObjectDoc], _rule(len, "a scene needs at least one object")]] = {}
+    options: dict[str, Any] = {}
+
+
+class TaskDoc(_TaskBody):
+    """A task file: ``domain`` is the domain file's path, relative to the task file."""
+
+    domain: Text
+
+
+def _flat_step(value: object) -> object:
+    """Sessions recorded by altl 0.1 wrote a step as ``{object: {attribute: value}, at: [x, z]}``."""
+    if isinstance(value, dict) and isinstance(value.get("object"), dict):
+        return {**value["object"], **{k: v for k, v in value.items() if k != "object"}}
+    return value
+
+
+class SessionTaskDoc(_TaskBody):
+    """A task as a session file records it: the domain inlined, and the task file's name."""
+
+    domain: DomainDoc
+    demonstrations: list[list[Annotated[StepDoc, BeforeValidator(_flat_step)]]] = []
+    source: str | None = None
+
+
+# The JSON Schema of ``/altl/session``'s ``task``: a plain dict at run time, this model's shape in the file.
+SessionTaskSchema = GetPydanticSchema(lambda _type, handler: handler(SessionTaskDoc))
+
+
+def validate(model: type[_Doc], data: object) -> Any:
+    """``data`` as ``model``; ``Invalid`` with every problem pydantic found."""
+    try:
+        return model.model_validate(data)
+    except ValidationError as e:
+        raise Invalid(*(problem(error, model) for error in e.errors())) from None
+
+
+def build_domain(doc: DomainDoc) -> Domain:
+    """The domain ``doc`` describes, after the checks that relate its parts."""
+    names, by, tiles = list(doc.attributes), doc.tiles.by, doc.tiles.model_extra or {}
+    for attr, values in doc.attributes.items():
+        for i, value in enumerate(values):
+            _check(value not in values[:i], ("attributes", attr, i), f"{value!r} is listed twice")
+    _check(by in names, ("tiles", "by"), f"{by!r} is not an attribute ({', '.join(names)})")
+    for value in tiles:
+        _check(value in doc.attributes[by], ("tiles", value),
+               f"{value!r} is not a value of {by} ({', '.join(doc.attributes[by])})", "key")
+    missing = [v for v in doc.attributes[by] if v not in tiles]
+    _check(not missing, ("tiles", *missing[:1]), f"no tile geometry for {by} {', '.join(missing)}", "missing")
+    for value in doc.colors:
+        _check(any(value in vs for vs in doc.attributes.values()), ("colors", value), "not a value of any attribute",
+               "key")
+    for i, attr in enumerate(doc.phrase):
+        _check(attr in names and attr not in doc.phrase[:i], ("phrase", i), f"{attr!r} is not an attribute or is "
+               "named twice")
+    left = [a for a in names if a not in doc.phrase]
+    _check(not doc.phrase or not left, ("phrase",), f"must name every attribute once; it lacks {', '.join(left)}")
+    return Domain(doc.name, tuple((a, tuple(vs)) for a, vs in doc.attributes.items()), by,
+                  {v: Tile(t.width, t.thickness) for v, t in tiles.items()}, doc.table.surface, dict(doc.colors),
+                  tuple(doc.phrase))
+
+
+def _values(domain: Domain, values: Mapping[str, str], loc: Loc, also: str = "") -> dict[str, str]:
+    for attr, value in values.items():
+        _check(attr in domain.names, (*loc, attr), f"unknown attribute (the domain has {', '.join(domain.names)}"
+               f"{also})", "key")
+        _check(value in domain.values(attr), (*loc, attr),
+               f"{value!r} is not a value of {attr} ({', '.join(domain.values(attr))})")
+    return dict(values)
+
+
+def _object(domain: Domain, doc: ObjectDoc, loc: Loc, also: str) -> SceneObject:
+    values = doc.model_extra or {}
+    if doc.object is not None:
+        _check(not values, (*loc, *list(values)[:1]), "give either 'object' or the attributes, not both", "key")
+        try:
+            return domain.parse_object(doc.object)
+        except InputError as e:
+            raise Invalid(Problem((*loc, "object"), e.message)) from None
+    missing = [a for a in domain.names if a not in _values(domain, values, loc, f"; an object may also have {also}")]
+    _check(not missing, (*loc, *missing[:1]), f"the object lacks {', '.join(missing)}", "missing")
+    return domain.make_object(values)
+
+
+def _options(raw: Mapping[str, Any]) -> Options:
+    try:
+        return parse_options(raw)
+    except ValidationError as e:
+        found = [problem(error, Options, "option") for error in e.errors()]
+        raise Invalid(*(Problem(("options", *p.loc), p.message, p.kind) for p in found)) from None
+
+
+def build_task(doc: _TaskBody, domain: Domain, source: Path | None = None) -> Task:
+    """The task ``doc`` describes over ``domain``, after the checks that need the domain."""
+    allow_empty = _options(doc.options).allow_empty
+    actions: list[Action] = []
+    for i, a in enumerate(doc.actions):
+        same = [j for j, b in enumerate(doc.actions[:i]) if b.label == a.label]
+        _check(not same, ("actions", i, "label"), f"label {a.label!r} is also that of actions{same[:1]}")
+        criteria = _values(domain, a.criteria, ("actions", i, "criteria"))
+        _check(bool(criteria) or allow_empty, ("actions", i, "criteria"), "empty criteria accept any object; the "
+               "learner can only learn that with options: {allow_empty: true}")
+        expectation = Expectation(a.expectations.mean, a.expectations.std)
+        actions.append(Action(a.label, Criteria.from_mapping(domain, criteria), expectation))
+    demos = []
+    for d, demo in enumerate(doc.demonstrations):
+        _check(len(demo) == len(actions), ("demonstrations", d), f"has {len(demo)} steps, but the task has "
+               f"{len(actions)} actions (one step per action, in execution order)")
+        steps = [DemoStep(_object(domain, step, ("demonstrations", d, s), "'at' or 'object'"), step.at)
+                 for s, step in enumerate(demo)]
+        for s, (step, action) in enumerate(zip(steps, actions, strict=True)):
+            _check(action.criteria.accepts(step.obj), ("demonstrations", d, s), f"{domain.describe(step.obj)} does "
+                   f"not meet the criteria of {action.label!r} ({action.criteria.describe(domain)}): the simulated "
+                   "teacher would contradict itself")
+        demos.append(tuple(steps))
+    scenes = {}
+    for name, objects in doc.scenes.items():
+        _check(name != "random", ("scenes", name), "'random' is reserved: --scene random draws a fresh scene", "key")
+        ids = [o.id for o in objects]
+        for j, oid in enumerate(ids):
+            _check(oid not in ids[:j], ("scenes", name, j, "id"), f"id {oid} is used twice in scene {name!r}")
+        scene = tuple(_object(domain, o, ("scenes", name, j), "'id' or 'object'").with_id(o.id)
+                      for j, o in enumerate(objects))
+        for action in actions:
+            _check(any(action.criteria.accepts(o) for o in scene), ("scenes", name), f"scene {name!r} is "
+                   f"unsatisfiable: no object in it meets the criteria of {action.label!r} "
+                   f"({action.criteria.describe(domain)})", "key")
+        scenes[name] = scene
+    return Task(doc.name, domain, tuple(actions), tuple(demos), scenes, dict(doc.options), source)
