@@ -37,7 +37,9 @@ def _err() -> Console:
 
 def fail(error: AltlError) -> NoReturn:
     """Print one clear line for ``error`` on stderr and exit with its code."""
-    _err().print(f"[bold red]altl: error:[/] {error}", markup=True, highlight=False, soft_wrap=True)
+    from rich.markup import escape  # messages quote the user's text and say "[x, z]": not markup
+
+    _err().print(f"[bold red]altl: error:[/] {escape(str(error))}", markup=True, highlight=False, soft_wrap=True)
     raise typer.Exit(code=error.exit_code)
 
 

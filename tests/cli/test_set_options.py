@@ -1,0 +1,48 @@
+"""``--set NAME=VALUE`` through the real CLI: the value in force reaches the run, a bad one states the range."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+from typer.testing import CliRunner
+
+from altl.cli.app import app
+
+runner = CliRunner()
+
+
+def _scene_sizes(tmp_path, *sets: str) -> list[int]:
+    out = tmp_path / "out.json"
+    args = ["evaluate", "sandwich", "--scene", "random", "--trials", "3", "--json", str(out)]
+    result = runner.invoke(app, [*args, *(a for s in sets for a in ("--set", s))])
+    assert result.exit_code == 0, result.output
+    return [len(run["scene_objects"]) for run in json.loads(out.read_text())["runs"]]
+
+
+def test_set_scene_objects_draws_that_many_objects_per_random_scene(tmp_path):
+    assert _scene_sizes(tmp_path, "scene_objects=8") == [8, 8, 8]
+
+
+def test_random_scenes_default_to_one_object_per_action(tmp_path):
+    assert _scene_sizes(tmp_path) == [4, 4, 4]  # the sandwich has four actions
+
+
+@pytest.mark.parametrize(
+    ("setting", "message"),
+    [
+        ("confidence_threshold=1.5", "options.confidence_threshold: must be between 0 and 1, got 1.5"),
+        ("scene_objects=-1", "options.scene_objects: must be at least 0, got -1"),
+        ("max_iterations=0", "options.max_iterations: must be at least 1, got 0"),
+        ("accept_radius=0", "options.accept_radius: must be positive, got 0"),
+        ("allow_empty=yes", "options.allow_empty: expected true or false, got 'yes'"),
+        ("location_prior_std=[1]", "options.location_prior_std: expected a list of two numbers [x, z], got 1 items"),
+        ("confidence=0.5", "options.confidence: unknown option (expected confidence_threshold, "),
+    ],
+)
+def test_a_bad_set_value_is_one_line_stating_what_is_allowed(setting, message):
+    result = runner.invoke(app, ["evaluate", "sandwich", "--set", setting])
+    assert result.exit_code == 2
+    lines = [line for line in result.output.splitlines() if line.strip()]
+    assert len(lines) == 1 and message in lines[0], result.output
+    assert "Traceback" not in result.output
