@@ -9,7 +9,7 @@ from __future__ import annotations
 from dataclasses import asdict, dataclass, field
 from typing import Annotated, Any
 
-from altl.files.schema import SessionTaskSchema
+from altl.files.taskdata import SessionTaskSchema
 
 
 @dataclass(frozen=True)

@@ -8,20 +8,11 @@ as ``Invalid`` with the path to the offending value, so that a YAML reader can p
 from __future__ import annotations
 
 import re
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Annotated, Any
 
-from pydantic import (
-    AfterValidator,
-    BaseModel,
-    BeforeValidator,
-    ConfigDict,
-    Field,
-    GetPydanticSchema,
-    Strict,
-    ValidationError,
-)
+from pydantic import AfterValidator, BaseModel, BeforeValidator, ConfigDict, Field, Strict, ValidationError
 
 from altl.core.domain import Action, Criteria, DemoStep, Domain, Expectation, SceneObject, Task, Tile
 from altl.core.options import Options, parse_options
@@ -37,26 +28,25 @@ class Invalid(Exception):
         self.problems = problems
 
 
-def _check(ok: bool, loc: Loc, message: str, kind: Kind = "value") -> None:
+def _check(ok: object, loc: Loc, message: str, kind: Kind = "value") -> None:
     if not ok:
         raise Invalid(Problem(loc, message, kind))
 
 
-def _rule(test: Any, message: str) -> AfterValidator:
-    """A validator that passes a value when ``test(value)`` holds; ``message`` may name it as {}."""
-    def check(value: Any) -> Any:
-        if not test(value):
-            raise ValueError(message.format(value))
-        return value
-    return AfterValidator(check)
+def _raise(message: str) -> Any:
+    raise ValueError(message)
+
+
+def _rule(test: Callable[[Any], object], message: str) -> AfterValidator:
+    """A validator that passes a value when ``test(value)`` holds, else says ``message`` (``{}``: the value)."""
+    return AfterValidator(lambda value: value if test(value) else _raise(message.format(value)))
 
 
 def _colour(value: object) -> object:
     if value is None:
         raise ValueError('expected a colour like "#d62728" in quotes (an unquoted # starts a YAML comment)')
-    if not (isinstance(value, str) and re.fullmatch(r"#[0-9a-fA-F]{6}", value)):
-        raise ValueError(f'expected a colour like "#d62728", got {value!r}')
-    return value
+    return value if isinstance(value, str) and re.fullmatch(r"#[0-9a-fA-F]{6}", value) else _raise(
+        f'expected a colour like "#d62728", got {value!r}')
 
 
 def _step(value: object) -> object:
@@ -66,22 +56,24 @@ def _step(value: object) -> object:
     return {"object": value} if isinstance(value, str) else value
 
 
-_RESERVED = ("id", "object", "at")  # keys an object or a step has besides its attributes
 def _text(value: object) -> object:
-    """A number where text is meant is the text it was written as (``017``, ``1.50``), if it remembers it."""
-    return getattr(value, "text", value) if isinstance(value, int | float) and not isinstance(value, bool) else value
+    """A number where text is meant is text: an attribute value may be ``2`` or ``1.5``."""
+    return str(value) if isinstance(value, int | float) and not isinstance(value, bool) else value
 
 
+_RESERVED = ("id", "object", "at")  # keys an object or a step has besides its attributes
 Text = Annotated[str, BeforeValidator(_text), Strict(), _rule(str.strip, "must not be empty")]
 Word = Annotated[Text, _rule(lambda s: not re.search(r"\s", s), "must be one word, got {!r}")]
+AttributeName = Annotated[Word, _rule(lambda a: a not in _RESERVED, "'id', 'object' and 'at' are reserved keys "
+                                      "of objects, not attribute names")]
 Pair = tuple[Number, Number]
 
 
-class _Doc(BaseModel):
+class Doc(BaseModel):
     model_config = ConfigDict(extra="forbid")
 
 
-class TileDoc(_Doc):
+class TileDoc(Doc):
     width: Positive
     thickness: Positive
 
@@ -94,15 +86,14 @@ class TilesDoc(BaseModel):
     __pydantic_extra__: dict[str, TileDoc] = Field(init=False)
 
 
-class TableDoc(_Doc):
+class TableDoc(Doc):
     surface: Number
 
 
-class DomainDoc(_Doc):
+class DomainDoc(Doc):
     name: Text
-    attributes: Annotated[dict[Annotated[Word, _rule(lambda a: a not in _RESERVED, "'id', 'object' and 'at' are "
-                                                     "reserved keys of objects, not attribute names")],
-                               Annotated[list[Word], _rule(len, "an attribute needs at least one value")]],
+    attributes: Annotated[dict[AttributeName, Annotated[list[Word], _rule(len, "an attribute needs at least one "
+                                                                          "value")]],
                           _rule(len, "a domain needs at least one attribute")]
     tiles: TilesDoc
     table: TableDoc
@@ -110,12 +101,12 @@ class DomainDoc(_Doc):
     phrase: list[Text] = []
 
 
-class ExpectationDoc(_Doc):
+class ExpectationDoc(Doc):
     mean: Pair
     std: tuple[Positive, Positive]
 
 
-class ActionDoc(_Doc):
+class ActionDoc(Doc):
     label: Text
     criteria: dict[str, Text]
     expectations: ExpectationDoc
@@ -137,7 +128,9 @@ class SceneObjectDoc(ObjectDoc):
     id: Annotated[int, Strict(), Field(gt=0)]
 
 
-class _TaskBody(_Doc):
+class TaskBody(Doc):
+    """A task but its ``domain``: a task file names the domain file, a session file inlines the domain."""
+
     name: Text
     actions: Annotated[list[ActionDoc], _rule(len, "a task needs at least one action")]
     demonstrations: list[list[Annotated[StepDoc, BeforeValidator(_step)]]] = []
@@ -145,37 +138,16 @@ class _TaskBody(_Doc):
     options: dict[str, Any] = {}
 
 
-class TaskDoc(_TaskBody):
-    """A task file: ``domain`` is the domain file's path, relative to the task file."""
-
-    domain: Text
+class TaskDoc(TaskBody):
+    domain: Text  # the domain file's path, relative to the task file
 
 
-def _flat_step(value: object) -> object:
-    """Sessions recorded by altl 0.1 wrote a step as ``{object: {attribute: value}, at: [x, z]}``."""
-    if isinstance(value, dict) and isinstance(value.get("object"), dict):
-        return {**value["object"], **{k: v for k, v in value.items() if k != "object"}}
-    return value
-
-
-class SessionTaskDoc(_TaskBody):
-    """A task as a session file records it: the domain inlined, and the task file's name."""
-
-    domain: DomainDoc
-    demonstrations: list[list[Annotated[StepDoc, BeforeValidator(_flat_step)]]] = []
-    source: str | None = None
-
-
-# The JSON Schema of ``/altl/session``'s ``task``: a plain dict at run time, this model's shape in the file.
-SessionTaskSchema = GetPydanticSchema(lambda _type, handler: handler(SessionTaskDoc))
-
-
-def validate(model: type[_Doc], data: object) -> Any:
-    """``data`` as ``model``; ``Invalid`` with every problem pydantic found."""
+def validate(model: type[BaseModel], data: object, noun: str = "key") -> Any:
+    """``data`` as ``model`` (pydantic model or dataclass); ``Invalid`` with every problem pydantic found."""
     try:
-        return model.model_validate(data)
+        return parse_options(data) if model is Options else model.model_validate(data)  # type: ignore[arg-type]
     except ValidationError as e:
-        raise Invalid(*(problem(error, model) for error in e.errors())) from None
+        raise Invalid(*(problem(error, model, noun) for error in e.errors())) from None
 
 
 def build_domain(doc: DomainDoc) -> Domain:
@@ -185,14 +157,15 @@ def build_domain(doc: DomainDoc) -> Domain:
         for i, value in enumerate(values):
             _check(value not in values[:i], ("attributes", attr, i), f"{value!r} is listed twice")
     _check(by in names, ("tiles", "by"), f"{by!r} is not an attribute ({', '.join(names)})")
+    by_values = doc.attributes[by]
     for value in tiles:
-        _check(value in doc.attributes[by], ("tiles", value),
-               f"{value!r} is not a value of {by} ({', '.join(doc.attributes[by])})", "key")
-    missing = [v for v in doc.attributes[by] if v not in tiles]
+        _check(value in by_values, ("tiles", value), f"{value!r} is not a value of {by} ({', '.join(by_values)})",
+               "key")
+    missing = [v for v in by_values if v not in tiles]
     _check(not missing, ("tiles", *missing[:1]), f"no tile geometry for {by} {', '.join(missing)}", "missing")
     for value in doc.colors:
-        _check(any(value in vs for vs in doc.attributes.values()), ("colors", value), "not a value of any attribute",
-               "key")
+        _check(any(value in vs for vs in doc.attributes.values()), ("colors", value), "not a value of any "
+               "attribute", "key")
     for i, attr in enumerate(doc.phrase):
         _check(attr in names and attr not in doc.phrase[:i], ("phrase", i), f"{attr!r} is not an attribute or is "
                "named twice")
@@ -204,6 +177,7 @@ def build_domain(doc: DomainDoc) -> Domain:
 
 
 def _values(domain: Domain, values: Mapping[str, str], loc: Loc, also: str = "") -> dict[str, str]:
+    """``values`` (attribute → value), each attribute and value checked against ``domain``."""
     for attr, value in values.items():
         _check(attr in domain.names, (*loc, attr), f"unknown attribute (the domain has {', '.join(domain.names)}"
                f"{also})", "key")
@@ -225,24 +199,19 @@ def _object(domain: Domain, doc: ObjectDoc, loc: Loc, also: str) -> SceneObject:
     return domain.make_object(values)
 
 
-def _options(raw: Mapping[str, Any]) -> Options:
-    try:
-        return parse_options(raw)
-    except ValidationError as e:
-        found = [problem(error, Options, "option") for error in e.errors()]
-        raise Invalid(*(Problem(("options", *p.loc), p.message, p.kind) for p in found)) from None
-
-
-def build_task(doc: _TaskBody, domain: Domain, source: Path | None = None) -> Task:
+def build_task(doc: TaskBody, domain: Domain, source: Path | None = None) -> Task:
     """The task ``doc`` describes over ``domain``, after the checks that need the domain."""
-    allow_empty = _options(doc.options).allow_empty
+    try:
+        allow_empty = validate(Options, doc.options, "option").allow_empty
+    except Invalid as e:
+        raise Invalid(*(Problem(("options", *p.loc), p.message, p.kind) for p in e.problems)) from None
     actions: list[Action] = []
     for i, a in enumerate(doc.actions):
         same = [j for j, b in enumerate(doc.actions[:i]) if b.label == a.label]
         _check(not same, ("actions", i, "label"), f"label {a.label!r} is also that of actions{same[:1]}")
         criteria = _values(domain, a.criteria, ("actions", i, "criteria"))
-        _check(bool(criteria) or allow_empty, ("actions", i, "criteria"), "empty criteria accept any object; the "
-               "learner can only learn that with options: {allow_empty: true}")
+        _check(criteria or allow_empty, ("actions", i, "criteria"), "empty criteria accept any object; the learner "
+               "can only learn that with options: {allow_empty: true}")
         expectation = Expectation(a.expectations.mean, a.expectations.std)
         actions.append(Action(a.label, Criteria.from_mapping(domain, criteria), expectation))
     demos = []
@@ -262,11 +231,10 @@ def build_task(doc: _TaskBody, domain: Domain, source: Path | None = None) -> Ta
         ids = [o.id for o in objects]
         for j, oid in enumerate(ids):
             _check(oid not in ids[:j], ("scenes", name, j, "id"), f"id {oid} is used twice in scene {name!r}")
-        scene = tuple(_object(domain, o, ("scenes", name, j), "'id' or 'object'").with_id(o.id)
-                      for j, o in enumerate(objects))
+        scenes[name] = tuple(_object(domain, o, ("scenes", name, j), "'id' or 'object'").with_id(o.id)
+                             for j, o in enumerate(objects))
         for action in actions:
-            _check(any(action.criteria.accepts(o) for o in scene), ("scenes", name), f"scene {name!r} is "
+            _check(any(action.criteria.accepts(o) for o in scenes[name]), ("scenes", name), f"scene {name!r} is "
                    f"unsatisfiable: no object in it meets the criteria of {action.label!r} "
                    f"({action.criteria.describe(domain)})", "key")
-        scenes[name] = scene
     return Task(doc.name, domain, tuple(actions), tuple(demos), scenes, dict(doc.options), source)

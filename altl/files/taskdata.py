@@ -6,12 +6,33 @@ file is self-contained: it replays without the task files it came from.
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Annotated, Any
+
+from pydantic import BeforeValidator, GetPydanticSchema
 
 from altl.core.domain import Task
 from altl.core.validation import field_name
 from altl.errors import SessionFileError
-from altl.files.schema import Invalid, SessionTaskDoc, build_domain, build_task, validate
+from altl.files.schema import DomainDoc, Invalid, StepDoc, TaskBody, build_domain, build_task, validate
+
+
+def _flat_step(value: object) -> object:
+    """Sessions recorded by altl 0.1 wrote a step as ``{object: {attribute: value}, at: [x, z]}``."""
+    if isinstance(value, dict) and isinstance(value.get("object"), dict):
+        return {**value["object"], **{k: v for k, v in value.items() if k != "object"}}
+    return value
+
+
+class SessionTaskDoc(TaskBody):
+    """A task as a session file records it: the domain inlined, and the task file's name."""
+
+    domain: DomainDoc
+    demonstrations: list[list[Annotated[StepDoc, BeforeValidator(_flat_step)]]] = []
+    source: str | None = None
+
+
+# The JSON Schema of ``/altl/session``'s ``task``: a plain dict at run time, this model's shape in the file.
+SessionTaskSchema = GetPydanticSchema(lambda _type, handler: handler(SessionTaskDoc))
 
 
 def task_to_dict(task: Task) -> dict[str, Any]:

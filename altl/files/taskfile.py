@@ -1,18 +1,18 @@
 """Task and domain files: YAML → validated ``Domain`` and ``Task``, every error as ``file:line:column``.
 
-Nothing but ``InputError`` leaves ``load_*``.
+Nothing but ``InputError`` leaves ``load_*``. (Which file a command-line TASK means is in ``bundled``;
+its names are re-exported here.)
 """
 
 from __future__ import annotations
 
-import re
 from collections.abc import Callable
 from pathlib import Path
 from typing import TypeVar
 
 from altl.core.domain import Domain, Task
 from altl.core.validation import Problem, shown
-from altl.errors import InputError
+from altl.files.bundled import bundled_task_paths, bundled_tasks_dir, is_path, resolve_task
 from altl.files.schema import DomainDoc, Invalid, TaskDoc, build_domain, build_task, validate
 from altl.files.yamlnodes import YamlDoc, read_yaml
 
@@ -20,14 +20,6 @@ __all__ = ["bundled_task_paths", "bundled_tasks_dir", "load_any", "load_domain",
 
 _T = TypeVar("_T")
 _KIND = {"actions": "task", "attributes": "domain"}
-
-
-def is_path(path: Path, kind: str) -> bool:
-    # Path.is_file raises on some OS errors (a name too long); to a user that is "not there".
-    try:
-        return path.is_file() if kind == "file" else path.is_dir()
-    except (OSError, ValueError):
-        return False
 
 
 def load_domain(path: str | Path) -> Domain:
@@ -49,40 +41,6 @@ def load_any(path: str | Path) -> Domain | Task:
     if "attributes" in keys:
         return _domain(doc)
     raise doc.locate(Problem((), "neither a task file (no 'actions' key) nor a domain file (no 'attributes' key)"))
-
-
-def bundled_tasks_dir() -> Path:
-    """The bundled ``tasks/`` folder: the repository's in a source checkout, else ``altl/_tasks``."""
-    package = Path(__file__).resolve().parent.parent  # altl/
-    checkout = package.parent / "tasks"
-    if (checkout / "domains").is_dir():
-        return checkout
-    return package / "_tasks"
-
-
-def bundled_task_paths() -> list[Path]:
-    """The bundled task files (``*.yaml`` beside ``domains/``), sorted by name."""
-    folder = bundled_tasks_dir()
-    return sorted(p for p in folder.glob("*.yaml") if p.is_file()) if folder.is_dir() else []
-
-
-def resolve_task(name_or_path: str | None) -> Path:
-    """The task file meant by a command-line TASK: None → the bundled sandwich, a path, or a bundled name."""
-    folder = bundled_tasks_dir()
-    if name_or_path is None:
-        return folder / "sandwich.yaml"
-    path = Path(name_or_path)
-    if is_path(path, "file"):
-        return path
-    if is_path(path, "dir"):
-        raise InputError("is a folder, not a task file", where=name_or_path)
-    stem = name_or_path.removesuffix(".yaml")
-    if re.fullmatch(r"[\w.-]+", stem) and is_path(folder / f"{stem}.yaml", "file"):
-        return folder / f"{stem}.yaml"
-    names = ", ".join(p.stem for p in bundled_task_paths()) or "none"
-    raise InputError(f"no such task file, and no bundled task of that name (bundled: {names})",
-                     where=name_or_path)
-
 
 
 def _top(doc: YamlDoc, wanted: str | None) -> dict[str, object]:

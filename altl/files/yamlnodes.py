@@ -1,9 +1,9 @@
-"""Reading YAML into plain data while remembering every value's node, so errors name ``file:line:column``.
+"""Reading YAML strictly into plain data, remembering each value's node so errors name ``file:line:column``.
 
-PyYAML only *composes* the file into its node tree; the values are read off the nodes here. Two PyYAML
-traps are closed on the way: duplicate keys (PyYAML silently keeps the last one) are errors, and plain
-scalars follow YAML 1.2's core schema, so ``no``/``yes``/``on``/``off`` stay strings (YAML 1.1 reads a
-value named ``no`` as ``False``). Nothing but ``InputError`` leaves this module.
+Two PyYAML traps are closed: duplicate keys (PyYAML silently keeps the last one) are errors, and plain
+scalars follow YAML 1.2's core schema, so ``no``/``yes``/``on``/``off``, ``017``, ``1:30`` and
+``2024-01-02`` stay strings (YAML 1.1 reads a value named ``no`` as ``False``). Nothing but
+``InputError`` leaves this module.
 """
 
 from __future__ import annotations
@@ -20,38 +20,24 @@ from altl.core.validation import Loc, Problem, field_name
 from altl.errors import InputError
 
 _T = "tag:yaml.org,2002:"
-_STR, _INT, _FLOAT, _BOOL, _NULL = (_T + t for t in ("str", "int", "float", "bool", "null"))
-_KNOWN_TAGS = {_STR, _INT, _FLOAT, _BOOL, _NULL, _T + "seq", _T + "map"}
+_KNOWN_TAGS = {_T + t for t in ("str", "int", "float", "bool", "null", "seq", "map")}
 _MAX_DEPTH, _MAX_VALUES = 32, 100_000  # aliases can make a node contain itself, or a short file huge
+_SURROGATE = re.compile("[\ud800-\udfff]")  # a lone surrogate escape ("\\ud800") is no text
 
 
 class StrictLoader(yaml.SafeLoader):
-    """A SafeLoader whose plain scalars follow YAML 1.2's core schema: yes/no/on/off, 017, 1:30 and
-    2024-01-02 stay strings. Merge keys (``<<``) are plain keys too, hence unknown keys."""
+    """A SafeLoader with YAML 1.2's plain scalars, whose keys are their text (``<<`` too: no merge keys)."""
 
     yaml_implicit_resolvers: ClassVar[dict] = {}
 
-
-for _tag, _regexp, _first in (
-    (_BOOL, r"true|True|TRUE|false|False|FALSE", "tTfF"),
-    (_INT, r"[-+]?[0-9]+", "-+0123456789"),
-    (_FLOAT, r"[-+]?(?:\.[0-9]+|[0-9]+(?:\.[0-9]*)?)(?:[eE][-+]?[0-9]+)?|[-+]?\.(?:inf|Inf|INF)|\.(?:nan|NaN|NAN)",
-     "-+0123456789."),
-    (_NULL, r"~|null|Null|NULL|", ["~", "n", "N", ""]),
-):
-    StrictLoader.add_implicit_resolver(_tag, re.compile(f"^(?:{_regexp})$"), list(_first))
+    def construct_mapping(self, node: MappingNode, deep: bool = False) -> dict[Any, Any]:
+        return {key.value: self.construct_object(value, deep=deep) for key, value in node.value}
 
 
-class WrittenInt(int):
-    """A whole number that remembers how it was written (``017``), for where text is meant."""
-
-    text = ""
-
-
-class WrittenFloat(float):
-    """A number that remembers how it was written (``1.50``), for where text is meant."""
-
-    text = ""
+for _tag, _regexp in (("bool", r"true|True|TRUE|false|False|FALSE"), ("int", r"[-+]?(?:0|[1-9][0-9]*)"),
+                      ("float", r"[-+]?(?:(?:\.[0-9]+|[0-9]+\.[0-9]*)(?:[eE][-+]?[0-9]+)?|[0-9]+[eE][-+]?[0-9]+)"
+                                r"|[-+]?\.(?:inf|Inf|INF)|\.(?:nan|NaN|NAN)"), ("null", r"~|null|Null|NULL|")):
+    StrictLoader.add_implicit_resolver(_T + _tag, re.compile(f"^(?:{_regexp})$"), None)
 
 
 @dataclass
@@ -62,8 +48,9 @@ class YamlDoc:
     data: object = None
     nodes: dict[Loc, tuple[Node, Node]] = field(default_factory=dict)
 
-    def where(self, node: Node) -> str:
-        return f"{self.path}:{node.start_mark.line + 1}:{node.start_mark.column + 1}"
+    def fail(self, node: Node, loc: Loc, message: str) -> InputError:
+        where = f"{self.path}:{node.start_mark.line + 1}:{node.start_mark.column + 1}"
+        return InputError(message, where=where, field=field_name(loc) or None)
 
     def locate(self, found: Problem) -> InputError:
         """``found`` as an ``InputError`` at its node: a missing key at the mapping that lacks it."""
@@ -71,82 +58,64 @@ class YamlDoc:
         while loc not in self.nodes:  # a value the schema reshaped (``small red circle`` → an object)
             loc = loc[:-1]
         key, value = self.nodes[loc]
-        shown = found.loc if found.kind == "missing" else loc
-        return InputError(found.message, where=self.where(key if found.kind == "key" else value),
-                          field=field_name(shown) or None)
+        return self.fail(key if found.kind == "key" else value, found.loc if found.kind == "missing" else loc,
+                         found.message)
 
-    def fail(self, node: Node, loc: Loc, message: str) -> InputError:
-        return InputError(message, where=self.where(node), field=field_name(loc) or None)
-
-    def read(self, node: Node, loc: Loc = (), key: Node | None = None) -> object:
-        """The plain value of ``node``: str, int, float, bool, None, list or dict."""
+    def index(self, node: Node, loc: Loc = (), key: Node | None = None) -> None:
+        """Record the (key, value) nodes at ``loc`` and below, refusing what PyYAML would let pass."""
         self.nodes[loc] = (key or node, node)
-        if len(loc) > _MAX_DEPTH:
-            raise self.fail(node, loc, "nested too deeply (an alias inside itself?)")
-        if len(self.nodes) > _MAX_VALUES:
-            raise self.fail(node, loc, f"more than {_MAX_VALUES} values (aliases expanding?)")
-        if node.tag not in _KNOWN_TAGS:
-            raise self.fail(node, loc, f"unsupported YAML tag {node.tag}")
-        if isinstance(node, SequenceNode):
-            return [self.read(item, (*loc, i)) for i, item in enumerate(node.value)]
-        if isinstance(node, MappingNode):
-            out: dict[str, object] = {}
-            for k, v in node.value:
-                if not isinstance(k, ScalarNode) or k.tag not in _KNOWN_TAGS:
-                    raise self.fail(k, loc, "a key must be a plain word")
-                name = self._text(k, loc)
-                if name in out:
-                    first = self.nodes[(*loc, name)][0].start_mark.line + 1
-                    raise self.fail(k, (*loc, name), f"duplicate key {name!r} (first at line {first})")
-                out[name] = self.read(v, (*loc, name), k)
-            return out
-        text = self._text(node, loc)
-        try:
-            if node.tag in (_INT, _FLOAT):  # int() fails on an explicit !!int abc, or on 5000 digits
-                number = WrittenInt(text) if node.tag == _INT else WrittenFloat(re.sub(r"\.(?=inf|nan)", "",
-                                                                                        text.lower()))
-                number.text = text
-                return number
-        except ValueError:
-            raise self.fail(node, loc, f"expected a {'whole ' * (node.tag == _INT)}number, got {text!r}") from None
-        if node.tag == _BOOL:
-            return text.lower() == "true"
-        return None if node.tag == _NULL else text
+        for bad, message in ((len(loc) > _MAX_DEPTH, "nested too deeply (an alias inside itself?)"),
+                             (len(self.nodes) > _MAX_VALUES, f"more than {_MAX_VALUES} values (aliases expanding?)"),
+                             (node.tag not in _KNOWN_TAGS, f"unsupported YAML tag {node.tag}")):
+            if bad:
+                raise self.fail(node, loc, message)
+        if isinstance(node, ScalarNode) and _SURROGATE.search(node.value):
+            raise self.fail(node, loc, "not valid text (a lone surrogate escape)")
+        for i, item in enumerate(node.value if isinstance(node, SequenceNode) else ()):
+            self.index(item, (*loc, i))
+        for k, v in node.value if isinstance(node, MappingNode) else ():
+            if not isinstance(k, ScalarNode) or k.tag not in _KNOWN_TAGS or _SURROGATE.search(k.value):
+                raise self.fail(k, loc, "a key must be a plain word")
+            elif (*loc, k.value) in self.nodes:
+                first = self.nodes[(*loc, k.value)][0].start_mark.line + 1
+                raise self.fail(k, (*loc, k.value), f"duplicate key {k.value!r} (first at line {first})")
+            else:
+                self.index(v, (*loc, k.value), k)
 
-    def _text(self, node: ScalarNode, loc: Loc) -> str:
-        try:
-            node.value.encode("utf-8")
-        except UnicodeEncodeError:
-            raise self.fail(node, loc, "not valid text (a lone surrogate escape)") from None
-        return node.value
+    def load(self, text: str) -> YamlDoc:
+        """Read ``text`` into ``data`` and ``nodes``; ``InputError`` if it is not YAML or is empty."""
+        loader = None
+        try:  # the reader checks the first characters already in StrictLoader()
+            loader = StrictLoader(text)
+            root = loader.get_single_node()
+            if root is None:
+                raise InputError("the file is empty", where=f"{self.path}:1:1")
+            self.index(root)
+            self.data = loader.construct_document(root)
+            return self
+        except yaml.MarkedYAMLError as e:
+            mark = e.problem_mark or e.context_mark
+            where = f"{self.path}:{mark.line + 1}:{mark.column + 1}" if mark else str(self.path)
+            problem = ", ".join(p for p in (e.context, e.problem) if p)
+            raise InputError(f"invalid YAML: {problem}", where=where) from None
+        except yaml.YAMLError as e:  # a ReaderError: a control character; it has a position, not a mark
+            character = getattr(e, "character", None)
+            shown = f"#x{character:04x}" if isinstance(character, int) else "a character"
+            raise InputError(f"invalid YAML: {shown} is not allowed (a control character)",
+                             where=f"{self.path}:{_line_column(text, getattr(e, 'position', 0))}") from None
+        except (ValueError, KeyError) as e:  # an explicit tag PyYAML cannot read: !!int abc, !!bool maybe
+            raise InputError(f"invalid YAML: a tagged value cannot be read ({e})", where=str(self.path)) from None
+        except RecursionError:
+            raise InputError("invalid YAML: nested too deeply", where=str(self.path)) from None
+        finally:
+            if loader is not None:
+                loader.dispose()
 
 
 def _line_column(text: Any, position: int) -> str:
     """``line:column`` (from 1) of ``position`` in ``text`` (str or bytes)."""
     newline = "\n" if isinstance(text, str) else b"\n"
     return f"{text.count(newline, 0, position) + 1}:{position - text.rfind(newline, 0, position)}"
-
-
-def _compose(text: str, label: str) -> Node | None:
-    loader = None
-    try:  # the reader checks the first characters already in StrictLoader()
-        loader = StrictLoader(text)
-        return loader.get_single_node()
-    except yaml.MarkedYAMLError as e:
-        mark = e.problem_mark or e.context_mark
-        problem = ", ".join(p for p in (e.context, e.problem) if p)
-        where = f"{label}:{mark.line + 1}:{mark.column + 1}" if mark else label
-        raise InputError(f"invalid YAML: {problem}", where=where) from None
-    except yaml.YAMLError as e:  # a ReaderError: a control character; it has a position, not a mark
-        where = f"{label}:{_line_column(text, getattr(e, 'position', 0))}"
-        character = getattr(e, "character", None)
-        shown = f"#x{character:04x}" if isinstance(character, int) else "a character"
-        raise InputError(f"invalid YAML: {shown} is not allowed (a control character)", where=where) from None
-    except RecursionError:
-        raise InputError("invalid YAML: nested too deeply", where=label) from None
-    finally:
-        if loader is not None:
-            loader.dispose()
 
 
 def read_yaml(path: Path) -> YamlDoc:
@@ -156,24 +125,15 @@ def read_yaml(path: Path) -> YamlDoc:
     except (OSError, ValueError) as e:
         raise InputError(f"cannot read the file: {getattr(e, 'strerror', None) or e}", where=str(path)) from None
     try:
-        text = data.decode("utf-8-sig")
+        return YamlDoc(path).load(data.decode("utf-8-sig"))
     except UnicodeDecodeError as e:
         raise InputError(f"not UTF-8 text (byte 0x{data[e.start]:02x})",
                          where=f"{path}:{_line_column(data, e.start)}") from None
-    root = _compose(text, str(path))
-    if root is None:
-        raise InputError("the file is empty", where=f"{path}:1:1")
-    doc = YamlDoc(path)
-    doc.data = doc.read(root)
-    return doc
 
 
 def plain_value(text: str, field: str) -> object:
     """One value written on the command line (``--set name=VALUE``), read as in a task file."""
     try:
-        root = _compose(text, field)
-        if root is None:
-            raise InputError("no value given")
-        return YamlDoc(Path(field)).read(root)
+        return YamlDoc(Path(field)).load(text).data
     except InputError as e:
-        raise InputError(e.message, field=field) from None
+        raise InputError("no value given" if e.message == "the file is empty" else e.message, field=field) from None
