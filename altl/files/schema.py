@@ -132,6 +132,7 @@ class TaskBody(Doc):
     """A task but its ``domain``: a task file names the domain file, a session file inlines the domain."""
 
     name: Text
+    domain: Any  # each kind of task document says what it is
     actions: Annotated[list[ActionDoc], _rule(len, "a task needs at least one action")]
     demonstrations: list[list[Annotated[StepDoc, BeforeValidator(_step)]]] = []
     scenes: dict[str, Annotated[list[SceneObjectDoc], _rule(len, "a scene needs at least one object")]] = {}
@@ -142,10 +143,10 @@ class TaskDoc(TaskBody):
     domain: Text  # the domain file's path, relative to the task file
 
 
-def validate(model: type[BaseModel], data: object, noun: str = "key") -> Any:
-    """``data`` as ``model`` (pydantic model or dataclass); ``Invalid`` with every problem pydantic found."""
+def validate(model: type[Any], data: Any, noun: str = "key") -> Any:
+    """``data`` as ``model`` (a ``Doc`` or ``Options``); ``Invalid`` with every problem pydantic found."""
     try:
-        return parse_options(data) if model is Options else model.model_validate(data)  # type: ignore[arg-type]
+        return parse_options(data) if model is Options else model.model_validate(data)
     except ValidationError as e:
         raise Invalid(*(problem(error, model, noun) for error in e.errors())) from None
 

@@ -64,11 +64,13 @@ class YamlDoc:
     def index(self, node: Node, loc: Loc = (), key: Node | None = None) -> None:
         """Record the (key, value) nodes at ``loc`` and below, refusing what PyYAML would let pass."""
         self.nodes[loc] = (key or node, node)
-        for bad, message in ((len(loc) > _MAX_DEPTH, "nested too deeply (an alias inside itself?)"),
-                             (len(self.nodes) > _MAX_VALUES, f"more than {_MAX_VALUES} values (aliases expanding?)"),
-                             (node.tag not in _KNOWN_TAGS, f"unsupported YAML tag {node.tag}")):
-            if bad:
-                raise self.fail(node, loc, message)
+        if len(loc) > _MAX_DEPTH:  # named where the node first appears on the way: an alias inside itself
+            first = next((loc[:i] for i in range(len(loc)) if self.nodes[loc[:i]][1] is node), loc)
+            raise self.fail(node, first, "nested too deeply (an alias inside itself?)")
+        if len(self.nodes) > _MAX_VALUES:
+            raise self.fail(node, loc, f"more than {_MAX_VALUES} values (aliases expanding?)")
+        if node.tag not in _KNOWN_TAGS:
+            raise self.fail(node, loc, f"unsupported YAML tag {node.tag}")
         if isinstance(node, ScalarNode) and _SURROGATE.search(node.value):
             raise self.fail(node, loc, "not valid text (a lone surrogate escape)")
         for i, item in enumerate(node.value if isinstance(node, SequenceNode) else ()):
