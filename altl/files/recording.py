@@ -23,8 +23,8 @@ from mcap.writer import CompressionType, Writer
 
 from altl.core.version import __version__
 from altl.errors import SessionFileError
+from altl.files.message_schema import schema_for
 from altl.files.messages import SCHEMA_NAMES, TOPICS
-from altl.files.schema import schema_for
 
 Emit = Callable[[str, Any], None]
 

@@ -1,43 +1,241 @@
-"""The JSON Schema of each session-file topic, generated from its message dataclass."""
+"""The domain and task formats as pydantic models, and their conversion to the core dataclasses.
+
+A model checks a document's shape (keys, types, ranges); ``build_domain``/``build_task`` then check what
+needs the domain (attribute names and values, objects, demonstrations, scenes). Every problem is raised
+as ``Invalid`` with the path to the offending value, so that a YAML reader can point at its line.
+"""
 
 from __future__ import annotations
 
-from typing import Any
+import re
+from collections.abc import Callable, Mapping
+from pathlib import Path
+from typing import Annotated, Any
 
-from pydantic import TypeAdapter
-from pydantic.json_schema import GenerateJsonSchema
+from pydantic import AfterValidator, BaseModel, BeforeValidator, ConfigDict, Field, Strict, ValidationError
+
+from altl.core.domain import Action, Criteria, DemoStep, Domain, Expectation, SceneObject, Task, Tile
+from altl.core.options import Options, parse_options
+from altl.core.validation import Kind, Loc, Number, Positive, Problem, problem
+from altl.errors import InputError
 
 
-class _AllFieldsRequired(GenerateJsonSchema):
-    """Marks every field required: messages always carry their full shape, defaults included."""
+class Invalid(Exception):
+    """What is wrong with a document, as ``Problem``s (the first is reported)."""
 
-    def field_is_required(self, field: Any, total: bool) -> bool:
-        return True
+    def __init__(self, *problems: Problem) -> None:
+        super().__init__(problems[0].message)
+        self.problems = problems
 
 
-def schema_for(message_type: type) -> dict[str, Any]:
-    """The JSON Schema of a message dataclass, generated from its fields and self-contained.
+def _check(ok: object, loc: Loc, message: str, kind: Kind = "value") -> None:
+    if not ok:
+        raise Invalid(Problem(loc, message, kind))
 
-    ``$ref``s are inlined and every object gets a ``properties`` key (the open-source Foxglove
-    Studio's JSON Schema parser follows neither ``$defs`` nor objects without ``properties``).
-    """
-    raw = TypeAdapter(message_type).json_schema(mode="serialization", schema_generator=_AllFieldsRequired)
-    defs = raw.pop("$defs", {})
 
-    def inline(node: Any, seen: tuple[str, ...]) -> Any:
-        if isinstance(node, list):
-            return [inline(item, seen) for item in node]
-        if not isinstance(node, dict):
-            return node
-        node = dict(node)
-        if "$ref" in node:
-            name = node.pop("$ref").rsplit("/", 1)[-1]
-            if name in seen:
-                raise TypeError(f"{message_type.__name__}: recursive type {name} cannot be inlined")
-            node = {**inline(defs[name], (*seen, name)), **node}
-        out = {key: inline(value, seen) for key, value in node.items()}
-        if out.get("type") == "object":
-            out.setdefault("properties", {})
-        return out
+def _raise(message: str) -> Any:
+    raise ValueError(message)
 
-    return {"$schema": "https://json-schema.org/draft/2020-12/schema", **inline(raw, ())}
+
+def _rule(test: Callable[[Any], object], message: str) -> AfterValidator:
+    """A validator that passes a value when ``test(value)`` holds, else says ``message`` (``{}``: the value)."""
+    return AfterValidator(lambda value: value if test(value) else _raise(message.format(value)))
+
+
+def _colour(value: object) -> object:
+    if value is None:
+        raise ValueError('expected a colour like "#d62728" in quotes (an unquoted # starts a YAML comment)')
+    return value if isinstance(value, str) and re.fullmatch(r"#[0-9a-fA-F]{6}", value) else _raise(
+        f'expected a colour like "#d62728", got {value!r}')
+
+
+def _step(value: object) -> object:
+    """A step written as the string form alone is ``{object: "small red circle"}``."""
+    if not isinstance(value, str | dict):
+        raise ValueError(f"expected an object like 'small blue rectangle' or a mapping, got {value!r}")
+    return {"object": value} if isinstance(value, str) else value
+
+
+def _text(value: object) -> object:
+    """A number where text is meant is text: an attribute value may be ``2`` or ``1.5``."""
+    return str(value) if isinstance(value, int | float) and not isinstance(value, bool) else value
+
+
+_RESERVED = ("id", "object", "at")  # keys an object or a step has besides its attributes
+Text = Annotated[str, BeforeValidator(_text), Strict(), _rule(str.strip, "must not be empty")]
+Word = Annotated[Text, _rule(lambda s: not re.search(r"\s", s), "must be one word, got {!r}")]
+AttributeName = Annotated[Word, _rule(lambda a: a not in _RESERVED, "'id', 'object' and 'at' are reserved keys "
+                                      "of objects, not attribute names")]
+Pair = tuple[Number, Number]
+
+
+class Doc(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+
+class TileDoc(Doc):
+    width: Positive
+    thickness: Positive
+
+
+class TilesDoc(BaseModel):
+    """``by`` names the attribute whose value picks the geometry; every other key is one of its values."""
+
+    model_config = ConfigDict(extra="allow")
+    by: Text
+    __pydantic_extra__: dict[str, TileDoc] = Field(init=False)
+
+
+class TableDoc(Doc):
+    surface: Number
+
+
+class DomainDoc(Doc):
+    name: Text
+    attributes: Annotated[dict[AttributeName, Annotated[list[Word], _rule(len, "an attribute needs at least one "
+                                                                          "value")]],
+                          _rule(len, "a domain needs at least one attribute")]
+    tiles: TilesDoc
+    table: TableDoc
+    colors: dict[str, Annotated[str, BeforeValidator(_colour)]] = {}
+    phrase: list[Text] = []
+
+
+class ExpectationDoc(Doc):
+    mean: Pair
+    std: tuple[Positive, Positive]
+
+
+class ActionDoc(Doc):
+    label: Text
+    criteria: dict[str, Text]
+    expectations: ExpectationDoc
+
+
+class ObjectDoc(BaseModel):
+    """An object: every attribute as a key, or ``object`` with the string form ("small red circle")."""
+
+    model_config = ConfigDict(extra="allow")
+    object: Text | None = None
+    __pydantic_extra__: dict[str, Text] = Field(init=False)
+
+
+class StepDoc(ObjectDoc):
+    at: Pair | None = None
+
+
+class SceneObjectDoc(ObjectDoc):
+    id: Annotated[int, Strict(), Field(gt=0)]
+
+
+class TaskBody(Doc):
+    """A task but its ``domain``: a task file names the domain file, a session file inlines the domain."""
+
+    name: Text
+    domain: Any  # each kind of task document says what it is
+    actions: Annotated[list[ActionDoc], _rule(len, "a task needs at least one action")]
+    demonstrations: list[list[Annotated[StepDoc, BeforeValidator(_step)]]] = []
+    scenes: dict[str, Annotated[list[SceneObjectDoc], _rule(len, "a scene needs at least one object")]] = {}
+    options: dict[str, Any] = {}
+
+
+class TaskDoc(TaskBody):
+    domain: Text  # the domain file's path, relative to the task file
+
+
+def validate(model: type[Any], data: Any, noun: str = "key") -> Any:
+    """``data`` as ``model`` (a ``Doc`` or ``Options``); ``Invalid`` with every problem pydantic found."""
+    try:
+        return parse_options(data) if model is Options else model.model_validate(data)
+    except ValidationError as e:
+        raise Invalid(*(problem(error, model, noun) for error in e.errors())) from None
+
+
+def build_domain(doc: DomainDoc) -> Domain:
+    """The domain ``doc`` describes, after the checks that relate its parts."""
+    names, by, tiles = list(doc.attributes), doc.tiles.by, doc.tiles.model_extra or {}
+    for attr, values in doc.attributes.items():
+        for i, value in enumerate(values):
+            _check(value not in values[:i], ("attributes", attr, i), f"{value!r} is listed twice")
+    _check(by in names, ("tiles", "by"), f"{by!r} is not an attribute ({', '.join(names)})")
+    by_values = doc.attributes[by]
+    for value in tiles:
+        _check(value in by_values, ("tiles", value), f"{value!r} is not a value of {by} ({', '.join(by_values)})",
+               "key")
+    missing = [v for v in by_values if v not in tiles]
+    _check(not missing, ("tiles", *missing[:1]), f"no tile geometry for {by} {', '.join(missing)}", "missing")
+    for value in doc.colors:
+        _check(any(value in vs for vs in doc.attributes.values()), ("colors", value), "not a value of any "
+               "attribute", "key")
+    for i, attr in enumerate(doc.phrase):
+        _check(attr in names and attr not in doc.phrase[:i], ("phrase", i), f"{attr!r} is not an attribute or is "
+               "named twice")
+    left = [a for a in names if a not in doc.phrase]
+    _check(not doc.phrase or not left, ("phrase",), f"must name every attribute once; it lacks {', '.join(left)}")
+    return Domain(doc.name, tuple((a, tuple(vs)) for a, vs in doc.attributes.items()), by,
+                  {v: Tile(t.width, t.thickness) for v, t in tiles.items()}, doc.table.surface, dict(doc.colors),
+                  tuple(doc.phrase))
+
+
+def _values(domain: Domain, values: Mapping[str, str], loc: Loc, also: str = "") -> dict[str, str]:
+    """``values`` (attribute → value), each attribute and value checked against ``domain``."""
+    for attr, value in values.items():
+        _check(attr in domain.names, (*loc, attr), f"unknown attribute (the domain has {', '.join(domain.names)}"
+               f"{also})", "key")
+        _check(value in domain.values(attr), (*loc, attr),
+               f"{value!r} is not a value of {attr} ({', '.join(domain.values(attr))})")
+    return dict(values)
+
+
+def _object(domain: Domain, doc: ObjectDoc, loc: Loc, also: str) -> SceneObject:
+    values = doc.model_extra or {}
+    if doc.object is not None:
+        _check(not values, (*loc, *list(values)[:1]), "give either 'object' or the attributes, not both", "key")
+        try:
+            return domain.parse_object(doc.object)
+        except InputError as e:
+            raise Invalid(Problem((*loc, "object"), e.message)) from None
+    missing = [a for a in domain.names if a not in _values(domain, values, loc, f"; an object may also have {also}")]
+    _check(not missing, (*loc, *missing[:1]), f"the object lacks {', '.join(missing)}", "missing")
+    return domain.make_object(values)
+
+
+def build_task(doc: TaskBody, domain: Domain, source: Path | None = None) -> Task:
+    """The task ``doc`` describes over ``domain``, after the checks that need the domain."""
+    try:
+        allow_empty = validate(Options, doc.options, "option").allow_empty
+    except Invalid as e:
+        raise Invalid(*(Problem(("options", *p.loc), p.message, p.kind) for p in e.problems)) from None
+    actions: list[Action] = []
+    for i, a in enumerate(doc.actions):
+        same = [j for j, b in enumerate(doc.actions[:i]) if b.label == a.label]
+        _check(not same, ("actions", i, "label"), f"label {a.label!r} is also that of actions{same[:1]}")
+        criteria = _values(domain, a.criteria, ("actions", i, "criteria"))
+        _check(criteria or allow_empty, ("actions", i, "criteria"), "empty criteria accept any object; the learner "
+               "can only learn that with options: {allow_empty: true}")
+        expectation = Expectation(a.expectations.mean, a.expectations.std)
+        actions.append(Action(a.label, Criteria.from_mapping(domain, criteria), expectation))
+    demos = []
+    for d, demo in enumerate(doc.demonstrations):
+        _check(len(demo) == len(actions), ("demonstrations", d), f"has {len(demo)} steps, but the task has "
+               f"{len(actions)} actions (one step per action, in execution order)")
+        steps = [DemoStep(_object(domain, step, ("demonstrations", d, s), "'at' or 'object'"), step.at)
+                 for s, step in enumerate(demo)]
+        for s, (step, action) in enumerate(zip(steps, actions, strict=True)):
+            _check(action.criteria.accepts(step.obj), ("demonstrations", d, s), f"{domain.describe(step.obj)} does "
+                   f"not meet the criteria of {action.label!r} ({action.criteria.describe(domain)}): the simulated "
+                   "teacher would contradict itself")
+        demos.append(tuple(steps))
+    scenes = {}
+    for name, objects in doc.scenes.items():
+        _check(name != "random", ("scenes", name), "'random' is reserved: --scene random draws a fresh scene", "key")
+        ids = [o.id for o in objects]
+        for j, oid in enumerate(ids):
+            _check(oid not in ids[:j], ("scenes", name, j, "id"), f"id {oid} is used twice in scene {name!r}")
+        scenes[name] = tuple(_object(domain, o, ("scenes", name, j), "'id' or 'object'").with_id(o.id)
+                             for j, o in enumerate(objects))
+        for action in actions:
+            _check(any(action.criteria.accepts(o) for o in scenes[name]), ("scenes", name), f"scene {name!r} is "
+                   f"unsatisfiable: no object in it meets the criteria of {action.label!r} "
+                   f"({action.criteria.describe(domain)})", "key")
+    return Task(doc.name, domain, tuple(actions), tuple(demos), scenes, dict(doc.options), source)

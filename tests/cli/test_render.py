@@ -11,8 +11,9 @@ from rich.cells import cell_len
 from rich.console import Console
 
 from altl.cli.render import draw_table, learned_table, summary_table, table_two
-from altl.evaluation.runner import run_json, summarize
+from altl.evaluation.summary import summarize
 from altl.sessions.replay import replay
+from altl.sessions.runjson import run_json
 from altl.world.table import Table, TileState
 
 SESSIONS = Path(__file__).resolve().parents[2] / "sessions"
@@ -223,55 +224,44 @@ SUMMARY = [
 NOISY = [*SUMMARY, _summary_row("make-sandwich", "paper", noise=0.1, correct=0.75, wrong=0.25)]
 
 
-def test_the_summary_at_80_columns_shows_the_essential_columns_whole():
-    text = _render(summary_table(SUMMARY, width=80), 80)
-    assert _fits(text, 80)
+def _simple_tables(text: str) -> list[tuple[list[str], list[list[str]]]]:
+    """(header, rows) of each borderless summary table: cells are apart by two spaces or more."""
+    lines = text.splitlines()
+    out = []
+    for k, line in enumerate(lines):
+        if set(line.strip()) == {"─"}:
+            header = re.split(r"\s{2,}", lines[k - 1].strip())
+            rows = []
+            for row in lines[k + 1 :]:
+                if not row.strip():
+                    break
+                rows.append(re.split(r"\s{2,}", row.strip()))
+            out.append((header, rows))
+    return out
+
+
+@pytest.mark.parametrize("width", [80, 120])
+def test_the_summary_shows_the_headline_columns_whole_and_the_details_apart(width):
+    text = _render(summary_table(SUMMARY, width=width), width)
+    assert _fits(text, 80)  # whatever the terminal, both tables fit 80 columns
     assert "…" not in text
-    assert _header(text) == ["task", "strategy", "runs", "correct", "answers", "execs", "bits/ans"]
-    assert _rows(text) == [
-        ["make-sandwich", "paper", "4", "100%", "15.5 ± 0.6", "7.0", "0.91"],
-        ["serve-coffee", "per-action", "4", "50%", "15.5 ± 0.6", "7.0", "0.91"],
-    ]
+    (head, rows), (detail_head, details) = _simple_tables(text)
+    assert head == ["#", "task", "strategy", "runs", "correct", "answers"]
+    assert rows == [["1", "make-sandwich", "paper", "4", "100%", "15.5 ± 0.6"],
+                    ["2", "serve-coffee", "per-action", "4", "50%", "15.5 ± 0.6"]]
+    assert detail_head == ["#", "label", "feature", "demo", "execs", "bound", "bits/ans", "hellinger", "loc ok",
+                           "s/run"]
+    assert details[0] == ["1", "3.0", "4.0", "1.0", "7.0", "6.3", "0.91", "0.64", "99%", "0.071"]
+    assert details[1][7:9] == ["–", "–"]  # no location model to judge
 
 
-@pytest.mark.xfail(strict=True, reason="summary_table adds all 14 columns from 110 columns on; at 120 rich "
-                                       "cuts the headings and values to 'cor…', 'bits…', '0.0…'")
-def test_the_summary_at_120_columns_shows_every_column_whole():
-    text = _render(summary_table(SUMMARY, width=120), 120)
-    assert _fits(text, 120)
-    assert "…" not in text
-    assert _header(text) == ["task", "strategy", "runs", "correct", "answers", "label", "feature", "demo",
-                             "execs", "bound", "bits/ans", "hellinger", "loc ok", "s/run"]
-    assert _rows(text)[0] == ["make-sandwich", "paper", "4", "100%", "15.5 ± 0.6", "3.0", "4.0", "1.0", "7.0",
-                              "6.3", "0.91", "0.64", "99%", "0.071"]
-    assert _rows(text)[1][11:13] == ["–", "–"]  # no location model to judge
-
-
-def test_the_wide_summary_has_the_quality_columns_and_fits():
-    # What the 120-column summary does show today, whatever rich has to cut to make it fit.
-    text = _render(summary_table(SUMMARY, width=120), 120)
-    assert _fits(text, 120)
-    assert len(_header(text)) == 14
-    assert "99%" in text and "make-sandwich" in text and "per-action" in text
-
-
-@pytest.mark.xfail(strict=True, reason="with noisy runs the 80-column summary gets 'noise' and 'wrong' "
-                                       "too and rich cuts 'runs', 'correct', 'execs' to 'r…', 'c…', 'e…'")
-def test_a_noisy_summary_at_80_columns_shows_the_essential_columns_whole():
+def test_a_noisy_summary_at_80_columns_names_noise_recovery_and_the_wrong_share():
     text = _render(summary_table(NOISY, width=80), 80)
-    assert _fits(text, 80)
-    assert "…" not in text
-    assert _header(text) == ["task", "strategy", "noise", "runs", "correct", "wrong", "answers", "execs",
-                             "bits/ans"]
-    assert _rows(text)[2][:6] == ["make-sandwich", "paper", "0.1 rebuild", "4", "75%", "25%"]
-
-
-def test_a_noisy_summary_names_the_noise_and_the_recovery_rule_and_fits():
-    text = _render(summary_table(NOISY, width=80), 80)
-    assert _fits(text, 80)
-    rows = _rows(text)
-    assert [r[2] for r in rows] == ["0", "0", "0.1 rebuild"]  # noise is never cut (no_wrap)
-    assert [r[0] for r in rows] == ["make-sandwich", "serve-coffee", "make-sandwich"]
+    assert _fits(text, 80) and "…" not in text
+    (head, rows), _ = _simple_tables(text)
+    assert head == ["#", "task", "strategy", "noise", "runs", "correct", "wrong", "answers"]
+    assert [r[3] for r in rows] == ["0", "0", "0.1 rebuild"]
+    assert rows[2][:7] == ["3", "make-sandwich", "paper", "0.1 rebuild", "4", "75%", "25%"]
 
 
 def test_the_summary_of_real_runs_renders_at_80_columns(paper_run):
@@ -279,8 +269,8 @@ def test_the_summary_of_real_runs_renders_at_80_columns(paper_run):
     text = _render(summary_table(summarize([paper_run, coffee]), width=80), 80)
     assert _fits(text, 80)
     assert "…" not in text
-    assert [r[:4] for r in _rows(text)] == [["make-sandwich", "paper", "1", "100%"],
-                                            ["serve-coffee", "paper", "1", "100%"]]
+    (_, rows), _ = _simple_tables(text)
+    assert [r[1:5] for r in rows] == [["make-sandwich", "paper", "1", "100%"], ["serve-coffee", "paper", "1", "100%"]]
 
 
 # -- what the robot learned ------------------------------------------------------------------------------

@@ -9,7 +9,7 @@ from rich.console import Console
 
 from altl.cli.terminal import TerminalTeacher, parse_step
 from altl.errors import InputError
-from altl.teachers import SessionEnded
+from altl.teachers.protocol import Demonstration, Quit
 from altl.world.table import Table
 
 
@@ -131,7 +131,9 @@ def test_a_demonstration_reprompts_after_an_invalid_step_and_uses_the_defaults(s
     # 9 is not on the table; then 4; two empty lines take the task file's first demonstration
     # (small yellow triangle, small red circle); the last step gives an offset.
     teacher, out = _teacher(sandwich, ["9", "4", "", "", "1 @ 2"])
-    table, placements = teacher.demonstrate(Table(sandwich.domain, sandwich.scenes["paper"]), 0)
+    demo = teacher.demonstrate(Table(sandwich.domain, sandwich.scenes["paper"]), 0)
+    assert isinstance(demo, Demonstration)
+    placements = demo.placements
     assert [_words(sandwich, p.obj) for p in placements] == [
         "large green rectangle", "small yellow triangle", "small red circle", "small blue rectangle"]
     assert placements[3].commanded[0] == 2.0
@@ -144,11 +146,9 @@ def test_a_demonstration_reprompts_after_an_invalid_step_and_uses_the_defaults(s
 
 def test_q_during_a_demonstration_ends_the_session(sandwich):
     teacher, _ = _teacher(sandwich, ["4", "q"])
-    with pytest.raises(SessionEnded):
-        teacher.demonstrate(Table(sandwich.domain, sandwich.scenes["paper"]), 0)
+    assert teacher.demonstrate(Table(sandwich.domain, sandwich.scenes["paper"]), 0) == Quit("quit")
 
 
 def test_end_of_input_during_a_demonstration_ends_the_session(sandwich):
     teacher, _ = _teacher(sandwich, ["4"])
-    with pytest.raises(SessionEnded):
-        teacher.demonstrate(Table(sandwich.domain, sandwich.scenes["paper"]), 0)
+    assert teacher.demonstrate(Table(sandwich.domain, sandwich.scenes["paper"]), 0) == Quit("end of input")

@@ -21,6 +21,7 @@ from mcap.writer import Writer
 
 from altl import __version__
 from altl.errors import AltlError, SessionFileError
+from altl.files.message_schema import schema_for
 from altl.files.messages import (
     SCHEMA_NAMES,
     TOPICS,
@@ -41,8 +42,9 @@ from altl.files.messages import (
     Vec3,
 )
 from altl.files.recording import Recorder, default_session_path, recorded_session
-from altl.files.schema import schema_for
 from altl.files.sessionfile import MAGIC, JsonDecoderFactory, read_session, recover
+from altl.files.taskdata import task_to_dict
+from altl.files.taskfile import load_task, resolve_task
 
 BREAD = ObjectMsg(1, {"color": "yellow", "shape": "square", "size": "large"}, "a large yellow square")
 
@@ -54,7 +56,7 @@ def _events() -> list[tuple[str, object]]:
     entity = SceneEntity(Time(0, 0), "world", "placed-0", Time(0, 0), False,
                          [{"key": "object", "value": "bread"}], [cube])
     return [
-        ("/altl/session", SessionMsg(__version__, {"name": "sandwich", "actions": [{"label": "bread"}]}, "paper",
+        ("/altl/session", SessionMsg(__version__, task_to_dict(load_task(resolve_task("sandwich"))), "paper",
                                      [BREAD], {"epsilon": 0.5}, "paper", 7, 0, "oracle", 0.0, 1)),
         ("/altl/iteration", IterationMsg(1, 12, [1, None], 0.25, False)),
         ("/altl/query", QueryMsg(1, "label", 0, "bread", object=BREAD, info_gain=0.918, n_best=2)),

@@ -141,7 +141,7 @@ def test_a_sandwich_session_asks_in_these_words(sandwich):
     # The committed sessions/paper-sandwich.mcap: the paper's scene, seed 2370.
     config, rngs = build_config(TrialSpec(str(TASKS / "sandwich.yaml"), scene="paper", seed=2370), sandwich)
     teacher = _Listening(OracleTeacher(sandwich, config.options, rngs.teacher))
-    Session(config, teacher, rngs, lambda topic, msg: None).run()
+    Session(config, teacher, rngs, lambda event: None).run()
     criteria = [q.text for q in teacher.questions if q.kind != "location"]
     assert criteria == [
         "Does the color (red) matter for meat?",

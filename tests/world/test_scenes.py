@@ -32,7 +32,7 @@ def _one_object_per_action(task, scene, criteria) -> bool:
                for pick in permutations(range(len(scene)), len(criteria)))
 
 
-def _scene(task, seed: int, n_objects: int | None = None):
+def _scene(task, seed: int, n_objects: int = 0):
     return random_scene(task, np.random.default_rng(seed), n_objects)
 
 
@@ -65,7 +65,7 @@ def test_extra_objects_are_drawn_from_the_whole_domain(sandwich):
     assert len(seen) == 4 * 2 * 4  # every colour, size and shape combination turns up
 
 
-@pytest.mark.parametrize(("n_objects", "expected"), [(None, 4), (4, 4), (7, 7), (2, 4), (0, 4)])
+@pytest.mark.parametrize(("n_objects", "expected"), [(4, 4), (7, 7), (2, 4), (0, 4)])
 def test_ids_run_from_one_over_the_scene(sandwich, n_objects, expected):
     scene = _scene(sandwich, 3, n_objects)
     assert [o.id for o in scene] == list(range(1, expected + 1))
@@ -88,7 +88,7 @@ def test_the_order_is_shuffled(sandwich):
 
 
 def test_a_named_scene_is_the_task_files(sandwich):
-    name, objects = scene_objects(sandwich, "paper", np.random.default_rng(0))
+    name, objects = scene_objects(sandwich, "paper", np.random.default_rng(0), 0)
     assert name == "paper"
     assert [(o.id, sandwich.domain.describe(o)) for o in objects] == [
         (1, "small blue rectangle"), (2, "small red circle"), (3, "small yellow circle"),
@@ -97,7 +97,7 @@ def test_a_named_scene_is_the_task_files(sandwich):
 
 
 def test_random_draws_from_the_given_generator(sandwich):
-    name, objects = scene_objects(sandwich, "random", np.random.default_rng(5))
+    name, objects = scene_objects(sandwich, "random", np.random.default_rng(5), 0)
     assert name == "random"
     assert objects == _scene(sandwich, 5)
 
@@ -116,7 +116,7 @@ def test_an_unknown_scene_lists_the_known_ones(sandwich):
 
 def test_scene_objects_rejects_an_unknown_scene_too(sandwich):
     with pytest.raises(InputError, match=r"known: paper, random"):
-        scene_objects(sandwich, "Paper", np.random.default_rng(0))
+        scene_objects(sandwich, "Paper", np.random.default_rng(0), 0)
 
 
 def test_known_scenes_pass_the_check(sandwich):

@@ -58,7 +58,7 @@ def _teach(task_name: str | None, scene: str | None, demos: int, seed: int, out_
     task = load_task(resolve_task(task_name))
     options = task_options(task, parse_sets(sets))
     rngs = make_rngs(seed)
-    scene_name, objects = scene_objects(task, scene or default_scene(task), rngs.scene)
+    scene_name, objects = scene_objects(task, scene or default_scene(task), rngs.scene, options.scene_objects)
     config = SessionConfig(task, scene_name, objects, options, seed=seed, demos=demos)
     path = (out_file or default_session_path(task.name)).resolve()
     if sys.stdin is None:  # started with stdin closed (<&-): no answers will come, end at once

@@ -12,8 +12,8 @@ from scipy.stats import multivariate_normal
 
 from altl.core.domain import Expectation
 from altl.core.options import Options
-from altl.evaluation.quality import accepted_share, hellinger, location_quality
 from altl.learning.learner import Learner
+from altl.sessions.quality import accepted_share, hellinger, location_quality
 from altl.sessions.replay import replay
 
 # The sandwich's bottom bread: x ~ N(0, 5²), z ~ N(22.96, 2²), in cm.
