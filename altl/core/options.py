@@ -41,6 +41,23 @@ class Options:
     max_iterations: int = 200
     passive_max_demos: int = 10
 
+    # -- the noise-aware, prior-aware criteria posterior ----------------------------------------
+    # teacher_error: ε, the probability the learner assumes that the teacher answers a label or
+    #     feature query wrongly (0 ≤ ε < 0.5). 0 trusts every answer: the paper's learner, whose
+    #     answers delete hypotheses; with ε > 0 an answer multiplies the weight of each hypothesis
+    #     it agrees with by 1 − ε and of each it contradicts by ε.
+    # stop_confidence: with ε > 0, the learner is done when the probability that every action's
+    #     most probable criteria are right (the product over actions) reaches this. With ε = 0 it
+    #     is done only when every version space has one hypothesis left, as in the paper.
+    # criteria_prior: "uniform" (the paper's: every hypothesis equally likely) or "sparse"
+    #     (hypotheses that constrain fewer attributes are more likely).
+    # prior_mean_attributes: μ, how many attributes the sparse prior expects a criterion to
+    #     constrain; each of m attributes is then constrained with probability min(1/2, μ/m).
+    teacher_error: float = 0.0
+    stop_confidence: float = 0.95
+    criteria_prior: str = "uniform"
+    prior_mean_attributes: float = 2.0
+
     def __post_init__(self) -> None:
         checks = {
             "confidence_threshold": 0.0 <= self.confidence_threshold <= 1.0,
@@ -54,9 +71,18 @@ class Options:
             "max_iterations": self.max_iterations >= 1,
             "passive_max_demos": self.passive_max_demos >= 0,
         }
+        checks.update(self._posterior_checks())
         for name, ok in checks.items():
             if not ok:
                 raise InputError(f"invalid value {getattr(self, name)!r}", field=f"options.{name}")
+
+    def _posterior_checks(self) -> dict[str, bool]:
+        return {
+            "teacher_error": 0.0 <= self.teacher_error < 0.5,
+            "stop_confidence": 0.0 < self.stop_confidence <= 1.0,
+            "criteria_prior": self.criteria_prior in ("uniform", "sparse"),
+            "prior_mean_attributes": self.prior_mean_attributes > 0,
+        }
 
     def with_overrides(self, overrides: Mapping[str, object]) -> Options:
         """A copy with ``overrides`` applied; unknown names and wrong types are ``InputError``s."""

@@ -1,4 +1,4 @@
-"""Per-action models, pairing objects with actions, and the candidate queries (design §3).
+"""Per-action models, pairing objects with actions, and the candidate queries.
 
 The learner is a value: every update returns a new ``Learner``, so undo is keeping the old one and
 replay is feeding the same answers to a fresh one.
@@ -15,7 +15,9 @@ from altl.core.domain import Criteria, Domain, SceneObject, Task
 from altl.core.options import Options
 from altl.errors import AltlError, ContradictionError
 from altl.learning.location import LocationModel
-from altl.learning.queries import Candidate, feature_gain, label_gain
+from altl.learning.posterior import RankedHypotheses, map_hypothesis, map_probability, ranked
+from altl.learning.priors import CriteriaPrior
+from altl.learning.queries import Candidate, answer_information
 from altl.learning.version_space import VersionSpace
 
 
@@ -54,8 +56,14 @@ class Evidence:
     attribute: int | None = None
 
     def apply(self, space: VersionSpace) -> VersionSpace:
+        """The space after this evidence: answers to queries are soft under assumed teacher error,
+        demonstrations and executions are hard (they keep only the hypotheses that fit)."""
         if self.attribute is not None:
             return space.with_feature(self.attribute, self.answer)
+        if self.obj is None:
+            raise AltlError(f"{self.cause} evidence names no object")
+        if self.cause == "label":
+            return space.with_label(self.obj, self.answer)
         return space.with_positive(self.obj) if self.answer else space.with_negative(self.obj)
 
 
@@ -76,7 +84,11 @@ class Learner:
     @classmethod
     def start(cls, task: Task, options: Options) -> Learner:
         cards = tuple(len(v) for _, v in task.domain.attributes)
-        spaces = tuple(VersionSpace(cards, options.allow_empty) for _ in task.actions)
+        prior = CriteriaPrior.named(options.criteria_prior, options.prior_mean_attributes, len(cards))
+        spaces = tuple(
+            VersionSpace(cards, options.allow_empty, teacher_error=options.teacher_error, prior=prior)
+            for _ in task.actions
+        )
         locs = tuple(LocationModel.empty(options.location_prior_std) for _ in task.actions)
         return cls(task.domain, spaces, locs, options, tuple(() for _ in task.actions))
 
@@ -92,7 +104,19 @@ class Learner:
 
     @property
     def converged(self) -> bool:
+        """Every version space has one hypothesis left."""
         return all(v.size == 1 for v in self.spaces)
+
+    @property
+    def done(self) -> bool:
+        """Nothing more to learn about the criteria.
+
+        Trusting the teacher (ε = 0): every |V_i| = 1, whatever the prior. Under assumed noise:
+        the task confidence has reached ``stop_confidence``.
+        """
+        if self.options.teacher_error == 0:
+            return self.converged
+        return not self.needs_demonstration and self.confidence() >= self.options.stop_confidence
 
     @property
     def needs_demonstration(self) -> bool:
@@ -105,8 +129,9 @@ class Learner:
 
     # -- votes and pairing -----------------------------------------------------------------------
     def vote_matrix(self, scene: Sequence[SceneObject]) -> np.ndarray:
-        """``pos_vote_prob_i(o)`` as an (actions × objects) array."""
-        rows = [v.positive_votes(scene) / v.size for v in self.spaces]
+        """``pos_vote_prob_i(o)``, the posterior probability that ``o`` meets action i's criteria,
+        as an (actions × objects) array."""
+        rows = [v.vote_probabilities(scene) for v in self.spaces]
         return np.array(rows, dtype=float).reshape(self.n_actions, len(scene))
 
     def pairing(self, scene: Sequence[SceneObject]) -> Pairing:
@@ -132,42 +157,48 @@ class Learner:
     def best_object(self, action: int, scene: Sequence[SceneObject]) -> tuple[SceneObject, float]:
         """The object most likely to meet the action's criteria (ties: lowest id)."""
         order = sorted(range(len(scene)), key=lambda k: (scene[k].id is None, scene[k].id))
-        probs = self.spaces[action].positive_votes([scene[k] for k in order]) / self.spaces[action].size
+        probs = self.spaces[action].vote_probabilities([scene[k] for k in order])
         k = int(np.argmax(probs))  # argmax returns the first maximum: the lowest id
         return scene[order[k]], float(probs[k])
 
     # -- candidate queries ------------------------------------------------------------------------
     def candidates(self, scene: Sequence[SceneObject]) -> list[Candidate]:
-        """Every label and feature query with positive gain, over actions with |V_i| > 1.
+        """Every label and feature query whose answer is uncertain, over actions with |V_i| > 1.
 
-        Label queries: one per (action, scene object). Feature queries: one per (action, attribute)
-        with ``0 < j(f) < |V_i|``, phrased about the object with the highest positive-vote
-        probability among those that carry the action's value of that attribute.
+        Label queries: one per (action, scene object) with ``0 < v+(o) < |V_i|``. Feature queries:
+        one per (action, attribute) with ``0 < j(f) < |V_i|``, phrased about the object with the
+        highest positive-vote probability among those that carry the action's value of that
+        attribute. Whether an answer is uncertain is decided on the masks (every weight is
+        positive), so rounding in the weighted sums cannot invent a query; the gain is the
+        expected information of the answer under the posterior and the assumed teacher error.
         """
         out: list[Candidate] = []
+        eps = self.options.teacher_error
         for i, space in enumerate(self.spaces):
-            if space.size <= 1 or not space.has_positive:
+            if space.size <= 1 or not space.has_positive or space.anchor is None:
                 continue
+            size = space.size
             votes = space.positive_votes(scene)
-            for k, g in enumerate(label_gain(votes, space.size)):
-                if g > 0:
+            probs = space.vote_probabilities(scene)
+            for k, g in enumerate(answer_information(probs, eps)):
+                if 0 < votes[k] < size and g > 0:
                     out.append(Candidate("label", i, float(g), object_id=scene[k].id))
             counts = space.feature_counts()
-            for a, g in enumerate(feature_gain(counts, space.size)):
-                if g > 0:
+            for a, g in enumerate(answer_information(space.feature_shares(), eps)):
+                if 0 < counts[a] < size and g > 0:
                     value = space.anchor[a]
-                    obj = self._phrase_object(votes, scene, a, value)
+                    obj = self._phrase_object(probs, scene, a, value)
                     out.append(Candidate("feature", i, float(g), obj, attribute=a, value=value))
         return out
 
     @staticmethod
     def _phrase_object(
-        votes: np.ndarray, scene: Sequence[SceneObject], attribute: int, value: int
+        probs: np.ndarray, scene: Sequence[SceneObject], attribute: int, value: int
     ) -> int | None:
         carriers = [k for k, o in enumerate(scene) if o.codes[attribute] == value]
         if not carriers:
             return None
-        carriers.sort(key=lambda k: (-votes[k], scene[k].id if scene[k].id is not None else 0))
+        carriers.sort(key=lambda k: (-probs[k], scene[k].id if scene[k].id is not None else 0))
         return scene[carriers[0]].id
 
     # -- updates ---------------------------------------------------------------------------------
@@ -221,6 +252,23 @@ class Learner:
 
     # -- reading ---------------------------------------------------------------------------------
     def learned_criteria(self, action: int) -> Criteria | None:
-        """The action's criteria when one hypothesis is left, else ``None``."""
-        space = self.spaces[action]
-        return space.hypotheses()[0] if space.size == 1 else None
+        """The action's most probable criteria when they are the unique maximum, else ``None``.
+
+        With the uniform prior and ε = 0 that is when one hypothesis is left.
+        """
+        return map_hypothesis(self.spaces[action])
+
+    def map_probabilities(self) -> tuple[float, ...]:
+        """Per action, the posterior probability of its most probable criteria (1/|V_i| when uniform)."""
+        return tuple(map_probability(v) for v in self.spaces)
+
+    def confidence(self) -> float:
+        """The probability that every action's most probable criteria are right.
+
+        The actions' criteria are independent, so this is the product of ``map_probabilities``.
+        """
+        return float(np.prod(self.map_probabilities()))
+
+    def ranked_hypotheses(self, action: int, limit: int) -> RankedHypotheses:
+        """The action's ``limit`` most probable hypotheses with their probabilities (update messages)."""
+        return ranked(self.spaces[action], limit)

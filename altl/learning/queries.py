@@ -30,6 +30,23 @@ def feature_gain(constraining: np.ndarray, size: int) -> np.ndarray:
     return binary_entropy(np.asarray(constraining) / size)
 
 
+def answer_information(p_yes: np.ndarray, teacher_error: float) -> np.ndarray:
+    """Expected information of a yes/no answer about the criteria, in bits, under answer noise.
+
+    ``p_yes`` is the posterior probability that the truthful answer is "yes" (``p(o)`` for a label
+    query, ``j(f)`` for a feature query). The teacher flips an answer with probability ``ε``, so
+    "yes" is heard with probability ``p̃ = (1 − ε)·p + ε·(1 − p)``, and what the answer tells
+    about the hypothesis is ``H(p̃) − H(ε)`` (the mutual information of hypothesis and answer).
+    With ``ε = 0`` this is exactly Eq. 1 / Eq. 3: ``H(p)``.
+    """
+    p = np.asarray(p_yes, dtype=float)
+    if teacher_error == 0:
+        return binary_entropy(p)
+    heard = (1 - teacher_error) * p + teacher_error * (1 - p)
+    # At p = 0 or 1 the two entropies are equal but for rounding, which must not make a gain < 0.
+    return np.maximum(binary_entropy(heard) - binary_entropy(teacher_error), 0.0)
+
+
 @dataclass(frozen=True)
 class Candidate:
     """A criteria query the learner could ask.
@@ -37,7 +54,8 @@ class Candidate:
     Attributes:
         kind: ``label`` ("can I use object o for a_i?") or ``feature`` ("does f matter for a_i?").
         action: index of the action, in execution order.
-        gain: information gain in bits (Eq. 1 or Eq. 3).
+        gain: information gain in bits (Eq. 1 or Eq. 3; under assumed answer noise, the expected
+            information of the answer, ``answer_information``).
         object_id: the object asked about (label), or the object the feature query is phrased
             about (feature; ``None`` when no scene object carries the value).
         attribute: the attribute index (feature queries).

@@ -1,4 +1,4 @@
-"""The criteria version space of one action, as bitmasks (design §3).
+"""The criteria version space of one action, as bitmasks, with its posterior weights.
 
 A criteria hypothesis gives each attribute "any" or one value. Once a positive example ``e`` is
 seen, every consistent hypothesis constrains a subset of the attributes *to e's values*, so a
@@ -6,25 +6,35 @@ hypothesis is a bitmask over the attributes (bit ``a`` set: attribute ``a`` must
 An object ``o`` is accepted by mask ``h`` iff ``h & ~match(o) == 0``, where ``match(o)`` has bit
 ``a`` set when ``o[a] == e[a]``. Votes, eliminations and counts are then bit operations on a numpy
 array. Before the first positive example only the size of the full space is needed.
+
+Beside the masks the space may carry log-weights: the posterior of each mask. The masks are the
+hard evidence (demonstrations and executed objects keep only the masks that accept them). Label
+and feature answers delete the masks they contradict when the assumed teacher error ``ε`` is 0,
+the paper's learner; with ``ε > 0`` they only re-weigh them (``mask_sums.soft_update``), so no
+answer can contradict. While the posterior is uniform (no log-weights: the uniform prior and
+``ε = 0``, or no soft answer yet) votes are exact integer counts, as the paper's committee.
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
+from typing import Any
 
 import numpy as np
 
 from altl.core.domain import Criteria, SceneObject
 from altl.errors import AltlError, ContradictionError
+from altl.learning.mask_sums import disjoint_sums, feature_sums, normalise, soft_update, subset_sums
+from altl.learning.priors import CriteriaPrior
 
 MAX_ATTRIBUTES = 24  # 2**24 masks is 64 MiB as uint32: far beyond any task we know of
-ZETA_MAX_ATTRIBUTES = 20  # the subset-count table has 2^m entries (4 MiB at 20 attributes)
+ZETA_MAX_ATTRIBUTES = 20  # the subset-sum table has 2^m entries (4 MiB at 20 attributes)
 
 
 @dataclass(frozen=True, eq=False)
 class VersionSpace:
-    """The hypotheses of one action that are consistent with everything seen so far.
+    """The hypotheses of one action that are consistent with the hard evidence, and their weights.
 
     Attributes:
         cardinalities: number of values of each attribute, in domain order.
@@ -32,20 +42,34 @@ class VersionSpace:
         anchor: value codes of the first positive example, or ``None`` before it.
         masks: the consistent hypotheses as bitmasks (sorted, ``uint32``), or ``None`` before the
             first positive example.
+        log_weights: unnormalised natural-log posterior weight of each mask (``float64``, aligned
+            with ``masks``), or ``None`` while every mask is equally probable.
+        teacher_error: ``ε``, the probability the learner assumes that the teacher answers a label
+            or feature query wrongly; 0 trusts every answer (the paper's learner).
+        prior: the prior over hypotheses, which sets the first log-weights.
     """
 
     cardinalities: tuple[int, ...]
     allow_empty: bool = False
     anchor: tuple[int, ...] | None = None
     masks: np.ndarray | None = None
-    # Derived arrays, computed once per (immutable) space: subset counts, feature counts.
-    _cache: dict = field(default_factory=dict, repr=False, compare=False)
+    log_weights: np.ndarray | None = None
+    teacher_error: float = 0.0
+    prior: CriteriaPrior = field(default_factory=CriteriaPrior)
+    # Derived arrays, computed once per (immutable) space: subset sums, feature sums, weights.
+    _cache: dict[Any, np.ndarray] = field(default_factory=dict, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         if len(self.cardinalities) > MAX_ATTRIBUTES:
             raise AltlError(f"at most {MAX_ATTRIBUTES} attributes are supported")
+        if not 0.0 <= self.teacher_error < 0.5:
+            raise AltlError(f"the teacher error must be in [0, 0.5), got {self.teacher_error!r}")
         if self.masks is not None:
             self.masks.setflags(write=False)
+        if self.log_weights is not None:
+            if self.masks is None or self.log_weights.shape != self.masks.shape:
+                raise AltlError("log-weights must come with masks, one each")
+            self.log_weights.setflags(write=False)
 
     # -- sizes -----------------------------------------------------------------------------------
     @property
@@ -54,6 +78,7 @@ class VersionSpace:
 
     @property
     def size(self) -> int:
+        """|V_i|: how many hypotheses the hard evidence leaves (whatever their weights)."""
         if self.masks is None:
             n = int(np.prod([k + 1 for k in self.cardinalities], dtype=np.int64))
             return n if self.allow_empty else n - 1
@@ -63,8 +88,22 @@ class VersionSpace:
     def has_positive(self) -> bool:
         return self.anchor is not None
 
+    @property
+    def is_uniform(self) -> bool:
+        """Whether every hypothesis left is equally probable (votes are then exact counts)."""
+        return self.log_weights is None if self.masks is not None else self.prior.is_uniform
+
     def _full_mask(self) -> int:
         return (1 << self.m) - 1
+
+    def weights(self) -> np.ndarray:
+        """The posterior probability of each mask (sums to 1); needs a positive example."""
+        masks = self._need_positive("weights")
+        if "weights" not in self._cache:
+            w = np.full(masks.size, 1.0 / masks.size) if self.log_weights is None else normalise(self.log_weights)
+            w.setflags(write=False)
+            self._cache["weights"] = w
+        return self._cache["weights"]
 
     # -- votes -----------------------------------------------------------------------------------
     def match(self, objects: Sequence[SceneObject]) -> np.ndarray:
@@ -73,8 +112,8 @@ class VersionSpace:
             raise AltlError("match() needs a positive example")
         codes = np.array([o.codes for o in objects], dtype=np.int64).reshape(len(objects), self.m)
         eq = codes == np.array(self.anchor, dtype=np.int64)
-        weights = (1 << np.arange(self.m, dtype=np.uint32)).astype(np.uint32)
-        return (eq.astype(np.uint32) * weights).sum(axis=1, dtype=np.uint32)
+        bit = (1 << np.arange(self.m, dtype=np.uint32)).astype(np.uint32)
+        return (eq.astype(np.uint32) * bit).sum(axis=1, dtype=np.uint32)
 
     def positive_votes(self, objects: Sequence[SceneObject]) -> np.ndarray:
         """v+(o): how many hypotheses say each object meets the criteria (Eq. 1's v(l+))."""
@@ -84,27 +123,39 @@ class VersionSpace:
             # Each attribute either "any" or o's own value: 2^m hypotheses, less the all-"any" one.
             accepting = 2**self.m - (0 if self.allow_empty else 1)
             return np.full(len(objects), accepting, dtype=np.int64)
-        match = self.match(objects)
-        if self.m <= ZETA_MAX_ATTRIBUTES and self.masks.size * len(objects) > self.m << self.m:
-            # Many hypotheses: count, for every attribute pattern at once, the hypotheses inside
-            # it (a subset-sum transform, m·2^m adds), then look each object's pattern up.
-            return self._subset_counts()[match].astype(np.int64)
-        key = ("votes", match.tobytes())
-        if key not in self._cache:  # the pairing and the candidates ask for the same votes
-            self._cache[key] = _count_disjoint(self.masks, ~match & np.uint32(self._full_mask()))
-        return self._cache[key].copy()
+        return self._sums(self.match(objects), weighted=False)
 
-    def _subset_counts(self) -> np.ndarray:
-        """``c[s]`` = how many hypotheses are subsets of the attribute pattern ``s`` (cached)."""
-        if "subset" not in self._cache:
-            c = np.zeros(1 << self.m, dtype=np.int32)
-            c[self.masks] = 1
-            for bit in range(self.m):
-                view = c.reshape(-1, 2, 1 << bit)
-                view[:, 1, :] += view[:, 0, :]
-            c.setflags(write=False)
-            self._cache["subset"] = c
-        return self._cache["subset"]
+    def vote_probabilities(self, objects: Sequence[SceneObject]) -> np.ndarray:
+        """p(o) = Σ_{h accepts o} w_h / Σ w_h: the posterior probability that ``o`` meets the criteria.
+
+        While the posterior is uniform this is exactly ``v+(o)/|V_i|``, the paper's
+        ``pos_vote_prob``, computed from integer counts.
+        """
+        if self.is_uniform:
+            return self.positive_votes(objects) / self.size
+        if not objects:
+            return np.zeros(0, dtype=np.float64)
+        if self.masks is None:
+            share = self.prior.full_vote_share(self.cardinalities, self.allow_empty)
+            return np.full(len(objects), share, dtype=np.float64)
+        return self._sums(self.match(objects), weighted=True)
+
+    def _sums(self, match: np.ndarray, weighted: bool) -> np.ndarray:
+        """Total count (or posterior weight) of the masks accepting each match pattern."""
+        masks = self._need_positive("votes")
+        if self.m <= ZETA_MAX_ATTRIBUTES and masks.size * match.size > self.m << self.m:
+            # Many hypotheses: sum, for every attribute pattern at once, the hypotheses inside it
+            # (a subset-sum transform, m·2^m adds), then look each object's pattern up.
+            key = ("subset", weighted)
+            if key not in self._cache:
+                self._cache[key] = subset_sums(masks, self.m, self.weights() if weighted else None)
+            table = self._cache[key]
+            return table[match].astype(np.float64 if weighted else np.int64)
+        key = ("votes", weighted, match.tobytes())
+        if key not in self._cache:  # the pairing and the candidates ask for the same votes
+            misses = ~match & np.uint32(self._full_mask())
+            self._cache[key] = disjoint_sums(masks, misses, self.weights() if weighted else None)
+        return self._cache[key].copy()
 
     def feature_counts(self) -> np.ndarray:
         """j(f) for each attribute: how many hypotheses constrain it (Eq. 3)."""
@@ -112,81 +163,116 @@ class VersionSpace:
             total = np.prod([k + 1 for k in self.cardinalities], dtype=np.int64)
             return np.array([total // (k + 1) * k for k in self.cardinalities], dtype=np.int64)
         if "features" not in self._cache:
-            counts = [np.count_nonzero(self.masks & np.uint32(1 << a)) for a in range(self.m)]
-            self._cache["features"] = np.array(counts, dtype=np.int64)
+            self._cache["features"] = feature_sums(self.masks, self.m)
         return self._cache["features"].copy()
+
+    def feature_shares(self) -> np.ndarray:
+        """j(f) = Σ_{h constrains f} w_h / Σ w_h for each attribute (exactly j(f)/|V_i| while uniform)."""
+        if self.is_uniform:
+            return self.feature_counts() / self.size
+        if self.masks is None:
+            return self.prior.full_feature_shares(self.cardinalities, self.allow_empty)
+        if "feature_shares" not in self._cache:
+            self._cache["feature_shares"] = feature_sums(self.masks, self.m, self.weights())
+        return self._cache["feature_shares"].copy()
 
     def accepts(self, obj: SceneObject) -> np.ndarray:
         """For each hypothesis, whether it accepts ``obj``."""
-        if self.masks is None:
-            raise AltlError("accepts() needs a positive example")
+        masks = self._need_positive("accepts()")
         miss = ~self.match([obj])[0] & np.uint32(self._full_mask())
-        return (self.masks & miss) == 0
+        return (masks & miss) == 0
+
+    def constrains(self, attribute: int) -> np.ndarray:
+        """For each hypothesis, whether it constrains ``attribute``."""
+        masks = self._need_positive("constrains()")
+        return (masks >> np.uint32(attribute)) & np.uint32(1) == 1
 
     # -- updates (each returns a new space) ------------------------------------------------------
     def with_positive(self, obj: SceneObject) -> VersionSpace:
-        """Keep the hypotheses that accept ``obj`` (a demonstration, or a "yes" to a label query)."""
+        """Hard evidence: keep the hypotheses that accept ``obj`` (a demonstration, an executed object).
+
+        The first positive example creates the masks, weighted by the prior.
+        """
         if self.masks is None:
             start = 0 if self.allow_empty else 1
             masks = np.arange(start, 1 << self.m, dtype=np.uint32)
-            return VersionSpace(self.cardinalities, self.allow_empty, tuple(obj.codes), masks)
+            weights = self.prior.log_weights(masks, self.m)
+            return replace(self, anchor=tuple(obj.codes), masks=masks, log_weights=weights, _cache={})
         return self._keep(self.accepts(obj), f"no hypothesis left accepts object {_name(obj)}")
 
     def with_negative(self, obj: SceneObject) -> VersionSpace:
-        """Keep the hypotheses that reject ``obj`` (a "no" to a label query)."""
+        """Hard evidence: keep the hypotheses that reject ``obj``."""
         self._need_positive("a negative example")
         return self._keep(~self.accepts(obj), f"no hypothesis left rejects object {_name(obj)}")
 
+    def with_label(self, obj: SceneObject, meets: bool) -> VersionSpace:
+        """A label answer ("can I use ``obj``?"): delete (ε = 0) or re-weigh (ε > 0) what disagrees."""
+        self._need_positive("a label answer")
+        if self.teacher_error == 0:
+            return self.with_positive(obj) if meets else self.with_negative(obj)
+        return self._weigh(self.accepts(obj) == meets)
+
     def with_feature(self, attribute: int, relevant: bool) -> VersionSpace:
-        """Feature query answer: keep hypotheses that constrain ``attribute`` (yes) or don't (no)."""
+        """Feature answer: keep (ε = 0) or favour (ε > 0) hypotheses that constrain ``attribute``
+        (yes) or don't (no)."""
         self._need_positive("a feature answer")
-        constrains = (self.masks >> np.uint32(attribute)) & np.uint32(1) == 1
-        keep = constrains if relevant else ~constrains
+        agrees = self.constrains(attribute) == relevant
+        if self.teacher_error > 0:
+            return self._weigh(agrees)
         word = "constrains" if relevant else "ignores"
-        return self._keep(keep, f"no hypothesis left {word} attribute {attribute}")
+        return self._keep(agrees, f"no hypothesis left {word} attribute {attribute}")
+
+    def restarted(self) -> VersionSpace:
+        """The same kind of space (attributes, prior, ε) before any evidence."""
+        return VersionSpace(self.cardinalities, self.allow_empty, teacher_error=self.teacher_error, prior=self.prior)
 
     def _keep(self, keep: np.ndarray, why: str) -> VersionSpace:
         if not keep.any():
             raise ContradictionError(why, action=-1)
-        return VersionSpace(self.cardinalities, self.allow_empty, self.anchor, self.masks[keep])
+        masks = self._need_positive("an update")
+        weights = None if self.log_weights is None else self.log_weights[keep]
+        return replace(self, masks=masks[keep], log_weights=weights, _cache={})
 
-    def _need_positive(self, what: str) -> None:
+    def _weigh(self, agrees: np.ndarray) -> VersionSpace:
+        masks = self._need_positive("an update")
+        base = np.zeros(masks.size) if self.log_weights is None else self.log_weights
+        return replace(self, log_weights=soft_update(base, agrees, self.teacher_error), _cache={})
+
+    def _need_positive(self, what: str) -> np.ndarray:
         if self.masks is None:
             raise AltlError(f"{what} needs a positive example first (a demonstration)")
+        return self.masks
 
     # -- reading ---------------------------------------------------------------------------------
     def hypotheses(self, limit: int | None = None) -> list[Criteria]:
-        """The remaining hypotheses as criteria (``limit`` caps how many are returned)."""
+        """The remaining hypotheses as criteria, in mask order (``limit`` caps how many)."""
         if self.masks is None:
             return []
-        out = []
-        for h in self.masks[:limit] if limit is not None else self.masks:
-            h = int(h)
-            terms = tuple((a, self.anchor[a]) for a in range(self.m) if h >> a & 1)
-            out.append(Criteria(terms))
-        return out
+        return [self.criteria_of(int(h)) for h in (self.masks[:limit] if limit is not None else self.masks)]
+
+    def criteria_of(self, mask: int) -> Criteria:
+        """The criteria a mask stands for: the anchor's value of each attribute it constrains."""
+        if self.anchor is None:
+            raise AltlError("criteria_of() needs a positive example")
+        return Criteria(tuple((a, self.anchor[a]) for a in range(self.m) if mask >> a & 1))
 
     def contains(self, criteria: Criteria) -> bool:
         """Whether ``criteria`` is still a member of the space."""
         if self.masks is None:
             return bool(criteria.terms) or self.allow_empty
+        return self.index(criteria) is not None
+
+    def index(self, criteria: Criteria) -> int | None:
+        """Where ``criteria`` sits in ``masks`` (and ``weights()``), or ``None`` when it is not there."""
+        if self.masks is None or self.anchor is None:
+            return None
         mask = 0
         for a, v in criteria.terms:
             if self.anchor[a] != v:
-                return False
+                return None
             mask |= 1 << a
-        return bool(np.any(self.masks == mask))
-
-
-def _count_disjoint(masks: np.ndarray, misses: np.ndarray) -> np.ndarray:
-    """For each ``miss`` in ``misses``: how many masks share no bit with it."""
-    # Chunked so that a 65535 x 32 problem does not build one huge temporary.
-    out = np.empty(misses.size, dtype=np.int64)
-    step = max(1, 2_000_000 // max(1, masks.size))
-    for start in range(0, misses.size, step):
-        block = misses[start : start + step]
-        out[start : start + step] = np.count_nonzero((block[:, None] & masks[None, :]) == 0, axis=1)
-    return out
+        k = int(np.searchsorted(self.masks, mask))
+        return k if k < self.masks.size and int(self.masks[k]) == mask else None
 
 
 def _name(obj: SceneObject) -> str:
