@@ -45,6 +45,8 @@ from _common import (  # noqa: E402
     write_json,
 )
 
+from altl.core.options import Options  # noqa: E402
+from altl.learning.learner import Learner  # noqa: E402
 from altl.learning.queries import GAIN_TIE_TOLERANCE  # noqa: E402
 from altl.learning.strategies import get_strategy  # noqa: E402
 
@@ -274,6 +276,17 @@ def bench_altl(world: World, repeats: int, min_seconds: float) -> dict:
             "pairing_s": parts["pairing"], "candidates_s": parts["candidates"]}
 
 
+NOISY_OPTIONS = {"teacher_error": 0.1, "criteria_prior": "sparse"}
+
+
+def with_noise_model(world: World, options: dict[str, object]) -> World:
+    """The world's evidence fed to a learner with other ``options`` (e.g. assuming a noisy teacher)."""
+    learner = Learner.start(world.task, Options().with_overrides(options))
+    for i, e in world.evidence:
+        learner, _ = learner.observe(i, e)
+    return World(world.task, world.scene, learner, list(world.evidence), world.answers)
+
+
 def bench_naive(world: World, hyp_cap: int, perm_cap: int, repeats: int) -> dict:
     m = world.task.domain.n_attributes
     rng = np.random.default_rng(1)
@@ -345,16 +358,22 @@ def main(argv: list[str] | None = None) -> int:
     hyp_cap = 1024 if quick else 4096
     perm_cap = 100_000 if quick else 1_000_000
     naive_repeats = 1 if quick else 3
-    rows, naive_rows, results = [], [], []
+    rows, naive_rows, noisy_rows, results = [], [], [], []
     for (a, o, m) in SIZES:
         for answers in (0, 2 * a):
             w = make_world(a, o, m, args.seed, answers)
             r_altl = bench_altl(w, repeats if m < 16 else max(10, repeats // 5), min_seconds)
+            r_noisy = bench_altl(with_noise_model(w, NOISY_OPTIONS), repeats if m < 16 else max(10, repeats // 5),
+                                 min_seconds)
             r_naive = bench_naive(w, hyp_cap, perm_cap, naive_repeats)
             target = TARGETS_MS.get((a, o, m)) if answers == 0 else None
             med_ms = r_altl["median_s"] * 1e3
             cold_ms = r_altl["cold_median_s"] * 1e3
-            res = {"size": [a, o, m], "answers": w.answers, "V": sum(w.sizes), "altl": r_altl, "naive": r_naive,
+            noisy_rows.append([str((a, o, m)), w.answers, r_altl["cold_median_s"] * 1e3, r_noisy["cold_median_s"] * 1e3,
+                               r_altl["median_s"] * 1e3, r_noisy["median_s"] * 1e3,
+                               r_noisy["median_s"] / r_altl["median_s"]])
+            res = {"size": [a, o, m], "answers": w.answers, "V": sum(w.sizes), "altl": r_altl, "noisy": r_noisy,
+                   "naive": r_naive,
                    "ratio": r_naive["seconds"] / r_altl["median_s"], "target_ms": target,
                    "target_met": None if target is None else cold_ms <= target}
             results.append(res)
@@ -374,6 +393,12 @@ def main(argv: list[str] | None = None) -> int:
          "calls", "pairing ms", "candidates ms", "target ms (on cold)"],
         rows, "altl query selection (one selection = pairing + candidates + paper choice; cold: nothing cached, "
               "as right after the demonstrations; the others: an unchanged state selected again)",
+    )
+    print_table(
+        ["actions, objects, attributes", "answers", "cold ms, ε = 0", "cold ms, ε = 0.1 sparse", "median ms, ε = 0",
+         "median ms, ε = 0.1 sparse", "median ratio"],
+        noisy_rows, "the same selections by a learner assuming teacher_error 0.1 with the sparse prior "
+                    "(weighted votes and gains), fed the same evidence",
     )
     print_table(
         ["actions, objects, attributes", "answers", "altl ms", "naive votes+gains ms", "naive pairing ms",

@@ -65,5 +65,5 @@ def feature_sums(masks: np.ndarray, m: int, weights: np.ndarray | None = None) -
     """For each attribute: the total weight (count, without ``weights``) of the masks constraining it."""
     if weights is None:
         return np.array([np.count_nonzero(masks & np.uint32(1 << a)) for a in range(m)], dtype=np.int64)
-    bits = (masks[:, None] >> np.arange(m, dtype=np.uint32)) & np.uint32(1)
-    return weights @ bits.astype(np.float64)
+    # One boolean pass per attribute: faster than an (n × m) bit matrix and a product.
+    return np.array([weights[(masks & np.uint32(1 << a)) != 0].sum() for a in range(m)], dtype=np.float64)
