@@ -146,10 +146,10 @@ class VersionSpace:
         if self.m <= ZETA_MAX_ATTRIBUTES and masks.size * match.size > self.m << self.m:
             # Many hypotheses: sum, for every attribute pattern at once, the hypotheses inside it
             # (a subset-sum transform, m·2^m adds), then look each object's pattern up.
-            key = ("subset", weighted)
-            if key not in self._cache:
-                self._cache[key] = subset_sums(masks, self.m, self.weights() if weighted else None)
-            table = self._cache[key]
+            table_key = ("subset", weighted)
+            if table_key not in self._cache:
+                self._cache[table_key] = subset_sums(masks, self.m, self.weights() if weighted else None)
+            table = self._cache[table_key]
             return table[match].astype(np.float64 if weighted else np.int64)
         key = ("votes", weighted, match.tobytes())
         if key not in self._cache:  # the pairing and the candidates ask for the same votes

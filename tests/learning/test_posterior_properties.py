@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import itertools
 import math
+from fractions import Fraction
 
 import numpy as np
 import pytest
@@ -100,6 +101,46 @@ def test_trusting_learner_keeps_the_same_masks_votes_and_gains_as_brute_force(se
                 [brute_entropy(c / len(hyps)) for c in counts], abs=1e-12)
             assert map_probability(space) == 1 / len(hyps)
             assert (map_hypothesis(space) is not None) == (len(hyps) == 1)
+
+
+def likelihood(agrees: bool) -> Fraction:
+    return Fraction(9, 10) if agrees else Fraction(1, 10)
+
+
+@settings(max_examples=60, deadline=None)
+@given(seed=seeds, sparse=st.booleans())
+def test_noisy_posterior_matches_exact_fractions(seed, sparse):
+    # The reference: every hypothesis of the full space with an exact weight, ρ^k (1 − ρ)^(m − k)
+    # for the sparse prior (μ = 1: ρ = 1/m) or 1, each answer multiplying by 9/10 or 1/10.
+    rng = np.random.default_rng(seed)
+    cards = random_cards(rng)
+    m = len(cards)
+    rho = Fraction(1, m) if sparse and m > 2 else Fraction(1, 2)
+    prior = CriteriaPrior.named("sparse" if sparse else "uniform", 1.0, m)
+    first = random_object(rng, cards)
+    space = VersionSpace(cards, teacher_error=0.1, prior=prior).with_positive(first)
+    ref = {as_criteria(h).terms: (h, rho ** len(h) * (1 - rho) ** (m - len(h)))
+           for h in full_space(cards) if accepts(h, first)}
+    probes = [random_object(rng, cards) for _ in range(4)]
+    for _ in range(int(rng.integers(1, 10))):
+        if rng.random() < 0.5:
+            o, yes = random_object(rng, cards), bool(rng.random() < 0.5)
+            space = space.with_label(o, yes)
+            ref = {t: (h, w * likelihood(accepts(h, o) == yes)) for t, (h, w) in ref.items()}
+        else:
+            a, yes = int(rng.integers(m)), bool(rng.random() < 0.5)
+            space = space.with_feature(a, yes)
+            ref = {t: (h, w * likelihood((a in h) == yes)) for t, (h, w) in ref.items()}
+    total = sum(w for _, w in ref.values())
+    got = dict(zip((c.terms for c in space.hypotheses()), space.weights(), strict=True))
+    assert set(got) == set(ref)
+    for terms, (_, w) in ref.items():
+        assert got[terms] == pytest.approx(float(w / total), rel=1e-9, abs=1e-15)
+    votes = [float(sum(w for h, w in ref.values() if accepts(h, o)) / total) for o in probes]
+    assert space.vote_probabilities(probes) == pytest.approx(votes, rel=1e-9, abs=1e-15)
+    shares = [float(sum(w for h, w in ref.values() if a in h) / total) for a in range(m)]
+    assert space.feature_shares() == pytest.approx(shares, rel=1e-9, abs=1e-15)
+    assert map_probability(space) == pytest.approx(float(max(w for _, w in ref.values()) / total), rel=1e-9)
 
 
 @settings(max_examples=80, deadline=None)
