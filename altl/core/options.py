@@ -54,7 +54,7 @@ class Options:
     # prior_mean_attributes: μ, how many attributes the sparse prior expects a criterion to
     #     constrain; each of m attributes is then constrained with probability min(1/2, μ/m).
     teacher_error: float = 0.0
-    stop_confidence: float = 0.95
+    stop_confidence: float = 0.97
     criteria_prior: str = "uniform"
     prior_mean_attributes: float = 2.0
 
