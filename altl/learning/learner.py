@@ -178,17 +178,16 @@ class Learner:
             if space.size <= 1 or not space.has_positive or space.anchor is None:
                 continue
             size = space.size
-            votes = space.positive_votes(scene)
-            probs = space.vote_probabilities(scene)
-            for k, g in enumerate(answer_information(probs, eps)):
-                if 0 < votes[k] < size and g > 0:
-                    out.append(Candidate("label", i, float(g), object_id=scene[k].id))
+            votes, probs = space.votes(scene)
+            gains = answer_information(probs, eps)
+            for k in np.flatnonzero((votes > 0) & (votes < size) & (gains > 0)):
+                out.append(Candidate("label", i, float(gains[k]), object_id=scene[k].id))
             counts = space.feature_counts()
-            for a, g in enumerate(answer_information(space.feature_shares(), eps)):
-                if 0 < counts[a] < size and g > 0:
-                    value = space.anchor[a]
-                    obj = self._phrase_object(probs, scene, a, value)
-                    out.append(Candidate("feature", i, float(g), obj, attribute=a, value=value))
+            gains = answer_information(space.feature_shares(), eps)
+            for a in np.flatnonzero((counts > 0) & (counts < size) & (gains > 0)).tolist():
+                value = space.anchor[a]
+                obj = self._phrase_object(probs, scene, a, value)
+                out.append(Candidate("feature", i, float(gains[a]), obj, attribute=a, value=value))
         return out
 
     @staticmethod

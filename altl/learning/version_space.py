@@ -140,6 +140,14 @@ class VersionSpace:
             return np.full(len(objects), share, dtype=np.float64)
         return self._sums(self.match(objects), weighted=True)
 
+    def votes(self, objects: Sequence[SceneObject]) -> tuple[np.ndarray, np.ndarray]:
+        """``(v+(o), p(o))`` for each object, matching the objects against the anchor once."""
+        if self.masks is None or not objects:
+            return self.positive_votes(objects), self.vote_probabilities(objects)
+        match = self.match(objects)
+        counts = self._sums(match, weighted=False)
+        return counts, counts / self.size if self.is_uniform else self._sums(match, weighted=True)
+
     def _sums(self, match: np.ndarray, weighted: bool) -> np.ndarray:
         """Total count (or posterior weight) of the masks accepting each match pattern."""
         masks = self._need_positive("votes")
