@@ -1,4 +1,4 @@
-"""Query-selection latency of altl beside a naive reference, in the same run (design §9, issue point (a)).
+"""Query-selection latency of altl beside a naive reference, in the same run.
 
 One selection is what one iteration of the learner does to choose a query (``Session._iterate``):
 ``Learner.pairing(scene)`` (the confidence), ``Learner.candidates(scene)`` (every label and feature

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Literal
 
@@ -44,7 +45,8 @@ def answer_information(p_yes: np.ndarray, teacher_error: float) -> np.ndarray:
         return binary_entropy(p)
     heard = (1 - teacher_error) * p + teacher_error * (1 - p)
     # At p = 0 or 1 the two entropies are equal but for rounding, which must not make a gain < 0.
-    return np.maximum(binary_entropy(heard) - binary_entropy(teacher_error), 0.0)
+    noise = -(teacher_error * math.log2(teacher_error) + (1 - teacher_error) * math.log2(1 - teacher_error))
+    return np.maximum(binary_entropy(heard) - noise, 0.0)
 
 
 @dataclass(frozen=True)
