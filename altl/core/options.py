@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import Annotated, Any
+from typing import Annotated, Any, Literal
 
 from pydantic import AfterValidator, ConfigDict, Field, Strict, TypeAdapter, ValidationError
 from pydantic.dataclasses import dataclass
@@ -18,7 +18,23 @@ def _fraction(value: float) -> float:
     return value
 
 
+def _error_rate(value: float) -> float:
+    if not 0.0 <= value < 0.5:
+        raise ValueError(f"must be at least 0 and below 0.5, got {value:g}")
+    return value
+
+
+def _positive_fraction(value: float) -> float:
+    if not 0.0 < value <= 1.0:
+        raise ValueError(f"must be above 0 and at most 1, got {value:g}")
+    return value
+
+
 Fraction = Annotated[Number, AfterValidator(_fraction)]
+
+# What a session file that does not record an option was made with: the behaviour of the altl
+# version before the option existed (an option not listed here had its default's behaviour).
+LEGACY_VALUES: dict[str, object] = {"location_query": "ray"}
 Count = Annotated[int, Strict(), Field(ge=0)]
 
 
@@ -42,6 +58,21 @@ class Options:
         max_iterations: a safety cap on iterations in one session.
         passive_max_demos: demonstrations the ``passive`` strategy asks for at most (positive
             examples alone cannot tell ``{red}`` from ``{red, circle}``, so it rarely converges).
+        teacher_error: ε, the probability the learner assumes that the teacher answers a yes/no
+            question wrongly (0 ≤ ε < 0.5). 0 trusts every answer: the paper's learner, whose answers
+            delete hypotheses. With ε > 0 an answer multiplies the weight of each hypothesis it
+            agrees with by 1 − ε and of each it contradicts by ε, and far accepted locations are
+            down-weighted.
+        stop_confidence: with ε > 0 the learner is done when the probability that every action's
+            most probable criteria are right (the product over actions) reaches this. With ε = 0 it
+            is done only when every version space has one hypothesis left, as in the paper.
+        criteria_prior: ``uniform`` (the paper's: every hypothesis equally likely) or ``sparse``
+            (hypotheses that constrain fewer attributes are more likely).
+        prior_mean_attributes: μ, how many attributes the sparse prior expects a criterion to
+            constrain; each of m attributes is then constrained with probability min(1/2, μ/m).
+        location_query: how the "can it go here?" point is chosen: ``exact``, the maximiser of
+            Eq. 2 over the disk of radius θ_dist (closed form), or ``ray``, the best point along a
+            random ray (altl 0.1's rule, kept so that its sessions replay).
     """
 
     confidence_threshold: Fraction = 0.7
@@ -54,6 +85,11 @@ class Options:
     scene_objects: Count = 0
     max_iterations: Annotated[int, Strict(), Field(ge=1)] = 200
     passive_max_demos: Count = 10
+    teacher_error: Annotated[Number, AfterValidator(_error_rate)] = 0.0
+    stop_confidence: Annotated[Number, AfterValidator(_positive_fraction)] = 0.97
+    criteria_prior: Literal["uniform", "sparse"] = "uniform"
+    prior_mean_attributes: Positive = 2.0
+    location_query: Literal["exact", "ray"] = "exact"
 
     def with_overrides(self, overrides: Mapping[str, object]) -> Options:
         """A copy with ``overrides`` applied; an unknown name or a bad value is an ``InputError``."""
@@ -74,6 +110,12 @@ _ADAPTER = TypeAdapter(Options)
 def parse_options(values: Mapping[str, object]) -> Options:
     """The defaults with ``values`` applied; pydantic's ``ValidationError`` says what is wrong where."""
     return _ADAPTER.validate_python(dict(values))
+
+
+def recorded_options(values: Mapping[str, object]) -> Options:
+    """The options a session file records; those it does not record take their ``LEGACY_VALUES``."""
+    missing = {k: v for k, v in LEGACY_VALUES.items() if k not in values}
+    return Options().with_overrides({**missing, **values})
 
 
 def task_options(task: Any, overrides: Mapping[str, object] | None = None) -> Options:

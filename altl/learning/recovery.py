@@ -16,7 +16,6 @@ from typing import Protocol
 
 from altl.errors import AltlError, ContradictionError, InputError
 from altl.learning.learner import Evidence, Learner, Update
-from altl.learning.version_space import VersionSpace
 
 MAX_VERIFY_DEMOS = 3  # verification demonstrations a ``verify`` session may ask for
 
@@ -63,7 +62,7 @@ def rebuild(learner: Learner, action: int, evidence: Evidence) -> tuple[Learner,
     history = (*learner.evidence[action], evidence)
     demos = [e for e in history if e.cause == "demonstration"]
     answers = [e for e in history if e.cause != "demonstration"]
-    space = VersionSpace(before.cardinalities, learner.options.allow_empty)
+    space = before.restarted()  # the same attributes, prior and assumed teacher error, no evidence
     dropped: list[Evidence] = []
     for e in [*demos, *reversed(answers)]:
         try:

@@ -172,7 +172,8 @@ class Session:
     def _execute(self, choices: list[Choice], confidence: float) -> Flow:
         queried = {c.candidate.action: c for c in choices}
         points = {
-            a: self.learner.locations[a].query_point(self.rng, self.options.distance_threshold)
+            a: self.learner.locations[a].query_point(
+                self.rng, self.options.distance_threshold, rule=self.options.location_query)
             for a in sorted(queried)
         }
         t = time.perf_counter()

@@ -14,7 +14,7 @@ from pathlib import Path
 from typing import Any
 
 from altl.core.domain import SceneObject, Task
-from altl.core.options import Options
+from altl.core.options import recorded_options
 from altl.core.rngs import make_rngs
 from altl.errors import ReplayDivergence, SessionFileError
 from altl.files.messages import to_json
@@ -58,7 +58,7 @@ def config_from_record(record: SessionRecord) -> tuple[SessionConfig, Task]:
     try:
         task = task_from_dict(s["task"])
         scene = tuple(_object(task, o) for o in s["scene"])
-        options = Options().with_overrides(s["options"])
+        options = recorded_options(s["options"])
         config = SessionConfig(
             task=task, scene_name=s["scene_name"], scene=scene, options=options, strategy=s["strategy"],
             seed=int(s["seed"]), trial=int(s["trial"]), demos=int(s["demos"]), noise=float(s["noise"]),

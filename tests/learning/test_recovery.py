@@ -123,3 +123,25 @@ def test_only_verify_asks_for_checking_demonstrations():
     assert not verify.wants_check(1, False)  # the last check found nothing: stop
     assert verify.wants_check(1, True)
     assert not verify.wants_check(MAX_VERIFY_DEMOS, True)
+
+
+def test_rebuild_keeps_the_assumed_teacher_error_and_weighs_the_answers_again(sandwich):
+    # Two demonstrations that share no value contradict even with soft answers; the rebuilt space
+    # must still weigh answers (ε = 0.2), not turn the earlier "no" into a hard deletion.
+    d = sandwich.domain
+    learner = Learner.start(sandwich, Options(teacher_error=0.2))
+    demo_a = Evidence("demonstration", True, obj=d.parse_object("large blue rectangle"))
+    soft_no = Evidence("label", False, obj=d.parse_object("large red rectangle", id=2))
+    demo_b = Evidence("demonstration", True, obj=d.parse_object("small green circle"))
+    for ev in (demo_a, soft_no):
+        learner, _ = learner.observe(0, ev)
+    assert learner.spaces[0].size == 7  # a soft answer deletes nothing
+    with pytest.raises(ContradictionError):
+        learner.observe(0, demo_b)
+    recovered, _, dropped = rebuild(learner, 0, demo_b)
+    space = recovered.spaces[0]
+    # Demonstrations are applied in order, so the later one (b) is what cannot be kept; what is left
+    # is a's space, weighed by the "no".
+    assert space.teacher_error == 0.2 and dropped == [demo_b]
+    weights = space.weights()
+    assert space.size == 7 and abs(weights.sum() - 1) < 1e-12 and weights.max() > weights.min()
