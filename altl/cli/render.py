@@ -186,11 +186,11 @@ def summary_table(summary: Sequence[dict[str, Any]], width: int = 200) -> Group:
     """The summary of an evaluation as two tables that each fit 80 columns.
 
     The first holds what a reader looks for first, one row per (task, strategy, noise, recovery,
-    assumed error): runs, the share correct (and wrong: converged to other criteria), and the teacher's
-    answers (mean ± sd, every kind). The second, keyed by the row number, holds the details: answers by
-    kind, executions, the information bound and bits per criteria answer, the learned location models'
+    assumed error): runs, the share correct and the teacher's answers (mean ± sd, every kind). The
+    second, keyed by the row number, holds the details: the share wrong (runs that ended claiming
+    criteria other than the truth), the learner's mean confidence (``sure``), answers by kind, executions, the information bound and bits per criteria answer, the learned location models'
     Hellinger distance from the truth and the share of their placements the oracle accepts, seconds
-    per run. ``width`` is accepted for symmetry with the other tables; both always fit 80 columns.
+    per run; below 110 columns the location figures are a third table, so that each fits 80.
     """
     from rich import box
 
@@ -198,16 +198,19 @@ def summary_table(summary: Sequence[dict[str, Any]], width: int = 200) -> Group:
     sure = any(s.get("confidence", {}).get("mean") is not None for s in summary)
     head = RichTable(title="altl evaluate — summary (means over runs)", title_justify="left",
                      box=box.SIMPLE_HEAD, pad_edge=False, padding=(0, 1, 0, 1), collapse_padding=True)
-    columns = ["#", "task", "strategy"] + (["noise"] if noisy else []) + ["runs", "correct"]
-    columns += (["wrong"] if noisy else []) + (["sure"] if sure else []) + ["answers"]
+    columns = ["#", "task", "strategy"] + (["noise"] if noisy else []) + ["runs", "correct", "answers"]
     for col in columns:
         head.add_column(col, justify="left" if col in ("task", "strategy", "noise") else "right",
                         no_wrap=col not in ("task",), overflow="fold")
-    detail = RichTable(title="details (label/feature/demo: answers of each kind)", title_justify="left",
-                       box=box.SIMPLE_HEAD, pad_edge=False, padding=(0, 1, 0, 1), collapse_padding=True)
-    more = ["#", "label", "feature", "demo", "execs", "bound", "bits/ans", "hellinger", "loc ok", "s/run"]
-    for col in more:
-        detail.add_column(col, justify="right", no_wrap=True)
+    more = ["#"] + (["wrong"] if noisy else []) + (["sure"] if sure else [])
+    more += ["label", "feature", "demo", "execs", "bound", "bits/ans", "s/run"]
+    located = ["#", "hellinger", "loc ok"]
+    if width >= 110:  # one details table fits; below that, the location models get their own
+        more, located = more[:-1] + located[1:] + more[-1:], []
+    details = [_plain_table("details (label/feature/demo: answers of each kind)", more)]
+    if located:
+        details.append(_plain_table("learned locations (hellinger: distance from the truth; loc ok: "
+                                    "placements the teacher accepts)", located))
     for k, s in enumerate(summary, 1):
         a = s["answers"]
         conf = s.get("confidence", {}).get("mean")
@@ -222,8 +225,19 @@ def summary_table(summary: Sequence[dict[str, Any]], width: int = 200) -> Group:
             "bits/ans": _mean(s["efficiency"], 2), "s/run": f"{s['seconds']['mean']:.3f}",
         }
         head.add_row(*[cells[c] for c in columns])
-        detail.add_row(*[cells[c] for c in more])
-    return Group(head, detail)
+        for table, cols in zip(details, (more, located), strict=False):
+            table.add_row(*[cells[c] for c in cols])
+    return Group(head, *details)
+
+
+def _plain_table(title: str, columns: Sequence[str]) -> RichTable:
+    from rich import box
+
+    t = RichTable(title=title, title_justify="left", box=box.SIMPLE_HEAD, pad_edge=False,
+                  padding=(0, 1, 0, 1), collapse_padding=True)
+    for col in columns:
+        t.add_column(col, justify="right", no_wrap=True)
+    return t
 
 
 def render_check(report: Any) -> RichTable | Text:
@@ -281,8 +295,9 @@ def learned_table(result: Any) -> RichTable:
     """What the robot knows at the end of a session, per action."""
     task, learner = result.config.task, result.learner
     t = RichTable(title="What the robot learned", title_justify="left")
-    for col in ("#", "action", "criteria", "hypotheses left", "location mean (x, z)"):
+    for col in ("#", "action", "criteria", "sure", "hypotheses left", "location mean (x, z)"):
         t.add_column(col)
+    sure = learner.map_probabilities()
     for i, action in enumerate(task.actions):
         crit = learner.learned_criteria(i)
         space = learner.spaces[i]
@@ -294,5 +309,5 @@ def learned_table(result: Any) -> RichTable:
             if space.size > 4:
                 what += " | …"
         mean = f"({loc.mean[0]:.1f}, {loc.mean[1]:.1f})" if loc.n else "–"
-        t.add_row(str(i + 1), action.label, what, str(space.size), mean)
+        t.add_row(str(i + 1), action.label, what, f"{sure[i]:.0%}" if crit is not None else "–", str(space.size), mean)
     return t

@@ -12,6 +12,7 @@ from collections.abc import Callable
 from typing import TYPE_CHECKING
 
 from rich.console import Console
+from rich.markup import escape
 
 from altl.cli.render import draw_table
 from altl.core.domain import SceneObject, Task
@@ -95,7 +96,10 @@ class TerminalTeacher:
         if table is not None:
             placed = question.kind == "location"
             self.show(table, highlight=len(table.tiles()) - 1 if placed else None)
-        return self._yes_no(f"[bold]{question.text}[/]", question.explain)
+        again = getattr(question, "again", None)
+        if again:
+            self.console.print(f"[yellow]{escape(again)}[/]", highlight=False)
+        return self._yes_no(f"[bold]{escape(question.text)}[/]", question.explain)
 
     def confirm_contradiction(self, message: str) -> Answer:
         self.console.print(f"[bold yellow]That contradicts your earlier answers:[/] {message}", highlight=False)

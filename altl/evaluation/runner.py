@@ -36,6 +36,7 @@ class TrialSpec:
     overrides: tuple[tuple[str, Any], ...] = ()
     recovery: str = "rebuild"
     record_dir: str | None = None
+    teacher_error: float | None = None  # ε the learner assumes; None: the task's and --set's
 
 
 _TASKS: dict[str, Task] = {}
@@ -51,7 +52,10 @@ def _task(path: str) -> Task:
 
 def build_config(spec: TrialSpec, task: Task) -> tuple[SessionConfig, Rngs]:
     """The session config of a trial, and its generators."""
-    options = task_options(task, dict(spec.overrides))
+    overrides = dict(spec.overrides)
+    if spec.teacher_error is not None:
+        overrides["teacher_error"] = spec.teacher_error
+    options = task_options(task, overrides)
     rngs = make_rngs(spec.seed, spec.trial)
     scene_name, scene = scene_objects(task, spec.scene or default_scene(task), rngs.scene,
                                      options.scene_objects)
@@ -72,7 +76,8 @@ def run_trial(spec: TrialSpec) -> dict[str, Any]:
     if spec.record_dir:
         from altl.files.recording import recorded_session
 
-        name = f"{task.name}-{spec.strategy}-n{spec.noise:g}-s{spec.seed}-t{spec.trial:04d}.mcap"
+        eps = "" if spec.teacher_error is None else f"-e{spec.teacher_error:g}"
+        name = f"{task.name}-{spec.strategy}-n{spec.noise:g}{eps}-s{spec.seed}-t{spec.trial:04d}.mcap"
         with recorded_session(Path(spec.record_dir) / name) as emit:
             result = Session(config, teacher, rngs, EventRecorder(emit)).run()
         run = run_json(result, task_path=spec.task_path)
@@ -94,15 +99,18 @@ def make_specs(
     overrides: dict[str, Any] | None = None,
     recoveries: Sequence[str] = ("rebuild",),
     record_dir: str | None = None,
+    teacher_errors: Sequence[float | None] = (None,),
 ) -> list[TrialSpec]:
-    """Every (task, strategy, noise, recovery, trial): the same trial number sees the same scene
-    and teacher draws whatever the strategy, so strategies are compared on equal terms."""
+    """Every (task, strategy, noise, assumed teacher error, recovery, trial): the same trial number
+    sees the same scene and teacher draws whatever the strategy, so strategies are compared on
+    equal terms. Without noise only the first recovery rule runs (there is nothing to recover)."""
     ov = tuple(sorted((overrides or {}).items()))
     return [
-        TrialSpec(p, s, n, scene, seed, t, demos, ov, r, record_dir)
+        TrialSpec(p, s, n, scene, seed, t, demos, ov, r, record_dir, e)
         for p in task_paths
         for s in strategies
         for n in noises
+        for e in teacher_errors
         for r in (recoveries if n > 0 else recoveries[:1])
         for t in range(trials)
     ]

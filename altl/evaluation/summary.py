@@ -19,13 +19,27 @@ def _stats(values: Iterable[float | None]) -> dict[str, float | None]:
     return {"mean": float(v.mean()), "sd": float(v.std(ddof=1)) if v.size > 1 else 0.0, "max": float(v.max())}
 
 
+def channel_capacity(eps: float) -> float:
+    """Bits one yes/no answer can carry when it is wrong with probability ``eps``: 1 − H₂(ε)."""
+    if eps <= 0 or eps >= 1:
+        return 1.0
+    return float(1 + eps * np.log2(eps) + (1 - eps) * np.log2(1 - eps))
+
+
+def claimed(run: dict[str, Any]) -> bool:
+    """The run ended saying it knows the criteria (one hypothesis each, or sure enough)."""
+    return run["stopped_by"] in ("converged", "confident")
+
+
 def summarize(runs: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
-    """One row per (task, strategy, noise, recovery): rates, answers by kind, executions, time."""
+    """One row per (task, strategy, noise, assumed teacher error, recovery): rates, answers by
+    kind, executions, the learner's confidence, the bounds, time."""
     groups: dict[tuple, list[dict[str, Any]]] = {}
     for r in runs:
-        groups.setdefault((r["task"], r["strategy"], r["noise"], r["recovery"]), []).append(r)
+        key = (r["task"], r["strategy"], r["noise"], r.get("teacher_error", 0.0), r["recovery"])
+        groups.setdefault(key, []).append(r)
     out = []
-    for (task, strategy, noise, recovery), rs in groups.items():
+    for (task, strategy, noise, eps, recovery), rs in groups.items():
         n = len(rs)
         quality = [r["location_quality"] for r in rs if r.get("location_quality")]
         out.append(
@@ -33,15 +47,21 @@ def summarize(runs: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
                 "task": task,
                 "strategy": strategy,
                 "noise": noise,
+                "teacher_error": eps,
                 "recovery": recovery,
                 "runs": n,
                 "converged": sum(r["converged"] for r in rs) / n,
                 "correct": sum(r["correct"] for r in rs) / n,
-                "wrong": sum(r["converged"] and not r["correct"] for r in rs) / n,
+                "wrong": sum(claimed(r) and not r["correct"] for r in rs) / n,
+                "confidence": _stats(r.get("confidence") for r in rs),
                 "answers": {k: _stats(r["queries"][k] for r in rs) for k in ANSWER_KINDS},
                 "criteria_answers": _stats(r["queries"]["label"] + r["queries"]["feature"] for r in rs),
                 "executions": _stats(r["executions"] for r in rs),
                 "bound_bits": _stats(r["bound_bits"] for r in rs),
+                # No learner needs fewer answers on average than the bits it needs over what one
+                # noisy answer can carry.
+                "noisy_bound": _stats(None if r["bound_bits"] is None else r["bound_bits"] / channel_capacity(noise)
+                                      for r in rs),
                 "efficiency": _stats(r["efficiency"] for r in rs),
                 "contradictions": _stats(len(r["contradictions"]) for r in rs),
                 "hellinger": _stats(q["hellinger"] for q in quality),

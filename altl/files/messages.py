@@ -75,6 +75,7 @@ class QueryMsg:
     n_best: int | None = None
     confidence: float | None = None
     text: str = ""
+    again: str | None = None  # why a question is asked a second time (a doubtful earlier answer)
 
 
 @dataclass(frozen=True)
@@ -108,6 +109,8 @@ class UpdateMsg:
     hypotheses: list[dict[str, str]]
     location: LocationStateMsg
     contradiction: str | None = None
+    probabilities: list[float] | None = None  # of the hypotheses listed, most probable first
+    cut: bool = False  # more hypotheses are left than are listed
 
 
 @dataclass(frozen=True)
@@ -119,6 +122,7 @@ class IterationMsg:
     pairing: list[int | None]
     confidence: float
     stopped: bool
+    task_confidence: float | None = None  # P(every action's most probable criteria are right)
 
 
 @dataclass(frozen=True)

@@ -19,6 +19,9 @@ if TYPE_CHECKING:
     from altl.world.table import Placement
 
 
+UPDATE_HYPOTHESES = 64  # hypotheses an update lists, the most probable first
+
+
 @dataclass(frozen=True)
 class SessionStarted:
     """The session begins: its whole config, and who teaches (``oracle``, ``terminal``…)."""
@@ -38,6 +41,8 @@ class IterationStarted:
         demonstration: the learner asks for a demonstration in this iteration.
         stopping: the learner stops here (nothing worth asking).
         bound_bits: Σ log2 |V_i| now: what the answers still have to tell, in bits.
+        task_confidence: the probability that every action's most probable criteria are right
+            (``1/Π|V_i|`` for the paper's learner).
     """
 
     iteration: int
@@ -46,6 +51,7 @@ class IterationStarted:
     demonstration: bool
     stopping: bool
     bound_bits: float
+    task_confidence: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -110,6 +116,8 @@ class CriteriaAsked:
         gain: its information gain in bits.
         n_best: how many candidates shared the best gain.
         confidence: the pairing's confidence at the start of the iteration.
+        again: why the same question is asked again (an earlier answer went against what the
+            learner believed), or ``None`` the first time.
     """
 
     iteration: int
@@ -121,6 +129,7 @@ class CriteriaAsked:
     gain: float
     n_best: int
     confidence: float
+    again: str | None = None
 
 
 @dataclass(frozen=True)
@@ -165,7 +174,8 @@ class ModelUpdated:
 
     Attributes:
         cause: demonstration, label, feature, location or execution.
-        hypotheses: the action's hypotheses left (at most 64 of them).
+        hypotheses: the action's most probable hypotheses (at most 64; for the paper's learner, every
+            one left, in mask order), with their posterior ``probabilities``; ``cut`` when more are left.
         mean, cov, n: the action's location model (``mean`` ``None`` before any point).
         total_size: |V| after the update.
         contradiction: what the recovery rule made of a contradiction, if there was one.
@@ -182,17 +192,20 @@ class ModelUpdated:
     n: int
     total_size: int
     contradiction: str | None = None
+    probabilities: tuple[float, ...] = ()
+    cut: bool = False
 
 
 def model_updated(iteration: int, update: Update, learner: Learner, contradiction: str | None = None) -> ModelUpdated:
     """The event of ``update``, with the models of its action as they are in ``learner`` now."""
     i = update.action
     loc = learner.locations[i]
+    ranked = learner.ranked_hypotheses(i, UPDATE_HYPOTHESES)
     return ModelUpdated(
         iteration, i, update.cause, update.size_before, update.size_after,
-        tuple(learner.spaces[i].hypotheses(limit=64)),
+        tuple(h for h, _ in ranked.items),
         tuple(loc.mean.tolist()) if loc.n else None, tuple(tuple(row) for row in loc.cov.tolist()), loc.n,
-        learner.total_size, contradiction,
+        learner.total_size, contradiction, tuple(p for _, p in ranked.items), ranked.cut,
     )
 
 

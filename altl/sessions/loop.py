@@ -19,6 +19,7 @@ from altl.learning.learner import Evidence, Learner, Update
 from altl.learning.recovery import get_policy
 from altl.learning.strategies import Choice, get_strategy
 from altl.sessions import events as ev
+from altl.sessions.asked_again import again_reason, asked_key, remember, yes_probability
 from altl.sessions.questions import criteria_question, location_question
 from altl.sessions.runs import SessionConfig, SessionResult
 from altl.sessions.state import LoopState, undo_target
@@ -98,8 +99,14 @@ class Session:
             if isinstance(flow, Undo):
                 self._undo()
             elif isinstance(flow, _Stop):
-                return "converged" if self.learner.converged else "no-query"
+                return self._why_stopped()
         return "max-iterations"
+
+    def _why_stopped(self) -> str:
+        learner = self.learner
+        if learner.converged:
+            return "converged"  # one hypothesis per action: what the paper's learner stops at
+        return "confident" if learner.done else "no-query"
 
     def _iterate(self) -> Flow:
         """One iteration, to its end or to what ended it."""
@@ -115,14 +122,16 @@ class Session:
             or self.strategy.wants_demonstration(learner.converged, s.demo_queries, self.options)
         )
         choices: list[Choice] = []
-        if not wants_demo:
+        # Done (sure enough of every action's criteria): nothing is chosen, so no tie is drawn.
+        if not wants_demo and not learner.done:
             choices = self.strategy.choose(learner.candidates(self.scene), self.rng)
         stopped = not wants_demo and not choices
         found = len(s.trace.contradictions) > s.contradictions_at_demo  # since the last demonstration query
         if stopped and self.policy.wants_check(s.checks, found):
             wants_demo, stopped = True, False
             self._set(checks=s.checks + 1)
-        self._emit(ev.IterationStarted(s.iteration, V, pairing, wants_demo, stopped, learner.bound_bits()))
+        self._emit(ev.IterationStarted(s.iteration, V, pairing, wants_demo, stopped, learner.bound_bits(),
+                                       learner.confidence()))
         if wants_demo:
             self._set(contradictions_at_demo=len(s.trace.contradictions), demo_queries=s.demo_queries + 1)
             self._emit(ev.DemonstrationAsked(s.iteration, V, pairing.confidence))
@@ -203,11 +212,14 @@ class Session:
         obj = self.by_id.get(c.object_id) if c.object_id is not None else None
         if obj is None:
             obj, _ = self.learner.best_object(c.action, self.scene)
-        asked = criteria_question(self.task, self.learner, choice, obj, self.state.iteration, confidence)
+        key, belief = asked_key(choice, obj), yes_probability(self.learner, choice, obj)
+        asked = criteria_question(self.task, self.learner, choice, obj, self.state.iteration, confidence,
+                                  again=again_reason(self.state.asked, key))
         self._emit(asked)
         answer = self._answer(asked.question)
         if not isinstance(answer, bool):
             return answer
+        self._set(asked=remember(self.state.asked, key, answer, belief))
         if isinstance(asked.question, FeatureQuestion):
             evidence = Evidence("feature", answer, attribute=asked.question.attribute)
         else:

@@ -16,11 +16,12 @@ if TYPE_CHECKING:
 
 
 def criteria_question(task: Task, learner: Learner, choice: Choice, obj: SceneObject, iteration: int,
-                      confidence: float) -> CriteriaAsked:
+                      confidence: float, again: str | None = None) -> CriteriaAsked:
     """The label or feature question of ``choice``, about (or placing) ``obj``.
 
     Args:
         confidence: the pairing's confidence at the start of the iteration, recorded with it.
+        again: why the question is asked a second time, said to the teacher before it.
     """
     c = choice.candidate
     i = c.action
@@ -31,12 +32,12 @@ def criteria_question(task: Task, learner: Learner, choice: Choice, obj: SceneOb
     if c.kind == "feature" and c.attribute is not None and c.value is not None:
         feature, values = task.domain.attributes[c.attribute]
         value = values[c.value]
-        question = FeatureQuestion(i, text, c.attribute, c.value, obj, explain)
+        question = FeatureQuestion(i, text, c.attribute, c.value, obj, explain, again)
     else:
-        question = LabelQuestion(i, text, obj, explain)
+        question = LabelQuestion(i, text, obj, explain, again)
     names_object = c.kind == "label" or c.object_id is not None
     return CriteriaAsked(iteration, question, task.actions[i].label, feature, value, names_object, c.gain,
-                         choice.n_best, confidence)
+                         choice.n_best, confidence, again)
 
 
 def location_question(task: Task, action: int, obj: SceneObject, placement: Placement, point: tuple[float, float],

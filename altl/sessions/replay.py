@@ -141,10 +141,17 @@ def _first_difference(recorded: Stream, produced: Stream, partial: bool = False)
         mine = produced[k] if k < len(produced) else None
         if mine is None and partial:
             return None
-        if mine is None or mine != (topic, payload):
+        if mine is None or not _same(topic, payload, mine):
             return (f"message {k + 1} differs: recorded {_describe(topic, payload)}, "
                     f"replayed {_describe(*mine) if mine else 'nothing'}")
     return None
+
+
+def _same(topic: str, payload: dict[str, Any], produced: tuple[str, dict[str, Any]]) -> bool:
+    """Whether the replay produced the recorded message. A field the record does not have came in
+    a later altl version (e.g. the posterior of an update): a file made before it has nothing to
+    compare it with."""
+    return produced[0] == topic and all(produced[1].get(k) == v for k, v in payload.items())
 
 
 def check(report: ReplayReport) -> None:

@@ -19,11 +19,13 @@ def _learned(result: SessionResult) -> list[dict[str, Any]]:
     out = []
     for i, action in enumerate(task.actions):
         crit = result.learner.learned_criteria(i)
+        probability = result.learner.map_probabilities()[i]
         loc = result.learner.locations[i]
         out.append(
             {
                 "label": action.label,
                 "criteria": crit.as_mapping(task.domain) if crit is not None else None,
+                "probability": probability if crit is not None else None,
                 "remaining": result.learner.spaces[i].size,
                 "mean": loc.mean.tolist() if loc.n else None,
                 "cov": loc.cov.tolist(),
@@ -50,6 +52,8 @@ def run_json(result: SessionResult, task_path: str | None = None) -> dict[str, A
             "location": t.location,
             "execution": t.execution,
             "V_after": t.V_after,
+            "task_confidence": t.task_confidence,
+            "again": t.again,
         }
         for t in result.trace
     ]
@@ -60,6 +64,8 @@ def run_json(result: SessionResult, task_path: str | None = None) -> dict[str, A
         "task_file": task_path,
         "strategy": c.strategy,
         "noise": c.noise,
+        "teacher_error": c.options.teacher_error,
+        "criteria_prior": c.options.criteria_prior,
         "recovery": c.recovery,
         "scene": c.scene_name,
         "scene_objects": [
@@ -70,6 +76,7 @@ def run_json(result: SessionResult, task_path: str | None = None) -> dict[str, A
         "demos": c.demos,
         "converged": result.converged,
         "correct": result.correct,
+        "confidence": result.confidence,
         "stopped_by": result.stopped_by,
         "queries": dict(result.queries),
         "executions": result.executions,

@@ -52,6 +52,9 @@ class TraceEntry:
             the answer and how far towards the region's edge the point was.
         execution: which execution of the task the step belonged to.
         V_after: |V| after the answers.
+        task_confidence: the probability, at the start of the iteration, that every action's most
+            probable criteria are right.
+        again: why the question was asked a second time (``None`` the first time).
     """
 
     iteration: int
@@ -66,6 +69,8 @@ class TraceEntry:
     location: dict[str, Any] | None = None
     execution: int | None = None
     V_after: int | None = None
+    task_confidence: float | None = None
+    again: str | None = None
 
 
 @dataclass
@@ -87,6 +92,11 @@ class SessionResult:
     @property
     def converged(self) -> bool:
         return self.learner.converged
+
+    @property
+    def confidence(self) -> float:
+        """The learner's probability that every action's learned criteria are right, at the end."""
+        return self.learner.confidence()
 
     @property
     def correct(self) -> bool:

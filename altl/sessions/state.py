@@ -7,6 +7,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from altl.learning.learner import Learner
+from altl.sessions.asked_again import Asked
 from altl.sessions.trace import Trace
 
 
@@ -24,6 +25,8 @@ class LoopState:
         contradictions_at_demo: contradictions found before the latest demonstration query.
         answers: answers (and contradiction confirmations) given in the current iteration.
         rng: the learner generator's state when this state was saved for an undo.
+        asked: every criteria question answered so far, with the answer and how probable a "yes"
+            was before it (to say why a question is asked again).
     """
 
     learner: Learner
@@ -35,6 +38,7 @@ class LoopState:
     contradictions_at_demo: int = 0
     answers: int = 0
     rng: Mapping[str, Any] | None = None
+    asked: tuple[Asked, ...] = ()
 
 
 def undo_target(saved: list[LoopState], current: LoopState) -> LoopState:

@@ -65,6 +65,7 @@ class Trace:
     contradictions: tuple[str, ...] = ()
     V: int = 0
     confidence: float = 0.0
+    task_confidence: float = 0.0
     size_now: int = 0
     pending: _Row | None = None
 
@@ -79,19 +80,19 @@ class Trace:
         """The trace after ``event``."""
         if isinstance(event, IterationStarted):
             out = replace(self, version_space=(*self.version_space, event.V), V=event.V,
-                          confidence=event.pairing.confidence)
+                          confidence=event.pairing.confidence, task_confidence=event.task_confidence)
             if not event.demonstration and out.bound_bits is None:
                 out = replace(out, bound_bits=event.bound_bits)
             if event.stopping:
                 row = TraceEntry(event.iteration, event.V, None, None, None, None, None, None,
-                                 event.pairing.confidence)
+                                 event.pairing.confidence, task_confidence=event.task_confidence)
                 out = replace(out, rows=(*out.rows, row))
             return out
         if isinstance(event, DemonstrationStarted) and not event.requested:
             return replace(self, version_space=(*self.version_space, event.V))
         if isinstance(event, DemonstrationAsked):
             row = TraceEntry(event.iteration, event.V, None, None, query_dict("demo"), True, None, None,
-                             event.confidence)
+                             event.confidence, task_confidence=self.task_confidence)
             return replace(self, rows=(*self.rows, row), counts=self._count("demo"))
         if isinstance(event, ExecutionStarted):
             return replace(self, executions=event.execution)
@@ -124,6 +125,8 @@ class Trace:
                       "answer": event.answer, "deviation": loc.deviation if loc else None},
             execution=self.executions,
             V_after=self.size_now,
+            task_confidence=self.task_confidence,
+            again=asked.again,
         )
         return replace(out, rows=(*out.rows, entry), pending=None)
 

@@ -82,7 +82,8 @@ class EventRecorder:
         if isinstance(event, IterationStarted):
             p = event.pairing
             return [("/altl/iteration",
-                     IterationMsg(event.iteration, event.V, list(p.object_ids), p.confidence, event.stopping))]
+                     IterationMsg(event.iteration, event.V, list(p.object_ids), p.confidence, event.stopping,
+                                  event.task_confidence))]
         if isinstance(event, DemonstrationAsked):
             return [("/altl/query", QueryMsg(event.iteration, "demo", None, None, confidence=event.confidence,
                                              text=DEMO_TEXT))]
@@ -104,7 +105,7 @@ class EventRecorder:
             asked = object_msg(task, q.obj) if event.names_object else None
             return [("/altl/query", QueryMsg(event.iteration, q.kind, q.action, event.label, asked, event.feature,
                                              event.value, info_gain=event.gain, n_best=event.n_best,
-                                             confidence=event.confidence, text=q.text))]
+                                             confidence=event.confidence, text=q.text, again=event.again))]
         if isinstance(event, LocationAsked):
             where = event.question
             return [("/altl/query", QueryMsg(event.iteration, "location", where.action, event.label,
@@ -121,5 +122,6 @@ class EventRecorder:
             cov = [list(row) for row in event.cov]
             location = LocationStateMsg(list(event.mean) if event.mean is not None else None, cov, event.n)
             return [("/altl/update", UpdateMsg(event.iteration, event.action, event.cause, event.size_before,
-                                               event.size_after, hyps, location, event.contradiction))]
+                                               event.size_after, hyps, location, event.contradiction,
+                                               list(event.probabilities), event.cut))]
         return []

@@ -29,6 +29,7 @@ class LabelQuestion:
         text: the question in words, as the terminal shows it.
         obj: the object asked about.
         explain: why the robot asks, in words (the terminal's ``?``).
+        again: when the robot asks this a second time, why (said before the question).
     """
 
     kind: ClassVar[str] = "label"
@@ -36,6 +37,7 @@ class LabelQuestion:
     text: str
     obj: SceneObject
     explain: str = ""
+    again: str | None = None
 
 
 @dataclass(frozen=True)
@@ -49,6 +51,7 @@ class FeatureQuestion:
         value: the value index the question names (the one the action's examples share).
         obj: the object the robot then places for the action.
         explain: why the robot asks, in words.
+        again: when the robot asks this a second time, why (said before the question).
     """
 
     kind: ClassVar[str] = "feature"
@@ -58,6 +61,7 @@ class FeatureQuestion:
     value: int
     obj: SceneObject
     explain: str = ""
+    again: str | None = None
 
 
 @dataclass(frozen=True)

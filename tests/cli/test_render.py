@@ -240,28 +240,45 @@ def _simple_tables(text: str) -> list[tuple[list[str], list[list[str]]]]:
     return out
 
 
-@pytest.mark.parametrize("width", [80, 120])
-def test_the_summary_shows_the_headline_columns_whole_and_the_details_apart(width):
-    text = _render(summary_table(SUMMARY, width=width), width)
-    assert _fits(text, 80)  # whatever the terminal, both tables fit 80 columns
+def _headline(text: str) -> None:
     assert "…" not in text
-    (head, rows), (detail_head, details) = _simple_tables(text)
+    head, rows = _simple_tables(text)[0]
     assert head == ["#", "task", "strategy", "runs", "correct", "answers"]
     assert rows == [["1", "make-sandwich", "paper", "4", "100%", "15.5 ± 0.6"],
                     ["2", "serve-coffee", "per-action", "4", "50%", "15.5 ± 0.6"]]
+
+
+def test_the_summary_at_80_columns_puts_the_location_figures_in_a_third_table():
+    text = _render(summary_table(SUMMARY, width=80), 80)
+    assert _fits(text, 80)
+    _headline(text)
+    _, (detail_head, details), (loc_head, locs) = _simple_tables(text)
+    assert detail_head == ["#", "label", "feature", "demo", "execs", "bound", "bits/ans", "s/run"]
+    assert details[0] == ["1", "3.0", "4.0", "1.0", "7.0", "6.3", "0.91", "0.071"]
+    assert loc_head == ["#", "hellinger", "loc ok"]
+    assert locs == [["1", "0.64", "99%"], ["2", "–", "–"]]  # no location model to judge in run 2
+
+
+def test_the_summary_at_120_columns_has_every_detail_in_one_table():
+    text = _render(summary_table(SUMMARY, width=120), 120)
+    assert _fits(text, 120)
+    _headline(text)
+    tables = _simple_tables(text)
+    assert len(tables) == 2
+    detail_head, details = tables[1]
     assert detail_head == ["#", "label", "feature", "demo", "execs", "bound", "bits/ans", "hellinger", "loc ok",
                            "s/run"]
     assert details[0] == ["1", "3.0", "4.0", "1.0", "7.0", "6.3", "0.91", "0.64", "99%", "0.071"]
-    assert details[1][7:9] == ["–", "–"]  # no location model to judge
 
 
-def test_a_noisy_summary_at_80_columns_names_noise_recovery_and_the_wrong_share():
+def test_a_noisy_summary_at_80_columns_names_noise_and_recovery_and_the_wrong_share_apart():
     text = _render(summary_table(NOISY, width=80), 80)
     assert _fits(text, 80) and "…" not in text
-    (head, rows), _ = _simple_tables(text)
-    assert head == ["#", "task", "strategy", "noise", "runs", "correct", "wrong", "answers"]
+    (head, rows), (detail_head, details), _ = _simple_tables(text)
+    assert head == ["#", "task", "strategy", "noise", "runs", "correct", "answers"]
     assert [r[3] for r in rows] == ["0", "0", "0.1 rebuild"]
-    assert rows[2][:7] == ["3", "make-sandwich", "paper", "0.1 rebuild", "4", "75%", "25%"]
+    assert rows[2][:6] == ["3", "make-sandwich", "paper", "0.1 rebuild", "4", "75%"]
+    assert detail_head[:2] == ["#", "wrong"] and details[2][:2] == ["3", "25%"]
 
 
 def test_the_summary_of_real_runs_renders_at_80_columns(paper_run):
@@ -269,7 +286,7 @@ def test_the_summary_of_real_runs_renders_at_80_columns(paper_run):
     text = _render(summary_table(summarize([paper_run, coffee]), width=80), 80)
     assert _fits(text, 80)
     assert "…" not in text
-    (_, rows), _ = _simple_tables(text)
+    _, rows = _simple_tables(text)[0]
     assert [r[1:5] for r in rows] == [["make-sandwich", "paper", "1", "100%"], ["serve-coffee", "paper", "1", "100%"]]
 
 
@@ -281,9 +298,9 @@ def test_the_learned_table_names_each_action_and_its_criteria(width):
     text = _render(learned_table(result), width)
     assert _fits(text, width)
     rows = _rows(text)
-    assert [(r[0], r[1], r[2], r[3]) for r in rows] == [
-        ("1", "bread (bottom)", "shape: rectangle", "1"),
-        ("2", "cheese", "color: yellow, size: small", "1"),
-        ("3", "meat", "color: red, shape: circle", "1"),
-        ("4", "bread (top)", "shape: rectangle", "1"),
+    assert [(r[0], r[1], r[2], r[3], r[4]) for r in rows] == [
+        ("1", "bread (bottom)", "shape: rectangle", "100%", "1"),
+        ("2", "cheese", "color: yellow, size: small", "100%", "1"),
+        ("3", "meat", "color: red, shape: circle", "100%", "1"),
+        ("4", "bread (top)", "shape: rectangle", "100%", "1"),
     ]

@@ -16,11 +16,12 @@ def test_summary_headline_columns_are_whole_at_80_columns():
     lines = result.stdout.splitlines()
     assert all(len(line) <= 80 for line in lines)
     header = next(line for line in lines if " task " in line)
-    for column in ("task", "strategy", "noise", "runs", "correct", "wrong", "answers"):
+    for column in ("task", "strategy", "noise", "runs", "correct", "answers"):
         assert f" {column}" in header
     rows = [line for line in lines if "serve-coffee" in line or "make-sandwich" in line]
     assert len(rows) == 2 * 3  # (noise 0) + (0.1 none) + (0.1 verify), per task
     assert not any("…" in line for line in rows)
     assert any("0.1 verify" in line and "%" in line for line in rows)
     details = lines[lines.index(next(line for line in lines if line.startswith("details"))) :]
-    assert any("hellinger" in line and "bits/ans" in line for line in details)
+    assert any("bits/ans" in line and "wrong" in line for line in details)
+    assert any(line.strip().startswith("#") and "hellinger" in line for line in details)

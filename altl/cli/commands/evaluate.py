@@ -9,7 +9,7 @@ from typing import Annotated, Any
 
 import typer
 
-from altl.cli.arguments import SetOption, parse_noise, parse_sets, split_list
+from altl.cli.arguments import SetOption, parse_noise, parse_probabilities, parse_sets, split_list
 from altl.cli.output import err, fail, out
 from altl.cli.writable import writable_file, writable_folder
 from altl.errors import AltlError, InputError
@@ -35,6 +35,11 @@ def evaluate(
     noise: Annotated[
         str, typer.Option(help="Probabilities that the teacher flips a yes/no answer, comma-separated.")
     ] = "0",
+    teacher_error: Annotated[
+        str | None, typer.Option(help="Teacher error rates the learner assumes (ε, below 0.5), comma-separated: "
+                                 "answers are weighed instead of trusted; 0 is the paper's learner. Each runs "
+                                 "beside every --noise. Default: the task's option (0).")
+    ] = None,
     recovery: Annotated[
         str, typer.Option(help="What the learner does on a contradiction: rebuild, verify or none "
                           "(comma-separated to compare; see docs/evaluate.md).")
@@ -64,7 +69,7 @@ def evaluate(
     """
     try:
         _evaluate(tasks, trials, seed, scene, strategy, noise, recovery, demos, workers, dask,
-                  json_file, record, plot, sets)
+                  json_file, record, plot, sets, teacher_error)
     except AltlError as e:
         fail(e)
 
@@ -85,7 +90,7 @@ def _check_extras(plot: Path | None, dask: str | None) -> None:
 def _evaluate(tasks: list[str] | None, trials: int, seed: int, scene: str | None, strategy: str,
               noise: str, recovery: str, demos: int, workers: int, dask: str | None,
               json_file: str | None, record: Path | None, plot: Path | None,
-              sets: list[str] | None) -> None:
+              sets: list[str] | None, teacher_error: str | None = None) -> None:
     from altl.cli.render import summary_table, table_two
     from altl.evaluation.runner import make_specs
     from altl.evaluation.summary import report
@@ -106,6 +111,9 @@ def _evaluate(tasks: list[str] | None, trials: int, seed: int, scene: str | None
         if r not in RECOVERY_RULES:
             raise InputError(f"unknown recovery {r!r} (known: {', '.join(RECOVERY_RULES)})", field="--recovery")
     noises = parse_noise(noise)
+    errors: list[float | None] = [None]
+    if teacher_error is not None:
+        errors = list(parse_probabilities(teacher_error, "--teacher-error", below=0.5, closed=False))
     overrides = parse_sets(sets)
     if json_file not in (None, "-"):
         writable_file(Path(json_file), "--json")
@@ -117,7 +125,7 @@ def _evaluate(tasks: list[str] | None, trials: int, seed: int, scene: str | None
     specs = make_specs(
         [str(p) for p in paths], strategies, noises, trials=trials, seed=seed, scene=scene,
         demos=demos, overrides=overrides, recoveries=recoveries,
-        record_dir=str(record) if record else None,
+        record_dir=str(record) if record else None, teacher_errors=errors,
     )
     runs = _run(specs, workers, dask)
     doc = report(runs)

@@ -26,6 +26,11 @@ def teach(
                                   help="Session file to write (default: sessions/<time>-<task>.mcap); "
                                   "never overwritten.")
     ] = None,
+    teacher_error: Annotated[
+        float | None, typer.Option(help="The error rate the robot assumes you make (ε, below 0.5): it weighs "
+                                   "your answers instead of trusting each, may ask again, and stops when sure "
+                                   "enough (stop_confidence). Default 0: every answer is trusted.")
+    ] = None,
     sets: SetOption = None,
 ) -> None:
     """Teach the robot a task by answering its questions in the terminal; the session is recorded.
@@ -36,13 +41,13 @@ def teach(
     stdin: altl teach < answers.txt.
     """
     try:
-        _teach(task, scene, demos, seed, out_file, sets)
+        _teach(task, scene, demos, seed, out_file, sets, teacher_error)
     except AltlError as e:
         fail(e)
 
 
 def _teach(task_name: str | None, scene: str | None, demos: int, seed: int, out_file: Path | None,
-           sets: list[str] | None) -> None:
+           sets: list[str] | None, teacher_error: float | None = None) -> None:
     from altl.cli.render import draw_table, learned_table
     from altl.cli.terminal import HELP, TerminalTeacher
     from altl.core.options import task_options
@@ -56,7 +61,10 @@ def _teach(task_name: str | None, scene: str | None, demos: int, seed: int, out_
     from altl.world.table import Table
 
     task = load_task(resolve_task(task_name))
-    options = task_options(task, parse_sets(sets))
+    overrides = parse_sets(sets)
+    if teacher_error is not None:
+        overrides["teacher_error"] = teacher_error
+    options = task_options(task, overrides)
     rngs = make_rngs(seed)
     scene_name, objects = scene_objects(task, scene or default_scene(task), rngs.scene, options.scene_objects)
     config = SessionConfig(task, scene_name, objects, options, seed=seed, demos=demos)
@@ -86,4 +94,10 @@ def _teach(task_name: str | None, scene: str | None, demos: int, seed: int, out_
             f"after {result.queries['total']} answers.")
     elif result.converged:
         console.print("[green]The robot has learned every action's criteria.[/] No more questions.")
+    elif result.stopped_by == "confident":
+        say(console, "green", f"The robot is {result.confidence:.0%} sure of every action's criteria "
+            f"(it stops at {options.stop_confidence:.0%}). No more questions.")
+    if options.teacher_error > 0 and result.confidence < options.stop_confidence:
+        say(console, "yellow", f"The robot stopped ({result.stopped_by}) only {result.confidence:.0%} sure of "
+            f"what it learned, below the {options.stop_confidence:.0%} it aims for.")
     say(console, "", f"Saved to {path}  (replay it: altl replay {path})")

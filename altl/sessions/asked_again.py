@@ -1,0 +1,61 @@
+"""Asking a question again: which earlier answer it repeats, and the one line that says why.
+
+A learner that assumes its teacher may err keeps asking the most informative question, and that can
+be one already answered, when the answer went against what the learner believed. The teacher then
+hears the same question, in the same words, after one line saying why it comes again.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from altl.core.domain import SceneObject
+from altl.learning.learner import Learner
+from altl.learning.strategies import Choice
+
+AGAINST_BELIEF = 0.5  # a doubtful answer is one the learner thought less likely than this, before it
+
+
+@dataclass(frozen=True)
+class Asked:
+    """One criteria question answered: ``key`` names it, ``yes_before`` is P(yes) before the answer."""
+
+    key: tuple[str, int, int]
+    answer: bool
+    yes_before: float
+
+
+def asked_key(choice: Choice, obj: SceneObject) -> tuple[str, int, int]:
+    """What makes two questions the same: kind, action, and the object (label) or attribute (feature)."""
+    c = choice.candidate
+    if c.kind == "feature" and c.attribute is not None:
+        return ("feature", c.action, c.attribute)
+    return ("label", c.action, obj.id if obj.id is not None else -1)
+
+
+def yes_probability(learner: Learner, choice: Choice, obj: SceneObject) -> float:
+    """How probable the learner holds a "yes" to the question, before it is answered."""
+    c = choice.candidate
+    space = learner.spaces[c.action]
+    if c.kind == "feature" and c.attribute is not None:
+        return float(space.feature_shares()[c.attribute])
+    return float(space.vote_probabilities([obj])[0])
+
+
+def remember(asked: tuple[Asked, ...], key: tuple[str, int, int], answer: bool,
+             yes_before: float) -> tuple[Asked, ...]:
+    return (*asked, Asked(key, answer, yes_before))
+
+
+def again_reason(asked: tuple[Asked, ...], key: tuple[str, int, int]) -> str | None:
+    """The line said before a question asked before, or ``None`` the first time."""
+    earlier = [a for a in asked if a.key == key]
+    if not earlier:
+        return None
+    last = earlier[-1]
+    said = "yes" if last.answer else "no"
+    believed = last.yes_before if last.answer else 1.0 - last.yes_before
+    if believed < AGAINST_BELIEF:
+        return (f"I am asking this again: your earlier '{said}' went against what I had learned "
+                f"(I thought '{said}' had a {believed:.0%} chance), so I want to be sure.")
+    return f"I am asking this again: I am not yet sure enough (you said '{said}' before)."
