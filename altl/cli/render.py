@@ -183,14 +183,15 @@ def _condition(s: dict[str, Any]) -> str:
 
 
 def summary_table(summary: Sequence[dict[str, Any]], width: int = 200) -> Group:
-    """The summary of an evaluation as two tables that each fit 80 columns.
+    """The summary of an evaluation as tables that each fit 80 columns.
 
     The first holds what a reader looks for first, one row per (task, strategy, noise, recovery,
     assumed error): runs, the share correct and the teacher's answers (mean ± sd, every kind). The
     second, keyed by the row number, holds the details: the share wrong (runs that ended claiming
-    criteria other than the truth), the learner's mean confidence (``sure``), answers by kind, executions, the information bound and bits per criteria answer, the learned location models'
-    Hellinger distance from the truth and the share of their placements the oracle accepts, seconds
-    per run; below 110 columns the location figures are a third table, so that each fits 80.
+    criteria other than the truth), the learner's mean confidence (``sure``), answers by kind,
+    executions, the information bound and bits per criteria answer, seconds per run, and the learned
+    location models' Hellinger distance from the truth and the share of their placements the oracle
+    accepts; below 110 columns those two location figures are a third table, so that each fits 80.
     """
     from rich import box
 
