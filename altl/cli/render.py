@@ -210,8 +210,7 @@ def summary_table(summary: Sequence[dict[str, Any]], width: int = 200) -> Group:
         more, located = more[:-1] + located[1:] + more[-1:], []
     details = [_plain_table("details (label/feature/demo: answers of each kind)", more)]
     if located:
-        details.append(_plain_table("learned locations (hellinger: distance from the truth; loc ok: "
-                                    "placements the teacher accepts)", located))
+        details.append(_plain_table("learned locations", located))
     for k, s in enumerate(summary, 1):
         a = s["answers"]
         conf = s.get("confidence", {}).get("mean")
