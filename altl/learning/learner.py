@@ -183,7 +183,7 @@ class Learner:
             size = space.size
             votes, probs = space.votes(scene)
             gains = answer_information(probs, eps)
-            for k in np.flatnonzero((votes > 0) & (votes < size) & (gains > 0)):
+            for k in np.flatnonzero((votes > 0) & (votes < size) & (gains > 0)).tolist():
                 out.append(Candidate("label", i, float(gains[k]), object_id=scene[k].id))
             counts = space.feature_counts()
             gains = answer_information(space.feature_shares(), eps)

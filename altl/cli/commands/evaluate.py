@@ -74,13 +74,13 @@ def evaluate(
         fail(e)
 
 
-def _check_extras(plot: Path | None, dask: str | None) -> None:
+def _check_extras(plot: Path | None, dask_address: str | None) -> None:
     """A missing optional extra is found before the first trial, not after the last."""
     if plot is not None:
         from altl.evaluation.plots import load_pyplot
 
         load_pyplot()
-    if dask is not None:
+    if dask_address is not None:
         try:
             import dask.distributed  # noqa: F401
         except ImportError:
