@@ -34,7 +34,7 @@ Fraction = Annotated[Number, AfterValidator(_fraction)]
 
 # What a session file that does not record an option was made with: the behaviour of the altl
 # version before the option existed (an option not listed here had its default's behaviour).
-LEGACY_VALUES: dict[str, object] = {"location_query": "ray"}
+LEGACY_VALUES: dict[str, object] = {"location_query": "ray", "rest_rule": "every-step", "demo_rule": "any"}
 Count = Annotated[int, Strict(), Field(ge=0)]
 
 
@@ -73,6 +73,12 @@ class Options:
         location_query: how the "can it go here?" point is chosen: ``exact``, the maximiser of
             Eq. 2 over the disk of radius θ_dist (closed form), or ``ray``, the best point along a
             random ray (altl 0.1's rule, kept so that its sessions replay).
+        rest_rule: when a placement on the table has come to rest: ``windowed``, everything calm on
+            average over each window of 10 steps (poses read once a window), or ``every-step``,
+            calm in each of 10 steps in a row (altl 0.1's rule, kept so that its sessions replay).
+        demo_rule: which points drawn from E_i the simulated teacher releases a tile at: ``stable``,
+            only where it is predicted to land flat on the stack inside the accepted region (then
+            checked by the physics), or ``any``, every point (altl 0.1's rule: many tiles tip off).
     """
 
     confidence_threshold: Fraction = 0.7
@@ -90,6 +96,8 @@ class Options:
     criteria_prior: Literal["uniform", "sparse"] = "uniform"
     prior_mean_attributes: Positive = 2.0
     location_query: Literal["exact", "ray"] = "exact"
+    rest_rule: Literal["windowed", "every-step"] = "windowed"
+    demo_rule: Literal["stable", "any"] = "stable"
 
     def with_overrides(self, overrides: Mapping[str, object]) -> Options:
         """A copy with ``overrides`` applied; an unknown name or a bad value is an ``InputError``."""

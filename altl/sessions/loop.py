@@ -53,7 +53,7 @@ class Session:
         self.listeners: list[Listener] = [listen] if listen is not None else []
         self.strategy = get_strategy(config.strategy)
         self.policy = get_policy(config.recovery)
-        self.table = Table(self.task.domain, config.scene)
+        self.table = Table(self.task.domain, config.scene, rest_rule=self.options.rest_rule)
         self.scene = list(config.scene)
         self.by_id = {o.id: o for o in self.scene}
         self.state = LoopState(Learner.start(self.task, self.options))

@@ -6,7 +6,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from altl.core.domain import SceneObject, Task
+from altl.core.domain import Expectation, SceneObject, Task
 from altl.core.options import Options
 from altl.errors import AltlError
 from altl.teachers.protocol import (
@@ -25,6 +25,7 @@ if TYPE_CHECKING:
 
 MAX_STEP_TRIES = 40  # draws from E_i for one step before the demonstration is started again
 MAX_DEMO_ATTEMPTS = 25  # whole demonstrations tried before the oracle gives up (an AltlError)
+X_DRIFT_CM = 0.05  # how far from its release x a tile landing flat may settle (measured: < 0.01 cm)
 
 
 class OracleTeacher:
@@ -84,7 +85,14 @@ class OracleTeacher:
         self, table: Table, objects: list[tuple[SceneObject, tuple[float, float] | None]]
     ) -> Demonstration | None:
         """One attempt from the empty table; ``None`` when some step cannot be placed acceptably
-        on the stack built so far (the whole demonstration is then drawn again)."""
+        on the stack built so far (the whole demonstration is then drawn again).
+
+        With the ``stable`` demo rule a point drawn is released only where the tile is predicted to
+        land flat on the stack's top and settle inside the accepted region (``flat_landing``); the
+        ``any`` rule releases every point drawn. A try is placed on the stack itself and taken back
+        when it settles outside the accepted region, so the stack is rebuilt only after a rejected
+        try, never copied for every one.
+        """
         table = table.copy()
         placements: list[Placement] = []
         snapshots: list[TableSnapshot] = []
@@ -96,16 +104,29 @@ class OracleTeacher:
             e = action.expectation
             for _ in range(MAX_STEP_TRIES):
                 x, z = (float(v) for v in self.rng.normal(e.mean, e.std))
-                point = (x, z)
-                trial = table.copy()
-                placement = trial.place(obj, point)
+                if self.options.demo_rule == "stable" and not self._may_stay(table, obj, x, e):
+                    continue
+                placement = table.place(obj, (x, z))
                 if e.mahalanobis(placement.settled) <= self.options.accept_radius:
-                    table = trial
                     placements.append(placement)
                     snapshots.append(TableSnapshot.of(table))
                     break
+                table.take_back_last()
             else:
                 return None
         return Demonstration(table, tuple(placements), tuple(snapshots))
 
+    def _may_stay(self, table: Table, obj: SceneObject, x: float, e: Expectation) -> bool:
+        """Whether a tile released at ``x`` is predicted to stay on the stack and settle inside the
+        accepted region of ``e``, allowing for how far below the prediction it may settle."""
+        from altl.world.landing import SINK_PER_CONTACT_CM, flat_landing
 
+        tile = self.task.domain.tile(obj)
+        z_rest = flat_landing(table, tile, x)
+        if z_rest is None:
+            return False
+        # The point of the box the tile may settle in that lies nearest the mean (the metric is
+        # diagonal, so clamping each coordinate finds it): accepted anywhere in it is possible.
+        low = z_rest - SINK_PER_CONTACT_CM * (len(table.placements) + 1)
+        nearest = (float(np.clip(e.mean[0], x - X_DRIFT_CM, x + X_DRIFT_CM)), float(np.clip(e.mean[1], low, z_rest)))
+        return e.mahalanobis(nearest) <= self.options.accept_radius

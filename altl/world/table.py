@@ -1,12 +1,13 @@
-"""The physical table: a 2-D side view simulated with pymunk (design §2).
+"""The physical table: a 2-D side view simulated with pymunk.
 
-``x`` is horizontal and ``z`` is height, both in cm; gravity is 981 cm/s² downwards. Every object is a flat
-box (a tile) whose width and thickness the domain gives; its shape attribute is only drawn. Placing an
-object releases a new box just above the commanded point and steps the physics at a fixed time step until
-everything is at rest: the settled centre is what the robot observes. Whether a tile stays on the stack or
-tips off is decided by the physics, never by a rule.
+``x`` is horizontal and ``z`` is height, both in cm (``altl.world.physics`` has the constants). Every
+object is a flat box (a tile) whose width and thickness the domain gives; its shape attribute is only
+drawn. Placing an object releases a new box just above the commanded point and steps the physics at a
+fixed time step until everything is at rest (``altl.world.rest`` says when): the settled centre is what
+the robot observes. Whether a tile stays on the stack or tips off is decided by the physics, never by
+a rule.
 
-Importing this module imports pymunk; nothing else in altl needs it.
+Importing this module imports pymunk; nothing outside ``altl.world`` needs it.
 """
 
 from __future__ import annotations
@@ -19,24 +20,14 @@ import pymunk
 
 from altl.core.domain import Domain, SceneObject, Tile
 from altl.errors import InputError
-
-GRAVITY_CM_S2 = 981.0
-"""Standard gravity in the table's units."""
-
-DENSITY_G_CM2 = 1.0
-"""Mass per unit side-view area; one value for every tile, so only the area sets a tile's mass."""
-
-FRICTION = 0.8
-"""Coulomb friction of every contact (tile on tile, tile on table), roughly wood on wood."""
+from altl.world.outline import highest_over
+from altl.world.physics import GRAVITY_CM_S2, TABLE_HALF_WIDTH_CM, new_space, new_tile
+from altl.world.placement import Placement, TileState
+from altl.world.rest import RULES, RestRule
 
 DROP_GAP_CM = 0.3
 """Height above its support at which a tile is released. Small, because pymunk has no continuous
 collision detection: a tile must never fall far enough to pass through another in one step."""
-
-TABLE_HALF_WIDTH_CM = 500.0
-"""The table top reaches this far either side of the assembly spot. Its size is fixed, not fitted to
-the scene: the length of the table's segment changes settled points in their last bits, and a scene
-(which is only drawn) must not change the physics."""
 
 PARK_OFFSET_CM = 30.0
 """Parked objects start this far from the assembly spot: to its right, then, when the right side of
@@ -45,69 +36,12 @@ the table is full, to its left."""
 PARK_GAP_CM = 2.0
 """Gap between neighbouring parked objects."""
 
-FLOOR_DROP_CM = 100.0
-"""The room floor lies this far below the table top: a safety net for a tile that falls off the table,
-which would otherwise fall for ever and keep every later placement from coming to rest."""
-
-CALM_SPEED_CM_S = 0.1
-"""A body is calm when it moved less than this (per second) during the last step ..."""
-
-CALM_SPIN_RAD_S = 0.01
-"""... and turned less than this (per second)."""
-
-CALM_STEPS = 10
-"""Everything must be calm for this many consecutive steps to be at rest."""
-
-MAX_STEPS = 4000
-"""Hard cap on the steps of one placement (≈17 s of simulated time at 240 Hz); a placement that
-reaches it is returned as it is, with ``steps == MAX_STEPS``."""
-
 SLOP_FRACTION = 0.01
 """``collision_slop`` as a fraction of the thinnest tile: pymunk's default (0.1) is meant for pixels."""
 
 MAX_FALL_DISPLACEMENT = 0.5
 """The fastest fall allowed moves at most this fraction of the thinnest tile in one step; a
 commanded point higher than that allows above its support is released lower (see ``max_drop_cm``)."""
-
-
-@dataclass(frozen=True)
-class Placement:
-    """One pick-and-place on the table.
-
-    Attributes:
-        obj: the object placed (a fresh copy of it: scene objects may be used many times).
-        commanded: the point (x, z) in cm the robot was told to place the object's centre at.
-        settled: where the object's centre came to rest, (x, z) in cm: what the robot observes.
-        angle_rad: the settled tilt of the tile, counter-clockwise, in radians (0 is flat).
-        steps: physics steps until everything was at rest; ``MAX_STEPS`` means it was cut off.
-    """
-
-    obj: SceneObject
-    commanded: tuple[float, float]
-    settled: tuple[float, float]
-    angle_rad: float
-    steps: int
-
-
-@dataclass(frozen=True)
-class TileState:
-    """The current pose of a placed tile, for drawing and for the session's table snapshot.
-
-    Attributes:
-        obj: the object the tile stands for.
-        x: centre x in cm.
-        z: centre z (height) in cm.
-        angle_rad: tilt, counter-clockwise, in radians.
-        width_cm: the tile's width.
-        thickness_cm: the tile's thickness (height when flat).
-    """
-
-    obj: SceneObject
-    x: float
-    z: float
-    angle_rad: float
-    width_cm: float
-    thickness_cm: float
 
 
 @dataclass
@@ -132,6 +66,8 @@ class Table:
         assembly_x_cm: x of the assembly spot, where stacks are built.
         dt_s: the fixed physics time step in seconds.
         iterations: pymunk solver iterations per step.
+        rest_rule: when a placement has come to rest: ``windowed`` or ``every-step`` (altl 0.1's rule;
+            see ``altl.world.rest``). It is the ``rest_rule`` option of the session.
 
     Attributes:
         parked: ``(object, centre x, centre z)`` in cm of every scene object, for drawing only; it
@@ -154,11 +90,14 @@ class Table:
         assembly_x_cm: float = 0.0,
         dt_s: float = 1 / 240,
         iterations: int = 30,
+        rest_rule: RestRule = "windowed",
     ) -> None:
         if not (math.isfinite(dt_s) and dt_s > 0):
             raise InputError(f"the physics time step must be positive, got {dt_s} s")
         if iterations < 1:
             raise InputError(f"the solver needs at least one iteration, got {iterations}")
+        if rest_rule not in RULES:
+            raise InputError(f"unknown rest rule {rest_rule!r} (known: {', '.join(RULES)})")
         if not math.isfinite(assembly_x_cm):
             raise InputError(f"the assembly spot must be a finite x, got {assembly_x_cm}")
         self.domain = domain
@@ -166,6 +105,8 @@ class Table:
         self.assembly_x_cm = float(assembly_x_cm)
         self.dt_s = float(dt_s)
         self.iterations = int(iterations)
+        self.rest_rule: RestRule = rest_rule
+        self._rest = RULES[rest_rule]
         self.surface_cm = float(domain.surface_cm)
         thinnest = min(t.thickness_cm for t in domain.tiles.values())
         self.collision_slop_cm = SLOP_FRACTION * thinnest
@@ -208,36 +149,7 @@ class Table:
 
     # -- the physics space ----------------------------------------------------------------------
     def _new_space(self) -> pymunk.Space:
-        space = pymunk.Space()
-        space.gravity = (0.0, -GRAVITY_CM_S2)
-        space.iterations = self.iterations
-        space.collision_slop = self.collision_slop_cm
-        # BASELINE is the default in pymunk 7.4, but a later version may switch to AUTO (SIMD), whose
-        # contact order differs bit-wise: pin it so settled points stay reproducible.
-        space.solver_mode = pymunk.SolverMode.BASELINE
-        left, right = self.extent_cm
-        # Thick segments, with their top face where the surface should be, so that nothing can pass
-        # through them in one step; a segment's radius rounds its ends, which lie far from any stack.
-        top_radius = 5.0
-        top = pymunk.Segment(
-            space.static_body,
-            (left, self.surface_cm - top_radius),
-            (right, self.surface_cm - top_radius),
-            top_radius,
-        )
-        floor_radius = 20.0
-        floor_z = self.surface_cm - FLOOR_DROP_CM - floor_radius
-        floor = pymunk.Segment(
-            space.static_body,
-            (left - 2 * TABLE_HALF_WIDTH_CM, floor_z),
-            (right + 2 * TABLE_HALF_WIDTH_CM, floor_z),
-            floor_radius,
-        )
-        for segment in (top, floor):
-            segment.friction = FRICTION
-            segment.elasticity = 0.0
-        space.add(top, floor)
-        return space
+        return new_space(self.extent_cm, self.surface_cm, self.iterations, self.collision_slop_cm)
 
     # -- placing --------------------------------------------------------------------------------
     def support_cm(self, x0_cm: float, x1_cm: float) -> float:
@@ -248,7 +160,7 @@ class Table:
         best = self.surface_cm
         for placed in self._placed:
             corners = [placed.body.local_to_world(v) for v in placed.shape.get_vertices()]
-            top = _highest_over(corners, x0_cm, x1_cm)
+            top = highest_over(corners, x0_cm, x1_cm)
             if top is not None and top > best:
                 best = top
         return best
@@ -259,8 +171,8 @@ class Table:
         The tile is released flat with its centre at x = ``target[0]`` and its bottom at the higher
         of ``target[1]`` − thickness/2 and the support below its footprint, plus ``DROP_GAP_CM``; a
         commanded point more than ``max_drop_cm`` above the support is released at that height.
-        Then the space is stepped at ``dt_s`` until every body has been calm for ``CALM_STEPS``
-        steps (or ``MAX_STEPS`` is reached).
+        Then the space is stepped at ``dt_s`` until everything is at rest by the table's ``rest_rule``
+        (or ``MAX_STEPS`` is reached).
 
         Args:
             obj: the object to place; it stays parked (another copy of it is placed).
@@ -285,14 +197,7 @@ class Table:
         support = self.support_cm(x - half, x + half)
         bottom = min(max(z - tile.thickness_cm / 2, support), support + self.max_drop_cm) + DROP_GAP_CM
 
-        mass = DENSITY_G_CM2 * tile.width_cm * tile.thickness_cm
-        size = (tile.width_cm, tile.thickness_cm)
-        body = pymunk.Body(mass, pymunk.moment_for_box(mass, size))
-        body.position = (x, bottom + tile.thickness_cm / 2)
-        # radius=0: a Poly's radius would add to the box's size.
-        shape = pymunk.Poly.create_box(body, size, radius=0.0)
-        shape.friction = FRICTION
-        shape.elasticity = 0.0
+        body, shape = new_tile(tile, (x, bottom + tile.thickness_cm / 2))
         self._space.add(body, shape)
         self._placed.append(_Placed(obj=obj, tile=tile, body=body, shape=shape))
 
@@ -308,27 +213,8 @@ class Table:
         return placement
 
     def _settle(self) -> int:
-        """Step until every placed body is at rest; return the number of steps taken."""
-        # Calm is judged on how far a body actually moved in a step, not on body.velocity: pymunk
-        # pushes overlapping bodies apart with a separate bias velocity that body.velocity never
-        # shows, so a stack still sinking into its slop would look calm too early.
-        bodies = [p.body for p in self._placed]
-        max_move = CALM_SPEED_CM_S * self.dt_s
-        max_turn = CALM_SPIN_RAD_S * self.dt_s
-        before = [(b.position.x, b.position.y, b.angle) for b in bodies]
-        calm = 0
-        for step in range(1, MAX_STEPS + 1):
-            self._space.step(self.dt_s)
-            after = [(b.position.x, b.position.y, b.angle) for b in bodies]
-            still = all(
-                math.hypot(x1 - x0, z1 - z0) < max_move and abs(a1 - a0) < max_turn
-                for (x0, z0, a0), (x1, z1, a1) in zip(before, after, strict=True)
-            )
-            calm = calm + 1 if still else 0
-            if calm >= CALM_STEPS:
-                return step
-            before = after
-        return MAX_STEPS
+        """Step until every placed body is at rest (by ``rest_rule``); return the number of steps taken."""
+        return self._rest(self._space, [p.body for p in self._placed], self.dt_s)
 
     # -- state ----------------------------------------------------------------------------------
     @property
@@ -372,10 +258,22 @@ class Table:
             assembly_x_cm=self.assembly_x_cm,
             dt_s=self.dt_s,
             iterations=self.iterations,
+            rest_rule=self.rest_rule,
         )
         for placement in self._placements:
             twin.place(placement.obj, placement.commanded)
         return twin
+
+    def take_back_last(self) -> None:
+        """Undo the last placement: afterwards the table is bit for bit as if it had never been made.
+
+        Only replaying keeps that promise (removing the body would leave its contacts in pymunk's
+        cache), so this costs a replay of the placements before it. Nothing happens on an empty table.
+        """
+        kept = self._placements[:-1]
+        self.reset()
+        for placement in kept:
+            self.place(placement.obj, placement.commanded)
 
     def __deepcopy__(self, memo: dict[int, object]) -> Table:
         # copy.deepcopy of a Table (e.g. inside another object) must be as faithful as copy().
@@ -383,7 +281,7 @@ class Table:
 
 
 def settle_stack(
-    domain: Domain, objects: Sequence[SceneObject], x_cm: float = 0.0
+    domain: Domain, objects: Sequence[SceneObject], x_cm: float = 0.0, rest_rule: RestRule = "windowed"
 ) -> list[tuple[float, float]]:
     """Stack ``objects`` (bottom first) at ``x_cm`` on a fresh, empty table.
 
@@ -393,22 +291,5 @@ def settle_stack(
     Returns:
         the settled centre (x, z) of each object, in cm, in the order given.
     """
-    table = Table(domain, (), assembly_x_cm=x_cm)
+    table = Table(domain, (), assembly_x_cm=x_cm, rest_rule=rest_rule)
     return [table.place(obj, (x_cm, domain.surface_cm)).settled for obj in objects]
-
-
-def _highest_over(corners: Sequence[pymunk.Vec2d], x0: float, x1: float) -> float | None:
-    """The highest z of a convex polygon over ``x0 <= x <= x1``, or None if it lies beside it."""
-    best: float | None = None
-    n = len(corners)
-    for i in range(n):
-        ax, az = corners[i]
-        bx, bz = corners[(i + 1) % n]
-        if x0 <= ax <= x1:
-            best = az if best is None else max(best, az)
-        # Where an edge crosses an end of the interval, the outline's height there counts as well.
-        for edge_x in (x0, x1):
-            if min(ax, bx) < edge_x < max(ax, bx):
-                zc = az + (bz - az) * (edge_x - ax) / (bx - ax)
-                best = zc if best is None else max(best, zc)
-    return best
