@@ -46,12 +46,14 @@ commanded point higher than that allows above its support is released lower (see
 
 @dataclass
 class _Placed:
-    """Bookkeeping of one placed tile: its object, geometry and pymunk body and shape."""
+    """Bookkeeping of one placed tile: its object, geometry, pymunk body and shape, and the shape's
+    corners in the body's frame."""
 
     obj: SceneObject
     tile: Tile
     body: pymunk.Body
     shape: pymunk.Poly
+    corners: tuple[pymunk.Vec2d, ...]
 
 
 class Table:
@@ -158,8 +160,13 @@ class Table:
         Exact for tilted tiles too (the tile's outline is clipped to the interval), not a bounding box.
         """
         best = self.surface_cm
-        for placed in self._placed:
-            corners = [placed.body.local_to_world(v) for v in placed.shape.get_vertices()]
+        for placed in reversed(self._placed):  # the top of a stack first: it usually sets ``best``
+            # The bounding box (pymunk's, from the same corners) skips, exactly, every tile that lies
+            # beside the interval or entirely below the best so far: most of a stack.
+            bb = placed.shape.bb
+            if bb.top <= best or bb.right < x0_cm or bb.left > x1_cm:
+                continue
+            corners = [placed.body.local_to_world(v) for v in placed.corners]
             top = highest_over(corners, x0_cm, x1_cm)
             if top is not None and top > best:
                 best = top
@@ -199,7 +206,8 @@ class Table:
 
         body, shape = new_tile(tile, (x, bottom + tile.thickness_cm / 2))
         self._space.add(body, shape)
-        self._placed.append(_Placed(obj=obj, tile=tile, body=body, shape=shape))
+        self._placed.append(_Placed(obj=obj, tile=tile, body=body, shape=shape,
+                                    corners=tuple(shape.get_vertices())))
 
         steps = self._settle()
         placement = Placement(
