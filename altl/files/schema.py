@@ -1,9 +1,6 @@
-"""The domain and task formats as pydantic models, and their conversion to the core dataclasses.
-
-A model checks a document's shape (keys, types, ranges); ``build_domain``/``build_task`` then check what
-needs the domain (attribute names and values, objects, demonstrations, scenes). Every problem is raised
-as ``Invalid`` with the path to the offending value, so that a YAML reader can point at its line.
-"""
+"""The domain and task formats as pydantic models (shape, types, ranges), and their conversion to the core
+dataclasses by ``build_domain``/``build_task``, which check what relates the parts. Every problem is an
+``Invalid`` naming the path to the offending value, so that a YAML reader can point at its line."""
 
 from __future__ import annotations
 
@@ -16,7 +13,7 @@ from pydantic import AfterValidator, BaseModel, BeforeValidator, ConfigDict, Fie
 
 from altl.core.domain import Action, Criteria, DemoStep, Domain, Expectation, SceneObject, Task, Tile
 from altl.core.options import Options, parse_options
-from altl.core.validation import Kind, Loc, Number, Positive, Problem, problem
+from altl.core.validation import Kind, Loc, Number, Problem, brief, problem, shown, within
 from altl.errors import InputError
 
 
@@ -33,27 +30,13 @@ def _check(ok: object, loc: Loc, message: str, kind: Kind = "value") -> None:
         raise Invalid(Problem(loc, message, kind))
 
 
-def _raise(message: str) -> Any:
-    raise ValueError(message)
-
-
 def _rule(test: Callable[[Any], object], message: str) -> AfterValidator:
-    """A validator that passes a value when ``test(value)`` holds, else says ``message`` (``{}``: the value)."""
-    return AfterValidator(lambda value: value if test(value) else _raise(message.format(value)))
-
-
-def _colour(value: object) -> object:
-    if value is None:
-        raise ValueError('expected a colour like "#d62728" in quotes (an unquoted # starts a YAML comment)')
-    return value if isinstance(value, str) and re.fullmatch(r"#[0-9a-fA-F]{6}", value) else _raise(
-        f'expected a colour like "#d62728", got {value!r}')
-
-
-def _step(value: object) -> object:
-    """A step written as the string form alone is ``{object: "small red circle"}``."""
-    if not isinstance(value, str | dict):
-        raise ValueError(f"expected an object like 'small blue rectangle' or a mapping, got {value!r}")
-    return {"object": value} if isinstance(value, str) else value
+    """A check that passes a value when ``test(value)`` holds, else says ``message`` (``{}``: the value)."""
+    def check(value: Any) -> Any:
+        if test(value):
+            return value
+        raise ValueError(message.format(shown(value)))
+    return AfterValidator(check)
 
 
 def _text(value: object) -> object:
@@ -61,12 +44,21 @@ def _text(value: object) -> object:
     return str(value) if isinstance(value, int | float) and not isinstance(value, bool) else value
 
 
+def _colour(value: object) -> object:
+    if value is None:
+        raise ValueError('expected a colour like "#d62728" in quotes (an unquoted # starts a YAML comment)')
+    return value
+
+
 _RESERVED = ("id", "object", "at")  # keys an object or a step has besides its attributes
 Text = Annotated[str, BeforeValidator(_text), Strict(), _rule(str.strip, "must not be empty")]
-Word = Annotated[Text, _rule(lambda s: not re.search(r"\s", s), "must be one word, got {!r}")]
-AttributeName = Annotated[Word, _rule(lambda a: a not in _RESERVED, "'id', 'object' and 'at' are reserved keys "
-                                      "of objects, not attribute names")]
-Pair = tuple[Number, Number]
+Word = Annotated[Text, _rule(lambda s: not re.search(r"\s", s), "must be one word, got {}")]
+Colour = Annotated[str, BeforeValidator(_colour), Strict(),
+                   _rule(lambda s: re.fullmatch(r"#[0-9a-fA-F]{6}", s), 'expected a colour like "#d62728", got {}')]
+Cm = Annotated[Number, within(-1000, 1000)]  # sizes past these would make the physics meaningless or abort it
+Size = Annotated[Number, within(0.1, 100)]
+Std = Annotated[Number, within(0.01, 100, above=True)]
+Pair = tuple[Cm, Cm]
 
 
 class Doc(BaseModel):
@@ -74,8 +66,8 @@ class Doc(BaseModel):
 
 
 class TileDoc(Doc):
-    width: Positive
-    thickness: Positive
+    width: Size
+    thickness: Size
 
 
 class TilesDoc(BaseModel):
@@ -87,23 +79,24 @@ class TilesDoc(BaseModel):
 
 
 class TableDoc(Doc):
-    surface: Number
+    surface: Cm
 
 
 class DomainDoc(Doc):
     name: Text
-    attributes: Annotated[dict[AttributeName, Annotated[list[Word], _rule(len, "an attribute needs at least one "
-                                                                          "value")]],
-                          _rule(len, "a domain needs at least one attribute")]
+    attributes: Annotated[dict[Annotated[Word, _rule(lambda a: a not in _RESERVED, "'id', 'object' and 'at' are "
+                                                     "reserved keys of objects, not attribute names")],
+                               Annotated[list[Word], _rule(len, "an attribute needs at least one value")]],
+                      _rule(len, "a domain needs at least one attribute")]
     tiles: TilesDoc
     table: TableDoc
-    colors: dict[str, Annotated[str, BeforeValidator(_colour)]] = {}
+    colors: dict[str, Colour] = {}
     phrase: list[Text] = []
 
 
 class ExpectationDoc(Doc):
     mean: Pair
-    std: tuple[Positive, Positive]
+    std: tuple[Std, Std]
 
 
 class ActionDoc(Doc):
@@ -128,6 +121,13 @@ class SceneObjectDoc(ObjectDoc):
     id: Annotated[int, Strict(), Field(gt=0)]
 
 
+def _step(value: object) -> object:
+    """A step written as the string form alone is ``{object: "small red circle"}``."""
+    if not isinstance(value, str | dict):
+        raise ValueError(f"expected an object like 'small blue rectangle' or a mapping, got {shown(value)}")
+    return {"object": value} if isinstance(value, str) else value
+
+
 class TaskBody(Doc):
     """A task but its ``domain``: a task file names the domain file, a session file inlines the domain."""
 
@@ -143,12 +143,17 @@ class TaskDoc(TaskBody):
     domain: Text  # the domain file's path, relative to the task file
 
 
-def validate(model: type[Any], data: Any, noun: str = "key") -> Any:
-    """``data`` as ``model`` (a ``Doc`` or ``Options``); ``Invalid`` with every problem pydantic found."""
+def validate(model: type[Any], data: Any, noun: str = "key", at: Loc = ()) -> Any:
+    """``data`` as ``model`` (a ``Doc`` or ``Options``, found at ``at``); ``Invalid`` with pydantic's problems."""
     try:
         return parse_options(data) if model is Options else model.model_validate(data)
     except ValidationError as e:
-        raise Invalid(*(problem(error, model, noun) for error in e.errors())) from None
+        found = [problem(error, model, noun) for error in e.errors()]
+        raise Invalid(*(Problem((*at, *p.loc), p.message, p.kind) for p in found)) from None
+
+
+def _among(value: str, allowed: Any, loc: Loc, what: str, kind: Kind = "value") -> None:
+    _check(value in allowed, loc, f"{brief(repr(value))} is not {what} ({', '.join(allowed)})", kind)
 
 
 def build_domain(doc: DomainDoc) -> Domain:
@@ -156,24 +161,21 @@ def build_domain(doc: DomainDoc) -> Domain:
     names, by, tiles = list(doc.attributes), doc.tiles.by, doc.tiles.model_extra or {}
     for attr, values in doc.attributes.items():
         for i, value in enumerate(values):
-            _check(value not in values[:i], ("attributes", attr, i), f"{value!r} is listed twice")
-    _check(by in names, ("tiles", "by"), f"{by!r} is not an attribute ({', '.join(names)})")
-    by_values = doc.attributes[by]
+            _check(value not in values[:i], ("attributes", attr, i), f"{brief(repr(value))} is listed twice")
+    _among(by, names, ("tiles", "by"), "an attribute")
     for value in tiles:
-        _check(value in by_values, ("tiles", value), f"{value!r} is not a value of {by} ({', '.join(by_values)})",
-               "key")
-    missing = [v for v in by_values if v not in tiles]
+        _among(value, doc.attributes[by], ("tiles", value), f"a value of {by}", "key")
+    missing = [v for v in doc.attributes[by] if v not in tiles]
     _check(not missing, ("tiles", *missing[:1]), f"no tile geometry for {by} {', '.join(missing)}", "missing")
     for value in doc.colors:
-        _check(any(value in vs for vs in doc.attributes.values()), ("colors", value), "not a value of any "
-               "attribute", "key")
+        _check(any(value in vs for vs in doc.attributes.values()), ("colors", value), "not a value of any attribute",
+               "key")
     for i, attr in enumerate(doc.phrase):
-        _check(attr in names and attr not in doc.phrase[:i], ("phrase", i), f"{attr!r} is not an attribute or is "
-               "named twice")
+        _among(attr, [a for a in names if a not in doc.phrase[:i]], ("phrase", i), "an attribute not named before")
     left = [a for a in names if a not in doc.phrase]
     _check(not doc.phrase or not left, ("phrase",), f"must name every attribute once; it lacks {', '.join(left)}")
     return Domain(doc.name, tuple((a, tuple(vs)) for a, vs in doc.attributes.items()), by,
-                  {v: Tile(t.width, t.thickness) for v, t in tiles.items()}, doc.table.surface, dict(doc.colors),
+                  {v: Tile(t.width, t.thickness) for v, t in tiles.items()}, doc.table.surface, doc.colors,
                   tuple(doc.phrase))
 
 
@@ -182,8 +184,7 @@ def _values(domain: Domain, values: Mapping[str, str], loc: Loc, also: str = "")
     for attr, value in values.items():
         _check(attr in domain.names, (*loc, attr), f"unknown attribute (the domain has {', '.join(domain.names)}"
                f"{also})", "key")
-        _check(value in domain.values(attr), (*loc, attr),
-               f"{value!r} is not a value of {attr} ({', '.join(domain.values(attr))})")
+        _among(value, domain.values(attr), (*loc, attr), f"a value of {attr}")
     return dict(values)
 
 
@@ -194,7 +195,7 @@ def _object(domain: Domain, doc: ObjectDoc, loc: Loc, also: str) -> SceneObject:
         try:
             return domain.parse_object(doc.object)
         except InputError as e:
-            raise Invalid(Problem((*loc, "object"), e.message)) from None
+            raise Invalid(Problem((*loc, "object"), brief(e.message))) from None
     missing = [a for a in domain.names if a not in _values(domain, values, loc, f"; an object may also have {also}")]
     _check(not missing, (*loc, *missing[:1]), f"the object lacks {', '.join(missing)}", "missing")
     return domain.make_object(values)
@@ -202,14 +203,11 @@ def _object(domain: Domain, doc: ObjectDoc, loc: Loc, also: str) -> SceneObject:
 
 def build_task(doc: TaskBody, domain: Domain, source: Path | None = None) -> Task:
     """The task ``doc`` describes over ``domain``, after the checks that need the domain."""
-    try:
-        allow_empty = validate(Options, doc.options, "option").allow_empty
-    except Invalid as e:
-        raise Invalid(*(Problem(("options", *p.loc), p.message, p.kind) for p in e.problems)) from None
+    allow_empty = validate(Options, doc.options, "option", ("options",)).allow_empty
     actions: list[Action] = []
     for i, a in enumerate(doc.actions):
         same = [j for j, b in enumerate(doc.actions[:i]) if b.label == a.label]
-        _check(not same, ("actions", i, "label"), f"label {a.label!r} is also that of actions{same[:1]}")
+        _check(not same, ("actions", i, "label"), f"label {brief(repr(a.label))} is also that of actions{same[:1]}")
         criteria = _values(domain, a.criteria, ("actions", i, "criteria"))
         _check(criteria or allow_empty, ("actions", i, "criteria"), "empty criteria accept any object; the learner "
                "can only learn that with options: {allow_empty: true}")
@@ -223,19 +221,19 @@ def build_task(doc: TaskBody, domain: Domain, source: Path | None = None) -> Tas
                  for s, step in enumerate(demo)]
         for s, (step, action) in enumerate(zip(steps, actions, strict=True)):
             _check(action.criteria.accepts(step.obj), ("demonstrations", d, s), f"{domain.describe(step.obj)} does "
-                   f"not meet the criteria of {action.label!r} ({action.criteria.describe(domain)}): the simulated "
-                   "teacher would contradict itself")
+                   f"not meet the criteria of {brief(repr(action.label))} ({action.criteria.describe(domain)}): the "
+                   "simulated teacher would contradict itself")
         demos.append(tuple(steps))
     scenes = {}
     for name, objects in doc.scenes.items():
         _check(name != "random", ("scenes", name), "'random' is reserved: --scene random draws a fresh scene", "key")
         ids = [o.id for o in objects]
         for j, oid in enumerate(ids):
-            _check(oid not in ids[:j], ("scenes", name, j, "id"), f"id {oid} is used twice in scene {name!r}")
+            _check(oid not in ids[:j], ("scenes", name, j, "id"), f"id {oid} is used twice in scene {brief(name)!r}")
         scenes[name] = tuple(_object(domain, o, ("scenes", name, j), "'id' or 'object'").with_id(o.id)
                              for j, o in enumerate(objects))
         for action in actions:
-            _check(any(action.criteria.accepts(o) for o in scenes[name]), ("scenes", name), f"scene {name!r} is "
-                   f"unsatisfiable: no object in it meets the criteria of {action.label!r} "
-                   f"({action.criteria.describe(domain)})", "key")
+            _check(any(action.criteria.accepts(o) for o in scenes[name]), ("scenes", name), f"scene "
+                   f"{brief(name)!r} is unsatisfiable: no object in it meets the criteria of "
+                   f"{brief(repr(action.label))} ({action.criteria.describe(domain)})", "key")
     return Task(doc.name, domain, tuple(actions), tuple(demos), scenes, dict(doc.options), source)

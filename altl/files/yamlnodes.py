@@ -1,14 +1,16 @@
 """Reading YAML strictly into plain data, remembering each value's node so errors name ``file:line:column``.
 
-Two PyYAML traps are closed: duplicate keys (PyYAML silently keeps the last one) are errors, and plain
-scalars follow YAML 1.2's core schema, so ``no``/``yes``/``on``/``off``, ``017``, ``1:30`` and
-``2024-01-02`` stay strings (YAML 1.1 reads a value named ``no`` as ``False``). Nothing but
-``InputError`` leaves this module.
+PyYAML's traps are closed: a duplicate key is an error (PyYAML keeps the last), plain scalars follow
+YAML 1.2 (``no``, ``017``, ``1:30`` stay strings), and a file is refused before it is read or built when
+it is not a regular file, is over ``MAX_BYTES``, nests over ``MAX_DEPTH`` or expands (aliases count
+each time they are used) to over ``MAX_VALUES``. Nothing but ``InputError`` leaves this module.
 """
 
 from __future__ import annotations
 
+import os
 import re
+import stat
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, ClassVar
@@ -16,12 +18,12 @@ from typing import Any, ClassVar
 import yaml
 from yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
 
-from altl.core.validation import Loc, Problem, field_name
+from altl.core.validation import Loc, Problem, brief, field_name
 from altl.errors import InputError
 
+MAX_BYTES, MAX_DEPTH, MAX_VALUES = 1 << 20, 40, 100_000
 _T = "tag:yaml.org,2002:"
 _KNOWN_TAGS = {_T + t for t in ("str", "int", "float", "bool", "null", "seq", "map")}
-_MAX_DEPTH, _MAX_VALUES = 32, 100_000  # aliases can make a node contain itself, or a short file huge
 _SURROGATE = re.compile("[\ud800-\udfff]")  # a lone surrogate escape ("\\ud800") is no text
 
 
@@ -29,12 +31,22 @@ class StrictLoader(yaml.SafeLoader):
     """A SafeLoader with YAML 1.2's plain scalars, whose keys are their text (``<<`` too: no merge keys)."""
 
     yaml_implicit_resolvers: ClassVar[dict] = {}
+    depth = 0
 
     def construct_mapping(self, node: MappingNode, deep: bool = False) -> dict[Any, Any]:
         return {key.value: self.construct_object(value, deep=deep) for key, value in node.value}
 
+    def compose_node(self, parent: Node | None, index: object) -> Node | None:
+        self.depth += 1  # PyYAML composes recursively: refuse depth before Python's stack does
+        if self.depth > MAX_DEPTH:
+            raise yaml.MarkedYAMLError(problem=f"nested more than {MAX_DEPTH} deep",
+                                      problem_mark=self.peek_event().start_mark)
+        node = super().compose_node(parent, index)
+        self.depth -= 1
+        return node
 
-for _tag, _regexp in (("bool", r"true|True|TRUE|false|False|FALSE"), ("int", r"[-+]?(?:0|[1-9][0-9]*)"),
+
+for _tag, _regexp in (("bool", r"true|True|TRUE|false|False|FALSE"), ("int", r"[-+]?(?:0|[1-9][0-9]{0,3999})"),
                       ("float", r"[-+]?(?:(?:\.[0-9]+|[0-9]+\.[0-9]*)(?:[eE][-+]?[0-9]+)?|[0-9]+[eE][-+]?[0-9]+)"
                                 r"|[-+]?\.(?:inf|Inf|INF)|\.(?:nan|NaN|NAN)"), ("null", r"~|null|Null|NULL|")):
     StrictLoader.add_implicit_resolver(_T + _tag, re.compile(f"^(?:{_regexp})$"), None)
@@ -50,7 +62,7 @@ class YamlDoc:
 
     def fail(self, node: Node, loc: Loc, message: str) -> InputError:
         where = f"{self.path}:{node.start_mark.line + 1}:{node.start_mark.column + 1}"
-        return InputError(message, where=where, field=field_name(loc) or None)
+        return InputError(message if len(message) < 500 else brief(message), where=where, field=field_name(loc) or None)
 
     def locate(self, found: Problem) -> InputError:
         """``found`` as an ``InputError`` at its node: a missing key at the mapping that lacks it."""
@@ -64,13 +76,13 @@ class YamlDoc:
     def index(self, node: Node, loc: Loc = (), key: Node | None = None) -> None:
         """Record the (key, value) nodes at ``loc`` and below, refusing what PyYAML would let pass."""
         self.nodes[loc] = (key or node, node)
-        if len(loc) > _MAX_DEPTH:  # named where the node first appears on the way: an alias inside itself
+        if len(loc) > MAX_DEPTH:  # named where the node first appears on the way: an alias inside itself
             first = next((loc[:i] for i in range(len(loc)) if self.nodes[loc[:i]][1] is node), loc)
-            raise self.fail(node, first, "nested too deeply (an alias inside itself?)")
-        if len(self.nodes) > _MAX_VALUES:
-            raise self.fail(node, loc, f"more than {_MAX_VALUES} values (aliases expanding?)")
+            raise self.fail(node, first, f"nested more than {MAX_DEPTH} deep (an alias inside itself?)")
+        if len(self.nodes) > MAX_VALUES:
+            raise self.fail(node, loc, f"more than {MAX_VALUES:,} values once aliases are expanded")
         if node.tag not in _KNOWN_TAGS:
-            raise self.fail(node, loc, f"unsupported YAML tag {node.tag}")
+            raise self.fail(node, loc, f"unsupported YAML tag {brief(node.tag)}")
         if isinstance(node, ScalarNode) and _SURROGATE.search(node.value):
             raise self.fail(node, loc, "not valid text (a lone surrogate escape)")
         for i, item in enumerate(node.value if isinstance(node, SequenceNode) else ()):
@@ -78,11 +90,10 @@ class YamlDoc:
         for k, v in node.value if isinstance(node, MappingNode) else ():
             if not isinstance(k, ScalarNode) or k.tag not in _KNOWN_TAGS or _SURROGATE.search(k.value):
                 raise self.fail(k, loc, "a key must be a plain word")
-            elif (*loc, k.value) in self.nodes:
+            if (*loc, k.value) in self.nodes:
                 first = self.nodes[(*loc, k.value)][0].start_mark.line + 1
-                raise self.fail(k, (*loc, k.value), f"duplicate key {k.value!r} (first at line {first})")
-            else:
-                self.index(v, (*loc, k.value), k)
+                raise self.fail(k, (*loc, k.value), f"duplicate key {brief(repr(k.value))} (first at line {first})")
+            self.index(v, (*loc, k.value), k)
 
     def load(self, text: str) -> YamlDoc:
         """Read ``text`` into ``data`` and ``nodes``; ``InputError`` if it is not YAML or is empty."""
@@ -106,26 +117,31 @@ class YamlDoc:
             raise InputError(f"invalid YAML: {shown} is not allowed (a control character)",
                              where=f"{self.path}:{_line_column(text, getattr(e, 'position', 0))}") from None
         except (ValueError, KeyError) as e:  # an explicit tag PyYAML cannot read: !!int abc, !!bool maybe
-            raise InputError(f"invalid YAML: a tagged value cannot be read ({e})", where=str(self.path)) from None
-        except RecursionError:
-            raise InputError("invalid YAML: nested too deeply", where=str(self.path)) from None
+            raise InputError(f"invalid YAML: a tagged value cannot be read ({brief(str(e))})",
+                             where=str(self.path)) from None
         finally:
             if loader is not None:
                 loader.dispose()
 
 
-def _line_column(text: Any, position: int) -> str:
-    """``line:column`` (from 1) of ``position`` in ``text`` (str or bytes)."""
-    newline = "\n" if isinstance(text, str) else b"\n"
+def _line_column(text: str | bytes, position: int) -> str:
+    """``line:column`` (from 1) of ``position`` in ``text``."""
+    newline: Any = "\n" if isinstance(text, str) else b"\n"
     return f"{text.count(newline, 0, position) + 1}:{position - text.rfind(newline, 0, position)}"
 
 
 def read_yaml(path: Path) -> YamlDoc:
-    """The file at ``path`` read; ``InputError`` if it is unreadable, not UTF-8, not YAML or empty."""
-    try:
-        data = path.read_bytes()
+    """The file at ``path`` read; ``InputError`` if it is no regular file, is too big, not UTF-8 or not YAML."""
+    try:  # O_NONBLOCK: opening a FIFO must not wait for a writer; only a regular file is then read
+        fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
+        with open(fd, "rb") as f:
+            mode = os.fstat(f.fileno()).st_mode
+            what = "a folder" if stat.S_ISDIR(mode) else None if stat.S_ISREG(mode) else "not a regular file"
+            data = b"" if what else f.read(MAX_BYTES + 1)
     except (OSError, ValueError) as e:
         raise InputError(f"cannot read the file: {getattr(e, 'strerror', None) or e}", where=str(path)) from None
+    if what or len(data) > MAX_BYTES:
+        raise InputError(f"cannot read the file: {what or f'larger than {MAX_BYTES >> 20} MiB'}", where=str(path))
     try:
         return YamlDoc(path).load(data.decode("utf-8-sig"))
     except UnicodeDecodeError as e:

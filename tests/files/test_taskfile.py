@@ -365,7 +365,7 @@ def test_zero_std(tmp_path):
         "std: [5.0, 0]}\n  - label: top",
         "std: [5.0, 0]",
         "actions[0].expectations.std[1]",
-        "must be positive, got 0",
+        r"must be above 0.01 and at most 100, got 0.0",
     )
 
 
@@ -416,7 +416,7 @@ def test_errors_in_the_domain_name_the_domain_file(tmp_path):
         domain,
         _line(text, "width: -12.0"),
         "tiles.large.width",
-        "must be positive, got -12.0",
+        "must be between 0.1 and 100, got -12.0",
         load=load_domain,
     )
     with pytest.raises(InputError, match="tiles.large.width") as info:
@@ -582,7 +582,7 @@ def test_zero_tile_thickness(tmp_path):
         "thickness: 0",
         "thickness: 0",
         "tiles.small.thickness",
-        "must be positive",
+        "must be between 0.1 and 100, got 0.0",
     )
 
 
