@@ -73,14 +73,32 @@ class YamlDoc:
         return self.fail(key if found.kind == "key" else value, found.loc if found.kind == "missing" else loc,
                          found.message)
 
+    def measure(self, node: Node, loc: Loc = (), seen: dict[int, tuple[int, int]] | None = None,
+                inside: dict[int, Loc] | None = None) -> tuple[int, int]:
+        """How many values and levels ``node`` expands to (an alias counts each time it is used), before
+        anything is built from it; refuses a node inside itself, and more than the limits."""
+        seen, inside = {} if seen is None else seen, {} if inside is None else inside
+        if id(node) in inside:  # named where the node starts
+            raise self.fail(node, inside[id(node)], "an alias inside itself")
+        if len(loc) > MAX_DEPTH:
+            raise self.fail(node, loc, f"nested more than {MAX_DEPTH} deep")
+        if id(node) not in seen:
+            inside[id(node)] = loc
+            children = (enumerate(node.value) if isinstance(node, SequenceNode) else [
+                (k.value if isinstance(k, ScalarNode) else "?", v) for k, v in node.value]
+                if isinstance(node, MappingNode) else [])
+            sizes = [self.measure(child, (*loc, at), seen, inside) for at, child in children]
+            seen[id(node)] = 1 + sum(n for n, _ in sizes), 1 + max((d for _, d in sizes), default=0)
+            del inside[id(node)]
+        size, depth = seen[id(node)]
+        if size > MAX_VALUES or len(loc) + depth > MAX_DEPTH:
+            raise self.fail(node, loc, f"more than {MAX_VALUES:,} values once aliases are expanded"
+                            if size > MAX_VALUES else f"nested more than {MAX_DEPTH} deep")
+        return size, depth
+
     def index(self, node: Node, loc: Loc = (), key: Node | None = None) -> None:
         """Record the (key, value) nodes at ``loc`` and below, refusing what PyYAML would let pass."""
         self.nodes[loc] = (key or node, node)
-        if len(loc) > MAX_DEPTH:  # named where the node first appears on the way: an alias inside itself
-            first = next((loc[:i] for i in range(len(loc)) if self.nodes[loc[:i]][1] is node), loc)
-            raise self.fail(node, first, f"nested more than {MAX_DEPTH} deep (an alias inside itself?)")
-        if len(self.nodes) > MAX_VALUES:
-            raise self.fail(node, loc, f"more than {MAX_VALUES:,} values once aliases are expanded")
         if node.tag not in _KNOWN_TAGS:
             raise self.fail(node, loc, f"unsupported YAML tag {brief(node.tag)}")
         if isinstance(node, ScalarNode) and _SURROGATE.search(node.value):
@@ -103,6 +121,7 @@ class YamlDoc:
             root = loader.get_single_node()
             if root is None:
                 raise InputError("the file is empty", where=f"{self.path}:1:1")
+            self.measure(root)
             self.index(root)
             self.data = loader.construct_document(root)
             return self
@@ -134,10 +153,12 @@ def read_yaml(path: Path) -> YamlDoc:
     """The file at ``path`` read; ``InputError`` if it is no regular file, is too big, not UTF-8 or not YAML."""
     try:  # O_NONBLOCK: opening a FIFO must not wait for a writer; only a regular file is then read
         fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
-        with open(fd, "rb") as f:
-            mode = os.fstat(f.fileno()).st_mode
+        try:
+            mode = os.fstat(fd).st_mode
             what = "a folder" if stat.S_ISDIR(mode) else None if stat.S_ISREG(mode) else "not a regular file"
-            data = b"" if what else f.read(MAX_BYTES + 1)
+            data = b"" if what else os.read(fd, MAX_BYTES + 1)  # a regular file's read returns all it asks
+        finally:
+            os.close(fd)
     except (OSError, ValueError) as e:
         raise InputError(f"cannot read the file: {getattr(e, 'strerror', None) or e}", where=str(path)) from None
     if what or len(data) > MAX_BYTES:

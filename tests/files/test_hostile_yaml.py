@@ -1,0 +1,145 @@
+"""Hostile task and domain files: refused quickly, with one located line, never a hang or a crash."""
+
+from __future__ import annotations
+
+import importlib.util
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from typer.testing import CliRunner
+
+from altl.cli.app import app
+from altl.errors import InputError
+from altl.files.taskfile import bundled_tasks_dir, load_domain, load_task
+
+TASKS = bundled_tasks_dir()
+BENCHMARKS = Path(__file__).resolve().parents[2] / "benchmarks"
+SANDWICH = (TASKS / "sandwich.yaml").read_text()
+BLOCKS = (TASKS / "domains" / "blocks.yaml").read_text()
+
+
+def _task(tmp_path: Path, text: str, domain: str = BLOCKS) -> Path:
+    (tmp_path / "domains").mkdir(exist_ok=True)
+    (tmp_path / "domains" / "blocks.yaml").write_text(domain)
+    path = tmp_path / "task.yaml"
+    path.write_text(text)
+    return path
+
+
+def _error(load, path: Path) -> InputError:
+    with pytest.raises(InputError) as info:
+        load(path)
+    assert "\n" not in str(info.value) and len(str(info.value)) < 1000
+    return info.value
+
+
+def test_an_alias_bomb_in_options_is_refused_where_it_expands(tmp_path):
+    levels = ["a: &a [lol, lol, lol, lol, lol, lol, lol, lol, lol, lol]"]
+    levels += [f"{c}: &{c} [{', '.join(['*' + p] * 10)}]" for p, c in zip("abcdefgh", "bcdefghi", strict=True)]
+    text = SANDWICH + "options:\n" + "".join(f"  {line}\n" for line in levels)
+    error = _error(load_task, _task(tmp_path, text))
+    assert "more than 100,000 values once aliases are expanded" in error.message
+    line = int(error.where.split(":")[1])
+    assert text.splitlines()[line - 1].lstrip().startswith("e:")  # the level that passes 10^5 values
+    assert error.field == "options.e"
+
+
+def test_an_alias_inside_itself_is_named_where_it_starts(tmp_path):
+    error = _error(load_task, _task(tmp_path, SANDWICH + "options: {x: &a [1, *a]}\n"))
+    assert "an alias inside itself" in error.message and error.field == "options.x"
+
+
+def test_deep_nesting_names_its_line(tmp_path):
+    text = SANDWICH + "options:\n  x: " + "[" * 5000 + "]" * 5000 + "\n"
+    error = _error(load_task, _task(tmp_path, text))
+    assert error.message == "invalid YAML: nested more than 40 deep"
+    assert error.where.startswith(f"{tmp_path / 'task.yaml'}:{text.count(chr(10))}:")
+
+
+@pytest.mark.parametrize("digits", [400, 5000])
+def test_a_huge_whole_number_option_states_the_bound(tmp_path, digits):
+    error = _error(load_task, _task(tmp_path, SANDWICH + f"options: {{max_iterations: {'9' * digits}}}\n"))
+    assert error.field == "options.max_iterations"
+    assert error.message.startswith("must be at most 10000, got 999" if digits == 400 else "expected a whole number")
+    assert error.message.endswith("…") and len(error.message) < 120
+
+
+def test_a_huge_set_value_is_one_line_exit_2():
+    result = CliRunner().invoke(app, ["evaluate", "sandwich", "--set", "scene_objects=" + "9" * 400])
+    assert result.exit_code == 2
+    assert [line for line in result.output.splitlines() if line.strip()] == [
+        "altl: error: options.scene_objects: must be at most 10000, got " + "9" * 79 + "…"]
+
+
+def test_a_tile_1e308_cm_thick_is_refused_at_its_line(tmp_path):
+    domain = BLOCKS.replace("thickness: 3.0", "thickness: 1e308")
+    path = _task(tmp_path, SANDWICH, domain)
+    error = _error(load_task, path)
+    assert error.field == "tiles.small.thickness" and error.message == "must be between 0.1 and 100, got 1e+308"
+    assert error.where.startswith(str(tmp_path / "domains" / "blocks.yaml") + ":")
+    result = subprocess.run([sys.executable, "-m", "altl", "evaluate", str(path), "--trials", "1"],
+                            capture_output=True, text=True, timeout=60)
+    assert result.returncode == 2 and "tiles.small.thickness" in result.stderr + result.stdout
+
+
+@pytest.mark.parametrize(("old", "new", "field", "message"), [
+    ("mean: [0.0, 22.96]", "mean: [0.0, 2.3e5]", "actions[0].expectations.mean[1]", "between -1000 and 1000"),
+    ("std: [5.0, 2.0]", "std: [500, 2.0]", "actions[0].expectations.std[0]", "above 0.01 and at most 100"),
+    ("std: [5.0, 2.0]", "std: [1e-300, 2.0]", "actions[0].expectations.std[0]", "above 0.01 and at most 100"),
+    ("options:", "options:\n  accept_radius: .inf\n", "options.accept_radius", "must be a finite number"),
+])
+def test_magnitudes_are_checked_with_a_location(tmp_path, old, new, field, message):
+    text = SANDWICH + "options: {}\n" if old == "options:" else SANDWICH
+    text = text.replace("options: {}", new) if old == "options:" else text.replace(old, new, 1)
+    error = _error(load_task, _task(tmp_path, text))
+    assert error.field == field and message in error.message and error.where.count(":") == 2
+
+
+def test_the_surface_is_bounded(tmp_path):
+    path = tmp_path / "d.yaml"
+    path.write_text(BLOCKS.replace("surface: 21.0", "surface: -1e9"))
+    assert _error(load_domain, path).field == "table.surface"
+
+
+def test_a_long_value_is_quoted_briefly(tmp_path):
+    error = _error(load_task, _task(tmp_path, SANDWICH.replace("criteria: {shape: rectangle}",
+                                                               "criteria: {shape: " + "x" * 10_000 + "}", 1)))
+    assert error.field == "actions[0].criteria.shape" and "…" in error.message and len(error.message) < 200
+    error = _error(load_task, _task(tmp_path, SANDWICH + "? " + "y" * 10_000 + "\n: 1\n"))
+    assert error.message.startswith("unknown key") and len(error.field) <= 80
+
+
+def test_a_fifo_is_refused_without_blocking(tmp_path):
+    fifo = tmp_path / "task.yaml"
+    os.mkfifo(fifo)
+    code = f"from altl.files.taskfile import load_task\nload_task({str(fifo)!r})"
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=30)
+    assert "cannot read the file: not a regular file" in result.stderr
+    with pytest.raises(InputError, match="not a regular file"):
+        load_domain(fifo)
+
+
+def test_a_device_is_not_read(tmp_path):
+    error = _error(load_task, Path("/dev/zero"))
+    assert error.message == "cannot read the file: not a regular file"
+
+
+def test_a_file_over_one_mebibyte_is_refused(tmp_path):
+    path = _task(tmp_path, SANDWICH + "#" + "x" * (1 << 20) + "\n")
+    assert _error(load_task, path).message == "cannot read the file: larger than 1 MiB"
+    assert load_task(_task(tmp_path, SANDWICH + "#" + "x" * 1000 + "\n")).name == "make-sandwich"
+
+
+def test_a_folder_is_named_as_such(tmp_path):
+    assert _error(load_task, tmp_path).message == "cannot read the file: a folder"
+
+
+def test_a_sample_of_the_fuzzer_gives_only_short_input_errors(tmp_path):
+    spec = importlib.util.spec_from_file_location("fuzz_taskfiles", BENCHMARKS / "fuzz_taskfiles.py")
+    fuzz = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(fuzz)
+    counts, _slowest = fuzz.run(200, seed=1, folder=tmp_path)  # raises on anything but a short InputError
+    assert sum(counts.values()) == 200 and counts["task: input error"] > 0 and counts["domain: input error"] > 0
