@@ -20,31 +20,9 @@ LEGACY_VALUES: dict[str, object] = {"location_query": "ray"}
 
 @dataclass(frozen=True, config=ConfigDict(extra="forbid"))
 class Options:
-    """Every threshold of the learner and the simulated teacher; a task file's ``options:`` and the command
-    line override them, within the ranges their types state (lengths in cm).
-
-    Attributes:
-        confidence_threshold: θ_conf; below it the learner asks for a demonstration.
-        max_demo_queries: how many demonstration queries the learner may make in a session.
-        update_threshold: an executed (not queried) action updates its criteria with its object only
-            when that object's positive-vote probability reaches this.
-        distance_threshold: θ_dist, the largest Mahalanobis radius of a location query point.
-        accept_radius: the simulated teacher accepts a settled point within this Mahalanobis distance.
-        allow_empty: admit the empty conjunction ("anything goes") as a hypothesis.
-        location_prior_std: (x, z) added as a diagonal covariance to the location model's sample
-            covariance, since two demonstrations give a singular one.
-        scene_objects: objects in a random scene; 0 means one per action.
-        max_iterations: a safety cap on iterations in one session.
-        passive_max_demos: demonstrations the ``passive`` strategy asks for at most.
-        teacher_error: ε, the probability the learner assumes a yes/no answer is wrong; 0 trusts every
-            answer (the paper's learner), above 0 an answer reweights hypotheses by 1 − ε and ε.
-        stop_confidence: with ε > 0, the learner is done when the probability that every action's most
-            probable criteria are right reaches this (with ε = 0, when one hypothesis is left).
-        criteria_prior: ``uniform`` (the paper's) or ``sparse`` (fewer constrained attributes: likelier).
-        prior_mean_attributes: μ, the attributes the sparse prior expects a criterion to constrain.
-        location_query: ``exact``, the maximiser of Eq. 2 within θ_dist, or ``ray``, the best point
-            along a random ray (altl 0.1's rule, kept so that its sessions replay).
-    """
+    """Every threshold of the learner and the simulated teacher (lengths in cm); a task file's ``options:``
+    and then the command line override them, within the ranges their types state. What each one means is
+    the table "Options" of docs/task-files.md."""
 
     confidence_threshold: Fraction = 0.7
     max_demo_queries: Count = 1

@@ -11,7 +11,7 @@ from __future__ import annotations
 import os
 import re
 import stat
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, ClassVar
 
@@ -54,11 +54,11 @@ for _tag, _regexp in (("bool", r"true|True|TRUE|false|False|FALSE"), ("int", r"[
 
 @dataclass
 class YamlDoc:
-    """One file read: its plain ``data``, and the (key node, value node) at every ``loc`` in it."""
+    """One file read: its plain ``data``, and its ``root`` node to point at the line of any ``loc`` in it."""
 
     path: Path
     data: object = None
-    nodes: dict[Loc, tuple[Node, Node]] = field(default_factory=dict)
+    root: Node | None = None
 
     def fail(self, node: Node, loc: Loc, message: str) -> InputError:
         where = f"{self.path}:{node.start_mark.line + 1}:{node.start_mark.column + 1}"
@@ -66,27 +66,41 @@ class YamlDoc:
 
     def locate(self, found: Problem) -> InputError:
         """``found`` as an ``InputError`` at its node: a missing key at the mapping that lacks it."""
-        loc = found.loc[:-1] if found.kind == "missing" else found.loc
-        while loc not in self.nodes:  # a value the schema reshaped (``small red circle`` → an object)
-            loc = loc[:-1]
-        key, value = self.nodes[loc]
-        return self.fail(key if found.kind == "key" else value, found.loc if found.kind == "missing" else loc,
+        key = node = self.root
+        at: Loc = ()
+        for part in found.loc[:-1] if found.kind == "missing" else found.loc:
+            pairs = ({i: (v, v) for i, v in enumerate(node.value)} if isinstance(node, SequenceNode) else
+                     {k.value: (k, v) for k, v in node.value} if isinstance(node, MappingNode) else {})
+            if part not in pairs:  # a value the schema reshaped (``small red circle`` → an object)
+                break
+            (key, node), at = pairs[part], (*at, part)
+        assert key is not None and node is not None
+        return self.fail(key if found.kind == "key" else node, found.loc if found.kind == "missing" else at,
                          found.message)
 
     def measure(self, node: Node, loc: Loc = (), seen: dict[int, tuple[int, int]] | None = None,
                 inside: dict[int, Loc] | None = None) -> tuple[int, int]:
-        """How many values and levels ``node`` expands to (an alias counts each time it is used), before
-        anything is built from it; refuses a node inside itself, and more than the limits."""
+        """How many values and levels ``node`` expands to (an alias counts each time it is used), before anything
+        is built from it; refuses a node inside itself, more than the limits, and what PyYAML would let pass."""
         seen, inside = {} if seen is None else seen, {} if inside is None else inside
         if id(node) in inside:  # named where the node starts
             raise self.fail(node, inside[id(node)], "an alias inside itself")
         if len(loc) > MAX_DEPTH:
             raise self.fail(node, loc, f"nested more than {MAX_DEPTH} deep")
         if id(node) not in seen:
-            inside[id(node)] = loc
-            children = (enumerate(node.value) if isinstance(node, SequenceNode) else [
-                (k.value if isinstance(k, ScalarNode) else "?", v) for k, v in node.value]
-                if isinstance(node, MappingNode) else [])
+            inside[id(node)], keys = loc, {}
+            if node.tag not in _KNOWN_TAGS or isinstance(node, ScalarNode) and _SURROGATE.search(node.value):
+                raise self.fail(node, loc, f"unsupported YAML tag {brief(node.tag)}" if node.tag not in _KNOWN_TAGS
+                                else "not valid text (a lone surrogate escape)")
+            for k, _ in node.value if isinstance(node, MappingNode) else ():
+                if not isinstance(k, ScalarNode) or k.tag not in _KNOWN_TAGS or _SURROGATE.search(k.value):
+                    raise self.fail(k, loc, "a key must be a plain word")
+                if k.value in keys:
+                    raise self.fail(k, (*loc, k.value), f"duplicate key {brief(repr(k.value))} (first at line "
+                                    f"{keys[k.value].start_mark.line + 1})")
+                keys[k.value] = k
+            children = enumerate(node.value) if isinstance(node, SequenceNode) else (
+                (k.value, v) for k, v in node.value) if isinstance(node, MappingNode) else ()
             sizes = [self.measure(child, (*loc, at), seen, inside) for at, child in children]
             seen[id(node)] = 1 + sum(n for n, _ in sizes), 1 + max((d for _, d in sizes), default=0)
             del inside[id(node)]
@@ -96,23 +110,6 @@ class YamlDoc:
                             if size > MAX_VALUES else f"nested more than {MAX_DEPTH} deep")
         return size, depth
 
-    def index(self, node: Node, loc: Loc = (), key: Node | None = None) -> None:
-        """Record the (key, value) nodes at ``loc`` and below, refusing what PyYAML would let pass."""
-        self.nodes[loc] = (key or node, node)
-        if node.tag not in _KNOWN_TAGS:
-            raise self.fail(node, loc, f"unsupported YAML tag {brief(node.tag)}")
-        if isinstance(node, ScalarNode) and _SURROGATE.search(node.value):
-            raise self.fail(node, loc, "not valid text (a lone surrogate escape)")
-        for i, item in enumerate(node.value if isinstance(node, SequenceNode) else ()):
-            self.index(item, (*loc, i))
-        for k, v in node.value if isinstance(node, MappingNode) else ():
-            if not isinstance(k, ScalarNode) or k.tag not in _KNOWN_TAGS or _SURROGATE.search(k.value):
-                raise self.fail(k, loc, "a key must be a plain word")
-            if (*loc, k.value) in self.nodes:
-                first = self.nodes[(*loc, k.value)][0].start_mark.line + 1
-                raise self.fail(k, (*loc, k.value), f"duplicate key {brief(repr(k.value))} (first at line {first})")
-            self.index(v, (*loc, k.value), k)
-
     def load(self, text: str) -> YamlDoc:
         """Read ``text`` into ``data`` and ``nodes``; ``InputError`` if it is not YAML or is empty."""
         loader = None
@@ -121,8 +118,7 @@ class YamlDoc:
             root = loader.get_single_node()
             if root is None:
                 raise InputError("the file is empty", where=f"{self.path}:1:1")
-            self.measure(root)
-            self.index(root)
+            self.root, _ = root, self.measure(root)
             self.data = loader.construct_document(root)
             return self
         except yaml.MarkedYAMLError as e:
