@@ -1,8 +1,7 @@
-"""Terminal drawings with rich: the side view of the table, the paper's Table II, summaries."""
+"""Terminal drawings with rich: the paper's Table II, summaries, reports (the table: ``drawing``)."""
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
 from typing import Any
 
@@ -10,85 +9,9 @@ from rich.console import Group
 from rich.table import Table as RichTable
 from rich.text import Text
 
-from altl.core.domain import Domain, SceneObject
+from altl.cli.drawing import draw_table
 
-_DEFAULT_COLOR = "grey62"
-
-
-def _style(domain: Domain, obj: SceneObject) -> str:
-    color = domain.color(obj) or _DEFAULT_COLOR
-    return f"bold white on {color}"
-
-
-def _fill(domain: Domain, obj: SceneObject) -> str:
-    return domain.color(obj) or _DEFAULT_COLOR
-
-
-def draw_table(
-    domain: Domain,
-    tiles: Sequence[Any],
-    parked: Sequence[tuple[SceneObject, float, float]] = (),
-    *,
-    half_width_cm: float = 20.0,
-    cm_per_col: float = 0.5,
-    cm_per_row: float = 1.0,
-    highlight: int | None = None,
-) -> Text:
-    """The assembly spot seen from the side, in colour, and the parked objects below it.
-
-    ``tiles`` are ``TileState``s (x, z, angle, width, thickness in cm); each is drawn as a coloured
-    box with its object id in the middle. ``highlight`` marks the tile of that index with ``▼``.
-    """
-    surface = domain.surface_cm
-
-    def reach(t: Any) -> float:  # the highest corner of a (possibly tilted) tile
-        return t.z + abs(math.sin(t.angle_rad)) * t.width_cm / 2 + abs(math.cos(t.angle_rad)) * t.thickness_cm / 2
-
-    top = max([surface + 6.0] + [reach(t) + cm_per_row for t in tiles])
-    n_rows = int(math.ceil((top - surface) / cm_per_row)) + 1
-    n_cols = int(2 * half_width_cm / cm_per_col)
-    cells: list[list[tuple[str, str]]] = [[(" ", "")] * n_cols for _ in range(n_rows)]
-    for k, t in enumerate(tiles):
-        style = _style(domain, t.obj)
-        fill = _fill(domain, t.obj)
-        c, s = math.cos(t.angle_rad), math.sin(t.angle_rad)
-        centre: tuple[int, int] | None = None
-        covered: dict[int, list[int]] = {}
-        for r in range(n_rows):
-            z = top - (r + 0.5) * cm_per_row
-            for col in range(n_cols):
-                x = -half_width_cm + (col + 0.5) * cm_per_col
-                dx, dz = x - t.x, z - t.z
-                u, v = c * dx + s * dz, -s * dx + c * dz
-                if abs(u) <= t.width_cm / 2 and abs(v) <= t.thickness_cm / 2:
-                    cells[r][col] = ("█" if k % 2 == 0 else "▓", fill)
-                    covered.setdefault(r, []).append(col)
-        r0 = int((top - t.z) / cm_per_row)
-        if r0 in covered:
-            first, last = min(covered[r0]), max(covered[r0])
-            centre = (r0, (first + last) // 2)
-            words = domain.describe(t.obj)
-            label = f"{t.obj.id} {words}" if t.obj.id is not None else words
-            label = label[: max(1, last - first - 1)]
-            start = first + (last - first + 1 - len(label)) // 2
-            for j, ch in enumerate(label):
-                if 0 <= start + j < n_cols:
-                    cells[r0][start + j] = (ch, style)
-        if highlight == k and centre and centre[0] > 0:
-            cells[0][centre[1]] = ("▼", "bold")
-    text = Text()
-    for row in cells:
-        for ch, style in row:
-            text.append(ch, style=style)
-        text.append("\n")
-    text.append("▔" * n_cols + "\n", style="color(94)")
-    if parked:
-        text.append("on the table: ")
-        for obj, _, _ in parked:
-            text.append(f" {obj.id} ", style=_style(domain, obj))
-            text.append(f" {domain.describe(obj)}  ")
-        text.append("\n")
-    return text
+__all__ = ["draw_table", "learned_table", "render_check", "render_show", "summary_table", "table_two"]
 
 
 def _query_text(q: dict[str, Any] | None, compact: bool = False) -> str:

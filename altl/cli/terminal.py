@@ -8,8 +8,9 @@ terminal the same lines are read from stdin; at the end of input the session is 
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from rich.console import Console
 
@@ -21,6 +22,12 @@ from altl.teachers import Answer, Demonstration, No, Question, Quit, TableSnapsh
 if TYPE_CHECKING:
     from altl.world.table import Placement, Table
 
+STEP_HELP = (
+    "A step names the object you put down for this action: its scene id (the number on its tile, "
+    "e.g. 3) or its description (e.g. large green rectangle, values in any order). Add '@ X' to put "
+    "it X cm right of the assembly spot (negative: left; at most 100), e.g. '3 @ 1.5'. Enter takes the "
+    "offered object in brackets; u takes the last step back; q ends the session (it is saved)."
+)
 HELP = "y = yes, n = no, ? = explain, u = undo the last answer, q = quit (the session is saved)"
 
 
@@ -47,6 +54,7 @@ class TerminalTeacher:
         self.echo = echo
         self.table: Table | None = None
         self.table_source: Callable[[], Table] | None = None  # the session's live table
+        self._whose = "the stack"  # who built what is on the table: the caption of the drawing
 
     # -- input -----------------------------------------------------------------------------------
     def _ask(self, prompt: str) -> str:
@@ -87,13 +95,16 @@ class TerminalTeacher:
             self.console.print(f"Please answer y or n ({HELP}).", style="yellow")
 
     # -- the protocol ------------------------------------------------------------------------------
-    def show(self, table: Table, highlight: int | None = None) -> None:
-        self.console.print(draw_table(self.task.domain, table.tiles(), table.parked, highlight=highlight))
+    def show(self, table: Table, highlight: int | None = None, caption: str | None = None) -> None:
+        self.console.print(draw_table(self.task.domain, table.tiles(), table.parked, highlight=highlight,
+                                      caption=caption or self._whose))
 
     def answer(self, question: Question) -> Answer:
         table = self.table_source() if self.table_source else self.table
         if table is not None:
             placed = question.kind == "location"
+            if placed:
+                self._whose = "the robot's execution"
             self.show(table, highlight=len(table.tiles()) - 1 if placed else None)
         return self._yes_no(f"[bold]{question.text}[/]", question.explain)
 
@@ -105,6 +116,7 @@ class TerminalTeacher:
 
     def demonstrate(self, table: Table, index: int) -> Demonstration | Quit:
         self.table = table
+        self._whose = "your demonstration"
         try:
             return self._demonstrate(table, index)
         except _Ended as e:
@@ -114,30 +126,57 @@ class TerminalTeacher:
         defaults = self.task.demonstrations[index] if index < len(self.task.demonstrations) else None
         self.console.print(
             f"[bold]Please show me the whole task[/] (demonstration {index + 1}): one object per action, "
-            "bottom first — a scene id or a description, optionally '@ X' for the x offset in cm.",
+            "bottom first — a scene id or a description, optionally '@ X' for the x offset in cm. "
+            "[dim]Enter takes the offered object in brackets ((new): not among the parked objects, "
+            "a new one is taken); u takes the last step back, ? explains, q quits.[/]",
             highlight=False,
         )
+        before = list(table.placements)  # whatever was on the table before this demonstration
         placements: list[Placement] = []
         snapshots: list[TableSnapshot] = []
-        for i, action in enumerate(self.task.actions):
-            default = None
-            if defaults is not None:
-                step = defaults[i]
-                default = self.task.domain.describe(step.obj)
-                if step.at is not None:
-                    default += f" @ {step.at[0]:g}"
-            obj, x = self._read_step(i, action.label, default)
+        while len(placements) < len(self.task.actions):
+            i = len(placements)
+            default = self._default_step(defaults[i]) if defaults is not None else None
+            step = self._read_step(i, self.task.actions[i].label, default)
+            if step is None:  # take the last step back: rebuild the table without it
+                if not placements:
+                    self.console.print("  Nothing to take back in this demonstration yet.", style="yellow")
+                    continue
+                placements.pop()
+                snapshots.pop()
+                table.reset()
+                for p in (*before, *placements):
+                    table.place(p.obj, p.commanded)
+                self.console.print(f"  Took back step {i}; {self.task.actions[i - 1].label} again.",
+                                   style="cyan", highlight=False)
+                self.show(table, caption="your demonstration so far")
+                continue
+            obj, x = step
             placements.append(table.place(obj, (x, self.task.domain.surface_cm)))
             snapshots.append(TableSnapshot.of(table))
-            self.show(table, highlight=len(table.tiles()) - 1)
+            self.show(table, highlight=len(table.tiles()) - 1, caption="your demonstration")
         return Demonstration(table, tuple(placements), tuple(snapshots))
 
-    def _read_step(self, i: int, label: str, default: str | None) -> tuple[SceneObject, float]:
-        hint = f" [dim]\\[{default}][/]" if default else ""
+    def _default_step(self, step: Any) -> str:
+        """The task file's step as the line that would give it (``description @ x``)."""
+        text = self.task.domain.describe(step.obj)
+        return text + (f" @ {step.at[0]:g}" if step.at is not None else "")
+
+    def _read_step(self, i: int, label: str, default: str | None) -> tuple[SceneObject, float] | None:
+        """One step's object and x offset, or ``None`` when the person takes the last step back."""
+        parked = {tuple(o.codes) for o in self.scene}
+        new = default is not None and tuple(parse_step(self.task, self.by_id, default)[0].codes) not in parked
+        hint = f" [dim]\\[{default}{' (new)' if new else ''}][/]" if default else ""
         while True:
             line = self._ask(f"  {i + 1}/{len(self.task.actions)} {label}{hint}: ")
-            if line.lower() in ("q", "quit"):
+            word = line.lower()
+            if word in ("q", "quit"):
                 raise _Ended("quit")
+            if word in ("u", "undo"):
+                return None
+            if word in ("?", "h", "help"):
+                self.console.print(STEP_HELP, style="cyan", highlight=False)
+                continue
             if not line and default:
                 line = default
             try:
@@ -148,20 +187,29 @@ class TerminalTeacher:
 
 
 def parse_step(task: Task, by_id: dict[int | None, SceneObject], line: str) -> tuple[SceneObject, float]:
-    """``3``, ``large green rectangle`` or ``large green rectangle @ 1.5`` → (object, x in cm)."""
-    text, _, at = line.partition("@")
+    """``3``, ``large green rectangle`` or ``large green rectangle @ 1.5`` → (object, x in cm).
+
+    Raises:
+        InputError: no object, an ``@`` without a finite number of cm within 100 cm of the
+            assembly spot, an id not on the table, or a description the domain does not know.
+    """
+    text, sign, at = line.partition("@")
     text = text.strip()
     if not text:
         raise InputError("no object given")
     x = 0.0
-    if at.strip():
+    if sign:
+        if not at.strip():
+            raise InputError("'@' needs the x offset in cm after it (e.g. '@ 1.5')")
         try:
             x = float(at)
         except ValueError:
             raise InputError(f"{at.strip()!r} is not a number of cm") from None
+        if math.isnan(x):
+            raise InputError(f"{at.strip()!r} is not a number of cm")
         if abs(x) > 100:
             raise InputError(f"{x:g} cm is off the assembly spot (at most 100 cm either side)")
-    if text.isdigit():
+    if text.isascii() and text.isdigit():  # str.isdigit also takes '³', which int() refuses
         obj = by_id.get(int(text))
         if obj is None:
             raise InputError(f"there is no object {text} on the table (ids: {', '.join(map(str, by_id))})")

@@ -26,12 +26,19 @@ def explain_criteria(task: Task, space: VersionSpace, kind: str, action: int, ob
     head = f"For {label} the robot still has {space.size} hypotheses: {hyps}{more}. "
     if kind == "label":
         yes = int(space.positive_votes([obj])[0])
-        return head + (f"{yes} of them accept object {obj.id} ({task.domain.describe(obj)}). "
+        verb = _agree(yes, "accepts", "accept")
+        return head + (f"{yes} of them {verb} object {obj.id} ({task.domain.describe(obj)}). "
                        f"Say y if it can be used for {label}, n if not.")
     name = task.domain.attributes[attribute][0]
     j = int(space.feature_counts()[attribute])
-    return head + (f"{j} of them require a particular {name}. Say y if the {name} matters for {label} "
+    verb = _agree(j, "requires", "require")
+    return head + (f"{j} of them {verb} a particular {name}. Say y if the {name} matters for {label} "
                    f"(only objects with this {name} will do), n if any {name} will do.")
+
+
+def _agree(n: int, one: str, many: str) -> str:
+    """The verb agreeing with "``n`` of them": singular for exactly one."""
+    return one if n == 1 else many
 
 
 def explain_location(label: str, obj: SceneObject, settled: tuple[float, float], deviation: float) -> str:

@@ -49,36 +49,84 @@ def stack(sandwich):
     return table
 
 
+def _surface(text: str) -> str:
+    """The first table line: the surface under the side view."""
+    return next(line for line in text.splitlines() if "▔" in line)
+
+
 @pytest.mark.parametrize("width", [80, 120])
-def test_the_drawing_fits_the_terminal_and_has_one_surface_line(sandwich, stack, width):
+def test_the_drawing_fits_the_terminal_and_the_view_is_40_cm(sandwich, stack, width):
     text = _render(draw_table(sandwich.domain, stack.tiles(), stack.parked), width)
     assert _fits(text, width)
-    surface = [line for line in text.splitlines() if "▔" in line]
-    assert surface == ["▔" * 80]  # 40 cm of table at half a centimetre a column
+    assert _surface(text) == "▔" * 80  # 40 cm of table at half a centimetre a column
 
 
 @pytest.mark.parametrize("width", [80, 120])
-def test_every_placed_tile_shows_its_id_and_description_inside_its_box(sandwich, stack, width):
-    text = _render(draw_table(sandwich.domain, stack.tiles(), stack.parked), width)
-    for start in ("1 small blue", "2 small red", "small yellow", "4 large green rectangl"):
-        assert re.search(f"[{TILE}]{re.escape(start)}[^{TILE}\n]*[{TILE}]", text), start
-    labels = [line for line in text.splitlines() if re.search(f"[{TILE}][^{TILE}]+[{TILE}]", line)]
+def test_every_placed_tile_shows_its_id_inside_its_box_and_the_caption_names_it_whole(sandwich, stack, width):
+    text = _render(draw_table(sandwich.domain, stack.tiles(), stack.parked, caption="your demonstration"), width)
+    view = text[: text.index("▔")]
+    labels = [line for line in view.splitlines() if re.search(f"[{TILE}()][^{TILE}]+[{TILE}()]", line)]
     assert len(labels) == 4  # one label row per tile, bottom (4) last
-    assert "4 large green" in labels[-1] and "1 small blue" in labels[0]
+    for line, tile_id in zip(labels, ("1", "2", None, "4"), strict=True):
+        if tile_id is not None:  # "4 large green rectangle" does not fit 12 cm: the id alone
+            assert re.search(f"[{TILE}()] *{tile_id} *[{TILE}()]", line), line
+    assert "small yellow circle" not in view  # an object without an id is too long for its box ...
+    assert re.search(r"\(small[^()]*…\)", labels[2])  # ... so it is cut, and the cut is marked
+    assert ("your demonstration, bottom first: 4 large green rectangle, small yellow circle, "
+            "2 small red circle, 1 small blue rectangle") in _flat(text)  # ... and named whole below
 
 
 def test_a_wide_enough_drawing_shows_every_label_whole(sandwich, stack):
     text = _render(draw_table(sandwich.domain, stack.tiles(), stack.parked, cm_per_col=0.25), 200)
+    view = text[: text.index("▔")]
     for label in ("1 small blue rectangle", "2 small red circle", "small yellow circle", "4 large green rectangle"):
-        assert label in text
+        assert label in view
 
 
 @pytest.mark.parametrize("width", [80, 120])
-def test_the_parked_objects_are_listed_by_id_and_description(sandwich, stack, width):
+def test_the_parked_objects_are_drawn_on_a_table_line_with_their_shapes(sandwich, stack, width):
     text = _render(draw_table(sandwich.domain, stack.tiles(), stack.parked), width)
     assert _fits(text, width)
-    assert ("on the table: 1 small blue rectangle 2 small red circle 3 small yellow circle "
-            "4 large green rectangle") in _flat(text)
+    parked = text[text.index("parked beside the stack"):]
+    chips = _flat(parked.replace("▔", ""))
+    assert ("|1 small blue rectangle| (2 small red circle) (3 small yellow circle) "
+            "|4 large green rectangle|") in chips
+    lines = parked.splitlines()
+    for k, line in enumerate(lines):  # every row of objects stands on a table line as long as the row
+        if "|" in line or "(" in line and "pick" not in line:
+            assert lines[k + 1] == "▔" * len(line.rstrip()), (line, lines[k + 1])
+
+
+def test_shapes_are_marked_at_the_ends_of_a_tile(sandwich):
+    red_circle, blue_rectangle = sandwich.scenes["paper"][1], sandwich.scenes["paper"][0]
+    triangle = sandwich.domain.parse_object("small yellow triangle")
+    for obj, left, right in ((red_circle, "(", ")"), (triangle, "/", "\\")):
+        lines = _render(draw_table(sandwich.domain, [TileState(obj, 0.0, 22.5, 0.0, 8.0, 3.0)]), 80).splitlines()
+        rows = [line.strip() for line in lines[: lines.index("▔" * 80)] if line.strip()]
+        assert len(rows) == 3 and all(r[0] == left and r[-1] == right for r in rows), rows  # 3 cm high
+    lines = _render(draw_table(sandwich.domain, [TileState(blue_rectangle, 0.0, 22.5, 0.0, 8.0, 3.0)]), 80)
+    assert [r.strip()[0] for r in lines.splitlines() if "█" in r] == ["█"] * 3  # plain ends
+
+
+def test_a_tile_beyond_20_cm_widens_the_view_and_one_beyond_60_is_an_arrow(sandwich):
+    blue = sandwich.scenes["paper"][0]
+    wide = _render(draw_table(sandwich.domain, [TileState(blue, 35.0, 22.5, 0.0, 8.0, 3.0)]), 80)
+    assert _surface(wide) == "▔" * 80
+    assert "x from -40 to 40 cm, 1 cm a column" in wide
+    right = max(line.rstrip().__len__() for line in wide.splitlines() if "█" in line)
+    assert 70 <= right <= 80  # the tile's right end, 39 cm of 40, near the right edge
+    far = _render(draw_table(sandwich.domain, [TileState(blue, -90.0, 22.5, 0.0, 8.0, 3.0)]), 80)
+    assert "█" not in far
+    assert any(line.startswith("◀") for line in far.splitlines())
+    assert "off the view: 1 small blue rectangle at x = -90.0 cm ◀" in _flat(far)
+
+
+def test_an_object_used_twice_in_a_stack_is_explained(sandwich):
+    red = sandwich.scenes["paper"][1]
+    tiles = [TileState(red, 0.0, 22.5, 0.0, 8.0, 3.0), TileState(red, 0.0, 25.5, 0.0, 8.0, 3.0)]
+    text = _flat(_render(draw_table(sandwich.domain, tiles, caption="the robot's execution"), 80))
+    assert "the robot's execution, bottom first: 2 small red circle, 2 small red circle" in text
+    assert "object 2 used more than once: each placement takes a new copy" in text
 
 
 def test_the_highlight_marks_the_column_of_that_tile_on_the_top_row(sandwich):
@@ -118,8 +166,10 @@ def test_tiles_are_drawn_in_their_domain_colour(sandwich):
 def test_an_empty_table_is_the_surface_and_the_parked_objects(sandwich):
     table = Table(sandwich.domain, sandwich.scenes["paper"])
     text = _render(draw_table(sandwich.domain, table.tiles(), table.parked), 80)
-    assert not re.search(f"[{TILE}]", text)
-    assert "▔" * 80 in text and "on the table:" in text
+    assert not re.search(f"[{TILE}]", text[: text.index("▔")])
+    assert _surface(text) == "▔" * 80
+    assert text.splitlines()[0].strip() == "▼ assembly spot (empty)"  # no empty rows above the surface
+    assert "(3 small yellow circle)" in text and "bottom first" not in text
 
 
 # -- Table II ------------------------------------------------------------------------------------------

@@ -90,21 +90,16 @@ def test_invalid_steps_say_what_is_wrong(sandwich, by_id, line, message):
     assert caught.value.message == message
 
 
-@pytest.mark.xfail(strict=True, reason="parse_step: float('nan') is accepted as an offset "
-                                       "(abs(nan) > 100 is False), so the object is placed at x = nan")
 def test_nan_is_not_an_offset(sandwich, by_id):
     with pytest.raises(InputError):
         parse_step(sandwich, by_id, "3 @ nan")
 
 
-@pytest.mark.xfail(strict=True, reason="parse_step: '3 @' with no number silently means x = 0")
 def test_an_at_sign_without_a_number_is_an_error(sandwich, by_id):
     with pytest.raises(InputError):
         parse_step(sandwich, by_id, "3 @")
 
 
-@pytest.mark.xfail(strict=True, reason="parse_step: str.isdigit accepts '³', which int() rejects with a "
-                                       "ValueError instead of an InputError (the teacher would crash)")
 def test_a_superscript_digit_is_an_input_error(sandwich, by_id):
     with pytest.raises(InputError):
         parse_step(sandwich, by_id, "³")
@@ -139,9 +134,10 @@ def test_a_demonstration_reprompts_after_an_invalid_step_and_uses_the_defaults(s
     assert placements[3].commanded[0] == 2.0
     text = " ".join(out.getvalue().split())  # the console wraps long lines at 80 columns
     assert "there is no object 9 on the table (ids: 1, 2, 3, 4). Try e.g. '3', 'large green rectangle'" in text
-    assert "1/4 bread (bottom) [large blue rectangle]: " in text  # the default is offered
+    assert "1/4 bread (bottom) [large blue rectangle (new)]: " in text  # the default is offered ...
+    assert "(new): not among the parked objects" in text  # ... and said to be not on the table
     assert text.count("1/4 bread (bottom)") == 2  # asked again after the invalid step
-    assert "4/4 bread (top) [small green rectangle]: " in text
+    assert "4/4 bread (top) [small green rectangle (new)]: " in text
 
 
 def test_q_during_a_demonstration_ends_the_session(sandwich):
@@ -152,3 +148,45 @@ def test_q_during_a_demonstration_ends_the_session(sandwich):
 def test_end_of_input_during_a_demonstration_ends_the_session(sandwich):
     teacher, _ = _teacher(sandwich, ["4"])
     assert teacher.demonstrate(Table(sandwich.domain, sandwich.scenes["paper"]), 0) == Quit("end of input")
+
+
+def test_u_in_a_demonstration_takes_the_last_step_back_and_asks_it_again(sandwich):
+    # 4, then 2 taken back, then 3 instead: the stack is 4, 3, then the task file's last two steps.
+    teacher, out = _teacher(sandwich, ["4", "2", "u", "3", "", ""])
+    table = Table(sandwich.domain, sandwich.scenes["paper"])
+    demo = teacher.demonstrate(table, 0)
+    assert isinstance(demo, Demonstration)
+    assert [p.obj.id for p in demo.placements] == [4, 3, None, None]
+    assert [t.obj.id for t in table.tiles()] == [4, 3, None, None]  # the taken-back 2 is off the table
+    assert len(demo.snapshots) == 4 and [t.obj.id for t in demo.snapshots[1].placed] == [4, 3]
+    fresh = Table(sandwich.domain, sandwich.scenes["paper"])
+    for p in demo.placements:  # what is on the table is what a table without the taken-back step has
+        fresh.place(p.obj, p.commanded)
+    assert [(t.x, t.z) for t in fresh.tiles()] == [(t.x, t.z) for t in table.tiles()]
+    text = " ".join(out.getvalue().split())
+    assert "3/4 meat [small red circle]: Took back step 2; cheese again." in text  # u typed at step 3
+    assert text.count("2/4 cheese") == 2  # asked, then asked again after the take-back
+
+
+def test_u_at_the_first_step_says_there_is_nothing_to_take_back(sandwich):
+    teacher, out = _teacher(sandwich, ["u", "4", "", "", ""])
+    demo = teacher.demonstrate(Table(sandwich.domain, sandwich.scenes["paper"]), 0)
+    assert isinstance(demo, Demonstration) and demo.placements[0].obj.id == 4
+    assert "Nothing to take back in this demonstration yet." in out.getvalue()
+    assert "not a value of any attribute" not in out.getvalue()
+
+
+def test_question_mark_in_a_demonstration_explains_the_step_line(sandwich):
+    teacher, out = _teacher(sandwich, ["?", "4", "", "", ""])
+    demo = teacher.demonstrate(Table(sandwich.domain, sandwich.scenes["paper"]), 0)
+    assert isinstance(demo, Demonstration) and demo.placements[0].obj.id == 4
+    text = " ".join(out.getvalue().split())
+    assert "A step names the object you put down for this action: its scene id" in text
+    assert "'@ X'" in text and "not a value of any attribute" not in text
+    assert text.count("1/4 bread (bottom)") == 2  # the same step asked again after the explanation
+
+
+def test_the_drawings_of_a_demonstration_say_it_is_yours(sandwich):
+    teacher, out = _teacher(sandwich, ["4", "", "", ""])
+    teacher.demonstrate(Table(sandwich.domain, sandwich.scenes["paper"]), 0)
+    assert out.getvalue().count("your demonstration, bottom first: 4 large green rectangle") == 4

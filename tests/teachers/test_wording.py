@@ -4,8 +4,6 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import pytest
-
 from altl.core.domain import Action, Criteria, Domain, Expectation, Task, Tile
 from altl.evaluation.runner import TrialSpec, build_config
 from altl.learning.version_space import VersionSpace
@@ -100,8 +98,6 @@ def test_explanation_names_at_most_eight_hypotheses_and_counts_the_rest():
     assert "(and 7 more). 15 of them accept object 7 (a1 b0 c1 d0)." in text  # ... but counted
 
 
-@pytest.mark.xfail(strict=True, reason="wording.explain_criteria says '1 of them require'/'1 of them accept' "
-                                       "(no singular agreement)")
 def test_explanation_agrees_in_number_when_one_hypothesis_qualifies(sandwich):
     # Both demonstrations and a yes to "does the color matter" leave color: red and
     # color: red, shape: circle: exactly one hypothesis requires a particular shape.
