@@ -1,4 +1,4 @@
-"""The events a session emits, one type per MCAP topic (design §5).
+"""The messages of a session file, one type per MCAP topic.
 
 These dataclasses are the single source of the session file's content: the recorder serialises
 them to JSON and derives each channel's JSON Schema from them, and replay compares them.
@@ -116,7 +116,7 @@ class IterationMsg:
 
     iteration: int
     V: int
-    pairing: list[int | None]
+    pairing: list[int]  # the scene id paired with each action; empty while there is no pairing
     confidence: float
     stopped: bool
 
@@ -223,6 +223,25 @@ SCHEMA_NAMES: dict[str, str] = {
 }
 
 
+# Open mappings whose keys are not fields: written as they are, a None value included.
+_AS_IS = frozenset({"options"})
+
+
 def to_json(message: Any) -> dict[str, Any]:
-    """A message as plain JSON-able data."""
-    return asdict(message)
+    """A message as plain JSON-able data, every field that is ``None`` left out (a missing field
+    reads as ``None``: see ``without_none``)."""
+    return without_none(asdict(message))
+
+
+def without_none(data: Any) -> Any:
+    """``data`` with every ``None`` left out of its mappings and lists, at any depth.
+
+    What the session file means by a missing value: old files wrote such fields as null (and a
+    pairing of an empty scene as nulls), new ones leave them out, and both read the same after
+    this. ``options`` mappings are kept as they are.
+    """
+    if isinstance(data, dict):
+        return {k: (v if k in _AS_IS else without_none(v)) for k, v in data.items() if v is not None}
+    if isinstance(data, list):
+        return [without_none(v) for v in data if v is not None]
+    return data

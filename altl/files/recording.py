@@ -14,7 +14,6 @@ import re
 import time
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
-from dataclasses import asdict
 from datetime import datetime
 from pathlib import Path
 from typing import IO, Any, BinaryIO
@@ -23,8 +22,9 @@ from mcap.writer import CompressionType, Writer
 
 from altl.core.version import __version__
 from altl.errors import SessionFileError
+from altl.files.foxglove import stamped
 from altl.files.message_schema import schema_for
-from altl.files.messages import SCHEMA_NAMES, TOPICS
+from altl.files.messages import SCHEMA_NAMES, TOPICS, SceneUpdateMsg, to_json
 
 Emit = Callable[[str, Any], None]
 
@@ -94,8 +94,10 @@ class Recorder:
             raise ValueError(f"{self.name}: the recorder is closed")
         if type(message) is not TOPICS.get(topic):
             raise TypeError(f"{topic!r} does not carry {type(message).__name__} (see altl.files.messages.TOPICS)")
-        data = json.dumps(asdict(message)).encode()
         log_ns = max(self._clock(), self._last_ns + 1)
+        if isinstance(message, SceneUpdateMsg):  # Foxglove places entities in time by their stamp
+            message = stamped(message, log_ns)
+        data = json.dumps(to_json(message)).encode()  # None fields left out
 
         def write() -> None:
             self._writer.add_message(self._channels[topic], log_ns, data, log_ns, sequence=self._count)

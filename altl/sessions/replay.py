@@ -17,7 +17,7 @@ from altl.core.domain import SceneObject, Task
 from altl.core.options import recorded_options
 from altl.core.rngs import make_rngs
 from altl.errors import ReplayDivergence, SessionFileError
-from altl.files.messages import to_json
+from altl.files.messages import to_json, without_none
 from altl.files.sessionfile import SessionRecord, read_session
 from altl.files.taskdata import task_from_dict
 from altl.sessions.events import Event
@@ -111,7 +111,8 @@ def replay(path: str | Path) -> ReplayReport:
     teacher = teacher_from_record(record, task)
     collect = _Collector()
     produced = collect.stream
-    recorded = [(t, m) for t, m in record.messages if t in COMPARED]
+    # A field left out and a field written as null (older files) are the same: compare without them.
+    recorded = [(t, without_none(m)) for t, m in record.messages if t in COMPARED]
     try:
         result = Session(config, teacher, make_rngs(config.seed, config.trial), collect).run()
     except ReplayDivergence as e:

@@ -29,6 +29,7 @@ from altl.sessions.events import (
     DemonstrationAsked,
     DemonstrationGiven,
     Event,
+    ExecutionStarted,
     IterationStarted,
     LocationAsked,
     ModelUpdated,
@@ -66,6 +67,7 @@ class EventRecorder:
         self.emit = emit
         self.tables = tables
         self.task: Task | None = None
+        self._cleared = True  # the table was cleared since the last /altl/table message
 
     def __call__(self, event: Event) -> None:
         for topic, message in self.messages(event):
@@ -81,8 +83,8 @@ class EventRecorder:
             raise ValueError("a session's events start with SessionStarted")
         if isinstance(event, IterationStarted):
             p = event.pairing
-            return [("/altl/iteration",
-                     IterationMsg(event.iteration, event.V, list(p.object_ids), p.confidence, event.stopping))]
+            ids = [i for i in p.object_ids if i is not None]  # no ids: an empty scene, nothing paired
+            return [("/altl/iteration", IterationMsg(event.iteration, event.V, ids, p.confidence, event.stopping))]
         if isinstance(event, DemonstrationAsked):
             return [("/altl/query", QueryMsg(event.iteration, "demo", None, None, confidence=event.confidence,
                                              text=DEMO_TEXT))]
@@ -94,11 +96,19 @@ class EventRecorder:
             out: list[tuple[str, Any]] = [
                 ("/altl/demonstration", DemonstrationMsg(event.iteration, event.index, event.requested, steps))
             ]
-            if self.tables:
-                out += [("/altl/table", table_message(task.domain, s, event.iteration)) for s in event.snapshots]
+            if self.tables:  # a demonstration starts on a cleared table
+                out += [("/altl/table", table_message(task.domain, s, event.iteration, cleared=k == 0))
+                        for k, s in enumerate(event.snapshots)]
+                self._cleared = False
             return out
+        if isinstance(event, ExecutionStarted):
+            self._cleared = True
+            return []
         if isinstance(event, ObjectPlaced):
-            return [("/altl/table", table_message(task.domain, event.table, event.iteration))] if self.tables else []
+            if not self.tables:
+                return []
+            cleared, self._cleared = self._cleared, False
+            return [("/altl/table", table_message(task.domain, event.table, event.iteration, cleared=cleared))]
         if isinstance(event, CriteriaAsked):
             q = event.question
             asked = object_msg(task, q.obj) if event.names_object else None

@@ -10,7 +10,6 @@ import signal
 import subprocess
 import sys
 import textwrap
-from dataclasses import asdict
 from datetime import datetime
 from pathlib import Path
 
@@ -21,6 +20,7 @@ from mcap.writer import Writer
 
 from altl import __version__
 from altl.errors import AltlError, SessionFileError
+from altl.files.foxglove import stamped
 from altl.files.message_schema import schema_for
 from altl.files.messages import (
     SCHEMA_NAMES,
@@ -40,6 +40,7 @@ from altl.files.messages import (
     Time,
     UpdateMsg,
     Vec3,
+    to_json,
 )
 from altl.files.recording import Recorder, default_session_path, recorded_session
 from altl.files.sessionfile import MAGIC, JsonDecoderFactory, read_session, recover
@@ -58,7 +59,7 @@ def _events() -> list[tuple[str, object]]:
     return [
         ("/altl/session", SessionMsg(__version__, task_to_dict(load_task(resolve_task("sandwich"))), "paper",
                                      [BREAD], {"epsilon": 0.5}, "paper", 7, 0, "oracle", 0.0, 1)),
-        ("/altl/iteration", IterationMsg(1, 12, [1, None], 0.25, False)),
+        ("/altl/iteration", IterationMsg(1, 12, [1, 3], 0.25, False)),
         ("/altl/query", QueryMsg(1, "label", 0, "bread", object=BREAD, info_gain=0.918, n_best=2)),
         ("/altl/answer", AnswerMsg(1, "label", 0, True, "oracle")),
         ("/altl/update", UpdateMsg(1, 0, "label", 12, 6, [{"color": "yellow"}],
@@ -100,9 +101,15 @@ def _plain(data: bytes) -> list:
 
 
 # -- writing ----------------------------------------------------------------------------------------
+def _written(log_times: list[int]) -> list[tuple[str, dict]]:
+    """``_events()`` as the writer writes them: None fields left out, table entities stamped."""
+    return [(t, to_json(stamped(m, ns) if isinstance(m, SceneUpdateMsg) else m))
+            for (t, m), ns in zip(_events(), log_times, strict=True)]
+
+
 def test_round_trip_reads_back_with_the_plain_mcap_reader(session_bytes):
     decoded = _plain(session_bytes)
-    assert [(d.channel.topic, d.decoded_message) for d in decoded] == [(t, asdict(m)) for t, m in _events()]
+    assert [(d.channel.topic, d.decoded_message) for d in decoded] == _written([d.message.log_time for d in decoded])
     assert {d.channel.message_encoding for d in decoded} == {"json"}
     assert {d.schema.encoding for d in decoded} == {"jsonschema"}
     assert all(d.schema.name == SCHEMA_NAMES[d.channel.topic] for d in decoded)
@@ -111,7 +118,7 @@ def test_round_trip_reads_back_with_the_plain_mcap_reader(session_bytes):
 
 def test_round_trip_reads_back_with_read_session(session_bytes):
     record = read_session(io.BytesIO(session_bytes))
-    assert record.messages == [(t, asdict(m)) for t, m in _events()]
+    assert record.messages == _written([d.message.log_time for d in _plain(session_bytes)])
     assert record.complete
     assert record.end_note == "the file is complete: 8 messages"
     assert record.session["seed"] == 7
@@ -125,12 +132,23 @@ def test_every_message_validates_against_the_schema_stored_in_the_file(session_b
         jsonschema.Draft202012Validator(schema).validate(d.decoded_message)
 
 
-def test_a_message_missing_a_defaulted_field_does_not_validate():
+def test_a_message_missing_a_required_field_does_not_validate():
     schema = schema_for(QueryMsg)
-    message = asdict(_events()[2][1])
-    del message["feature"]  # has a default, but the recorder always sends the full shape
+    message = to_json(_events()[2][1])
+    del message["text"]  # has a default, but the recorder always writes it
     with pytest.raises(jsonschema.ValidationError):
         jsonschema.validate(message, schema)
+
+
+def test_a_field_that_is_none_is_left_out_and_optional_in_the_schema(session_bytes):
+    query = next(d for d in _plain(session_bytes) if d.channel.topic == "/altl/query")
+    assert "feature" not in query.decoded_message and "point" not in query.decoded_message
+    assert query.decoded_message["info_gain"] == 0.918
+    required = set(json.loads(query.schema.data)["required"])
+    assert {"iteration", "kind", "text"} <= required and not {"feature", "point", "object"} & required
+    null = dict(query.decoded_message, feature=None)  # a null is not what the schema allows
+    with pytest.raises(jsonschema.ValidationError):
+        jsonschema.validate(null, json.loads(query.schema.data))
 
 
 @pytest.mark.parametrize("topic", list(TOPICS))
@@ -139,32 +157,64 @@ def test_schemas_are_generated_and_self_contained(topic):
     text = json.dumps(schema)
     assert "$ref" not in text and "$defs" not in text
     assert schema["type"] == "object"
-    assert set(schema["required"]) == set(TOPICS[topic].__dataclass_fields__)
+    fields = TOPICS[topic].__dataclass_fields__
+    optional = {name for name, f in fields.items() if "None" in str(f.type)}
+    assert set(schema["required"]) == set(fields) - optional
 
 
-def _foxglove_problems(schema: dict, path: str) -> list[str]:
-    """What Foxglove Studio's open-source JSON Schema parser (mcap-support parseJsonSchema) rejects."""
-    scalars = {"boolean", "string", "number", "integer"}
-    if schema.get("type") != "object" or not isinstance(schema.get("properties"), dict):
-        return [f"{path}: not an object with properties"]
-    problems = []
-    for name, field in schema["properties"].items():
-        where, kind = f"{path}.{name}", field.get("type")
-        if kind == "object":
-            problems += _foxglove_problems(field, where)
-        elif kind == "array":
-            item = field.get("items", {})
-            if item.get("type") == "object":
-                problems += _foxglove_problems(item, where)
-            elif item.get("type") not in scalars:
-                problems.append(f"{where}: array items of type {item.get('type')}")
-        elif kind not in scalars:
-            problems.append(f"{where}: type {kind}")
+def _foxglove_problems(schema: object, path: str) -> list[str]:
+    """Where ``schema`` leaves what Foxglove's JSON Schema reader understands: one ``type`` a node
+    (object, array or a scalar, never null or a list of types), ``properties`` on every object,
+    ``items`` on every array, and no keywords but type, properties, items, required, enum and
+    description (so no anyOf/oneOf/$ref/$defs)."""
+    if not isinstance(schema, dict):
+        return [f"{path}: not a schema"]
+    allowed = {"type", "properties", "items", "required", "enum", "description"}
+    problems = [f"{path}: keyword {k}" for k in schema if k not in allowed]
+    kind = schema.get("type")
+    if kind not in ("object", "array", "string", "number", "integer", "boolean"):
+        return [*problems, f"{path}: type {kind!r}"]
+    if kind == "object":
+        if not isinstance(schema.get("properties"), dict):
+            return [*problems, f"{path}: an object without properties"]
+        problems += [f"{path}: requires {r!r}, which it lacks" for r in schema.get("required", ())
+                     if r not in schema["properties"]]
+        for name, field in schema["properties"].items():
+            problems += _foxglove_problems(field, f"{path}.{name}")
+    if kind == "array":
+        problems += _foxglove_problems(schema.get("items"), f"{path}[]")
     return problems
 
 
-def test_foxglove_can_parse_the_table_schema():
-    assert _foxglove_problems(schema_for(TOPICS["/altl/table"]), "SceneUpdate") == []
+def _fresh_session(tmp_path: Path) -> Path:
+    """A real session recorded by ``altl evaluate --record`` (the oracle teaching the coffee task)."""
+    from typer.testing import CliRunner
+
+    from altl.cli.app import app
+
+    result = CliRunner().invoke(app, ["evaluate", "coffee", "--trials", "1", "--record", str(tmp_path),
+                                      "--json", str(tmp_path / "run.json")])
+    assert result.exit_code == 0, result.output
+    return next(tmp_path.glob("*.mcap"))
+
+
+def _schemas_of(data: bytes) -> list[tuple[object, dict]]:
+    """Each schema of a file with one decoded message of its channel."""
+    seen: dict[str, tuple[object, dict]] = {}
+    for d in _plain(data):
+        seen.setdefault(d.schema.name, (d.schema, d.decoded_message))
+    return list(seen.values())
+
+
+def test_a_freshly_recorded_session_has_only_foxglove_schemas(tmp_path):
+    with open(_fresh_session(tmp_path), "rb") as f:
+        found = _schemas_of(f.read())
+    assert {s.name for s, _ in found} == set(SCHEMA_NAMES.values())
+    for schema, message in found:
+        body = {k: v for k, v in json.loads(schema.data).items() if k != "$schema"}
+        assert _foxglove_problems(body, schema.name) == [], schema.name
+        jsonschema.validate(message, body)
+    assert "anyOf" not in json.dumps([json.loads(s.data) for s, _ in found])
 
 
 def test_a_repeating_clock_still_gives_strictly_increasing_log_times():
@@ -346,5 +396,49 @@ def test_a_process_killed_after_k_messages_leaves_all_k_readable(tmp_path):
     assert len([line for line in lines if line]) == k
     record = read_session(path)
     assert not record.complete
-    assert record.messages == [(t, asdict(m)) for t, m in _events()]
+    # The table message is stamped with the clock's log time, which the record does not give back.
+    assert [m for m in record.messages if m[0] != "/altl/table"] == [
+        m for m in _written([0] * k) if m[0] != "/altl/table"]
+    assert [t for t, _ in record.messages] == [t for t, _ in _events()]
     assert "between two records" in record.end_note
+
+
+def test_table_entities_are_stamped_with_their_log_time(session_bytes):
+    (table,) = [d for d in _plain(session_bytes) if d.channel.topic == "/altl/table"]
+    ns = table.message.log_time
+    assert [e["timestamp"] for e in table.decoded_message["entities"]] == [
+        {"sec": ns // 1_000_000_000, "nsec": ns % 1_000_000_000}]
+
+
+def test_a_session_deletes_the_old_tiles_when_the_table_is_cleared(tmp_path):
+    record = read_session(_fresh_session(tmp_path))
+    tables = record.by_topic("/altl/table")
+    deleting = [k for k, m in enumerate(tables) if m["deletions"]]
+    assert all(m["deletions"] == [{"timestamp": m["entities"][0]["timestamp"], "type": 1, "id": ""}]
+               for m in (tables[k] for k in deleting))  # type 1: delete every entity drawn before
+    # One deletion per cleared table: each demonstration and each execution starts with one, and a
+    # message that follows one with more tiles on it (a new stack) always deletes.
+    placed = [sum(e["id"].startswith("placed-") for e in m["entities"]) for m in tables]
+    assert deleting[0] == 0 and placed[0] == 1
+    for k in range(1, len(tables)):
+        if placed[k] <= placed[k - 1]:  # fewer or as many tiles than before: a new stack was begun
+            assert k in deleting, (k, placed[k - 1], placed[k])
+        else:
+            assert k not in deleting
+    demos, executions = record.by_topic("/altl/demonstration"), placed.count(1)
+    assert len(deleting) == executions and executions > len(demos)
+
+
+def test_the_table_top_spans_the_parked_objects_and_the_assembly_spot(tmp_path):
+    record = read_session(_fresh_session(tmp_path))
+    first = record.by_topic("/altl/table")[0]
+    (top,) = [e for e in first["entities"] if e["id"] == "table"]
+    cube = top["cubes"][0]
+    left = cube["pose"]["position"]["x"] - cube["size"]["x"] / 2
+    right = cube["pose"]["position"]["x"] + cube["size"]["x"] / 2
+    parked = [e["cubes"][0] for e in first["entities"] if e["id"].startswith("parked-")]
+    assert parked
+    for c in parked:  # every parked object and the spot at x = 0 lie on it, 5 cm in from its ends
+        assert left + 0.05 - 1e-9 <= c["pose"]["position"]["x"] - c["size"]["x"] / 2
+        assert c["pose"]["position"]["x"] + c["size"]["x"] / 2 <= right - 0.05 + 1e-9
+    assert left <= -0.05 and right < 1.2  # tied to the objects, not a fixed 120 cm

@@ -41,7 +41,9 @@ def test_a_recorded_task_validates_against_the_task_schema_in_the_file(tmp_path)
     jsonschema.Draft202012Validator(task_schema).validate(message["task"])
     assert [a["label"] for a in message["task"]["actions"]] == ["saucer", "cup", "coffee"]
     broken = json.loads(json.dumps(message["task"]))
-    broken["actions"][0]["expectations"]["std"] = [5.0]
+    # The file's schema keeps only Foxglove's keywords (types, not lengths or bounds): a wrong type
+    # is caught there, a wrong length by the task model on reading.
+    broken["actions"][0]["expectations"]["std"] = "5.0"
     with pytest.raises(jsonschema.ValidationError):
         jsonschema.validate(broken, task_schema)
     del broken["actions"]
