@@ -30,35 +30,42 @@ def _yes_no(answer: bool | None) -> str:
     return "" if answer is None else ("Yes" if answer else "No")
 
 
-def table_two(run: dict[str, Any], *, title: str | None = None, width: int = 200) -> RichTable:
-    """The paper's Table II for one run: iteration, |V|, action, label, query, response, gain.
+def table_two(run: dict[str, Any], *, title: str | None = None, width: int = 200,
+              notes: Sequence[str] = ()) -> RichTable:
+    """The paper's Table II for one run: iteration, |V|, action, label, query, response, gain, and
+    where the queried tile settled and whether the teacher accepted that place.
 
-    The maximum gain is followed by how many queries tied for it. Wide terminals (``width`` ≥ 110)
-    also get where the queried tile settled and whether the teacher accepted it; narrow ones
-    (< 100) get short headings so that every column fits in 80.
+    The maximum gain is followed by how many queries tied for it. Below 110 columns the placement is
+    compact ("yes (-3,29)"); below 100 the headings are short and the action number is left out (the
+    label names the action), so that every column fits in 80. ``notes`` (undos, contradictions, with
+    their iteration) are listed under the table.
     """
-    locations, compact = width >= 110, width < 100
+    compact, short_place = width < 100, width < 110
+    # No min_width on wrapping columns: rich applies it after fitting the table to the terminal,
+    # and the right end was then cut off.
     t = RichTable(title=title or f"{run['task']} — {run['strategy']}, scene {run['scene']}, "
                   f"seed {run['seed']}, trial {run['trial']}", title_justify="left")
-    heads = (("Iter", "|V|", "Act", "Object", "Query", "Ans", "Gain (ties)") if compact else
-             ("Iteration", "|V|", "Action", "Object label", "Query generated", "Response", "Max info gain"))
-    for head, kw in zip(heads, (
-        {"no_wrap": True},
-        {"justify": "right", "min_width": 3},
-        {"no_wrap": True},
-        {"min_width": 6},
-        {"min_width": 14},
-        {"min_width": 3},
-        {"justify": "right", "no_wrap": True},
-    ), strict=True):
+    columns = [
+        ("Iter" if compact else "Iteration", {"no_wrap": True}),
+        ("|V|", {"justify": "right", "min_width": 3}),
+        *([] if compact else [("Action", {"no_wrap": True})]),
+        ("Object" if compact else "Object label", {}),
+        ("Query" if compact else "Query generated", {}),
+        ("Ans" if compact else "Response", {}),
+        ("Gain (ties)" if compact else "Max info gain", {"justify": "right", "no_wrap": True}),
+        ("Placed" if short_place else "Placed: ok?", {}),
+    ]
+    for head, kw in columns:
         t.add_column(head, **kw)
-    if locations:
-        t.add_column("Placed: ok?", min_width=9)
-    n = len(t.columns)
+
+    def add(iteration: str, v: str, action: str, label: str, query: str, answer: str, gain: str,
+            placed: str) -> None:
+        t.add_row(iteration, v, *([] if compact else [action]), label, query, answer, gain, placed)
+
     vs = run["version_space"]
     n_initial = run.get("demos", len(vs) - len(run["trace"]))
     for k in range(n_initial):
-        t.add_row(*[f"Demo {k + 1}", str(vs[k]), "", "", "", "", "", ""][:n])
+        add(f"Demo {k + 1}", str(vs[k]), "", "", "", "", "", "")
     al = 0
     demos = n_initial
     for e in run["trace"]:
@@ -66,9 +73,8 @@ def table_two(run: dict[str, Any], *, title: str | None = None, width: int = 200
         if q is not None and q["kind"] == "demo":
             demos += 1
             conf = f"<Demo, conf. {e['confidence']:.4f}>" if compact else f"<Demo, confidence {e['confidence']:.4f}>"
-            row = [f"Demo {demos}*" if compact else f"Demo {demos} (asked)", str(e["V"]), "Task", "", conf, "Yes",
-                   "n/a", ""]
-            t.add_row(*row[:n])
+            add(f"Demo {demos}*" if compact else f"Demo {demos} (asked)", str(e["V"]), "Task", "", conf, "Yes",
+                "n/a", "")
             continue
         al += 1
         gain = "" if e["info_gain"] is None else f"{e['info_gain']:.{4 if compact else 6}f}"
@@ -78,13 +84,16 @@ def table_two(run: dict[str, Any], *, title: str | None = None, width: int = 200
         loc_text = ""
         if loc:
             x, z = loc["settled"]
-            loc_text = f"({x:.1f}, {z:.1f}) {_yes_no(loc['answer'])}"
-        action = "" if e["action"] is None else (str(e["action"] + 1) if compact else f"Action {e['action'] + 1}")
-        row = [f"AL {al}", str(e["V"]), action, e["label"] or "", _query_text(q, compact), _yes_no(e["answer"]),
-               gain, loc_text]
-        t.add_row(*row[:n])
+            loc_text = (f"{_yes_no(loc['answer']).lower()} ({x:.0f},{z:.0f})" if short_place
+                        else f"({x:.1f}, {z:.1f}) {_yes_no(loc['answer'])}")
+        action = "" if e["action"] is None else f"Action {e['action'] + 1}"
+        add(f"AL {al}", str(e["V"]), action, e["label"] or "", _query_text(q, compact), _yes_no(e["answer"]),
+            gain, loc_text)
+    caption = list(notes)
     if compact and demos > n_initial:
-        t.caption, t.caption_justify = "* asked for by the robot (a demonstration query)", "left"
+        caption.insert(0, "* asked for by the robot (a demonstration query)")
+    if caption:
+        t.caption, t.caption_justify = "\n".join(caption), "left"
     return t
 
 

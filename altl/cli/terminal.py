@@ -109,10 +109,18 @@ class TerminalTeacher:
         return self._yes_no(f"[bold]{question.text}[/]", question.explain)
 
     def confirm_contradiction(self, message: str) -> Answer:
-        self.console.print(f"[bold yellow]That contradicts your earlier answers:[/] {message}", highlight=False)
-        explain = ("y keeps this answer: the robot rebuilds what it knows of this action from the "
-                   "demonstrations and drops the older answers that conflict. n takes it back.")
-        return self._yes_no("Keep this answer?", explain, allow_undo=False)
+        self.console.print(f"[bold yellow]A contradiction:[/] {self._name_action(message)}.", highlight=False)
+        explain = ("y keeps the new answer or demonstration: the robot rebuilds what it knows of this action "
+                   "from the demonstrations and drops the older answers that conflict. n takes it back.")
+        return self._yes_no("Keep the new one?", explain, allow_undo=False)
+
+    def _name_action(self, message: str) -> str:
+        """The learner's ``action N: …`` with the action's label in place of its number."""
+        head, sep, rest = message.partition(": ")
+        number = head.removeprefix("action ")
+        if sep and number.isascii() and number.isdigit() and 1 <= int(number) <= len(self.task.actions):
+            return f"for {self.task.actions[int(number) - 1].label}, {rest}"
+        return message
 
     def demonstrate(self, table: Table, index: int) -> Demonstration | Quit:
         self.table = table

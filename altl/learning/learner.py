@@ -209,11 +209,34 @@ class Learner:
         before = self.spaces[action]
         try:
             space = evidence.apply(before)
-        except ContradictionError as e:
-            raise ContradictionError(f"action {action + 1}: {e}", action=action) from None
+        except ContradictionError:
+            raise ContradictionError(f"action {action + 1}: {self._conflict(action, evidence)}",
+                                     action=action) from None
         return self._replaced(action, space, evidence), Update(
             action, evidence.cause, before.size, space.size
         )
+
+    def _conflict(self, action: int, evidence: Evidence) -> str:
+        """What conflicts with what, in words: ``evidence`` against the action's earlier evidence."""
+        d = self.domain
+        thing = ""
+        if evidence.obj is not None:
+            thing = d.describe(evidence.obj) + (f" (object {evidence.obj.id})" if evidence.obj.id is not None else "")
+        if evidence.attribute is not None:
+            name = d.attributes[evidence.attribute][0]
+            new = f"the answer that the {name} {'matters' if evidence.answer else 'does not matter'}"
+        elif evidence.cause == "demonstration":
+            new = f"this demonstration's {thing}"
+        elif evidence.cause == "label":
+            new = f"the answer that the {thing} {'can' if evidence.answer else 'cannot'} be used"
+        else:
+            new = f"the {thing} {'used' if evidence.answer else 'refused'} in the execution"
+        earlier = self.evidence[action] if self.evidence else ()
+        demos = sum(e.cause == "demonstration" for e in earlier)
+        answers = len(earlier) - demos
+        parts = [word if n == 1 else f"{n} {word}s" for n, word in ((demos, "earlier demonstration"),
+                                                                     (answers, "earlier answer")) if n]
+        return f"{new} conflicts with the {' and '.join(parts) or 'earlier evidence'}: no rule fits both"
 
     def _replaced(self, action: int, space: VersionSpace, evidence: Evidence) -> Learner:
         spaces = self.spaces[:action] + (space,) + self.spaces[action + 1 :]

@@ -208,20 +208,27 @@ PAPER_ROWS = [
 ]
 
 
-def test_table_two_at_80_columns_has_short_headings_and_fits(paper_run):
+def test_table_two_at_80_columns_has_short_headings_the_placements_and_fits(paper_run):
     text = _render(table_two(paper_run, width=80), 80)
     assert _fits(text, 80)
     assert "…" not in text
-    assert _header(text) == ["Iter", "|V|", "Act", "Object", "Query", "Ans", "Gain (ties)"]
+    assert _header(text) == ["Iter", "|V|", "Object", "Query", "Ans", "Gain (ties)", "Placed"]
     rows = _rows(text)
     assert rows[0] == ["Demo 1", "296", "", "", "", "", ""]
-    assert rows[1] == ["Demo 2*", "28", "Task", "", "<Demo, conf. 0.5714>", "Yes", "n/a"]
-    assert [(r[0], r[1], r[3], r[5]) for r in rows[2:9]] == PAPER_ROWS
-    assert rows[2][4] == "<Feature, obj 2, color: red>" and rows[2][6] == "0.9183 (15)"
-    assert rows[3][6] == "1.0000"  # a single best query: no tie count
-    assert rows[4][4] == "<Label, obj 3>"
-    assert rows[9] == ["AL 8", "4", "", "", "NONE", "", ""]
+    assert rows[1] == ["Demo 2*", "28", "", "<Demo, conf. 0.5714>", "Yes", "n/a", ""]
+    assert [(r[0], r[1], r[2], r[4]) for r in rows[2:9]] == PAPER_ROWS
+    assert rows[2][3] == "<Feature, obj 2, color: red>" and rows[2][5] == "0.9183 (15)"
+    assert rows[2][6] == "yes (-3,29)"  # where the queried tile settled, and the teacher's answer
+    assert rows[3][5] == "1.0000"  # a single best query: no tie count
+    assert rows[4][3] == "<Label, obj 3>" and rows[4][6] == "no (10,22)"
+    assert rows[9] == ["AL 8", "4", "", "NONE", "", "", ""]
     assert "* asked for by the robot (a demonstration query)" in text
+
+
+def test_table_two_lists_its_notes_under_the_table(paper_run):
+    text = _render(table_two(paper_run, width=80, notes=["iteration 3: the teacher took the last answer back"]),
+                   80)
+    assert text.rstrip().splitlines()[-1].strip() == "iteration 3: the teacher took the last answer back"
 
 
 def test_table_two_at_120_columns_has_the_paper_headings_and_placements(paper_run):
@@ -239,11 +246,11 @@ def test_table_two_at_120_columns_has_the_paper_headings_and_placements(paper_ru
     assert "make-sandwich — paper, scene paper, seed 2370, trial 0" in text
 
 
-def test_table_two_in_between_has_long_headings_without_placements(paper_run):
+def test_table_two_in_between_has_long_headings_and_compact_placements(paper_run):
     text = _render(table_two(paper_run, width=100), 100)
     assert _fits(text, 100)
-    assert _header(text)[-1] == "Max info gain"
-    assert "Placed" not in text
+    assert _header(text)[-2:] == ["Max info gain", "Placed"]
+    assert _rows(text)[2][7] == "yes (-3,29)"
 
 
 # -- the evaluation summary ------------------------------------------------------------------------------

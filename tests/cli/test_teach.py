@@ -97,7 +97,10 @@ def test_contradicting_demonstration_asks_to_keep_or_take_back(tmp_path):
     contradicting = "\n" * 4 + "small red circle\n" + "\n" * 3
     result, out = _teach(tmp_path, contradicting + "n\n" + "\n" * 4 + "q\n")
     assert result.exit_code == 0, result.output
-    assert "contradicts" in result.output
+    text = " ".join(result.output.split())
+    assert ("A contradiction: for bread (bottom), this demonstration's small red circle conflicts with the "
+            "earlier demonstration: no rule fits both.") in text  # the action's label, the object's words
+    assert "(unnamed)" not in text and "action 1" not in text
     kinds = [a["kind"] for a in read_session(out).by_topic("/altl/answer")]
     assert kinds[:2] == ["contradiction", "undo"]
     run = _replay_json(out)
@@ -175,3 +178,50 @@ def test_ctrl_c_finishes_the_session_file(tmp_path):
     assert [a["kind"] for a in record.by_topic("/altl/answer")] == ["label"] or \
         [a["kind"] for a in record.by_topic("/altl/answer")] == ["feature"]
     assert runner.invoke(app, ["replay", str(out)]).exit_code == 0
+
+
+def test_the_summary_gives_the_absolute_path_and_the_number_of_questions(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    result = runner.invoke(app, ["teach"], input=DEMOS + "y\n" * 40, env={"COLUMNS": "100"})
+    assert result.exit_code == 0, result.output
+    (saved,) = (tmp_path / "sessions").glob("*.mcap")
+    text = " ".join(result.output.split())
+    assert f"Saved to {saved}" in text and saved.is_absolute()
+    queries = read_session(saved).by_topic("/altl/query")  # a demonstration asked for counts as one
+    assert f"after {len(queries)} questions answered." in text
+    assert "Every place it tried was accepted at least once. No more questions." in text
+
+
+def test_the_summary_says_when_every_place_was_rejected(tmp_path):
+    result, out = _teach(tmp_path, DEMOS + "n\n" * 80)
+    assert result.exit_code == 0, result.output
+    text = " ".join(result.output.split())
+    assert ("Every place it tried for bread (bottom), cheese, meat, bread (top) was rejected: there it "
+            "knows only the places of your demonstrations.") in text
+    assert "No more questions" not in text and "learned every action" not in text
+
+
+def test_replay_piped_at_80_columns_shows_placements_undos_and_contradictions(tmp_path):
+    # A contradicting second demonstration kept (y), one answer given and taken back (u), one more.
+    contradicting = "\n" * 4 + "small red circle\n" + "\n" * 3
+    result, out = _teach(tmp_path, contradicting + "y\ny\nu\nn\nq\n")
+    assert result.exit_code == 0, result.output
+    shown = runner.invoke(app, ["replay", str(out)], env={"COLUMNS": "80"})
+    assert shown.exit_code == 0, shown.output
+    text = " ".join(shown.stdout.split())
+    assert "Placed" in shown.stdout
+    assert "iteration 1: a contradiction for bread (bottom), kept (the robot rebuilt that action)" in text
+    assert "iteration 2: the teacher took the last answer back (undo)" in text
+    assert ("contradiction kept: action 1: this demonstration's small red circle conflicts with the earlier "
+            "demonstration") in text
+
+
+def test_replay_piped_at_80_columns_shows_every_location_answer():
+    shown = runner.invoke(app, ["replay", "sessions/paper-sandwich.mcap"], env={"COLUMNS": "80"})
+    assert shown.exit_code == 0, shown.output
+    assert all(len(line) <= 80 for line in shown.stdout.splitlines())
+    record = read_session("sessions/paper-sandwich.mcap")
+    located = [a for a in record.by_topic("/altl/answer") if a["kind"] == "location"]
+    cells = [c for c in shown.stdout.split("│") if c.strip().startswith(("yes (", "no ("))]
+    assert len(cells) == len(located) == 7
+    assert [c.strip().startswith("yes") for c in cells] == [a["answer"] for a in located]

@@ -220,6 +220,8 @@ def test_observe_refuses_a_contradiction_and_names_the_action(one_demo, sandwich
     with pytest.raises(ContradictionError) as info:
         learner.observe(1, Evidence("feature", False, attribute=SHAPE))
     assert info.value.action == 1
+    assert str(info.value) == ("action 2: the answer that the shape does not matter conflicts with the earlier "
+                               "demonstration and 2 earlier answers: no rule fits both")
     assert learner.spaces[1].size == 1
 
 

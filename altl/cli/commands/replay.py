@@ -5,12 +5,15 @@ from __future__ import annotations
 import json
 import sys
 from pathlib import Path
-from typing import Annotated, Any
+from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 
 from altl.cli.output import err, fail, out, say
 from altl.errors import AltlError
+
+if TYPE_CHECKING:
+    from altl.files.sessionfile import SessionRecord
 
 
 def replay(
@@ -49,11 +52,28 @@ def _replay(path: Path, json_out: bool, step: bool) -> None:
     else:  # --step without a terminal to step in: the whole table at once
         console = out()
         console.print(table_two(run, title=f"{path} — {run['task']}, scene {run['scene']}, seed {run['seed']}",
-                                width=console.width))
+                                width=console.width, notes=answer_notes(report.record, run)))
     for note in report.notes:
         say(messages, "yellow", f"note: {note}")
     check(report)
     say(messages, "green", f"replay matches the record ({report.compared} messages compared)")
+
+
+def answer_notes(record: SessionRecord, run: dict[str, Any]) -> list[str]:
+    """The undos and contradictions of a session, one line each with its iteration (Table II has no
+    row for them: an undone answer is gone, and a contradiction is not a query)."""
+    labels = [a["label"] for a in record.session["task"]["actions"]]
+    notes = []
+    for a in record.by_topic("/altl/answer"):
+        if a["kind"] == "undo":
+            notes.append(f"iteration {a['iteration']}: the teacher took the last answer back (undo)")
+        elif a["kind"] == "contradiction":
+            action = a.get("action")
+            what = labels[action] if action is not None and 0 <= action < len(labels) else "an action"
+            notes.append(f"iteration {a['iteration']}: a contradiction for {what}, "
+                         f"{'kept (the robot rebuilt that action)' if a['answer'] else 'taken back'}")
+    notes += [f"contradiction kept: {c}" for c in run.get("contradictions", [])]
+    return notes
 
 
 def _walk(run: dict[str, Any]) -> None:

@@ -5,13 +5,16 @@ from __future__ import annotations
 import os
 import sys
 from pathlib import Path
-from typing import Annotated
+from typing import TYPE_CHECKING, Annotated
 
 import typer
 
 from altl.cli.arguments import SetOption, parse_sets
 from altl.cli.output import err, fail, out, say
 from altl.errors import AltlError
+
+if TYPE_CHECKING:
+    from altl.sessions.runs import SessionResult
 
 
 def teach(
@@ -80,10 +83,35 @@ def _teach(task_name: str | None, scene: str | None, demos: int, seed: int, out_
         say(err(), "", f"interrupted; the session so far is saved in {path}")
         raise typer.Exit(code=130) from None
     console.print(learned_table(result))
+    for line in summary_lines(result, session.iteration):
+        say(console, "", line)
+    say(console, "", f"Saved to {path}  (replay it: altl replay {path})")
+
+
+def summary_lines(result: SessionResult, iteration: int) -> list[str]:
+    """What the session ended with, in plain words: how it stopped, how many questions were asked,
+    which actions' criteria and locations are known and which are not."""
+    task, learner = result.config.task, result.learner
+    n = result.queries["total"]
+    asked = f"{n} question{'' if n == 1 else 's'} answered"
     if result.stopped_by.startswith("teacher"):
         why = result.stopped_by.partition(": ")[2] or "stopped"
-        say(console, "", f"Session ended by the teacher ({why}) at iteration {session.iteration}, "
-            f"after {result.queries['total']} answers.")
-    elif result.converged:
-        console.print("[green]The robot has learned every action's criteria.[/] No more questions.")
-    say(console, "", f"Saved to {path}  (replay it: altl replay {path})")
+        lines = [f"Session ended by the teacher ({why}) at iteration {iteration}, after {asked}."]
+    else:
+        lines = [f"The robot stopped asking at iteration {iteration}, after {asked}."]
+    open_criteria = [a.label for i, a in enumerate(task.actions) if learner.learned_criteria(i) is None]
+    shown: dict[int, list[bool]] = {}  # per action, the answers to "can it go here?"
+    for e in result.trace:
+        if e.location is not None and e.action is not None:
+            shown.setdefault(e.action, []).append(bool(e.location["answer"]))
+    rejected = [a.label for i, a in enumerate(task.actions) if shown.get(i) and not any(shown[i])]
+    if not open_criteria:
+        lines.append("It knows which objects every action takes.")
+    else:
+        lines.append(f"It is not yet sure which objects these take: {', '.join(open_criteria)}.")
+    if rejected:
+        lines.append(f"Every place it tried for {', '.join(rejected)} was rejected: there it knows only "
+                     "the places of your demonstrations.")
+    elif not open_criteria:
+        lines.append("Every place it tried was accepted at least once. No more questions.")
+    return lines
