@@ -91,7 +91,7 @@ def draw_table(
     half = min(reach, max_half_width_cm)
     col_cm = 2 * half / n_cols
     top = max([surface + 6.0] + [t.z + _half_reach(t)[1] + cm_per_row for t in tiles])
-    n_rows = int(math.ceil((top - surface) / cm_per_row)) + 1
+    n_rows = int(math.ceil((top - surface) / cm_per_row))  # the last row sits on the surface
     cells: list[list[tuple[str, str]]] = [[(" ", "")] * n_cols for _ in range(n_rows)]
     outside: list[str] = []
     for k, t in enumerate(tiles):

@@ -54,7 +54,8 @@ class TerminalTeacher:
         self.echo = echo
         self.table: Table | None = None
         self.table_source: Callable[[], Table] | None = None  # the session's live table
-        self._whose = "the stack"  # who built what is on the table: the caption of the drawing
+        self._whose = "your demonstration"  # the caption of the drawings during a demonstration
+        self._demo_tiles: list[Any] = []  # the table as the latest demonstration left it
 
     # -- input -----------------------------------------------------------------------------------
     def _ask(self, prompt: str) -> str:
@@ -103,9 +104,11 @@ class TerminalTeacher:
         table = self.table_source() if self.table_source else self.table
         if table is not None:
             placed = question.kind == "location"
-            if placed:
-                self._whose = "the robot's execution"
-            self.show(table, highlight=len(table.tiles()) - 1 if placed else None)
+            tiles = table.tiles()
+            # The robot asks over its own execution; the table it has not touched since your
+            # demonstration is still yours.
+            whose = "your demonstration" if tiles and tiles == self._demo_tiles else "the robot's execution"
+            self.show(table, highlight=len(tiles) - 1 if placed else None, caption=whose)
         return self._yes_no(f"[bold]{question.text}[/]", question.explain)
 
     def confirm_contradiction(self, message: str) -> Answer:
@@ -124,7 +127,6 @@ class TerminalTeacher:
 
     def demonstrate(self, table: Table, index: int) -> Demonstration | Quit:
         self.table = table
-        self._whose = "your demonstration"
         try:
             return self._demonstrate(table, index)
         except _Ended as e:
@@ -163,6 +165,7 @@ class TerminalTeacher:
             placements.append(table.place(obj, (x, self.task.domain.surface_cm)))
             snapshots.append(TableSnapshot.of(table))
             self.show(table, highlight=len(table.tiles()) - 1, caption="your demonstration")
+        self._demo_tiles = table.tiles()
         return Demonstration(table, tuple(placements), tuple(snapshots))
 
     def _default_step(self, step: Any) -> str:

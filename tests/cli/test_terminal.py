@@ -190,3 +190,19 @@ def test_the_drawings_of_a_demonstration_say_it_is_yours(sandwich):
     teacher, out = _teacher(sandwich, ["4", "", "", ""])
     teacher.demonstrate(Table(sandwich.domain, sandwich.scenes["paper"]), 0)
     assert out.getvalue().count("your demonstration, bottom first: 4 large green rectangle") == 4
+
+
+def test_a_question_over_the_robot_s_execution_says_so(sandwich):
+    from altl.teachers.protocol import LabelQuestion
+
+    teacher, out = _teacher(sandwich, ["4", "", "", "", "y", "y"])
+    table = Table(sandwich.domain, sandwich.scenes["paper"])
+    teacher.demonstrate(table, 0)
+    question = LabelQuestion(action=0, text="Can I use object 4?", obj=sandwich.scenes["paper"][3], explain="")
+    teacher.table = table
+    teacher.answer(question)  # nothing moved since the demonstration: still yours
+    assert out.getvalue().count("your demonstration, bottom first") == 5
+    table.reset()
+    table.place(sandwich.scenes["paper"][3], (0.0, 21.0))  # the robot executes: 4 first
+    teacher.answer(question)
+    assert "the robot's execution, bottom first: 4 large green rectangle" in " ".join(out.getvalue().split())

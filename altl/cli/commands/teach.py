@@ -46,6 +46,8 @@ def teach(
 
 def _teach(task_name: str | None, scene: str | None, demos: int, seed: int, out_file: Path | None,
            sets: list[str] | None) -> None:
+    from rich.markup import escape
+
     from altl.cli.render import draw_table, learned_table
     from altl.cli.terminal import HELP, TerminalTeacher
     from altl.core.options import task_options
@@ -69,10 +71,10 @@ def _teach(task_name: str | None, scene: str | None, demos: int, seed: int, out_
     console = out()
     interactive = sys.stdin.isatty()
     teacher = TerminalTeacher(task, objects, console, echo=not interactive)
-    say(console, "bold", f"Teaching {task.name} — {len(task.actions)} actions, bottom of the stack first: "
-        + ", ".join(a.label for a in task.actions))
+    console.print(escape(f"Teaching {task.name} — {len(task.actions)} actions, bottom of the stack first: "
+                         + ", ".join(a.label for a in task.actions)), style="bold", highlight=False)
     console.print(draw_table(task.domain, [], Table(task.domain, objects).parked))
-    say(console, "dim", HELP)
+    console.print(HELP, style="dim", highlight=False)
     say(console, "dim", f"recording to {path}")
     try:
         with recorded_session(path) as emit:
@@ -84,7 +86,7 @@ def _teach(task_name: str | None, scene: str | None, demos: int, seed: int, out_
         raise typer.Exit(code=130) from None
     console.print(learned_table(result))
     for line in summary_lines(result, session.iteration):
-        say(console, "", line)
+        console.print(escape(line), highlight=False)  # wrapped at words, unlike say()
     say(console, "", f"Saved to {path}  (replay it: altl replay {path})")
 
 
