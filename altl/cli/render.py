@@ -1,8 +1,7 @@
-"""Terminal drawings with rich: the side view of the table, the paper's Table II, summaries."""
+"""Terminal drawings with rich: the paper's Table II, summaries, reports (the table: ``drawing``)."""
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
 from typing import Any
 
@@ -10,85 +9,9 @@ from rich.console import Group
 from rich.table import Table as RichTable
 from rich.text import Text
 
-from altl.core.domain import Domain, SceneObject
+from altl.cli.drawing import draw_table
 
-_DEFAULT_COLOR = "grey62"
-
-
-def _style(domain: Domain, obj: SceneObject) -> str:
-    color = domain.color(obj) or _DEFAULT_COLOR
-    return f"bold white on {color}"
-
-
-def _fill(domain: Domain, obj: SceneObject) -> str:
-    return domain.color(obj) or _DEFAULT_COLOR
-
-
-def draw_table(
-    domain: Domain,
-    tiles: Sequence[Any],
-    parked: Sequence[tuple[SceneObject, float, float]] = (),
-    *,
-    half_width_cm: float = 20.0,
-    cm_per_col: float = 0.5,
-    cm_per_row: float = 1.0,
-    highlight: int | None = None,
-) -> Text:
-    """The assembly spot seen from the side, in colour, and the parked objects below it.
-
-    ``tiles`` are ``TileState``s (x, z, angle, width, thickness in cm); each is drawn as a coloured
-    box with its object id in the middle. ``highlight`` marks the tile of that index with ``▼``.
-    """
-    surface = domain.surface_cm
-
-    def reach(t: Any) -> float:  # the highest corner of a (possibly tilted) tile
-        return t.z + abs(math.sin(t.angle_rad)) * t.width_cm / 2 + abs(math.cos(t.angle_rad)) * t.thickness_cm / 2
-
-    top = max([surface + 6.0] + [reach(t) + cm_per_row for t in tiles])
-    n_rows = int(math.ceil((top - surface) / cm_per_row)) + 1
-    n_cols = int(2 * half_width_cm / cm_per_col)
-    cells: list[list[tuple[str, str]]] = [[(" ", "")] * n_cols for _ in range(n_rows)]
-    for k, t in enumerate(tiles):
-        style = _style(domain, t.obj)
-        fill = _fill(domain, t.obj)
-        c, s = math.cos(t.angle_rad), math.sin(t.angle_rad)
-        centre: tuple[int, int] | None = None
-        covered: dict[int, list[int]] = {}
-        for r in range(n_rows):
-            z = top - (r + 0.5) * cm_per_row
-            for col in range(n_cols):
-                x = -half_width_cm + (col + 0.5) * cm_per_col
-                dx, dz = x - t.x, z - t.z
-                u, v = c * dx + s * dz, -s * dx + c * dz
-                if abs(u) <= t.width_cm / 2 and abs(v) <= t.thickness_cm / 2:
-                    cells[r][col] = ("█" if k % 2 == 0 else "▓", fill)
-                    covered.setdefault(r, []).append(col)
-        r0 = int((top - t.z) / cm_per_row)
-        if r0 in covered:
-            first, last = min(covered[r0]), max(covered[r0])
-            centre = (r0, (first + last) // 2)
-            words = domain.describe(t.obj)
-            label = f"{t.obj.id} {words}" if t.obj.id is not None else words
-            label = label[: max(1, last - first - 1)]
-            start = first + (last - first + 1 - len(label)) // 2
-            for j, ch in enumerate(label):
-                if 0 <= start + j < n_cols:
-                    cells[r0][start + j] = (ch, style)
-        if highlight == k and centre and centre[0] > 0:
-            cells[0][centre[1]] = ("▼", "bold")
-    text = Text()
-    for row in cells:
-        for ch, style in row:
-            text.append(ch, style=style)
-        text.append("\n")
-    text.append("▔" * n_cols + "\n", style="color(94)")
-    if parked:
-        text.append("on the table: ")
-        for obj, _, _ in parked:
-            text.append(f" {obj.id} ", style=_style(domain, obj))
-            text.append(f" {domain.describe(obj)}  ")
-        text.append("\n")
-    return text
+__all__ = ["draw_table", "learned_table", "render_check", "render_show", "summary_table", "table_two"]
 
 
 def _query_text(q: dict[str, Any] | None, compact: bool = False) -> str:
@@ -107,35 +30,42 @@ def _yes_no(answer: bool | None) -> str:
     return "" if answer is None else ("Yes" if answer else "No")
 
 
-def table_two(run: dict[str, Any], *, title: str | None = None, width: int = 200) -> RichTable:
-    """The paper's Table II for one run: iteration, |V|, action, label, query, response, gain.
+def table_two(run: dict[str, Any], *, title: str | None = None, width: int = 200,
+              notes: Sequence[str] = ()) -> RichTable:
+    """The paper's Table II for one run: iteration, |V|, action, label, query, response, gain, and
+    where the queried tile settled and whether the teacher accepted that place.
 
-    The maximum gain is followed by how many queries tied for it. Wide terminals (``width`` ≥ 110)
-    also get where the queried tile settled and whether the teacher accepted it; narrow ones
-    (< 100) get short headings so that every column fits in 80.
+    The maximum gain is followed by how many queries tied for it. Below 110 columns the placement is
+    compact ("yes (-3,29)"); below 100 the headings are short and the action number is left out (the
+    label names the action), so that every column fits in 80. ``notes`` (undos, contradictions, with
+    their iteration) are listed under the table.
     """
-    locations, compact = width >= 110, width < 100
+    compact, short_place = width < 100, width < 110
+    # No min_width on wrapping columns: rich applies it after fitting the table to the terminal,
+    # and the right end was then cut off.
     t = RichTable(title=title or f"{run['task']} — {run['strategy']}, scene {run['scene']}, "
                   f"seed {run['seed']}, trial {run['trial']}", title_justify="left")
-    heads = (("Iter", "|V|", "Act", "Object", "Query", "Ans", "Gain (ties)") if compact else
-             ("Iteration", "|V|", "Action", "Object label", "Query generated", "Response", "Max info gain"))
-    for head, kw in zip(heads, (
-        {"no_wrap": True},
-        {"justify": "right", "min_width": 3},
-        {"no_wrap": True},
-        {"min_width": 6},
-        {"min_width": 14},
-        {"min_width": 3},
-        {"justify": "right", "no_wrap": True},
-    ), strict=True):
+    columns = [
+        ("Iter" if compact else "Iteration", {"no_wrap": True}),
+        ("|V|", {"justify": "right", "min_width": 3}),
+        *([] if compact else [("Action", {"no_wrap": True})]),
+        ("Object" if compact else "Object label", {}),
+        ("Query" if compact else "Query generated", {}),
+        ("Ans" if compact else "Response", {}),
+        ("Gain (ties)" if compact else "Max info gain", {"justify": "right", "no_wrap": True}),
+        ("Placed" if short_place else "Placed: ok?", {}),
+    ]
+    for head, kw in columns:
         t.add_column(head, **kw)
-    if locations:
-        t.add_column("Placed: ok?", min_width=9)
-    n = len(t.columns)
+
+    def add(iteration: str, v: str, action: str, label: str, query: str, answer: str, gain: str,
+            placed: str) -> None:
+        t.add_row(iteration, v, *([] if compact else [action]), label, query, answer, gain, placed)
+
     vs = run["version_space"]
     n_initial = run.get("demos", len(vs) - len(run["trace"]))
     for k in range(n_initial):
-        t.add_row(*[f"Demo {k + 1}", str(vs[k]), "", "", "", "", "", ""][:n])
+        add(f"Demo {k + 1}", str(vs[k]), "", "", "", "", "", "")
     al = 0
     demos = n_initial
     for e in run["trace"]:
@@ -143,9 +73,8 @@ def table_two(run: dict[str, Any], *, title: str | None = None, width: int = 200
         if q is not None and q["kind"] == "demo":
             demos += 1
             conf = f"<Demo, conf. {e['confidence']:.4f}>" if compact else f"<Demo, confidence {e['confidence']:.4f}>"
-            row = [f"Demo {demos}*" if compact else f"Demo {demos} (asked)", str(e["V"]), "Task", "", conf, "Yes",
-                   "n/a", ""]
-            t.add_row(*row[:n])
+            add(f"Demo {demos}*" if compact else f"Demo {demos} (asked)", str(e["V"]), "Task", "", conf, "Yes",
+                "n/a", "")
             continue
         al += 1
         gain = "" if e["info_gain"] is None else f"{e['info_gain']:.{4 if compact else 6}f}"
@@ -155,13 +84,16 @@ def table_two(run: dict[str, Any], *, title: str | None = None, width: int = 200
         loc_text = ""
         if loc:
             x, z = loc["settled"]
-            loc_text = f"({x:.1f}, {z:.1f}) {_yes_no(loc['answer'])}"
-        action = "" if e["action"] is None else (str(e["action"] + 1) if compact else f"Action {e['action'] + 1}")
-        row = [f"AL {al}", str(e["V"]), action, e["label"] or "", _query_text(q, compact), _yes_no(e["answer"]),
-               gain, loc_text]
-        t.add_row(*row[:n])
+            loc_text = (f"{_yes_no(loc['answer']).lower()} ({x:.0f},{z:.0f})" if short_place
+                        else f"({x:.1f}, {z:.1f}) {_yes_no(loc['answer'])}")
+        action = "" if e["action"] is None else f"Action {e['action'] + 1}"
+        add(f"AL {al}", str(e["V"]), action, e["label"] or "", _query_text(q, compact), _yes_no(e["answer"]),
+            gain, loc_text)
+    caption = list(notes)
     if compact and demos > n_initial:
-        t.caption, t.caption_justify = "* asked for by the robot (a demonstration query)", "left"
+        caption.insert(0, "* asked for by the robot (a demonstration query)")
+    if caption:
+        t.caption, t.caption_justify = "\n".join(caption), "left"
     return t
 
 

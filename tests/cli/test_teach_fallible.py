@@ -74,7 +74,7 @@ def drive(args: list[str], truth: Truth, wrong_at: int, timeout: float = 120.0) 
             line = ""  # a demonstration step: take the offered object
         elif m := YES_NO.search(pending):
             question = m["q"]
-            if question.startswith("Keep this answer"):
+            if question.startswith("Keep "):
                 line = "y"
             else:
                 says = truth.answer(question)
@@ -104,7 +104,7 @@ def test_one_wrong_answer_among_the_first_four_still_teaches_the_right_sandwich(
     result = replay(out).result  # the recorded session, rebuilt by the replay
     assert result.correct, text[-2000:]
     assert result.stopped_by == "confident" and result.confidence >= 0.97
-    assert "sure of every action's criteria" in text
+    assert "sure which objects every action takes" in text
     replayed = CliRunner().invoke(app, ["replay", str(out)])
     assert replayed.exit_code == 0, replayed.output
     assert "replay matches the record" in replayed.stderr

@@ -5,13 +5,16 @@ from __future__ import annotations
 import os
 import sys
 from pathlib import Path
-from typing import Annotated
+from typing import TYPE_CHECKING, Annotated
 
 import typer
 
 from altl.cli.arguments import SetOption, parse_sets
 from altl.cli.output import err, fail, out, say
 from altl.errors import AltlError
+
+if TYPE_CHECKING:
+    from altl.sessions.runs import SessionResult
 
 
 def teach(
@@ -48,6 +51,8 @@ def teach(
 
 def _teach(task_name: str | None, scene: str | None, demos: int, seed: int, out_file: Path | None,
            sets: list[str] | None, teacher_error: float | None = None) -> None:
+    from rich.markup import escape
+
     from altl.cli.render import draw_table, learned_table
     from altl.cli.terminal import HELP, TerminalTeacher
     from altl.core.options import task_options
@@ -74,10 +79,10 @@ def _teach(task_name: str | None, scene: str | None, demos: int, seed: int, out_
     console = out()
     interactive = sys.stdin.isatty()
     teacher = TerminalTeacher(task, objects, console, echo=not interactive)
-    say(console, "bold", f"Teaching {task.name} — {len(task.actions)} actions, bottom of the stack first: "
-        + ", ".join(a.label for a in task.actions))
+    console.print(escape(f"Teaching {task.name} — {len(task.actions)} actions, bottom of the stack first: "
+                         + ", ".join(a.label for a in task.actions)), style="bold", highlight=False)
     console.print(draw_table(task.domain, [], Table(task.domain, objects).parked))
-    say(console, "dim", HELP)
+    console.print(HELP, style="dim", highlight=False)
     say(console, "dim", f"recording to {path}")
     try:
         with recorded_session(path) as emit:
@@ -88,16 +93,42 @@ def _teach(task_name: str | None, scene: str | None, demos: int, seed: int, out_
         say(err(), "", f"interrupted; the session so far is saved in {path}")
         raise typer.Exit(code=130) from None
     console.print(learned_table(result))
+    for line in summary_lines(result, session.iteration):
+        console.print(escape(line), highlight=False)  # wrapped at words, unlike say()
+    say(console, "", f"Saved to {path}  (replay it: altl replay {path})")
+
+
+def summary_lines(result: SessionResult, iteration: int) -> list[str]:
+    """What the session ended with, in plain words: how it stopped, how many questions were asked,
+    which actions' criteria and locations are known and which are not."""
+    task, learner = result.config.task, result.learner
+    n = result.queries["total"]
+    asked = f"{n} question{'' if n == 1 else 's'} answered"
     if result.stopped_by.startswith("teacher"):
         why = result.stopped_by.partition(": ")[2] or "stopped"
-        say(console, "", f"Session ended by the teacher ({why}) at iteration {session.iteration}, "
-            f"after {result.queries['total']} answers.")
-    elif result.converged:
-        console.print("[green]The robot has learned every action's criteria.[/] No more questions.")
-    elif result.stopped_by == "confident":
-        say(console, "green", f"The robot is {result.confidence:.0%} sure of every action's criteria "
-            f"(it stops at {options.stop_confidence:.0%}). No more questions.")
+        lines = [f"Session ended by the teacher ({why}) at iteration {iteration}, after {asked}."]
+    else:
+        lines = [f"The robot stopped asking at iteration {iteration}, after {asked}."]
+    open_criteria = [a.label for i, a in enumerate(task.actions) if learner.learned_criteria(i) is None]
+    shown: dict[int, list[bool]] = {}  # per action, the answers to "can it go here?"
+    for e in result.trace:
+        if e.location is not None and e.action is not None:
+            shown.setdefault(e.action, []).append(bool(e.location["answer"]))
+    rejected = [a.label for i, a in enumerate(task.actions) if shown.get(i) and not any(shown[i])]
+    options = result.config.options
+    if not open_criteria and result.stopped_by == "confident":
+        lines.append(f"It is {result.confidence:.0%} sure which objects every action takes "
+                     f"(it stops at {options.stop_confidence:.0%}).")
+    elif not open_criteria:
+        lines.append("It knows which objects every action takes.")
+    else:
+        lines.append(f"It is not yet sure which objects these take: {', '.join(open_criteria)}.")
     if options.teacher_error > 0 and result.confidence < options.stop_confidence:
-        say(console, "yellow", f"The robot stopped ({result.stopped_by}) only {result.confidence:.0%} sure of "
-            f"what it learned, below the {options.stop_confidence:.0%} it aims for.")
-    say(console, "", f"Saved to {path}  (replay it: altl replay {path})")
+        lines.append(f"It stopped ({result.stopped_by}) only {result.confidence:.0%} sure of what it learned, "
+                     f"below the {options.stop_confidence:.0%} it aims for.")
+    if rejected:
+        lines.append(f"Every place it tried for {', '.join(rejected)} was rejected: there it knows only "
+                     "the places of your demonstrations.")
+    elif not open_criteria:
+        lines.append("Every place it tried was accepted at least once. No more questions.")
+    return lines
