@@ -5,17 +5,17 @@ from __future__ import annotations
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
-from scipy.stats import norm
 
 from altl.core.domain import Expectation
 
 if TYPE_CHECKING:
     from altl.sessions.runs import SessionResult
 
-# A fixed 20 × 20 grid of standard-normal quantiles: the acceptance share is a deterministic
-# quadrature, so it draws nothing from any generator.
-_Q = norm.ppf((np.arange(20) + 0.5) / 20)
-_GRID = np.array([(a, b) for a in _Q for b in _Q])
+# The acceptance share is a deterministic quadrature over the accepted disk (it draws nothing from
+# any generator): Gauss–Legendre nodes in the radius, equally spaced angles (exact for periodic
+# integrands), 48 × 96 points — accurate to about 1e-9 for the models a session learns.
+_RADII, _RADIUS_WEIGHTS = np.polynomial.legendre.leggauss(48)
+_ANGLES = np.linspace(0.0, 2 * np.pi, 96, endpoint=False)
 
 
 def hellinger(mean: np.ndarray, cov: np.ndarray, truth: Expectation) -> float:
@@ -30,10 +30,24 @@ def hellinger(mean: np.ndarray, cov: np.ndarray, truth: Expectation) -> float:
 
 
 def accepted_share(mean: np.ndarray, cov: np.ndarray, truth: Expectation, radius: float) -> float:
-    """Share of placements drawn from the learned model that the oracle would accept."""
-    pts = mean + _GRID @ np.linalg.cholesky(cov).T
-    d = np.hypot((pts[:, 0] - truth.mean[0]) / truth.std[0], (pts[:, 1] - truth.mean[1]) / truth.std[1])
-    return float(np.mean(d <= radius))
+    """Share of placements drawn from the learned model that the oracle would accept.
+
+    That is the mass of N(mean, cov) inside the truth's accepted ellipse (Mahalanobis distance at
+    most ``radius``). In the truth's whitened coordinates the ellipse is the disk of that radius and
+    the model is N(a, B); the mass is the integral of that density over the disk, in polar
+    coordinates.
+    """
+    scale = np.asarray(truth.std, dtype=float)
+    a = (np.asarray(mean, dtype=float) - np.asarray(truth.mean, dtype=float)) / scale
+    b = np.asarray(cov, dtype=float) / np.outer(scale, scale)
+    r = (_RADII + 1.0) * radius / 2.0  # Gauss–Legendre nodes mapped from [−1, 1] to [0, radius]
+    pts = r[:, None, None] * np.stack([np.cos(_ANGLES), np.sin(_ANGLES)], axis=-1)[None, :, :]
+    d = pts - a
+    inv = np.linalg.inv(b)
+    q = np.einsum("...i,ij,...j->...", d, inv, d)
+    density = np.exp(-0.5 * q) / (2 * np.pi * np.sqrt(np.linalg.det(b)))
+    ring = density.sum(axis=1) * (2 * np.pi / _ANGLES.size) * r  # ∫ dθ, times the Jacobian r
+    return float(min(1.0, (ring * _RADIUS_WEIGHTS).sum() * radius / 2.0))
 
 
 def location_quality(result: SessionResult) -> dict[str, Any] | None:

@@ -20,8 +20,8 @@ from altl.sessions.replay import replay
 TRUTH = Expectation(mean=(0.0, 22.96), std=(5.0, 2.0))
 TRUTH_COV = np.diag([25.0, 4.0])
 
-# The summary prints the share as a whole percentage: an error above one point misreports it.
-SHARE_TOLERANCE = 0.01
+# The self-share has a closed form (1 − exp(−r²/2)); the Monte Carlo cases add their sampling error.
+SHARE_TOLERANCE = 1e-6  # the quadrature is exact to about 1e-9 on these models
 
 
 def _hellinger_by_quadrature(mean: np.ndarray, cov: np.ndarray, truth: Expectation) -> float:
@@ -95,17 +95,12 @@ def test_share_of_the_truth_within_its_own_radius_is_one_minus_exp(radius):
     assert _self_share(radius) == pytest.approx(1 - math.exp(-radius**2 / 2), abs=SHARE_TOLERANCE)
 
 
-@pytest.mark.xfail(strict=True, reason="accepted_share uses a 20×20 grid of normal quantiles: off by up "
-                                       "to 3.4 percentage points (e.g. 0.41 for 0.393 at r = 1, 0.99 for "
-                                       "0.956 at r = 2.5)")
 @pytest.mark.parametrize("radius", [1.0, 2.5])
 def test_share_of_the_truth_is_accurate_at_other_radii(radius):
     assert _self_share(radius) == pytest.approx(1 - math.exp(-radius**2 / 2), abs=SHARE_TOLERANCE)
 
 
-@pytest.mark.xfail(strict=True, reason="accepted_share's quantile grid reaches only 2.77σ, so every radius "
-                                       "beyond it reports 100% (the true share at r = 3 is 98.9%)")
-def test_share_beyond_three_std_still_misses_the_tails():
+def test_share_beyond_three_std_still_counts_the_tails():
     assert _self_share(3.0) < 1 - math.exp(-9 / 2) + SHARE_TOLERANCE / 2
 
 
@@ -131,9 +126,7 @@ def _monte_carlo_share(mean: np.ndarray, cov: np.ndarray, radius: float, n: int)
     ((-2.3, 22.9), ((4.86, 0.0), (0.0, 0.25))),
     ((6.0, 22.0), ((16.0, -2.0), (-2.0, 2.0))),
     ((8.0, 25.0), ((4.0, 0.0), (0.0, 1.0))),
-    pytest.param((0.0, 22.96), ((100.0, 0.0), (0.0, 16.0)), marks=pytest.mark.xfail(
-        strict=True, reason="the 20×20 quantile grid gives 0.41 for a model twice as wide as the truth; "
-                            "sampling gives 0.394")),
+    ((0.0, 22.96), ((100.0, 0.0), (0.0, 16.0))),  # twice as wide as the truth
 ])
 def test_share_matches_seeded_monte_carlo(mean, cov):
     mean, cov = np.array(mean), np.array(cov)
