@@ -35,7 +35,7 @@ class Options:
     max_iterations: Annotated[Count, Field(ge=1)] = 200
     passive_max_demos: Count = 10
     teacher_error: Annotated[Number, within(0, 0.5, below=True)] = 0.0
-    stop_confidence: Annotated[Number, within(0, 1, above=True)] = 0.97
+    stop_confidence: Annotated[Number, within(0, 1, above=True)] = 0.965
     criteria_prior: Literal["uniform", "sparse"] = "uniform"
     prior_mean_attributes: Positive = 2.0
     location_query: Literal["exact", "ray"] = "exact"

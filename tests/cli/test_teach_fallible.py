@@ -20,6 +20,7 @@ import pytest
 from typer.testing import CliRunner
 
 from altl.cli import app
+from altl.core.options import Options
 from altl.files.taskfile import load_task, resolve_task
 from altl.sessions.replay import replay
 
@@ -103,7 +104,7 @@ def test_one_wrong_answer_among_the_first_four_still_teaches_the_right_sandwich(
     assert len(criteria) > wrong_at
     result = replay(out).result  # the recorded session, rebuilt by the replay
     assert result.correct, text[-2000:]
-    assert result.stopped_by == "confident" and result.confidence >= 0.97
+    assert result.stopped_by == "confident" and result.confidence >= Options().stop_confidence
     assert "sure which objects every action takes" in text
     replayed = CliRunner().invoke(app, ["replay", str(out)])
     assert replayed.exit_code == 0, replayed.output

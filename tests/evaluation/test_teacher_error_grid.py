@@ -8,6 +8,7 @@ import json
 from typer.testing import CliRunner
 
 from altl.cli import app
+from altl.core.options import Options
 
 
 def test_teacher_error_runs_a_grid_beside_noise(tmp_path):
@@ -28,7 +29,7 @@ def test_teacher_error_runs_a_grid_beside_noise(tmp_path):
     rows = {(s["noise"], s["teacher_error"]): s for s in doc["summary"]}
     assert set(rows) == cells
     clean = rows[(0.0, 0.1)]
-    assert clean["correct"] == 1.0 and clean["confidence"]["mean"] >= 0.97
+    assert clean["correct"] == 1.0 and clean["confidence"]["mean"] >= Options().stop_confidence
     # The noisy-channel bound: bits needed over what one answer can carry (1 − H2(0.1) = 0.531).
     assert rows[(0.1, 0.1)]["noisy_bound"]["mean"] > rows[(0.0, 0.1)]["noisy_bound"]["mean"]
     plotted = list(csv.DictReader(fig.with_suffix(".csv").open()))

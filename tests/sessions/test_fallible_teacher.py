@@ -6,7 +6,7 @@ import math
 
 import pytest
 
-from altl.core.options import task_options
+from altl.core.options import Options, task_options
 from altl.core.rngs import make_rngs
 from altl.files.recording import recorded_session
 from altl.files.sessionfile import read_session
@@ -56,7 +56,7 @@ def _session(task, eps: float, seed: int, teacher_of=None, scene: str = "random"
 def test_one_wrong_answer_is_outweighed_when_the_learner_assumes_errors(sandwich, n):
     slipped = _session(sandwich, 0.1, seed=11, teacher_of=lambda t, r: OneSlip(t, n))
     assert slipped.correct and slipped.stopped_by == "confident"
-    assert slipped.confidence >= 0.97
+    assert slipped.confidence >= Options().stop_confidence
     trusting = _session(sandwich, 0.0, seed=11, teacher_of=lambda t, r: OneSlip(t, n))
     assert trusting.stopped_by == "converged" and not trusting.correct  # the paper's learner is fooled
 
@@ -82,7 +82,7 @@ def test_the_trace_carries_the_task_confidence_and_it_ends_at_the_result(coffee)
     confidences = [row.task_confidence for row in result.trace]
     assert all(c is not None and 0.0 <= c <= 1.0 for c in confidences)
     assert confidences[-1] == pytest.approx(result.confidence)  # the final row is where it stopped
-    assert result.trace[-1].query is None and result.confidence >= 0.97
+    assert result.trace[-1].query is None and result.confidence >= Options().stop_confidence
     run = run_json(result)
     assert run["teacher_error"] == 0.1 and run["confidence"] == result.confidence
     assert all(entry["probability"] is not None for entry in run["learned"])
