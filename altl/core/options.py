@@ -15,7 +15,8 @@ Fraction = Annotated[Number, within(0, 1)]
 Std = Annotated[Number, within(0, 100, above=True)]
 # What a session file that does not record an option was made with: the behaviour of the altl
 # version before the option existed (an option not listed here had its default's behaviour).
-LEGACY_VALUES: dict[str, object] = {"location_query": "ray", "rest_rule": "every-step", "demo_rule": "any"}
+LEGACY_VALUES: dict[str, object] = {"location_query": "ray", "rest_rule": "every-step", "demo_rule": "any",
+                                    "location_questions": "always", "undo": "iteration"}
 
 
 @dataclass(frozen=True, config=ConfigDict(extra="forbid"))
@@ -39,6 +40,8 @@ class Options:
     criteria_prior: Literal["uniform", "sparse"] = "uniform"
     prior_mean_attributes: Positive = 2.0
     location_query: Literal["exact", "ray"] = "exact"
+    location_questions: Literal["informative", "always"] = "informative"
+    undo: Literal["last-answer", "iteration"] = "last-answer"
     rest_rule: Literal["windowed", "every-step"] = "windowed"
     demo_rule: Literal["stable", "any"] = "stable"
 

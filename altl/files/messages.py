@@ -88,6 +88,8 @@ class AnswerMsg:
     answer: bool
     teacher: str
     settled: list[float] | None = None
+    repeated: bool | None = None  # given again by the loop after an undo took back a later answer
+    took_back: str | None = None  # an undo: the answer it took back, in words
 
 
 @dataclass(frozen=True)

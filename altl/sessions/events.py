@@ -149,6 +149,8 @@ class AnswerGiven:
 
     Attributes:
         settled: for a location answer, where the object settled.
+        repeated: the loop gave this answer again itself, after an undo took back a later one (a
+            replay teacher must not hand it out again).
     """
 
     iteration: int
@@ -157,6 +159,7 @@ class AnswerGiven:
     answer: bool
     teacher: str
     settled: tuple[float, float] | None = None
+    repeated: bool = False
 
 
 @dataclass(frozen=True)
@@ -211,10 +214,15 @@ def model_updated(iteration: int, update: Update, learner: Learner, contradictio
 
 @dataclass(frozen=True)
 class Undone:
-    """The teacher took the last answer back; the session went back to before ``iteration``."""
+    """The teacher took the last answer back; the session went back to before ``iteration``.
+
+    Attributes:
+        took_back: the answer taken back and its question, in words (``None``: nothing to take back).
+    """
 
     iteration: int
     teacher: str
+    took_back: str | None = None
 
 
 @dataclass(frozen=True)

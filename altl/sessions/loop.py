@@ -22,10 +22,11 @@ from altl.sessions import events as ev
 from altl.sessions.asked_again import again_reason, asked_key, remember, yes_probability
 from altl.sessions.questions import criteria_question, location_question
 from altl.sessions.runs import SessionConfig, SessionResult
-from altl.sessions.state import LoopState, undo_target
+from altl.sessions.state import Given, LoopState, undo_target
 from altl.teachers import FeatureQuestion, Question, Quit, TableSnapshot, Teacher, Undo, Yes
 
 Listener = Callable[[ev.Event], None]
+SAME_POINT_CM = 0.01  # settled points closer than this are one point: a question about it is not asked twice
 
 
 @dataclass(frozen=True)
@@ -59,6 +60,8 @@ class Session:
         self.by_id = {o.id: o for o in self.scene}
         self.state = LoopState(Learner.start(self.task, self.options))
         self._saved: list[LoopState] = []  # the state at the end of each iteration before this one
+        self._again: list[Given] = []  # answers to give again after an undo, before asking the teacher
+        self._take_back = 1  # how many of the iteration's last answers the next undo takes back
         self.physics_s = 0.0
 
     @property
@@ -111,7 +114,7 @@ class Session:
     def _iterate(self) -> Flow:
         """One iteration, to its end or to what ended it."""
         self._saved.append(replace(self.state, rng=self.rng.bit_generator.state))
-        self._set(iteration=self.state.iteration + 1, answers=0)
+        self._set(iteration=self.state.iteration + 1, answers=0, given=())
         s, learner = self.state, self.state.learner
         pairing = learner.pairing(self.scene)
         V = learner.total_size
@@ -229,7 +232,16 @@ class Session:
             return update
         self._emit_update(update)
 
+        if self._skips_location(c.action, asked.question, answer):
+            # A rejected object never teaches where the action's object goes: the robot puts its best
+            # object at its current idea of the place, and asks nothing about it.
+            best, _ = self.learner.best_object(c.action, self.scene)
+            self._place(best, tuple(self.learner.locations[c.action].mean))
+            return None
         placement = self._place(obj, point)
+        if self._answered_here(c.action, placement.settled):
+            return None  # the same settled point again: its answer is known, nothing to ask
+        self._set(located=(*self.state.located, (c.action, *placement.settled)))
         where = location_question(self.task, c.action, obj, placement, point, deviation, self.state.iteration)
         self._emit(where)
         accepted = self._answer(where.question, placement.settled)
@@ -241,6 +253,17 @@ class Session:
             self._emit_update(update)
         return None
 
+    def _skips_location(self, action: int, question: Question, answer: bool) -> bool:
+        """``informative`` location questions: none about an object just rejected for the action."""
+        return self.options.location_questions == "informative" and question.kind == "label" and not answer
+
+    def _answered_here(self, action: int, settled: tuple[float, float]) -> bool:
+        """Whether a location question about this settled point (within 0.01 cm) was answered before."""
+        if self.options.location_questions != "informative":
+            return False
+        return any(a == action and abs(x - settled[0]) < SAME_POINT_CM and abs(z - settled[1]) < SAME_POINT_CM
+                   for a, x, z in self.state.located)
+
     def _place(self, obj: SceneObject, point: tuple[float, ...]) -> Any:
         t = time.perf_counter()
         placement = self.table.place(obj, (point[0], point[1]))
@@ -250,13 +273,21 @@ class Session:
 
     # -- answers, updates, contradictions ------------------------------------------------------------
     def _answer(self, question: Question, settled: tuple[float, float] | None = None) -> bool | Undo | Quit:
-        answer = self.teacher.answer(question)
-        if isinstance(answer, (Undo, Quit)):
-            return answer
-        self._set(answers=self.state.answers + 1)
-        self._emit(ev.AnswerGiven(self.state.iteration, question.kind, question.action, answer.value,
-                               self.teacher.kind, settled))
-        return answer.value
+        repeated = bool(self._again)
+        if repeated:
+            value = self._again.pop(0).answer  # given before the answer an undo took back: given again
+        else:
+            answer = self.teacher.answer(question)
+            if isinstance(answer, (Undo, Quit)):
+                return answer
+            value = answer.value
+        self._given(question.kind, value, question.text)
+        self._emit(ev.AnswerGiven(self.state.iteration, question.kind, question.action, value,
+                                  self.teacher.kind, settled, repeated))
+        return value
+
+    def _given(self, kind: str, value: bool, question: str) -> None:
+        self._set(answers=self.state.answers + 1, given=(*self.state.given, Given(kind, value, question)))
 
     def _observe(self, action: int, evidence: Evidence) -> Update | Undo | Quit:
         try:
@@ -266,13 +297,21 @@ class Session:
         except ContradictionError as e:
             message = str(e)
         self._emit(ev.ContradictionFound(self.state.iteration, action, message))
-        keep = self.teacher.confirm_contradiction(message)
-        if isinstance(keep, (Undo, Quit)):
-            return keep
-        self._set(answers=self.state.answers + 1)  # so that taking it back undoes this iteration only
-        self._emit(ev.AnswerGiven(self.state.iteration, "contradiction", action, isinstance(keep, Yes),
-                               self.teacher.kind))
-        if not isinstance(keep, Yes):
+        repeated = bool(self._again)
+        if repeated:
+            kept = self._again.pop(0).answer
+        else:
+            keep = self.teacher.confirm_contradiction(message)
+            if isinstance(keep, (Undo, Quit)):
+                return keep
+            kept = isinstance(keep, Yes)
+        self._given("contradiction", kept, message)  # so that taking it back undoes this iteration only
+        self._emit(ev.AnswerGiven(self.state.iteration, "contradiction", action, kept, self.teacher.kind,
+                                  None, repeated))
+        if not kept:
+            # Taking the new evidence back: the answer that caused it goes too (a demonstration is
+            # simply shown again).
+            self._take_back = 2 if evidence.cause in ("label", "feature") else 1
             return Undo()
         resolved = self.policy.resolve(self.learner, action, evidence, message)
         self._set(learner=resolved.learner)
@@ -285,9 +324,21 @@ class Session:
 
     # -- undo ------------------------------------------------------------------------------------
     def _undo(self) -> None:
-        """Go back to the start of the iteration holding the last answer, and ask again."""
-        saved = undo_target(self._saved, self.state)
+        """Take back the last answer: go back to the start of its iteration and give that iteration's
+        earlier answers again (option ``undo: iteration``, altl 0.1's rule: take back the whole
+        iteration)."""
+        drop, self._take_back = self._take_back, 1
+        saved, given = undo_target(self._saved, self.state)
         if saved.rng is not None:
             self.rng.bit_generator.state = saved.rng
-        self.state = replace(saved, answers=0, rng=None)
-        self._emit(ev.Undone(self.state.iteration + 1, self.teacher.kind))
+        took_back = None
+        if given:
+            last = given[-drop] if len(given) >= drop else given[0]
+            if last.kind == "contradiction":  # the evidence taken back was a demonstration
+                took_back = "the demonstration that conflicted with what was shown before; it is asked again"
+            else:
+                took_back = f"{'yes' if last.answer else 'no'!r} to {last.question}"
+        if self.options.undo == "last-answer":
+            self._again = list(given[:-drop]) if len(given) > drop else []
+        self.state = replace(saved, answers=0, rng=None, given=())
+        self._emit(ev.Undone(self.state.iteration + 1, self.teacher.kind, took_back))

@@ -44,6 +44,6 @@ def location_question(task: Task, action: int, obj: SceneObject, placement: Plac
                       deviation: float, iteration: int) -> LocationAsked:
     """"Can it go here?" about ``obj`` placed at ``point`` (``deviation`` of the way to the edge)."""
     label = task.actions[action].label
-    where = LocationQuestion(action, question_text(task, "location", action, point=placement.settled), obj,
+    where = LocationQuestion(action, question_text(task, "location", action, obj, point=placement.settled), obj,
                              placement, explain_location(label, obj, placement.settled, deviation))
     return LocationAsked(iteration, where, label, point, deviation)

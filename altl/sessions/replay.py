@@ -71,7 +71,8 @@ def config_from_record(record: SessionRecord) -> tuple[SessionConfig, Task]:
 
 def teacher_from_record(record: SessionRecord, task: Task) -> ReplayTeacher:
     """A teacher that gives the recorded answers and demonstrations, as the recorded teacher."""
-    answers = [(a["kind"], bool(a["answer"])) for a in record.by_topic("/altl/answer")]
+    # Answers the loop gave again itself (after an undo) are not the teacher's: the rerun gives them too.
+    answers = [(a["kind"], bool(a["answer"])) for a in record.by_topic("/altl/answer") if not a.get("repeated")]
     demos = []
     for d in record.by_topic("/altl/demonstration"):
         steps = tuple((_object(task, st["object"]), (float(st["commanded"][0]), float(st["commanded"][1])))
@@ -148,11 +149,14 @@ def _first_difference(recorded: Stream, produced: Stream, partial: bool = False)
     return None
 
 
+WORDING = ("text",)  # how a question is put in words is not what the learner did: not compared
+
+
 def _same(topic: str, payload: dict[str, Any], produced: tuple[str, dict[str, Any]]) -> bool:
     """Whether the replay produced the recorded message. A field the record does not have came in
     a later altl version (e.g. the posterior of an update): a file made before it has nothing to
     compare it with."""
-    return produced[0] == topic and all(produced[1].get(k) == v for k, v in payload.items())
+    return produced[0] == topic and all(produced[1].get(k) == v for k, v in payload.items() if k not in WORDING)
 
 
 def check(report: ReplayReport) -> None:

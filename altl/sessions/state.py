@@ -12,6 +12,15 @@ from altl.sessions.trace import Trace
 
 
 @dataclass(frozen=True)
+class Given:
+    """One answer of an iteration: its kind, the yes/no, and the question in words."""
+
+    kind: str
+    answer: bool
+    question: str
+
+
+@dataclass(frozen=True)
 class LoopState:
     """Everything the loop knows that an undo takes back.
 
@@ -27,6 +36,8 @@ class LoopState:
         rng: the learner generator's state when this state was saved for an undo.
         asked: every criteria question answered so far, with the answer and how probable a "yes"
             was before it (to say why a question is asked again).
+        located: (action, x, z) of every settled point a location question was asked about.
+        given: the answers given in the current iteration, in order (what an undo gives again).
     """
 
     learner: Learner
@@ -39,16 +50,20 @@ class LoopState:
     answers: int = 0
     rng: Mapping[str, Any] | None = None
     asked: tuple[Asked, ...] = ()
+    located: tuple[tuple[int, float, float], ...] = ()
+    given: tuple[Given, ...] = ()
 
 
-def undo_target(saved: list[LoopState], current: LoopState) -> LoopState:
+def undo_target(saved: list[LoopState], current: LoopState) -> tuple[LoopState, tuple[Given, ...]]:
     """The state to go back to for an undo, taken off ``saved`` (the state at the end of each
-    iteration so far, the latest last; never empty while an iteration runs).
+    iteration so far, the latest last; never empty while an iteration runs), and the answers of that
+    iteration up to the last one.
 
     That is the start of the iteration holding the last answer: the current one, or the one before
-    when nothing was answered in this one yet.
+    when nothing was answered in this one yet. Going back to its start and giving its earlier answers
+    again takes back exactly the last answer.
     """
     target = saved.pop()
     if current.answers == 0 and saved and target.answers > 0:
-        target = saved.pop()
-    return target
+        return saved.pop(), target.given
+    return target, current.given

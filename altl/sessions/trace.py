@@ -21,10 +21,14 @@ from altl.sessions.events import (
     IterationStarted,
     LocationAsked,
     ModelUpdated,
+    SessionStopped,
 )
 from altl.sessions.runs import SessionConfig, SessionResult, TraceEntry
 
 ANSWERED = ("label", "feature", "location")  # the kinds of answer counted in ``queries``
+# Events after which a criteria row can have no location answer any more.
+CLOSING = (IterationStarted, CriteriaAsked, DemonstrationAsked, DemonstrationStarted, ExecutionStarted,
+           SessionStopped)
 
 
 def query_dict(kind: str, obj: int | None = None, feature: str | None = None,
@@ -78,6 +82,9 @@ class Trace:
 
     def fold(self, event: Event) -> Trace:
         """The trace after ``event``."""
+        if isinstance(event, CLOSING) and self.pending is not None and self.pending.answer is not None:
+            # A criteria question whose location question never came (not asked): its row ends here.
+            return self._closed().fold(event)
         if isinstance(event, IterationStarted):
             out = replace(self, version_space=(*self.version_space, event.V), V=event.V,
                           confidence=event.pairing.confidence, task_confidence=event.task_confidence)
@@ -115,20 +122,29 @@ class Trace:
             return out
         if event.kind != "location":
             return replace(out, pending=replace(row, answer=event.answer))
+        return out._closed(event)
+
+    def _closed(self, location: AnswerGiven | None = None) -> Trace:
+        """The trace with the pending row written out (with its location answer, when there was one)."""
+        row = self.pending
+        assert row is not None
         asked, loc = row.asked, row.location
         q = asked.question
+        where = None
+        if location is not None:
+            where = {"point": list(loc.point) if loc else None, "settled": list(location.settled or ()),
+                     "answer": location.answer, "deviation": loc.deviation if loc else None}
         entry = TraceEntry(
-            event.iteration, row.V, q.action, asked.label,
+            asked.iteration, row.V, q.action, asked.label,
             query_dict(q.kind, q.obj.id if asked.names_object else None, asked.feature, asked.value),
             row.answer, asked.gain, asked.n_best, asked.confidence,
-            location={"point": list(loc.point) if loc else None, "settled": list(event.settled or ()),
-                      "answer": event.answer, "deviation": loc.deviation if loc else None},
+            location=where,
             execution=self.executions,
             V_after=self.size_now,
             task_confidence=self.task_confidence,
             again=asked.again,
         )
-        return replace(out, rows=(*out.rows, entry), pending=None)
+        return replace(self, rows=(*self.rows, entry), pending=None)
 
     def result(self, config: SessionConfig, learner: Learner, stopped_by: str, seconds: float,
                physics_seconds: float) -> SessionResult:

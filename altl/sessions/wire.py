@@ -124,9 +124,11 @@ class EventRecorder:
         if isinstance(event, AnswerGiven):
             settled = list(event.settled) if event.settled is not None else None
             return [("/altl/answer",
-                     AnswerMsg(event.iteration, event.kind, event.action, event.answer, event.teacher, settled))]
+                     AnswerMsg(event.iteration, event.kind, event.action, event.answer, event.teacher, settled,
+                               True if event.repeated else None))]
         if isinstance(event, Undone):
-            return [("/altl/answer", AnswerMsg(event.iteration, "undo", None, True, event.teacher))]
+            return [("/altl/answer", AnswerMsg(event.iteration, "undo", None, True, event.teacher,
+                                               took_back=event.took_back))]
         if isinstance(event, ModelUpdated):
             hyps = [h.as_mapping(task.domain) for h in event.hypotheses]
             cov = [list(row) for row in event.cov]

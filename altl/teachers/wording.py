@@ -14,7 +14,8 @@ def question_text(task: Task, kind: str, action: int, obj=None, attribute=None, 
     if kind == "feature":
         name, values = task.domain.attributes[attribute]
         return f"Does the {name} ({values[value]}) matter for {label}?"
-    return f"Can it go here? x = {point[0]:.1f} cm, z = {point[1]:.1f} cm"
+    return (f"Can object {obj.id} ({task.domain.describe(obj)}) go here for {label}? "
+            f"x = {point[0]:.1f} cm, z = {point[1]:.1f} cm")
 
 
 def explain_criteria(task: Task, space: VersionSpace, kind: str, action: int, obj: SceneObject,

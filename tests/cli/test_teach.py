@@ -38,7 +38,7 @@ def test_piped_session_learns_and_replays_exactly(tmp_path):
     result, out = _teach(tmp_path, DEMOS + "y\n" * 40)
     assert result.exit_code == 0, result.output
     assert "Can I use object" in result.output or "Does the" in result.output
-    assert "Can it go here? x =" in result.output
+    assert " go here for " in result.output and " x = " in result.output
     assert "No more questions" in result.output and str(out) in result.output
     run = _replay_json(out)
     assert run["replay"]["matches"] and run["converged"]
@@ -81,15 +81,31 @@ def test_explain_shows_the_committee(tmp_path):
     assert "the robot still has 3 hypotheses" in result.output
 
 
-def test_undo_takes_the_last_answer_back_and_replays(tmp_path):
-    result, out = _teach(tmp_path, DEMOS + "n\ny\nu\ny\ny\nq\n")
+def test_undo_takes_back_exactly_the_last_answer_says_which_and_replays(tmp_path):
+    # y to the first question and y to "can it go here?", then u at the next question: only the
+    # second y goes; the robot gives the first y again itself and asks where again.
+    result, out = _teach(tmp_path, DEMOS + "y\ny\nu\nn\nq\n")
     assert result.exit_code == 0, result.output
-    kinds = [a["kind"] for a in read_session(out).by_topic("/altl/answer")]
-    assert "undo" in kinds
+    record = read_session(out)
+    answers = record.by_topic("/altl/answer")
+    undo = next(a for a in answers if a["kind"] == "undo")
+    where = next(q for q in record.by_topic("/altl/query") if q["kind"] == "location")
+    assert undo["took_back"] == f"'yes' to {where['text']}"
+    assert f"took back: 'yes' to {where['text']}" in " ".join(result.output.split())
+    given = [(a["kind"], a["answer"]) for a in answers if a["kind"] != "undo" and not a.get("repeated")]
+    repeated = [(a["kind"], a["answer"]) for a in answers if a.get("repeated")]
+    assert [g[1] for g in given] == [True, True, False] and given[1][0] == given[2][0] == "location"
+    assert repeated == [given[0]]  # the first answer, given again by the robot, not asked again
     run = _replay_json(out)
     assert run["replay"]["matches"]
-    # After the undo the first question was asked again and answered y: two answers survive.
     assert run["queries"]["label"] + run["queries"]["feature"] + run["queries"]["location"] == 2
+
+
+def test_undo_with_nothing_to_take_back_says_so(tmp_path):
+    result, out = _teach(tmp_path, DEMOS + "u\nq\n")
+    assert result.exit_code == 0, result.output
+    assert "Nothing to take back yet." in result.output
+    assert runner.invoke(app, ["replay", str(out)]).exit_code == 0
 
 
 def test_contradicting_demonstration_asks_to_keep_or_take_back(tmp_path):

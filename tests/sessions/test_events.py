@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 
 from altl.evaluation.runner import TrialSpec, build_config
@@ -107,7 +108,10 @@ def test_undo_restores_the_state_and_the_session_goes_on_as_if_never_asked(sandw
         undo = next(k for k, e in enumerate(events) if isinstance(e, Undone))
         restart = next(k for k, e in enumerate(plain) if isinstance(e, IterationStarted)
                        and e.iteration == events[undo].iteration)
-        assert events[undo + 1:] == plain[restart:]
+        # Answers before the one taken back are given again by the loop itself (marked repeated).
+        after = [replace(e, repeated=False) if isinstance(e, AnswerGiven) else e for e in events[undo + 1:]]
+        assert after == plain[restart:]
+        assert events[undo].took_back is not None
         assert result.trace == expected.trace
         assert result.version_space == expected.version_space
         assert result.queries == expected.queries and result.executions == expected.executions

@@ -52,9 +52,9 @@ def test_feature_question_about_size(sandwich):
     assert text == "Does the size (small) matter for cheese?"
 
 
-def test_location_question_gives_the_point_in_cm_to_one_decimal(sandwich):
-    text = question_text(sandwich, "location", MEAT, point=(-3.2410779, 29.3978449))
-    assert text == "Can it go here? x = -3.2 cm, z = 29.4 cm"
+def test_location_question_names_the_object_the_action_and_the_point_in_cm(sandwich):
+    text = question_text(sandwich, "location", MEAT, obj=_paper(sandwich, 2), point=(-3.2410779, 29.3978449))
+    assert text == "Can object 2 (small red circle) go here for meat? x = -3.2 cm, z = 29.4 cm"
 
 
 # -- explanations ------------------------------------------------------------------------------------
@@ -149,10 +149,12 @@ def test_a_sandwich_session_asks_in_these_words(sandwich):
         "Can I use object 1 (small blue rectangle) for bread (bottom)?",
     ]
     kinds = [q.kind for q in teacher.questions]
-    # Every criteria question is followed by a location question about where the object settled.
-    assert kinds == ["feature", "location", "feature", "location", "label", "location", "feature", "location",
-                     "feature", "location", "label", "location", "label", "location"]
+    # A location question follows every criteria question but a "no" to a label question (objects 3
+    # and 1 are not bread (top) and cheese: a rejected object does not teach where the action goes).
+    assert kinds == ["feature", "location", "feature", "location", "label", "feature", "location",
+                     "feature", "location", "label", "label", "location"]
     locations = [q for q in teacher.questions if q.kind == "location"]
-    assert all(q.text.startswith("Can it go here? x = ") and q.text.endswith(" cm") for q in locations)
+    assert all(q.text.startswith("Can object ") and " go here for " in q.text and q.text.endswith(" cm")
+               for q in locations)
     assert locations[0].explain.startswith("The robot placed object 2 where it settled at x = ")
     assert all(q.explain for q in teacher.questions)  # every question can be explained with '?'

@@ -59,6 +59,7 @@ def _teach(task_name: str | None, scene: str | None, demos: int, seed: int, out_
     from altl.core.rngs import make_rngs
     from altl.files.recording import default_session_path, recorded_session
     from altl.files.taskfile import load_task, resolve_task
+    from altl.sessions.events import Undone
     from altl.sessions.loop import Session
     from altl.sessions.runs import SessionConfig
     from altl.sessions.wire import EventRecorder
@@ -86,7 +87,15 @@ def _teach(task_name: str | None, scene: str | None, demos: int, seed: int, out_
     say(console, "dim", f"recording to {path}")
     try:
         with recorded_session(path) as emit:
-            session = Session(config, teacher, rngs, EventRecorder(emit))
+            record = EventRecorder(emit)
+
+            def listen(event: object) -> None:
+                record(event)  # type: ignore[arg-type]
+                if isinstance(event, Undone):  # say exactly what the undo took back
+                    say(console, "yellow", f"took back: {event.took_back}" if event.took_back
+                        else "Nothing to take back yet.")
+
+            session = Session(config, teacher, rngs, listen)
             teacher.table_source = lambda: session.table
             result = session.run()
     except KeyboardInterrupt:
