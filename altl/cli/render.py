@@ -45,7 +45,7 @@ def table_two(run: dict[str, Any], *, title: str | None = None, width: int = 200
     # and the right end was then cut off.
     t = RichTable(title=title or f"{run['task']} — {run['strategy']}, scene {run['scene']}, "
                   f"seed {run['seed']}, trial {run['trial']}", title_justify="left")
-    columns = [
+    columns: list[tuple[str, dict[str, Any]]] = [
         ("Iter" if compact else "Iteration", {"no_wrap": True}),
         ("|V|", {"justify": "right", "min_width": 3}),
         *([] if compact else [("Action", {"no_wrap": True})]),

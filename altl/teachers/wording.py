@@ -6,16 +6,20 @@ from altl.core.domain import SceneObject, Task
 from altl.learning.version_space import VersionSpace
 
 
-def question_text(task: Task, kind: str, action: int, obj=None, attribute=None, value=None, point=None) -> str:
-    """The question in plain words, as the terminal asks it."""
+def question_text(task: Task, kind: str, action: int, obj: SceneObject | None = None, attribute: int | None = None,
+                  value: int | None = None, point: tuple[float, float] | None = None) -> str:
+    """The question in plain words, as the terminal asks it (what each kind needs: label and
+    location an object, feature an attribute and value, location the settled point)."""
     label = task.actions[action].label
-    if kind == "label":
-        return f"Can I use object {obj.id} ({task.domain.describe(obj)}) for {label}?"
-    if kind == "feature":
+    if kind == "feature" and attribute is not None and value is not None:
         name, values = task.domain.attributes[attribute]
         return f"Does the {name} ({values[value]}) matter for {label}?"
-    return (f"Can object {obj.id} ({task.domain.describe(obj)}) go here for {label}? "
-            f"x = {point[0]:.1f} cm, z = {point[1]:.1f} cm")
+    if obj is None:
+        raise ValueError(f"a {kind} question names an object")
+    if kind == "label":
+        return f"Can I use object {obj.id} ({task.domain.describe(obj)}) for {label}?"
+    x, z = point if point is not None else (float("nan"), float("nan"))
+    return f"Can object {obj.id} ({task.domain.describe(obj)}) go here for {label}? x = {x:.1f} cm, z = {z:.1f} cm"
 
 
 def explain_criteria(task: Task, space: VersionSpace, kind: str, action: int, obj: SceneObject,
@@ -30,6 +34,8 @@ def explain_criteria(task: Task, space: VersionSpace, kind: str, action: int, ob
         verb = _agree(yes, "accepts", "accept")
         return head + (f"{yes} of them {verb} object {obj.id} ({task.domain.describe(obj)}). "
                        f"Say y if it can be used for {label}, n if not.")
+    if attribute is None:
+        raise ValueError("a feature question names an attribute")
     name = task.domain.attributes[attribute][0]
     j = int(space.feature_counts()[attribute])
     verb = _agree(j, "requires", "require")
