@@ -5,10 +5,10 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Annotated, Any, Literal
 
-from pydantic import ConfigDict, Field, Strict, TypeAdapter, ValidationError
+from pydantic import Field, Strict, TypeAdapter, ValidationError
 from pydantic.dataclasses import dataclass
 
-from altl.core.validation import Count, Number, Positive, field_name, problem, within
+from altl.core.validation import Count, Number, Positive, field_name, known, problem, within
 from altl.errors import InputError
 
 Fraction = Annotated[Number, within(0, 1)]
@@ -18,7 +18,7 @@ Std = Annotated[Number, within(0, 100, above=True)]
 LEGACY_VALUES: dict[str, object] = {"location_query": "ray", "rest_rule": "every-step", "demo_rule": "any"}
 
 
-@dataclass(frozen=True, config=ConfigDict(extra="forbid"))
+@dataclass(frozen=True)
 class Options:
     """Every threshold of the learner and the simulated teacher (lengths in cm); a task file's ``options:``
     and then the command line override them, within the ranges their types state. What each one means is
@@ -47,7 +47,7 @@ class Options:
         try:
             return parse_options({**self.to_dict(), **overrides})
         except ValidationError as e:
-            found = problem(e.errors()[0], Options, "option")
+            found = problem(e.errors()[0])
             raise InputError(found.message, field=field_name(("options", *found.loc))) from None
 
     def to_dict(self) -> dict[str, Any]:
@@ -60,7 +60,7 @@ _ADAPTER = TypeAdapter(Options)
 
 def parse_options(values: Mapping[str, object]) -> Options:
     """The defaults with ``values`` applied; pydantic's ``ValidationError`` says what is wrong where."""
-    return _ADAPTER.validate_python(dict(values))
+    return _ADAPTER.validate_python(known(Options.__dataclass_fields__, dict(values), "option"))
 
 
 def recorded_options(values: Mapping[str, object]) -> Options:

@@ -2,23 +2,22 @@
 
 from __future__ import annotations
 
-from typing import Annotated, Any, Literal, NamedTuple, get_args, get_origin
+from collections.abc import Iterable
+from typing import Annotated, NamedTuple
 
-from pydantic import AfterValidator, Field, Strict
-from pydantic_core import ErrorDetails
+from pydantic import AfterValidator, Field, Strict, ValidationError
+from pydantic_core import ErrorDetails, InitErrorDetails, PydanticCustomError
 
 Loc = tuple[str | int, ...]
-Kind = Literal["value", "key", "missing"]
 Number = Annotated[float, Strict(), Field(allow_inf_nan=False)]  # a finite number; a whole one will do
 Positive = Annotated[Number, Field(gt=0)]
 Count = Annotated[int, Strict(), Field(ge=0, le=10_000)]  # the bound keeps a 400-digit number out of the loops
 SHOWN = 80  # the most characters of a value that a message quotes
 _TWO = "expected a list of two numbers [x, z], got {actual_length} items"
-_WORDS = {"missing": "required key is missing", "extra_forbidden": "unknown {noun} (expected {keys})",
+_WORDS = {"missing": "required key is missing", "value_error": "{error}", "too_long": _TWO,
           "positive": "must be positive, got {got}", "greater_than_equal": "must be at least {ge}, got {got}",
           "less_than_equal": "must be at most {le}, got {got}", "finite_number": "must be a finite number, got {got}",
-          "greater_than": "must be more than {gt}, got {got}", "too_long": _TWO, "too_short": _TWO,
-          "literal_error": "expected {expected}, got {got}",
+          "greater_than": "must be more than {gt}, got {got}", "literal_error": "expected {expected}, got {got}",
           **{f"{t}_type": f"expected {what}, got {{got}}" for t, what in [
               ("string", "a string"), ("int", "a whole number"), ("float", "a number"), ("bool", "true or false"),
               ("list", "a list"), ("tuple", "a list"), ("dict", "a mapping"), ("model", "a mapping"),
@@ -26,13 +25,11 @@ _WORDS = {"missing": "required key is missing", "extra_forbidden": "unknown {nou
 
 
 class Problem(NamedTuple):
-    """One thing wrong with a document: the keys and list positions ``loc`` leading to it, what is wrong,
-    and its ``kind``: the ``value`` at ``loc`` is wrong, the ``key`` ending ``loc`` is unknown, or the
-    required key ending ``loc`` is ``missing``."""
+    """``message`` about the value at ``loc`` (keys and list positions), or about its last key when ``key``."""
 
     loc: Loc
     message: str
-    kind: Kind = "value"
+    key: bool = False
 
 
 def brief(text: str) -> str:
@@ -65,28 +62,30 @@ def field_name(loc: Loc) -> str:
     return "".join(f"[{p}]" if isinstance(p, int) else f".{brief(p)}" for p in loc).removeprefix(".")
 
 
-def _keys(tp: Any, loc: Loc) -> str:
-    """The keys admitted by the model reached by following ``loc`` from ``tp``."""
-    for part in loc:
-        fields = getattr(tp, "__pydantic_fields__", {})
-        tp = fields[part].annotation if part in fields else (get_args(tp) or (None,))[-1]
-        while get_origin(tp) is Annotated:
-            tp = get_args(tp)[0]
-    return ", ".join(getattr(tp, "__pydantic_fields__", {}))
+def fail(loc: Loc, message: str, key: bool = False) -> ValidationError:
+    """A ``Problem`` as pydantic's error; raised in a validator, pydantic puts the value's loc before ``loc``."""
+    error = PydanticCustomError("altl_key" if key else "altl_value", message)
+    return ValidationError.from_exception_data("altl", [InitErrorDetails(type=error, loc=loc, input=None)])
 
 
-def problem(error: ErrorDetails, root: type, noun: str = "key") -> Problem:
-    """The ``Problem`` a pydantic error found validating ``root``; ``noun`` names an unknown key."""
+def known(fields: Iterable[str], data: object, noun: str = "key") -> object:
+    """``data``, after checking that a mapping has no key but ``fields`` (``noun`` names an unknown one)."""
+    for key in data if isinstance(data, dict) else ():
+        if key not in fields:
+            raise fail((key,), f"unknown {noun} (expected {', '.join(fields)})", key=True)
+    return data
+
+
+def problem(error: ErrorDetails) -> Problem:
+    """The ``Problem`` one pydantic error states."""
     kind, loc, value, ctx = error["type"], tuple(error["loc"]), error.get("input"), error.get("ctx", {})
+    if kind.startswith("altl_"):
+        return Problem(loc, error["msg"], kind == "altl_key")
     if kind == "missing" and loc and isinstance(loc[-1], int):  # a short [x, z]
         return Problem(loc[:-1], _TWO.format(actual_length=len(value)))
-    kind = {"unexpected_keyword_argument": "extra_forbidden"}.get(kind, "positive" if ctx.get("gt") == 0 else kind)
-    keys = _keys(root, loc[:-1]) if kind == "extra_forbidden" else ""
-    message = (str(ctx["error"]) if kind == "value_error"  # our own validators' ValueErrors say it all
-               else _WORDS[kind].format(**ctx, got=shown(value), noun=noun, keys=keys) if kind in _WORDS
-               else error["msg"])
+    kind = "positive" if ctx.get("gt") == 0 else kind
+    message = _WORDS[kind].format(**ctx, got=shown(value)) if kind in _WORDS else error["msg"]
     if kind == "string_type" and isinstance(value, bool):
         message += " (quote it to mean the word)"
-    if loc and loc[-1] == "[key]":  # a mapping's key failed its own check
-        return Problem(loc[:-1], message, "key")
-    return Problem(loc, message, "missing" if kind == "missing" else "key" if kind == "extra_forbidden" else "value")
+    key = bool(loc) and loc[-1] == "[key]"  # a mapping's key failed its own check
+    return Problem(loc[:-1] if key else loc, message, key)

@@ -1,33 +1,22 @@
-"""The domain and task formats as pydantic models (shape, types, ranges), and their conversion to the core
-dataclasses by ``build_domain``/``build_task``, which check what relates the parts. Every problem is an
-``Invalid`` naming the path to the offending value, so that a YAML reader can point at its line."""
+"""The domain and task formats as pydantic models, and the core ``Domain`` and ``Task`` built from them.
+
+Every problem, of shape or of how the parts relate, is a pydantic error at the keys and list positions
+leading to it, so that a reader can point at its line.
+"""
 
 from __future__ import annotations
 
 import re
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Iterable
 from pathlib import Path
 from typing import Annotated, Any
 
-from pydantic import AfterValidator, BaseModel, BeforeValidator, ConfigDict, Field, Strict, ValidationError
+from pydantic import AfterValidator, BaseModel, BeforeValidator, Field, Strict, model_validator
 
 from altl.core.domain import Action, Criteria, DemoStep, Domain, Expectation, SceneObject, Task, Tile
-from altl.core.options import Options, parse_options
-from altl.core.validation import Kind, Loc, Number, Problem, brief, problem, shown, within
+from altl.core.options import parse_options
+from altl.core.validation import Loc, Number, brief, fail, known, shown, within
 from altl.errors import InputError
-
-
-class Invalid(Exception):
-    """What is wrong with a document, as ``Problem``s (the first is reported)."""
-
-    def __init__(self, *problems: Problem) -> None:
-        super().__init__(problems[0].message)
-        self.problems = problems
-
-
-def _check(ok: object, loc: Loc, message: str, kind: Kind = "value") -> None:
-    if not ok:
-        raise Invalid(Problem(loc, message, kind))
 
 
 def _rule(test: Callable[[Any], object], message: str) -> AfterValidator:
@@ -39,30 +28,35 @@ def _rule(test: Callable[[Any], object], message: str) -> AfterValidator:
     return AfterValidator(check)
 
 
-def _text(value: object) -> object:
-    """A number where text is meant is text: an attribute value may be ``2`` or ``1.5``."""
-    return str(value) if isinstance(value, int | float) and not isinstance(value, bool) else value
+def _check(ok: object, loc: Loc, message: str, key: bool = False) -> None:
+    if not ok:
+        raise fail(loc, message, key)
 
 
-def _colour(value: object) -> object:
-    if value is None:
-        raise ValueError('expected a colour like "#d62728" in quotes (an unquoted # starts a YAML comment)')
-    return value
+def _among(value: str, allowed: Iterable[str], loc: Loc, what: str, key: bool = False) -> None:
+    _check(value in allowed, loc, f"{brief(repr(value))} is not {what} ({', '.join(allowed)})", key)
 
 
 _RESERVED = ("id", "object", "at")  # keys an object or a step has besides its attributes
-Text = Annotated[str, BeforeValidator(_text), Strict(), _rule(str.strip, "must not be empty")]
+# A number where text is meant is text: an attribute value may be ``2`` or ``1.5``.
+Text = Annotated[str, BeforeValidator(lambda v: str(v) if type(v) in (int, float) else v), Strict(),
+                 _rule(str.strip, "must not be empty")]
 Word = Annotated[Text, _rule(lambda s: not re.search(r"\s", s), "must be one word, got {}")]
-Colour = Annotated[str, BeforeValidator(_colour), Strict(),
-                   _rule(lambda s: re.fullmatch(r"#[0-9a-fA-F]{6}", s), 'expected a colour like "#d62728", got {}')]
+Colour = Annotated[str | None, _rule(lambda s: isinstance(s, str) and re.fullmatch(r"#[0-9a-fA-F]{6}", s),
+                                     'expected a colour like "#d62728" in quotes (an unquoted # starts a YAML '
+                                     "comment), got {}")]
 Cm = Annotated[Number, within(-1000, 1000)]  # sizes past these would make the physics meaningless or abort it
 Size = Annotated[Number, within(0.1, 100)]
-Std = Annotated[Number, within(0.01, 100, above=True)]
 Pair = tuple[Cm, Cm]
 
 
 class Doc(BaseModel):
-    model_config = ConfigDict(extra="forbid")
+    """A mapping of exactly the keys its fields name."""
+
+    @model_validator(mode="before")
+    @classmethod
+    def _known(cls, data: Any) -> Any:
+        return known(cls.model_fields, data)
 
 
 class TileDoc(Doc):
@@ -70,10 +64,9 @@ class TileDoc(Doc):
     thickness: Size
 
 
-class TilesDoc(BaseModel):
+class TilesDoc(BaseModel, extra="allow"):
     """``by`` names the attribute whose value picks the geometry; every other key is one of its values."""
 
-    model_config = ConfigDict(extra="allow")
     by: Text
     __pydantic_extra__: dict[str, TileDoc] = Field(init=False)
 
@@ -87,7 +80,7 @@ class DomainDoc(Doc):
     attributes: Annotated[dict[Annotated[Word, _rule(lambda a: a not in _RESERVED, "'id', 'object' and 'at' are "
                                                      "reserved keys of objects, not attribute names")],
                                Annotated[list[Word], _rule(len, "an attribute needs at least one value")]],
-                      _rule(len, "a domain needs at least one attribute")]
+                          _rule(len, "a domain needs at least one attribute")]
     tiles: TilesDoc
     table: TableDoc
     colors: dict[str, Colour] = {}
@@ -96,7 +89,7 @@ class DomainDoc(Doc):
 
 class ExpectationDoc(Doc):
     mean: Pair
-    std: tuple[Std, Std]
+    std: tuple[Annotated[Number, within(0.01, 100, above=True)], Annotated[Number, within(0.01, 100, above=True)]]
 
 
 class ActionDoc(Doc):
@@ -105,10 +98,9 @@ class ActionDoc(Doc):
     expectations: ExpectationDoc
 
 
-class ObjectDoc(BaseModel):
+class ObjectDoc(BaseModel, extra="allow"):
     """An object: every attribute as a key, or ``object`` with the string form ("small red circle")."""
 
-    model_config = ConfigDict(extra="allow")
     object: Text | None = None
     __pydantic_extra__: dict[str, Text] = Field(init=False)
 
@@ -132,28 +124,17 @@ class TaskBody(Doc):
     """A task but its ``domain``: a task file names the domain file, a session file inlines the domain."""
 
     name: Text
-    domain: Any  # each kind of task document says what it is
+    domain: Any
     actions: Annotated[list[ActionDoc], _rule(len, "a task needs at least one action")]
     demonstrations: list[list[Annotated[StepDoc, BeforeValidator(_step)]]] = []
-    scenes: dict[str, Annotated[list[SceneObjectDoc], _rule(len, "a scene needs at least one object")]] = {}
-    options: dict[str, Any] = {}
+    scenes: dict[Annotated[str, _rule(lambda n: n != "random", "'random' is reserved: --scene random draws a fresh "
+                                      "scene")], Annotated[list[SceneObjectDoc], _rule(len, "a scene needs at least "
+                                                                                        "one object")]] = {}
+    options: Annotated[dict[str, Any], AfterValidator(lambda o: parse_options(o) and o)] = {}  # kept as written
 
 
 class TaskDoc(TaskBody):
     domain: Text  # the domain file's path, relative to the task file
-
-
-def validate(model: type[Any], data: Any, noun: str = "key", at: Loc = ()) -> Any:
-    """``data`` as ``model`` (a ``Doc`` or ``Options``, found at ``at``); ``Invalid`` with pydantic's problems."""
-    try:
-        return parse_options(data) if model is Options else model.model_validate(data)
-    except ValidationError as e:
-        found = [problem(error, model, noun) for error in e.errors()]
-        raise Invalid(*(Problem((*at, *p.loc), p.message, p.kind) for p in found)) from None
-
-
-def _among(value: str, allowed: Any, loc: Loc, what: str, kind: Kind = "value") -> None:
-    _check(value in allowed, loc, f"{brief(repr(value))} is not {what} ({', '.join(allowed)})", kind)
 
 
 def build_domain(doc: DomainDoc) -> Domain:
@@ -164,53 +145,53 @@ def build_domain(doc: DomainDoc) -> Domain:
             _check(value not in values[:i], ("attributes", attr, i), f"{brief(repr(value))} is listed twice")
     _among(by, names, ("tiles", "by"), "an attribute")
     for value in tiles:
-        _among(value, doc.attributes[by], ("tiles", value), f"a value of {by}", "key")
+        _among(value, doc.attributes[by], ("tiles", value), f"a value of {by}", key=True)
     missing = [v for v in doc.attributes[by] if v not in tiles]
-    _check(not missing, ("tiles", *missing[:1]), f"no tile geometry for {by} {', '.join(missing)}", "missing")
+    _check(not missing, ("tiles", *missing[:1]), f"no tile geometry for {by} {', '.join(missing)}")
     for value in doc.colors:
         _check(any(value in vs for vs in doc.attributes.values()), ("colors", value), "not a value of any attribute",
-               "key")
+               key=True)
     for i, attr in enumerate(doc.phrase):
         _among(attr, [a for a in names if a not in doc.phrase[:i]], ("phrase", i), "an attribute not named before")
     left = [a for a in names if a not in doc.phrase]
     _check(not doc.phrase or not left, ("phrase",), f"must name every attribute once; it lacks {', '.join(left)}")
     return Domain(doc.name, tuple((a, tuple(vs)) for a, vs in doc.attributes.items()), by,
-                  {v: Tile(t.width, t.thickness) for v, t in tiles.items()}, doc.table.surface, doc.colors,
+                  {v: Tile(t.width, t.thickness) for v, t in tiles.items()}, doc.table.surface,
+                  {v: c for v, c in doc.colors.items() if c},
                   tuple(doc.phrase))
 
 
-def _values(domain: Domain, values: Mapping[str, str], loc: Loc, also: str = "") -> dict[str, str]:
+def _values(domain: Domain, values: dict[str, str], loc: Loc, also: str = "") -> dict[str, str]:
     """``values`` (attribute → value), each attribute and value checked against ``domain``."""
     for attr, value in values.items():
         _check(attr in domain.names, (*loc, attr), f"unknown attribute (the domain has {', '.join(domain.names)}"
-               f"{also})", "key")
+               f"{also})", key=True)
         _among(value, domain.values(attr), (*loc, attr), f"a value of {attr}")
-    return dict(values)
+    return values
 
 
 def _object(domain: Domain, doc: ObjectDoc, loc: Loc, also: str) -> SceneObject:
     values = doc.model_extra or {}
     if doc.object is not None:
-        _check(not values, (*loc, *list(values)[:1]), "give either 'object' or the attributes, not both", "key")
+        _check(not values, (*loc, *list(values)[:1]), "give either 'object' or the attributes, not both", key=True)
         try:
             return domain.parse_object(doc.object)
         except InputError as e:
-            raise Invalid(Problem((*loc, "object"), brief(e.message))) from None
+            raise fail((*loc, "object"), brief(e.message)) from None
     missing = [a for a in domain.names if a not in _values(domain, values, loc, f"; an object may also have {also}")]
-    _check(not missing, (*loc, *missing[:1]), f"the object lacks {', '.join(missing)}", "missing")
+    _check(not missing, (*loc, *missing[:1]), f"the object lacks {', '.join(missing)}")
     return domain.make_object(values)
 
 
 def build_task(doc: TaskBody, domain: Domain, source: Path | None = None) -> Task:
     """The task ``doc`` describes over ``domain``, after the checks that need the domain."""
-    allow_empty = validate(Options, doc.options, "option", ("options",)).allow_empty
     actions: list[Action] = []
     for i, a in enumerate(doc.actions):
         same = [j for j, b in enumerate(doc.actions[:i]) if b.label == a.label]
         _check(not same, ("actions", i, "label"), f"label {brief(repr(a.label))} is also that of actions{same[:1]}")
         criteria = _values(domain, a.criteria, ("actions", i, "criteria"))
-        _check(criteria or allow_empty, ("actions", i, "criteria"), "empty criteria accept any object; the learner "
-               "can only learn that with options: {allow_empty: true}")
+        _check(criteria or parse_options(doc.options).allow_empty, ("actions", i, "criteria"), "empty criteria accept "
+               "any object; the learner can only learn that with options: {allow_empty: true}")
         expectation = Expectation(a.expectations.mean, a.expectations.std)
         actions.append(Action(a.label, Criteria.from_mapping(domain, criteria), expectation))
     demos = []
@@ -226,7 +207,6 @@ def build_task(doc: TaskBody, domain: Domain, source: Path | None = None) -> Tas
         demos.append(tuple(steps))
     scenes = {}
     for name, objects in doc.scenes.items():
-        _check(name != "random", ("scenes", name), "'random' is reserved: --scene random draws a fresh scene", "key")
         ids = [o.id for o in objects]
         for j, oid in enumerate(ids):
             _check(oid not in ids[:j], ("scenes", name, j, "id"), f"id {oid} is used twice in scene {brief(name)!r}")
@@ -235,5 +215,5 @@ def build_task(doc: TaskBody, domain: Domain, source: Path | None = None) -> Tas
         for action in actions:
             _check(any(action.criteria.accepts(o) for o in scenes[name]), ("scenes", name), f"scene "
                    f"{brief(name)!r} is unsatisfiable: no object in it meets the criteria of "
-                   f"{brief(repr(action.label))} ({action.criteria.describe(domain)})", "key")
+                   f"{brief(repr(action.label))} ({action.criteria.describe(domain)})", key=True)
     return Task(doc.name, domain, tuple(actions), tuple(demos), scenes, dict(doc.options), source)

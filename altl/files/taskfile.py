@@ -10,10 +10,12 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import TypeVar
 
+from pydantic import ValidationError
+
 from altl.core.domain import Domain, Task
-from altl.core.validation import Problem, shown
+from altl.core.validation import Problem, fail, problem, shown
 from altl.files.bundled import bundled_task_paths, bundled_tasks_dir, is_path, resolve_task
-from altl.files.schema import DomainDoc, Invalid, TaskDoc, build_domain, build_task, validate
+from altl.files.schema import DomainDoc, TaskDoc, build_domain, build_task
 from altl.files.yamlnodes import YamlDoc, read_yaml
 
 __all__ = ["bundled_task_paths", "bundled_tasks_dir", "load_any", "load_domain", "load_task", "resolve_task"]
@@ -50,30 +52,30 @@ def _top(doc: YamlDoc, wanted: str | None) -> dict[str, object]:
     other = "attributes" if wanted == "actions" else "actions"
     if wanted and wanted not in doc.data and other in doc.data:
         raise doc.locate(Problem((wanted,), f"this is a {_KIND[other]} file, not a {_KIND[wanted]} file (it has no "
-                                 f"{wanted!r})", "missing"))
+                                 f"{wanted!r})"))
     return doc.data
 
 
 def _located(doc: YamlDoc, build: Callable[[], _T]) -> _T:
     try:
         return build()
-    except Invalid as e:
-        raise doc.locate(e.problems[0]) from None
+    except ValidationError as e:
+        raise doc.locate(problem(e.errors()[0])) from None
 
 
 def _domain(doc: YamlDoc) -> Domain:
     _top(doc, "attributes")
-    return _located(doc, lambda: build_domain(validate(DomainDoc, doc.data)))
+    return _located(doc, lambda: build_domain(DomainDoc.model_validate(doc.data)))
 
 
 def _task(doc: YamlDoc) -> Task:
     _top(doc, "actions")
 
     def build() -> Task:
-        task = validate(TaskDoc, doc.data)
+        task = TaskDoc.model_validate(doc.data)
         domain_path = doc.path.parent / task.domain
         if not is_path(domain_path, "file"):
-            raise Invalid(Problem(("domain",), f"domain file not found: {domain_path}"))
+            raise fail(("domain",), f"domain file not found: {domain_path}")
         try:
             source = doc.path.resolve()
         except (OSError, RuntimeError):

@@ -1,9 +1,9 @@
-"""Reading YAML strictly into plain data, remembering each value's node so errors name ``file:line:column``.
+"""YAML read strictly into plain data, its node tree kept so that errors name ``file:line:column``.
 
 PyYAML's traps are closed: a duplicate key is an error (PyYAML keeps the last), plain scalars follow
-YAML 1.2 (``no``, ``017``, ``1:30`` stay strings), and a file is refused before it is read or built when
-it is not a regular file, is over ``MAX_BYTES``, nests over ``MAX_DEPTH`` or expands (aliases count
-each time they are used) to over ``MAX_VALUES``. Nothing but ``InputError`` leaves this module.
+YAML 1.2 (``no``, ``017``, ``1:30`` stay strings), and a file is refused before it is built when it is not
+a regular file, is over ``MAX_BYTES``, nests over ``MAX_DEPTH`` or expands (an alias counts each time it is
+used) to over ``MAX_VALUES`` values. Nothing but ``InputError`` leaves this module.
 """
 
 from __future__ import annotations
@@ -23,7 +23,7 @@ from altl.errors import InputError
 
 MAX_BYTES, MAX_DEPTH, MAX_VALUES = 1 << 20, 40, 100_000
 _T = "tag:yaml.org,2002:"
-_KNOWN_TAGS = {_T + t for t in ("str", "int", "float", "bool", "null", "seq", "map")}
+_TAGS = {_T + t for t in ("str", "int", "float", "bool", "null", "seq", "map")}
 _SURROGATE = re.compile("[\ud800-\udfff]")  # a lone surrogate escape ("\\ud800") is no text
 
 
@@ -52,9 +52,16 @@ for _tag, _regexp in (("bool", r"true|True|TRUE|false|False|FALSE"), ("int", r"[
     StrictLoader.add_implicit_resolver(_T + _tag, re.compile(f"^(?:{_regexp})$"), None)
 
 
+def _children(node: Node) -> list[tuple[Any, Node, Node]]:
+    """``(key, key node, value node)`` of each entry of a mapping, ``(index, item, item)`` of a sequence."""
+    if isinstance(node, SequenceNode):
+        return [(i, item, item) for i, item in enumerate(node.value)]
+    return [(k.value, k, v) for k, v in node.value] if isinstance(node, MappingNode) else []
+
+
 @dataclass
 class YamlDoc:
-    """One file read: its plain ``data``, and its ``root`` node to point at the line of any ``loc`` in it."""
+    """One file read: its plain ``data``, and its ``root`` node to find the line of any loc in it."""
 
     path: Path
     data: object = None
@@ -65,43 +72,38 @@ class YamlDoc:
         return InputError(message if len(message) < 500 else brief(message), where=where, field=field_name(loc) or None)
 
     def locate(self, found: Problem) -> InputError:
-        """``found`` as an ``InputError`` at its node: a missing key at the mapping that lacks it."""
+        """``found`` at the deepest node of its loc: a missing key at the mapping that lacks it."""
         key = node = self.root
         at: Loc = ()
-        for part in found.loc[:-1] if found.kind == "missing" else found.loc:
-            pairs = ({i: (v, v) for i, v in enumerate(node.value)} if isinstance(node, SequenceNode) else
-                     {k.value: (k, v) for k, v in node.value} if isinstance(node, MappingNode) else {})
-            if part not in pairs:  # a value the schema reshaped (``small red circle`` → an object)
+        for part in found.loc:
+            entry = next((e for e in _children(node) if e[0] == part), None) if node else None
+            if entry is None:
                 break
-            (key, node), at = pairs[part], (*at, part)
+            _, key, node = entry
+            at = (*at, part)
         assert key is not None and node is not None
-        return self.fail(key if found.kind == "key" else node, found.loc if found.kind == "missing" else at,
-                         found.message)
+        # Past a scalar the loc is the schema's own (``small red circle`` read as an object): name the scalar.
+        return self.fail(key if found.key else node, at if isinstance(node, ScalarNode) else found.loc, found.message)
 
-    def measure(self, node: Node, loc: Loc = (), seen: dict[int, tuple[int, int]] | None = None,
-                inside: dict[int, Loc] | None = None) -> tuple[int, int]:
+    def measure(self, node: Node, loc: Loc, seen: dict[int, tuple[int, int]], inside: dict[int, Loc]
+                ) -> tuple[int, int]:
         """How many values and levels ``node`` expands to (an alias counts each time it is used), before anything
         is built from it; refuses a node inside itself, more than the limits, and what PyYAML would let pass."""
-        seen, inside = {} if seen is None else seen, {} if inside is None else inside
         if id(node) in inside:  # named where the node starts
             raise self.fail(node, inside[id(node)], "an alias inside itself")
-        if len(loc) > MAX_DEPTH:
-            raise self.fail(node, loc, f"nested more than {MAX_DEPTH} deep")
         if id(node) not in seen:
-            inside[id(node)], keys = loc, {}
-            if node.tag not in _KNOWN_TAGS or isinstance(node, ScalarNode) and _SURROGATE.search(node.value):
-                raise self.fail(node, loc, f"unsupported YAML tag {brief(node.tag)}" if node.tag not in _KNOWN_TAGS
+            inside[id(node)], keys = loc, dict[str, Node]()
+            if node.tag not in _TAGS or isinstance(node, ScalarNode) and _SURROGATE.search(node.value):
+                raise self.fail(node, loc, f"unsupported YAML tag {brief(node.tag)}" if node.tag not in _TAGS
                                 else "not valid text (a lone surrogate escape)")
-            for k, _ in node.value if isinstance(node, MappingNode) else ():
-                if not isinstance(k, ScalarNode) or k.tag not in _KNOWN_TAGS or _SURROGATE.search(k.value):
-                    raise self.fail(k, loc, "a key must be a plain word")
-                if k.value in keys:
-                    raise self.fail(k, (*loc, k.value), f"duplicate key {brief(repr(k.value))} (first at line "
-                                    f"{keys[k.value].start_mark.line + 1})")
-                keys[k.value] = k
-            children = enumerate(node.value) if isinstance(node, SequenceNode) else (
-                (k.value, v) for k, v in node.value) if isinstance(node, MappingNode) else ()
-            sizes = [self.measure(child, (*loc, at), seen, inside) for at, child in children]
+            for k, knode, _ in _children(node) if isinstance(node, MappingNode) else ():
+                if not isinstance(knode, ScalarNode) or knode.tag not in _TAGS or _SURROGATE.search(k):
+                    raise self.fail(knode, loc, "a key must be a plain word")
+                if k in keys:
+                    raise self.fail(knode, (*loc, k), f"duplicate key {brief(repr(k))} (first at line "
+                                    f"{keys[k].start_mark.line + 1})")
+                keys[k] = knode
+            sizes = [self.measure(child, (*loc, k), seen, inside) for k, _, child in _children(node)]
             seen[id(node)] = 1 + sum(n for n, _ in sizes), 1 + max((d for _, d in sizes), default=0)
             del inside[id(node)]
         size, depth = seen[id(node)]
@@ -111,15 +113,14 @@ class YamlDoc:
         return size, depth
 
     def load(self, text: str) -> YamlDoc:
-        """Read ``text`` into ``data`` and ``nodes``; ``InputError`` if it is not YAML or is empty."""
-        loader = None
+        """``text`` read into ``data`` and ``root``; ``InputError`` if it is not YAML or is empty."""
         try:  # the reader checks the first characters already in StrictLoader()
             loader = StrictLoader(text)
-            root = loader.get_single_node()
-            if root is None:
+            self.root = loader.get_single_node()
+            if self.root is None:
                 raise InputError("the file is empty", where=f"{self.path}:1:1")
-            self.root, _ = root, self.measure(root)
-            self.data = loader.construct_document(root)
+            self.measure(self.root, (), {}, {})
+            self.data = loader.construct_document(self.root)
             return self
         except yaml.MarkedYAMLError as e:
             mark = e.problem_mark or e.context_mark
@@ -134,9 +135,6 @@ class YamlDoc:
         except (ValueError, KeyError) as e:  # an explicit tag PyYAML cannot read: !!int abc, !!bool maybe
             raise InputError(f"invalid YAML: a tagged value cannot be read ({brief(str(e))})",
                              where=str(self.path)) from None
-        finally:
-            if loader is not None:
-                loader.dispose()
 
 
 def _line_column(text: str | bytes, position: int) -> str:
