@@ -121,3 +121,37 @@ def test_with_the_paper_learner_update_probabilities_are_one_over_the_size(tmp_p
     for u in read_session(path).by_topic("/altl/update"):
         if u["hypotheses"]:
             assert u["probabilities"] == [1 / u["size_after"]] * u["size_after"]
+
+
+WIDE_DOMAIN = """\
+name: toys
+attributes:
+  color: [red, yellow, blue, green]
+  size: [small, large]
+  shape: [circle, triangle, rectangle, square]
+  material: [wood, metal, plastic]
+  pattern: [plain, striped, dotted]
+tiles: {by: size, small: {width: 6.0, thickness: 2.0}, large: {width: 10.0, thickness: 3.0}}
+table: {surface: 21.0}
+"""
+WIDE_TASK = """\
+name: toy-tower
+domain: toys.yaml
+actions:
+  - {label: base, criteria: {size: large, material: wood}, expectations: {mean: [0.0, 22.5], std: [5.0, 2.0]}}
+  - {label: middle, criteria: {pattern: striped}, expectations: {mean: [0.0, 25.0], std: [5.0, 2.0]}}
+  - {label: top, criteria: {color: red, shape: circle}, expectations: {mean: [0.0, 27.0], std: [5.0, 2.0]}}
+"""
+
+
+def test_a_task_with_five_attributes_survives_wrong_answers_too(tmp_path):
+    from altl.files.taskfile import load_task
+
+    (tmp_path / "toys.yaml").write_text(WIDE_DOMAIN)
+    (tmp_path / "tower.yaml").write_text(WIDE_TASK)
+    task = load_task(tmp_path / "tower.yaml")
+    for seed in range(2):
+        slipped = _session(task, 0.1, seed=seed, teacher_of=lambda t, r: OneSlip(t, 2))
+        assert slipped.correct and slipped.stopped_by == "confident", seed
+        noisy = _session(task, 0.1, seed=seed, teacher_of=lambda t, r: NoisyTeacher(t, 0.1, r.teacher))
+        assert noisy.stopped_by == "confident" and noisy.confidence >= Options().stop_confidence
