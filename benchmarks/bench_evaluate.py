@@ -3,9 +3,13 @@
 Runs ``altl.evaluation.runner.make_specs`` + ``run_trials`` on the bundled tasks with random scenes (the paper
 strategy, no noise, one demonstration), as ``altl evaluate --scene random --trials N`` does, and reports:
 
-- trials per second with 1 and with 2 workers (wall clock of ``run_trials``, process start-up included),
-  the median of several rounds, since other processes may share the cores;
-- the share of session time spent in physics (``physics_seconds / seconds``, summed over runs) and in
+- trials per second and CPU seconds per trial with 1 and with 2 workers, both measured the same way:
+  a whole ``altl evaluate`` process (the ``altl`` script beside this Python), its wall clock and the CPU time of it and
+  its workers (``resource.getrusage(RUSAGE_CHILDREN)``), process start-up, imports and pool included;
+  the median of several rounds, alternating the worker counts, since other processes may share the cores;
+- a 1-trial ``altl evaluate`` (what one run costs beyond its sessions: start-up and imports);
+- from the runs of 1 worker in this process: the share of session time spent in physics
+  (``physics_seconds / seconds``, summed over runs) and in
   everything else ("learning": pairing, candidates, updates, location queries, the oracle's answers);
 - the mean learning time of one iteration beside the mean physics time of one execution of the task
   on the table (a demonstration counts as an execution: it places one object per action too);
@@ -21,7 +25,9 @@ import argparse
 import os
 import resource
 import statistics
+import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -36,9 +42,20 @@ from altl.files.taskfile import bundled_task_paths  # noqa: E402
 
 
 def _children_cpu() -> float:
-    """CPU seconds used by finished child processes (the pool's workers, once it has shut down)."""
+    """CPU seconds used by finished child processes and the children they waited for (the workers)."""
     ru = resource.getrusage(resource.RUSAGE_CHILDREN)
     return ru.ru_utime + ru.ru_stime
+
+
+def evaluate_process(trials: int, workers: int, seed: int) -> dict[str, float]:
+    """Run ``altl evaluate --trials T --scene random --workers W`` on every bundled task as a new process
+    (the runs written as JSON to a temporary file); its wall clock and the CPU of it and its workers."""
+    with tempfile.TemporaryDirectory() as tmp:
+        cmd = [str(Path(sys.executable).with_name("altl")), "evaluate", "--trials", str(trials), "--scene", "random",
+               "--seed", str(seed), "--workers", str(workers), "--json", str(Path(tmp) / "runs.json")]
+        t, c0 = time.perf_counter(), _children_cpu()
+        subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        return {"wall_s": time.perf_counter() - t, "cpu_s": _children_cpu() - c0}
 
 
 def timing(runs: list[dict]) -> dict:
@@ -88,6 +105,7 @@ def efficiency(runs: list[dict]) -> dict:
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--quick", action="store_true", help="20 trials per task, 2 rounds")
+    ap.add_argument("--max-workers", type=int, default=2, help="largest worker count timed (default 2)")
     ap.add_argument("--trials", type=int, help="trials per task (default 100, quick 20)")
     ap.add_argument("--rounds", type=int, help="timed rounds per worker count (default 3, quick 2)")
     ap.add_argument("--seed", type=int, default=0)
@@ -103,47 +121,45 @@ def main(argv: list[str] | None = None) -> int:
     print(f"\n{len(specs)} trials: {len(paths)} bundled tasks x {trials}, --scene random, paper strategy, no noise")
     run_trials(specs[:2], workers=1)  # warm-up: load the task files, import pymunk
 
-    startup: list[float] = []
-    throughput: dict[int, list[float]] = {1: [], 2: []}
-    per_cpu: dict[int, list[float]] = {1: [], 2: []}  # trials per CPU second actually received
-    runs_by_workers: dict[int, list[list[dict]]] = {1: [], 2: []}
+    counts = list(range(1, args.max_workers + 1))
+    procs: dict[int, list[dict[str, float]]] = {w: [] for w in counts}
+    single: list[dict[str, float]] = []
+    runs_by_workers: dict[int, list[list[dict]]] = {1: []}
     for r in range(rounds):
-        t = time.perf_counter()
-        run_trials(specs[:2], workers=2)  # two short trials: mostly the cost of starting the pool
-        startup.append(time.perf_counter() - t)
-        for workers in (1, 2):
-            t, c0, k0 = time.perf_counter(), time.process_time(), _children_cpu()
-            runs = run_trials(specs, workers=workers)
-            wall = time.perf_counter() - t
-            cpu = (time.process_time() - c0) if workers == 1 else (_children_cpu() - k0)
-            throughput[workers].append(len(specs) / wall)
-            per_cpu[workers].append(len(specs) / cpu)
-            runs_by_workers[workers].append(runs)
-            print(f"  round {r + 1}, {workers} worker(s): {wall:.2f} s, {len(specs) / wall:.1f} trials/s, "
-                  f"CPU {cpu:.2f} s ({cpu / wall:.2f} cores busy), load {os.getloadavg()[0]:.2f}")
+        single.append(evaluate_process(1, 1, args.seed))  # one trial of each task: mostly start-up
+        for workers in counts:
+            procs[workers].append(evaluate_process(trials, workers, args.seed))
+            p = procs[workers][-1]
+            print(f"  round {r + 1}, {workers} worker(s): {p['wall_s']:.2f} s, {len(specs) / p['wall_s']:.1f} "
+                  f"trials/s, CPU {p['cpu_s']:.2f} s ({p['cpu_s'] / p['wall_s']:.2f} cores busy), "
+                  f"load {os.getloadavg()[0]:.2f}")
+        runs_by_workers[1].append(run_trials(specs, workers=1))  # in this process: the sessions' clocks
 
     # the same specs give the same sessions whatever the workers (checked here, cheaply)
-    a, b = runs_by_workers[1][0], runs_by_workers[2][0]
-    assert [(x["queries"], x["trace"][-1]["V"]) for x in a] == [(y["queries"], y["trace"][-1]["V"]) for y in b]
+    a, b = runs_by_workers[1][0], run_trials(specs[:20], workers=2)
+    assert [(x["queries"], x["trace"][-1]["V"]) for x in a[:20]] == [(y["queries"], y["trace"][-1]["V"]) for y in b]
 
-    t1, t2 = median(throughput[1]), median(throughput[2])
-    c1, c2 = median(per_cpu[1]), median(per_cpu[2])
+    n = len(specs)
+    rate = {w: median([n / p["wall_s"] for p in procs[w]]) for w in counts}
+    cpu_per_trial = {w: median([p["cpu_s"] / n for p in procs[w]]) for w in counts}
     print_table(
-        ["workers", "rounds", "trials/s (median)", "min", "max", "speed-up", "trials per CPU second"],
-        [[1, rounds, t1, min(throughput[1]), max(throughput[1]), 1.0, c1],
-         [2, rounds, t2, min(throughput[2]), max(throughput[2]), t2 / t1, c2]],
-        f"throughput, {len(specs)} trials per round (wall clock of run_trials, process start-up included)",
+        ["workers", "rounds", "trials/s (median)", "min", "max", "speed-up", "CPU ms per trial",
+         "CPU per trial / 1 worker's"],
+        [[w, rounds, rate[w], min(n / p["wall_s"] for p in procs[w]), max(n / p["wall_s"] for p in procs[w]),
+          rate[w] / rate[1], 1e3 * cpu_per_trial[w], cpu_per_trial[w] / cpu_per_trial[1]] for w in counts],
+        f"whole `altl evaluate` processes, {n} trials each (wall clock; CPU of the process and its workers; "
+        "start-up, imports and the pool included)",
     )
-    print(f"\nstarting a 2-worker pool and running 2 trials on it: {median(startup):.2f} s (median of {rounds})")
+    one = {k: median([p[k] for p in single]) for k in ("wall_s", "cpu_s")}
+    print(f"\na 1-trial `altl evaluate` of the {len(paths)} bundled tasks ({len(paths)} sessions): "
+          f"{one['wall_s']:.2f} s wall, {one['cpu_s']:.2f} s CPU (median of {rounds})")
 
     # physics vs learning: per round with 1 worker (no contention between our own processes), median round
     per_round = [timing(runs) for runs in runs_by_workers[1]]
-    per_round2 = [timing(runs) for runs in runs_by_workers[2]]
     keys = ("physics_share", "learning_ms_per_iteration", "physics_ms_per_execution", "physics_ms_per_placement")
     med = {k: statistics.median(t[k] for t in per_round) for k in keys}
-    med2 = {k: statistics.median(t[k] for t in per_round2) for k in keys}
     rows = []
-    for label, m in (("1", med), ("2", med2)):
+    for label, m in (("1", med),):
         rows.append([label, 100 * m["physics_share"], 100 * (1 - m["physics_share"]), m["learning_ms_per_iteration"],
                      m["physics_ms_per_execution"], m["physics_ms_per_placement"],
                      m["physics_ms_per_execution"] / m["learning_ms_per_iteration"]])
@@ -180,10 +196,9 @@ def main(argv: list[str] | None = None) -> int:
     write_json(args.json, {
         "benchmark": "evaluate", "quick": args.quick, "machine": info, "trials_per_task": trials,
         "trials": len(specs), "rounds": rounds,
-        "throughput": {str(k): v for k, v in throughput.items()},
-        "throughput_median": {"1": t1, "2": t2},
-        "trials_per_cpu_second": {str(k): v for k, v in per_cpu.items()}, "pool_startup_seconds": startup,
-        "timing_rounds": {"1": per_round, "2": per_round2}, "timing_median": {"1": med, "2": med2},
+        "processes": {str(k): v for k, v in procs.items()}, "trials_per_second_median": rate,
+        "cpu_seconds_per_trial_median": cpu_per_trial, "one_trial_evaluate": single,
+        "timing_rounds": {"1": per_round}, "timing_median": {"1": med},
         "timing_by_task": by_task, "efficiency": eff,
     })
     return 0

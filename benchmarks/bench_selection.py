@@ -6,11 +6,11 @@ query with its information gain) and the paper strategy's choice among them.
 
 The naive reference is written here, not in altl: every hypothesis is a Python dict
 ``{attribute: value}``, v+(o) and j(f) are counted by looping over the dicts, and the pairing is found
-by enumerating ``itertools.permutations``. Where its full work would take too long (65535 dicts per
-action, or 19,958,400 permutations at (8, 12, 8)), it is timed on a sample — a random sample of each
-action's hypotheses and the first permutations — and its time is extrapolated linearly. Such numbers
-are marked ``extrapolated``. On small sizes both are run in full and must agree on the votes, the
-counts, the candidate gains, the best gain, the number of ties and the pairing's total.
+by scipy's ``linear_sum_assignment`` (the Hungarian method): the obvious implementation a researcher
+would write. It is always run in full and timed as it runs (nothing is sampled or extrapolated); at
+(16, 32, 16), where its version spaces are a million dicts, it runs only with ``--naive-large``. Where
+it runs, it must agree with altl on the version spaces, the votes, the counts, the candidate gains,
+the best gain, the number of ties and the pairing's total (asserted).
 
     python benchmarks/bench_selection.py [--quick] [--json FILE] [--profile]
 """
@@ -25,7 +25,7 @@ import os
 import pstats
 import sys
 import time
-from itertools import combinations, islice, permutations
+from itertools import combinations
 from pathlib import Path
 
 import numpy as np
@@ -89,14 +89,12 @@ def naive_spaces_from_evidence(world: World) -> list[list[dict[int, int]]]:
     return spaces
 
 
-def naive_spaces_sampled(world: World, cap: int, rng: np.random.Generator) -> tuple[list, list[int]]:
-    """A uniform random sample of at most ``cap`` of each action's hypotheses, as dicts (converted
-    from altl's masks; the conversion is not timed), and the true sizes to extrapolate to."""
+def naive_spaces(world: World) -> tuple[list, list[int]]:
+    """Every action's hypotheses, as dicts (converted from altl's masks: the state the naive selection
+    starts from, not timed), and their numbers."""
     out = []
     for space in world.learner.spaces:
         masks = space.masks
-        if masks.size > cap:
-            masks = masks[np.sort(rng.choice(masks.size, size=cap, replace=False))]
         out.append([{a: space.anchor[a] for a in range(space.m) if int(h) >> a & 1} for h in masks])
     return out, [v.size for v in world.learner.spaces]
 
@@ -120,21 +118,13 @@ def naive_votes(hyps: list[dict[int, int]], scene: list[dict[int, int]], m: int)
     return votes, counts
 
 
-def naive_pairing(probs: list[list[float]], n_objects: int, cap: int | None) -> tuple[float, int]:
-    """The best total positive-vote probability over one-to-one pairings, by enumerating permutations
-    (at most ``cap`` of them). Returns the best total found and how many permutations were looked at."""
-    n_actions = len(probs)
-    best = -1.0
-    seen = 0
-    rows = range(n_actions)
-    for perm in islice(permutations(range(n_objects), n_actions), cap):
-        total = 0.0
-        for i in rows:
-            total += probs[i][perm[i]]
-        if total > best:
-            best = total
-        seen += 1
-    return best, seen
+def naive_pairing(probs: list[list[float]]) -> float:
+    """The best total positive-vote probability over one-to-one pairings (the Hungarian method)."""
+    from scipy.optimize import linear_sum_assignment  # imported before timing (see main)
+
+    m = np.array(probs, dtype=float)
+    rows, cols = linear_sum_assignment(m, maximize=True)
+    return float(m[rows, cols].sum())
 
 
 def naive_candidates(votes_by_action, counts_by_action, sizes, scene, ids, anchors):
@@ -165,21 +155,18 @@ def naive_choose(cands, rng: np.random.Generator):
     return best[k], len(best)
 
 
-def naive_select(spaces, sizes, scene_objs, m: int, rng, perm_cap: int | None = None):
-    """The naive selection. Returns its result and the seconds spent in (votes+candidates, pairing),
-    each scaled to the full work when ``spaces`` are samples or ``perm_cap`` cut the permutations."""
+def naive_select(spaces, sizes, scene_objs, m: int, rng):
+    """The naive selection, in full. Returns its result and the seconds spent in (votes+candidates, pairing)."""
     scene = [dict(enumerate(o.codes)) for o in scene_objs]
     ids = [o.id for o in scene_objs]
     t = time.perf_counter()
     votes_by_action, counts_by_action, vote_seconds = [], [], 0.0
-    for hyps, size in zip(spaces, sizes, strict=True):
+    for hyps, _size in zip(spaces, sizes, strict=True):
         t1 = time.perf_counter()
         votes, counts = naive_votes(hyps, scene, m)
-        dt = time.perf_counter() - t1
-        vote_seconds += dt * size / len(hyps)  # linear in the number of hypotheses
-        # from a sample, scale the counts up (only used for timing; exact when not sampled)
-        votes_by_action.append([v * size / len(hyps) for v in votes] if len(hyps) != size else votes)
-        counts_by_action.append([c * size / len(hyps) for c in counts] if len(hyps) != size else counts)
+        vote_seconds += time.perf_counter() - t1
+        votes_by_action.append(votes)
+        counts_by_action.append(counts)
     anchors = []  # the value each constrained attribute takes (the same in every hypothesis)
     for hyps in spaces:
         anchor: dict[int, int] = {}
@@ -192,36 +179,26 @@ def naive_select(spaces, sizes, scene_objs, m: int, rng, perm_cap: int | None = 
     choice = naive_choose(cands, rng)
     rest_seconds = time.perf_counter() - t1
     t1 = time.perf_counter()
-    if len(scene) >= len(spaces):
-        total, seen = naive_pairing(probs, len(scene), perm_cap)
-        n_perms = math.perm(len(scene), len(spaces))
-    else:
-        total = sum(max(row) for row in probs)
-        seen = n_perms = 1
-    pair_seconds = (time.perf_counter() - t1) * n_perms / seen
+    total = naive_pairing(probs) if len(scene) >= len(spaces) else sum(max(row) for row in probs)
+    pair_seconds = time.perf_counter() - t1
     measured = time.perf_counter() - t
-    extrapolated = seen < n_perms or any(len(h) != s for h, s in zip(spaces, sizes, strict=True))
     return {
         "votes": votes_by_action,
         "counts": counts_by_action,
         "candidates": cands,
         "choice": choice,
         "pairing_total": total,
-        "permutations": n_perms,
-        "permutations_timed": seen,
         "seconds": vote_seconds + rest_seconds + pair_seconds,
         "seconds_votes": vote_seconds + rest_seconds,
         "seconds_pairing": pair_seconds,
         "seconds_measured": measured,
-        "extrapolated": extrapolated,
     }
 
 
 # -- the agreement check --------------------------------------------------------------------------
-def check_agreement(world: World, perm_cap: int | None = None) -> dict:
-    """Run the naive reference in full (its own version spaces, every permutation) and assert that it
-    agrees with altl on the votes, counts, candidate gains, best gain, ties and the pairing total.
-    With more than ``perm_cap`` permutations the pairing total is not compared (``None``)."""
+def check_agreement(world: World) -> dict:
+    """Run the naive reference in full (its own version spaces) and assert that it agrees with altl
+    on the votes, counts, candidate gains, best gain, ties and the pairing total."""
     m = world.task.domain.n_attributes
     spaces = naive_spaces_from_evidence(world)
     for hyps, space in zip(spaces, world.learner.spaces, strict=True):
@@ -230,8 +207,7 @@ def check_agreement(world: World, perm_cap: int | None = None) -> dict:
         altl_set = {c.terms for c in space.hypotheses()}
         assert naive_set == altl_set, "naive and altl version spaces differ"
     sizes = [len(h) for h in spaces]
-    naive = naive_select(spaces, sizes, world.scene, m, np.random.default_rng(0), perm_cap)
-    full_pairing = naive["permutations_timed"] == naive["permutations"]
+    naive = naive_select(spaces, sizes, world.scene, m, np.random.default_rng(0))
     learner = world.learner
     for i, space in enumerate(learner.spaces):
         assert naive["votes"][i] == space.positive_votes(world.scene).tolist(), f"v+ differ, action {i}"
@@ -248,10 +224,9 @@ def check_agreement(world: World, perm_cap: int | None = None) -> dict:
     (best, n_best) = naive["choice"]
     assert abs(choice[0].candidate.gain - best[3]) < 1e-12 and choice[0].n_best == n_best
     pairing = learner.pairing(world.scene)
-    if full_pairing:
-        assert abs(sum(pairing.probabilities) - naive["pairing_total"]) < 1e-9, (pairing, naive["pairing_total"])
+    assert abs(sum(pairing.probabilities) - naive["pairing_total"]) < 1e-9, (pairing, naive["pairing_total"])
     return {"candidates": len(cands), "best_gain": best[3], "n_best": n_best,
-            "pairing_total": naive["pairing_total"] if full_pairing else None, "permutations": naive["permutations"]}
+            "pairing_total": naive["pairing_total"]}
 
 
 # -- the benchmark --------------------------------------------------------------------------------
@@ -287,15 +262,15 @@ def with_noise_model(world: World, options: dict[str, object]) -> World:
     return World(world.task, world.scene, learner, list(world.evidence), world.answers)
 
 
-def bench_naive(world: World, hyp_cap: int, perm_cap: int, repeats: int) -> dict:
+def bench_naive(world: World, repeats: int) -> dict:
+    """The naive selection on the world's state, every hypothesis a dict; the median of ``repeats`` runs."""
     m = world.task.domain.n_attributes
     rng = np.random.default_rng(1)
-    spaces, sizes = naive_spaces_sampled(world, hyp_cap, rng)
-    runs = [naive_select(spaces, sizes, world.scene, m, rng, perm_cap) for _ in range(repeats)]
+    spaces, sizes = naive_spaces(world)
+    runs = [naive_select(spaces, sizes, world.scene, m, rng) for _ in range(repeats)]
     pick = sorted(runs, key=lambda r: r["seconds"])[len(runs) // 2]
-    return {k: pick[k] for k in ("seconds", "seconds_votes", "seconds_pairing", "seconds_measured",
-                                 "extrapolated", "permutations", "permutations_timed")} | {
-        "hypotheses_timed": sum(len(h) for h in spaces), "hypotheses": sum(sizes), "repeats": repeats}
+    return {k: pick[k] for k in ("seconds", "seconds_votes", "seconds_pairing", "seconds_measured")} | {
+        "hypotheses": sum(sizes), "repeats": repeats}
 
 
 def converge(n_actions: int, n_objects: int, m: int, seed: int) -> dict:
@@ -331,7 +306,11 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--json", metavar="FILE", help="write every figure as JSON")
     ap.add_argument("--profile", action="store_true", help="cProfile the selection at (16, 32, 16)")
     ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--naive-large", action="store_true",
+                    help="run the naive reference at (16, 32, 16) too (a million dict hypotheses: minutes, GBs)")
     args = ap.parse_args(argv)
+    from scipy.optimize import linear_sum_assignment  # noqa: F401  (the naive pairing's import, not timed)
+
     quick = args.quick
     info = machine()
     print_machine(info)
@@ -341,22 +320,19 @@ def main(argv: list[str] | None = None) -> int:
     for (a, o, m) in SIZES[:3]:
         for answers in (0, 2 * a):
             w = make_world(a, o, m, args.seed, answers)
-            checks.append({"size": [a, o, m], "answers": w.answers, **check_agreement(w, perm_cap=200_000)})
+            checks.append({"size": [a, o, m], "answers": w.answers, **check_agreement(w)})
     print_table(
         ["actions, objects, attributes", "answers", "candidates", "best gain", "ties", "pairing total",
-         "permutations"],
+         ],
         [[str(tuple(c["size"])), c["answers"], c["candidates"], c["best_gain"], c["n_best"],
-          "not enumerated" if c["pairing_total"] is None else c["pairing_total"],
-          c["permutations"]] for c in checks],
+          c["pairing_total"]] for c in checks],
         "naive reference == altl (asserted: version spaces, votes, counts, candidate gains, best gain, ties, "
-        "and the pairing total where every permutation was enumerated)",
+        "pairing total)",
     )
 
     # 2. latency, altl beside naive, in the same run
     repeats = 20 if quick else 100
     min_seconds = 0.5 if quick else 3.0
-    hyp_cap = 1024 if quick else 4096
-    perm_cap = 100_000 if quick else 1_000_000
     naive_repeats = 1 if quick else 3
     rows, naive_rows, noisy_rows, results = [], [], [], []
     for (a, o, m) in SIZES:
@@ -365,7 +341,7 @@ def main(argv: list[str] | None = None) -> int:
             r_altl = bench_altl(w, repeats if m < 16 else max(10, repeats // 5), min_seconds)
             r_noisy = bench_altl(with_noise_model(w, NOISY_OPTIONS), repeats if m < 16 else max(10, repeats // 5),
                                  min_seconds)
-            r_naive = bench_naive(w, hyp_cap, perm_cap, naive_repeats)
+            r_naive = bench_naive(w, naive_repeats) if m < 16 or args.naive_large else None
             target = TARGETS_MS.get((a, o, m)) if answers == 0 else None
             med_ms = r_altl["median_s"] * 1e3
             cold_ms = r_altl["cold_median_s"] * 1e3
@@ -373,20 +349,24 @@ def main(argv: list[str] | None = None) -> int:
                                r_altl["median_s"] * 1e3, r_noisy["median_s"] * 1e3,
                                r_noisy["median_s"] / r_altl["median_s"]])
             res = {"size": [a, o, m], "answers": w.answers, "V": sum(w.sizes), "altl": r_altl, "noisy": r_noisy,
-                   "naive": r_naive,
-                   "ratio": r_naive["seconds"] / r_altl["median_s"], "target_ms": target,
+                   "naive": r_naive, "target_ms": target,
                    "target_met": None if target is None else cold_ms <= target}
             results.append(res)
-            res["ratio_without_pairing"] = r_naive["seconds_votes"] / r_altl["candidates_s"]
             rows.append([
                 str((a, o, m)), w.answers, sum(w.sizes), cold_ms, med_ms, r_altl["min_s"] * 1e3, r_altl["p90_s"] * 1e3,
                 r_altl["calls"], r_altl["pairing_s"] * 1e3, r_altl["candidates_s"] * 1e3,
                 f"{target:g}" + (" met" if res["target_met"] else " MISSED") if target else "",
             ])
+            if r_naive is None:
+                naive_rows.append([str((a, o, m)), w.answers, cold_ms, med_ms, "not run (--naive-large)", "", "",
+                                   "", ""])
+                continue
+            # The naive version caches nothing: every selection of it is cold, so it is set beside altl cold.
+            res["ratio_cold"] = r_naive["seconds"] / r_altl["cold_median_s"]
+            res["ratio_warm"] = r_naive["seconds"] / r_altl["median_s"]
             naive_rows.append([
-                str((a, o, m)), w.answers, med_ms, r_naive["seconds_votes"] * 1e3, r_naive["seconds_pairing"] * 1e3,
-                r_naive["seconds"] * 1e3, "extrapolated" if r_naive["extrapolated"] else "measured", res["ratio"],
-                res["ratio_without_pairing"],
+                str((a, o, m)), w.answers, cold_ms, med_ms, r_naive["seconds_votes"] * 1e3,
+                r_naive["seconds_pairing"] * 1e3, r_naive["seconds"] * 1e3, res["ratio_cold"], res["ratio_warm"],
             ])
     print_table(
         ["actions, objects, attributes", "answers", "Σ|V_i|", "cold median ms", "median ms", "min ms", "p90 ms",
@@ -401,12 +381,11 @@ def main(argv: list[str] | None = None) -> int:
                     "(weighted votes and gains), fed the same evidence",
     )
     print_table(
-        ["actions, objects, attributes", "answers", "altl ms", "naive votes+gains ms", "naive pairing ms",
-         "naive total ms", "naive is", "naive / altl", "naive votes+gains / altl candidates"],
-        naive_rows, "the naive reference in the same run (dict hypotheses, pairing by permutations)",
+        ["actions, objects, attributes", "answers", "altl cold ms", "altl warm ms", "naive votes+gains ms",
+         "naive pairing ms", "naive total ms", "naive / altl cold", "naive / altl warm"],
+        naive_rows, "the naive reference in the same run, measured in full (dict hypotheses, pairing by "
+                    "linear_sum_assignment)",
     )
-    print("\nnaive samples: up to", hyp_cap, "hypotheses per action and", f"{perm_cap:,}",
-          "permutations, scaled linearly to the full work where marked extrapolated")
 
     # 3. answers to reach the ground truth against the information bound (learner loop, no physics)
     eff = []

@@ -14,6 +14,7 @@ import numpy as np
 from altl.core.domain import Criteria, Domain, SceneObject, Task
 from altl.core.options import Options
 from altl.errors import AltlError, ContradictionError
+from altl.learning.assignment import max_assignment
 from altl.learning.location import LocationModel
 from altl.learning.posterior import RankedHypotheses, map_hypothesis, map_probability, ranked
 from altl.learning.priors import CriteriaPrior
@@ -147,10 +148,7 @@ class Learner:
         if len(scene) == 0:
             return Pairing((None,) * self.n_actions, (0.0,) * self.n_actions, 0.0)
         if len(scene) >= self.n_actions:
-            from scipy.optimize import linear_sum_assignment  # scipy.optimize costs ~0.6 s to import
-
-            rows, cols = linear_sum_assignment(probs, maximize=True)
-            chosen = dict(zip(rows.tolist(), cols.tolist(), strict=True))
+            chosen = dict(enumerate(max_assignment(probs.tolist())))  # scipy's assignment, without its import
         else:
             chosen = {i: int(np.argmax(probs[i])) for i in range(self.n_actions)}
         ids = tuple(scene[chosen[i]].id for i in range(self.n_actions))
