@@ -47,15 +47,42 @@ def _children_cpu() -> float:
     return ru.ru_utime + ru.ru_stime
 
 
+def _adopt_orphans() -> None:
+    """Become the subreaper of every process started below this one (Linux): the workers' fork server,
+    which ``altl evaluate`` leaves to exit on its own, is then ours to wait for, and its CPU time and
+    its workers' are counted in ``RUSAGE_CHILDREN``."""
+    import ctypes
+
+    pr_set_child_subreaper = 36
+    if ctypes.CDLL(None, use_errno=True).prctl(pr_set_child_subreaper, 1, 0, 0, 0) != 0:
+        raise OSError(ctypes.get_errno(), "prctl(PR_SET_CHILD_SUBREAPER) failed")
+
+
+def _reap_all(timeout_s: float = 30.0) -> None:
+    """Wait for every descendant left (the fork server exits once ``altl evaluate`` has)."""
+    end = time.monotonic() + timeout_s
+    while time.monotonic() < end:
+        try:
+            pid, _ = os.waitpid(-1, os.WNOHANG)
+        except ChildProcessError:
+            return
+        if pid == 0:
+            time.sleep(0.01)
+    raise RuntimeError("a process started by altl evaluate did not exit")
+
+
 def evaluate_process(trials: int, workers: int, seed: int) -> dict[str, float]:
     """Run ``altl evaluate --trials T --scene random --workers W`` on every bundled task as a new process
-    (the runs written as JSON to a temporary file); its wall clock and the CPU of it and its workers."""
+    (the runs written as JSON to a temporary file); its wall clock, and the CPU time of it and of every
+    process under it (workers, fork server), once all have exited."""
     with tempfile.TemporaryDirectory() as tmp:
         cmd = [str(Path(sys.executable).with_name("altl")), "evaluate", "--trials", str(trials), "--scene", "random",
                "--seed", str(seed), "--workers", str(workers), "--json", str(Path(tmp) / "runs.json")]
         t, c0 = time.perf_counter(), _children_cpu()
         subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-        return {"wall_s": time.perf_counter() - t, "cpu_s": _children_cpu() - c0}
+        wall = time.perf_counter() - t
+        _reap_all()
+        return {"wall_s": wall, "cpu_s": _children_cpu() - c0}
 
 
 def timing(runs: list[dict]) -> dict:
@@ -120,6 +147,7 @@ def main(argv: list[str] | None = None) -> int:
     specs = make_specs(paths, ["paper"], [0.0], trials=trials, seed=args.seed, scene="random", demos=1)
     print(f"\n{len(specs)} trials: {len(paths)} bundled tasks x {trials}, --scene random, paper strategy, no noise")
     run_trials(specs[:2], workers=1)  # warm-up: load the task files, import pymunk
+    _adopt_orphans()
 
     counts = list(range(1, args.max_workers + 1))
     procs: dict[int, list[dict[str, float]]] = {w: [] for w in counts}

@@ -9,7 +9,7 @@ from __future__ import annotations
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from altl.core.domain import Task
 from altl.core.options import task_options
@@ -20,6 +20,9 @@ from altl.sessions.runs import SessionConfig
 from altl.sessions.wire import EventRecorder
 from altl.teachers import NoisyTeacher, OracleTeacher, Teacher
 from altl.world.scenes import default_scene, scene_objects
+
+if TYPE_CHECKING:
+    from multiprocessing.context import BaseContext
 
 
 @dataclass(frozen=True)
@@ -123,6 +126,22 @@ class Progress:
     advance: Callable[[dict[str, Any]], None] = field(default=lambda run: None)
 
 
+def _pool_context() -> BaseContext:
+    """How worker processes start: forked from a server that has imported the runner once, where the
+    platform has one (Linux, macOS), so that no worker spends its first second importing numpy,
+    pydantic and pymunk again; else spawned (each worker a fresh interpreter). Neither copies the
+    parent's state: a worker computes each trial from its spec alone."""
+    import multiprocessing
+
+    if "forkserver" not in multiprocessing.get_all_start_methods():
+        return multiprocessing.get_context("spawn")
+    context = multiprocessing.get_context("forkserver")
+    # "__main__": the program that started the pool (e.g. the altl script), which every worker
+    # imports as it starts; preloaded, that import costs a worker nothing.
+    context.set_forkserver_preload(["__main__", "altl.evaluation.runner"])
+    return context
+
+
 def run_trials(specs: Sequence[TrialSpec], workers: int = 1, progress: Progress | None = None,
                dask_address: str | None = None) -> list[dict[str, Any]]:
     """Run every spec; the runs come back in spec order whatever the workers."""
@@ -138,10 +157,9 @@ def run_trials(specs: Sequence[TrialSpec], workers: int = 1, progress: Progress 
             progress.advance(runs[-1])
         return runs
     from concurrent.futures import ProcessPoolExecutor
-    from multiprocessing import get_context
 
     runs: list[dict[str, Any] | None] = [None] * len(specs)
-    with ProcessPoolExecutor(max_workers=workers, mp_context=get_context("spawn")) as pool:
+    with ProcessPoolExecutor(max_workers=workers, mp_context=_pool_context()) as pool:
         futures = {pool.submit(run_trial, s): k for k, s in enumerate(specs)}
         from concurrent.futures import as_completed
 

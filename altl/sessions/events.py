@@ -7,11 +7,13 @@ hold values only (no learner, no table), so two runs that did the same thing emi
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from functools import cached_property
 from typing import TYPE_CHECKING
 
 from altl.core.domain import Criteria
 from altl.learning.learner import Learner, Pairing, Update
+from altl.learning.posterior import RankedHypotheses
 from altl.teachers import FeatureQuestion, LabelQuestion, LocationQuestion, TableSnapshot
 
 if TYPE_CHECKING:
@@ -172,13 +174,17 @@ class ContradictionFound:
 class ModelUpdated:
     """One change to an action's models, and the state they are in after it.
 
+    The action's hypotheses and location model are read from ``learner`` (immutable) only when asked
+    for: a session that nobody records never pays for ranking them.
+
     Attributes:
         cause: demonstration, label, feature, location or execution.
+        total_size: |V| after the update.
+        contradiction: what the recovery rule made of a contradiction, if there was one.
+        learner: the learner right after the update.
         hypotheses: the action's most probable hypotheses (at most 64; for the paper's learner, every
             one left, in mask order), with their posterior ``probabilities``; ``cut`` when more are left.
         mean, cov, n: the action's location model (``mean`` ``None`` before any point).
-        total_size: |V| after the update.
-        contradiction: what the recovery rule made of a contradiction, if there was one.
     """
 
     iteration: int
@@ -186,27 +192,44 @@ class ModelUpdated:
     cause: str
     size_before: int
     size_after: int
-    hypotheses: tuple[Criteria, ...]
-    mean: tuple[float, ...] | None
-    cov: tuple[tuple[float, ...], ...]
-    n: int
     total_size: int
-    contradiction: str | None = None
-    probabilities: tuple[float, ...] = ()
-    cut: bool = False
+    contradiction: str | None
+    learner: Learner = field(repr=False, compare=False)
+
+    @cached_property
+    def _ranked(self) -> RankedHypotheses:
+        return self.learner.ranked_hypotheses(self.action, UPDATE_HYPOTHESES)
+
+    @property
+    def hypotheses(self) -> tuple[Criteria, ...]:
+        return tuple(h for h, _ in self._ranked.items)
+
+    @property
+    def probabilities(self) -> tuple[float, ...]:
+        return tuple(p for _, p in self._ranked.items)
+
+    @property
+    def cut(self) -> bool:
+        return self._ranked.cut
+
+    @property
+    def n(self) -> int:
+        return self.learner.locations[self.action].n
+
+    @property
+    def mean(self) -> tuple[float, ...] | None:
+        loc = self.learner.locations[self.action]
+        return tuple(loc.mean.tolist()) if loc.n else None
+
+    @property
+    def cov(self) -> tuple[tuple[float, ...], ...]:
+        return tuple(tuple(row) for row in self.learner.locations[self.action].cov.tolist())
 
 
 def model_updated(iteration: int, update: Update, learner: Learner, contradiction: str | None = None) -> ModelUpdated:
     """The event of ``update``, with the models of its action as they are in ``learner`` now."""
-    i = update.action
-    loc = learner.locations[i]
-    ranked = learner.ranked_hypotheses(i, UPDATE_HYPOTHESES)
-    return ModelUpdated(
-        iteration, i, update.cause, update.size_before, update.size_after,
-        tuple(h for h, _ in ranked.items),
-        tuple(loc.mean.tolist()) if loc.n else None, tuple(tuple(row) for row in loc.cov.tolist()), loc.n,
-        learner.total_size, contradiction, tuple(p for _, p in ranked.items), ranked.cut,
-    )
+    return ModelUpdated(iteration, update.action, update.cause, update.size_before, update.size_after,
+                        learner.total_size, contradiction, learner)
 
 
 @dataclass(frozen=True)
