@@ -16,6 +16,7 @@ import typer
 from typer.core import TyperOption
 
 from altl.cli.commands.evaluate import evaluate
+from altl.cli.commands.export import export
 from altl.cli.commands.files import show, validate
 from altl.cli.commands.replay import recover, replay
 from altl.cli.commands.teach import teach
@@ -73,7 +74,7 @@ def _command(function: Callable[..., Any]) -> None:
     app.command(help=_paragraphs(function.__doc__))(function)
 
 
-for _f in (evaluate, validate, show, teach, replay, recover):
+for _f in (evaluate, validate, show, teach, replay, recover, export):
     _command(_f)
 
 

@@ -9,6 +9,7 @@ terminal the same lines are read from stdin; at the end of input the session is 
 from __future__ import annotations
 
 import math
+import time
 from collections.abc import Callable
 from typing import TYPE_CHECKING, Any
 
@@ -18,7 +19,7 @@ from rich.markup import escape
 from altl.cli.render import draw_table
 from altl.core.domain import SceneObject, Task
 from altl.errors import InputError
-from altl.teachers import Answer, Demonstration, No, Question, Quit, TableSnapshot, Undo, Yes
+from altl.teachers import Answer, Demonstration, No, Question, Quit, TableSnapshot, Undo, Yes, reply
 
 if TYPE_CHECKING:
     from altl.world.table import Placement, Table
@@ -41,13 +42,22 @@ class _Ended(Exception):  # noqa: N818 - a signal inside this module, turned int
 
 
 class TerminalTeacher:
-    """Asks a person. ``read`` returns one line of input or raises ``EOFError``."""
+    """Asks a person. ``read`` returns one line of input or raises ``EOFError``.
+
+    Each yes/no answer carries ``seconds``: the time from the question shown (the table drawn, the
+    question printed) to the answer read, help asked on the way included. ``clock`` gives the time
+    in seconds (``time.monotonic`` unless a test passes its own); ``teacher_id`` names the person
+    in a study and is recorded in the session.
+    """
 
     kind = "terminal"
 
     def __init__(self, task: Task, scene: tuple[SceneObject, ...], console: Console,
-                 read: Callable[[], str] | None = None, echo: bool = False) -> None:
+                 read: Callable[[], str] | None = None, echo: bool = False, teacher_id: str | None = None,
+                 clock: Callable[[], float] = time.monotonic) -> None:
         self.task = task
+        self.teacher_id = teacher_id
+        self.clock = clock
         self.scene = scene
         self.by_id = {o.id: o for o in scene}
         self.console = console
@@ -73,11 +83,16 @@ class TerminalTeacher:
             self.console.print(line, markup=False, highlight=False)
         return line.strip()
 
-    def _yes_no(self, prompt: str, explain: str, allow_undo: bool = True) -> Answer:
+    def _yes_no(self, prompt: str, explain: str, allow_undo: bool = True, shown: float | None = None) -> Answer:
+        """The person's answer; a yes/no timed from ``shown`` (default: now, the prompt)."""
+        start = self.clock() if shown is None else shown
         try:
-            return self._read_yes_no(prompt, explain, allow_undo)
+            answer = self._read_yes_no(prompt, explain, allow_undo)
         except _Ended as e:
             return Quit(e.reason)
+        if isinstance(answer, (Yes, No)):
+            return reply(answer.value, round(self.clock() - start, 3))
+        return answer
 
     def _read_yes_no(self, prompt: str, explain: str, allow_undo: bool) -> Answer:
         while True:
@@ -102,6 +117,7 @@ class TerminalTeacher:
                                       caption=caption or self._whose))
 
     def answer(self, question: Question) -> Answer:
+        shown = self.clock()  # the question is shown from here: the table first, then its words
         table = self.table_source() if self.table_source else self.table
         if table is not None:
             placed = question.kind == "location"
@@ -113,13 +129,14 @@ class TerminalTeacher:
         again = getattr(question, "again", None)
         if again:
             self.console.print(f"[yellow]{escape(again)}[/]", highlight=False)
-        return self._yes_no(f"[bold]{escape(question.text)}[/]", question.explain)
+        return self._yes_no(f"[bold]{escape(question.text)}[/]", question.explain, shown=shown)
 
     def confirm_contradiction(self, message: str) -> Answer:
+        shown = self.clock()
         self.console.print(f"[bold yellow]A contradiction:[/] {self._name_action(message)}.", highlight=False)
         explain = ("y keeps the new answer or demonstration: the robot rebuilds what it knows of this action "
                    "from the demonstrations and drops the older answers that conflict. n takes it back.")
-        return self._yes_no("Keep the new one?", explain, allow_undo=False)
+        return self._yes_no("Keep the new one?", explain, allow_undo=False, shown=shown)
 
     def _name_action(self, message: str) -> str:
         """The learner's ``action N: …`` with the action's label in place of its number."""

@@ -18,7 +18,8 @@ from altl.sessions.loop import Session
 from altl.sessions.runjson import run_json
 from altl.sessions.runs import SessionConfig
 from altl.sessions.wire import EventRecorder
-from altl.teachers import NoisyTeacher, OracleTeacher, Teacher
+from altl.teachers import NoisyTeacher, Teacher
+from altl.teachers.registry import make_teacher
 from altl.world.scenes import default_scene, scene_objects
 
 
@@ -37,6 +38,7 @@ class TrialSpec:
     recovery: str = "rebuild"
     record_dir: str | None = None
     teacher_error: float | None = None  # ε the learner assumes; None: the task's and --set's
+    teacher: str = "oracle"  # the simulated teacher, by name (altl.teachers.registry): built-in or plug-in
 
 
 _TASKS: dict[str, Task] = {}
@@ -67,24 +69,27 @@ def build_config(spec: TrialSpec, task: Task) -> tuple[SessionConfig, Rngs]:
 
 
 def run_trial(spec: TrialSpec) -> dict[str, Any]:
-    """Run one trial and return its run JSON (see ``altl.sessions.runjson``)."""
+    """Run one trial and return its run JSON (see ``altl.sessions.runjson``), with ``teacher``:
+    the simulated teacher's name."""
     task = _task(spec.task_path)
     config, rngs = build_config(spec, task)
-    teacher: Teacher = OracleTeacher(task, config.options, rngs.teacher)
+    teacher: Teacher = make_teacher(spec.teacher, task, config.options, rngs.teacher)
     if spec.noise > 0:
-        teacher = NoisyTeacher(teacher, spec.noise, rngs.teacher)  # the oracle's generator: same draws
+        teacher = NoisyTeacher(teacher, spec.noise, rngs.teacher)  # the teacher's generator: same draws
     if spec.record_dir:
         from altl.files.recording import recorded_session
 
         eps = "" if spec.teacher_error is None else f"-e{spec.teacher_error:g}"
-        name = f"{task.name}-{spec.strategy}-n{spec.noise:g}{eps}-s{spec.seed}-t{spec.trial:04d}.mcap"
+        who = "" if spec.teacher == "oracle" else f"-{spec.teacher}"
+        name = f"{task.name}-{spec.strategy}{who}-n{spec.noise:g}{eps}-s{spec.seed}-t{spec.trial:04d}.mcap"
         with recorded_session(Path(spec.record_dir) / name) as emit:
             result = Session(config, teacher, rngs, EventRecorder(emit)).run()
         run = run_json(result, task_path=spec.task_path)
         run["session_file"] = str(Path(spec.record_dir) / name)
-        return run
-    result = Session(config, teacher, rngs).run()
-    return run_json(result, task_path=spec.task_path)
+    else:
+        run = run_json(Session(config, teacher, rngs).run(), task_path=spec.task_path)
+    run["teacher"] = spec.teacher
+    return run
 
 
 def make_specs(
@@ -100,13 +105,14 @@ def make_specs(
     recoveries: Sequence[str] = ("rebuild",),
     record_dir: str | None = None,
     teacher_errors: Sequence[float | None] = (None,),
+    teacher: str = "oracle",
 ) -> list[TrialSpec]:
     """Every (task, strategy, noise, assumed teacher error, recovery, trial): the same trial number
     sees the same scene and teacher draws whatever the strategy, so strategies are compared on
     equal terms. Without noise only the first recovery rule runs (there is nothing to recover)."""
     ov = tuple(sorted((overrides or {}).items()))
     return [
-        TrialSpec(p, s, n, scene, seed, t, demos, ov, r, record_dir, e)
+        TrialSpec(p, s, n, scene, seed, t, demos, ov, r, record_dir, e, teacher)
         for p in task_paths
         for s in strategies
         for n in noises

@@ -37,6 +37,7 @@ class SessionMsg:
     noise: float
     demos: int
     recovery: str = "none"
+    teacher_id: str | None = None  # who taught, in a study (``altl teach --teacher-id``)
 
 
 @dataclass(frozen=True)
@@ -88,6 +89,7 @@ class AnswerMsg:
     answer: bool
     teacher: str
     settled: list[float] | None = None
+    seconds: float | None = None  # from the question shown to the answer given; None: not timed
 
 
 @dataclass(frozen=True)

@@ -7,7 +7,7 @@ hold values only (no learner, no table), so two runs that did the same thing emi
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
 from altl.core.domain import Criteria
@@ -24,10 +24,16 @@ UPDATE_HYPOTHESES = 64  # hypotheses an update lists, the most probable first
 
 @dataclass(frozen=True)
 class SessionStarted:
-    """The session begins: its whole config, and who teaches (``oracle``, ``terminal``…)."""
+    """The session begins: its whole config, and who teaches.
+
+    Attributes:
+        teacher: the kind of teacher (``oracle``, ``terminal``…).
+        teacher_id: who the teacher is in a study (``altl teach --teacher-id``), or ``None``.
+    """
 
     config: SessionConfig
     teacher: str
+    teacher_id: str | None = None
 
 
 @dataclass(frozen=True)
@@ -149,6 +155,8 @@ class AnswerGiven:
 
     Attributes:
         settled: for a location answer, where the object settled.
+        seconds: how long the person took, from the question shown to the answer given (``None``
+            for a simulated teacher); not compared, so a rerun without the clock is the same event.
     """
 
     iteration: int
@@ -157,6 +165,7 @@ class AnswerGiven:
     answer: bool
     teacher: str
     settled: tuple[float, float] | None = None
+    seconds: float | None = field(default=None, compare=False)
 
 
 @dataclass(frozen=True)

@@ -81,7 +81,7 @@ class Session:
     def run(self) -> SessionResult:
         """Demonstrations, then iterations until no query is worth asking (or the teacher stops)."""
         t0 = time.perf_counter()
-        self._emit(ev.SessionStarted(self.config, self.teacher.kind))
+        self._emit(ev.SessionStarted(self.config, self.teacher.kind, getattr(self.teacher, "teacher_id", None)))
         stopped_by = self._run()
         self._emit(ev.SessionStopped(self.state.iteration, stopped_by))
         return self.state.trace.result(self.config, self.learner, stopped_by, time.perf_counter() - t0,
@@ -255,7 +255,7 @@ class Session:
             return answer
         self._set(answers=self.state.answers + 1)
         self._emit(ev.AnswerGiven(self.state.iteration, question.kind, question.action, answer.value,
-                               self.teacher.kind, settled))
+                               self.teacher.kind, settled, answer.seconds))
         return answer.value
 
     def _observe(self, action: int, evidence: Evidence) -> Update | Undo | Quit:
@@ -271,7 +271,7 @@ class Session:
             return keep
         self._set(answers=self.state.answers + 1)  # so that taking it back undoes this iteration only
         self._emit(ev.AnswerGiven(self.state.iteration, "contradiction", action, isinstance(keep, Yes),
-                               self.teacher.kind))
+                               self.teacher.kind, seconds=keep.seconds))
         if not isinstance(keep, Yes):
             return Undo()
         resolved = self.policy.resolve(self.learner, action, evidence, message)

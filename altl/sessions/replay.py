@@ -31,6 +31,8 @@ from altl.teachers import RecordedDemo, ReplayTeacher
 # settled points and the answers' settled points.
 COMPARED = ("/altl/demonstration", "/altl/query", "/altl/answer", "/altl/update", "/altl/iteration")
 Stream = list[tuple[str, dict[str, Any]]]
+# Fields a rerun cannot reproduce: how long the person took to answer was measured by their clock.
+UNCOMPARED = {"/altl/answer": frozenset({"seconds"})}
 
 
 @dataclass
@@ -93,6 +95,11 @@ class _Collector:
                 self.stream.append((topic, to_json(message)))
 
 
+def _compared_fields(topic: str, payload: dict[str, Any]) -> dict[str, Any]:
+    skip = UNCOMPARED.get(topic, frozenset())
+    return {k: v for k, v in payload.items() if k not in skip}
+
+
 def _describe(topic: str, payload: dict[str, Any] | None) -> str:
     if payload is None:
         return "nothing"
@@ -112,7 +119,7 @@ def replay(path: str | Path) -> ReplayReport:
     collect = _Collector()
     produced = collect.stream
     # A field left out and a field written as null (older files) are the same: compare without them.
-    recorded = [(t, without_none(m)) for t, m in record.messages if t in COMPARED]
+    recorded = [(t, _compared_fields(t, without_none(m))) for t, m in record.messages if t in COMPARED]
     try:
         result = Session(config, teacher, make_rngs(config.seed, config.trial), collect).run()
     except ReplayDivergence as e:

@@ -54,6 +54,7 @@ def _session(event: SessionStarted) -> SessionMsg:
         altl_version=__version__, task=task_to_dict(c.task), scene_name=c.scene_name,
         scene=[object_msg(c.task, o) for o in c.scene], options=c.options.to_dict(), strategy=c.strategy,
         seed=c.seed, trial=c.trial, teacher=event.teacher, noise=c.noise, demos=c.demos, recovery=c.recovery,
+        teacher_id=event.teacher_id,
     )
 
 
@@ -124,7 +125,8 @@ class EventRecorder:
         if isinstance(event, AnswerGiven):
             settled = list(event.settled) if event.settled is not None else None
             return [("/altl/answer",
-                     AnswerMsg(event.iteration, event.kind, event.action, event.answer, event.teacher, settled))]
+                     AnswerMsg(event.iteration, event.kind, event.action, event.answer, event.teacher, settled,
+                               event.seconds))]
         if isinstance(event, Undone):
             return [("/altl/answer", AnswerMsg(event.iteration, "undo", None, True, event.teacher))]
         if isinstance(event, ModelUpdated):

@@ -10,7 +10,7 @@ prints and reads).
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, ClassVar, Protocol
 
 from altl.core.domain import SceneObject
@@ -90,16 +90,28 @@ Question = LabelQuestion | FeatureQuestion | LocationQuestion
 # -- answers ---------------------------------------------------------------------------------------
 @dataclass(frozen=True)
 class Yes:
-    """Yes (to a contradiction: keep the answer)."""
+    """Yes (to a contradiction: keep the answer).
+
+    Attributes:
+        seconds: how long the person took, from the question shown to the answer given; ``None``
+            for a simulated teacher. Not part of the answer's equality: the same answer given
+            faster is the same answer (a replay gives it back without the person's clock).
+    """
 
     value: ClassVar[bool] = True
+    seconds: float | None = field(default=None, compare=False)
 
 
 @dataclass(frozen=True)
 class No:
-    """No (to a contradiction: take the answer back)."""
+    """No (to a contradiction: take the answer back).
+
+    Attributes:
+        seconds: how long the person took to answer (see ``Yes``); ``None`` for a simulated teacher.
+    """
 
     value: ClassVar[bool] = False
+    seconds: float | None = field(default=None, compare=False)
 
 
 @dataclass(frozen=True)
@@ -118,15 +130,15 @@ Reply = Yes | No
 Answer = Yes | No | Undo | Quit
 
 
-def reply(value: bool) -> Reply:
-    """``Yes()`` for ``True``, ``No()`` for ``False``."""
-    return Yes() if value else No()
+def reply(value: bool, seconds: float | None = None) -> Reply:
+    """``Yes()`` for ``True``, ``No()`` for ``False``, with the response time ``seconds`` if measured."""
+    return Yes(seconds) if value else No(seconds)
 
 
 def flipped(answer: Answer) -> Answer:
-    """The opposite of a yes/no answer; ``Undo`` and ``Quit`` are left as they are."""
+    """The opposite of a yes/no answer (given as fast); ``Undo`` and ``Quit`` are left as they are."""
     if isinstance(answer, (Yes, No)):
-        return reply(not answer.value)
+        return reply(not answer.value, answer.seconds)
     return answer
 
 

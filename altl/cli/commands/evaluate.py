@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import sys
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Annotated, Any
 
@@ -30,8 +31,11 @@ def evaluate(
     ] = None,
     strategy: Annotated[
         str, typer.Option(help="Query strategies, comma-separated: paper, per-action, label-only, "
-                          "feature-only, random, passive.")
+                          "feature-only, random, passive, or one an installed plug-in adds.")
     ] = "paper",
+    teacher: Annotated[
+        str, typer.Option(help="The simulated teacher: oracle, or one an installed plug-in adds.")
+    ] = "oracle",
     noise: Annotated[
         str, typer.Option(help="Probabilities that the teacher flips a yes/no answer, comma-separated.")
     ] = "0",
@@ -62,16 +66,32 @@ def evaluate(
                                   "against noise) as PNG, SVG or PDF by the file name, with the data "
                                   "beside it as CSV; needs the extra altl\\[plot].")
     ] = None,
+    csv_file: Annotated[
+        Path | None, typer.Option("--csv", metavar="FILE", help="Write one row per run as CSV to FILE "
+                                  "(columns: docs/evaluate.md).")
+    ] = None,
+    queries_csv: Annotated[
+        Path | None, typer.Option("--queries-csv", metavar="FILE", help="Write one row per question as CSV "
+                                  "to FILE.")
+    ] = None,
     sets: SetOption = None,
 ) -> None:
-    """Run simulated sessions with the oracle teacher and report them (Table II for one trial, a
-    summary for many).
+    """Run simulated sessions with the oracle teacher (or a plug-in's) and report them (Table II for
+    one trial, a summary for many).
     """
     try:
         _evaluate(tasks, trials, seed, scene, strategy, noise, recovery, demos, workers, dask,
-                  json_file, record, plot, sets, teacher_error)
+                  json_file, record, plot, sets, teacher_error, Tables(csv_file, queries_csv), teacher)
     except AltlError as e:
         fail(e)
+
+
+@dataclass(frozen=True)
+class Tables:
+    """Where to write the tidy tables (``None``: not asked for)."""
+
+    runs: Path | None = None
+    queries: Path | None = None
 
 
 def _check_extras(plot: Path | None, dask_address: str | None) -> None:
@@ -90,13 +110,15 @@ def _check_extras(plot: Path | None, dask_address: str | None) -> None:
 def _evaluate(tasks: list[str] | None, trials: int, seed: int, scene: str | None, strategy: str,
               noise: str, recovery: str, demos: int, workers: int, dask: str | None,
               json_file: str | None, record: Path | None, plot: Path | None,
-              sets: list[str] | None, teacher_error: str | None = None) -> None:
+              sets: list[str] | None, teacher_error: str | None = None, tables: Tables | None = None,
+              teacher: str = "oracle") -> None:
     from altl.cli.render import summary_table, table_two
     from altl.evaluation.runner import make_specs
     from altl.evaluation.summary import report
     from altl.files.taskfile import bundled_task_paths, load_task, resolve_task
     from altl.learning.recovery import RECOVERY_RULES
     from altl.learning.strategies import get_strategy
+    from altl.teachers.registry import teacher_factory
     from altl.world.scenes import check_scene
 
     paths = [resolve_task(t) for t in tasks] if tasks else bundled_task_paths()
@@ -106,6 +128,7 @@ def _evaluate(tasks: list[str] | None, trials: int, seed: int, scene: str | None
     strategies = split_list(strategy, "--strategy")
     for s in strategies:
         get_strategy(s)
+    teacher_factory(teacher)
     recoveries = split_list(recovery, "--recovery")
     for r in recoveries:
         if r not in RECOVERY_RULES:
@@ -119,13 +142,18 @@ def _evaluate(tasks: list[str] | None, trials: int, seed: int, scene: str | None
         writable_file(Path(json_file), "--json")
     if plot is not None:
         writable_file(plot, "--plot")
+    tables = tables or Tables()
+    if tables.runs is not None:
+        writable_file(tables.runs, "--csv")
+    if tables.queries is not None:
+        writable_file(tables.queries, "--queries-csv")
     if record is not None:
         writable_folder(record, "--record")
     _check_extras(plot, dask)
     specs = make_specs(
         [str(p) for p in paths], strategies, noises, trials=trials, seed=seed, scene=scene,
         demos=demos, overrides=overrides, recoveries=recoveries,
-        record_dir=str(record) if record else None, teacher_errors=errors,
+        record_dir=str(record) if record else None, teacher_errors=errors, teacher=teacher,
     )
     runs = _run(specs, workers, dask)
     doc = report(runs)
@@ -142,6 +170,13 @@ def _evaluate(tasks: list[str] | None, trials: int, seed: int, scene: str | None
         if json_file:
             Path(json_file).write_text(json.dumps(doc, indent=1) + "\n")
             messages.print(f"wrote {len(runs)} runs to {json_file}", highlight=False, markup=False)
+    if tables.runs is not None or tables.queries is not None:
+        from altl.evaluation.tables import write_run_tables
+
+        write_run_tables(runs, tables.runs, tables.queries)
+        for what, path in (("runs", tables.runs), ("questions", tables.queries)):
+            if path is not None:
+                messages.print(f"wrote the {what} table to {path}", highlight=False, markup=False)
     if plot is not None:
         from altl.evaluation.plots import plot_runs
 

@@ -11,7 +11,7 @@ import typer
 
 from altl.cli.arguments import SetOption, parse_sets
 from altl.cli.output import err, fail, out, say
-from altl.errors import AltlError
+from altl.errors import AltlError, InputError
 
 if TYPE_CHECKING:
     from altl.sessions.runs import SessionResult
@@ -34,6 +34,10 @@ def teach(
                                    "your answers instead of trusting each, may ask again, and stops when sure "
                                    "enough (stop_confidence). Default 0: every answer is trusted.")
     ] = None,
+    teacher_id: Annotated[
+        str | None, typer.Option(help="Who teaches, for a study (e.g. P07): recorded in the session, and a "
+                                 "column of altl export. Default: none recorded.")
+    ] = None,
     sets: SetOption = None,
 ) -> None:
     """Teach the robot a task by answering its questions in the terminal; the session is recorded.
@@ -44,13 +48,13 @@ def teach(
     stdin: altl teach < answers.txt.
     """
     try:
-        _teach(task, scene, demos, seed, out_file, sets, teacher_error)
+        _teach(task, scene, demos, seed, out_file, sets, teacher_error, teacher_id)
     except AltlError as e:
         fail(e)
 
 
 def _teach(task_name: str | None, scene: str | None, demos: int, seed: int, out_file: Path | None,
-           sets: list[str] | None, teacher_error: float | None = None) -> None:
+           sets: list[str] | None, teacher_error: float | None = None, teacher_id: str | None = None) -> None:
     from rich.markup import escape
 
     from altl.cli.render import draw_table, learned_table
@@ -78,7 +82,10 @@ def _teach(task_name: str | None, scene: str | None, demos: int, seed: int, out_
         sys.stdin = open(os.devnull)  # noqa: SIM115 - stays open for the life of the process
     console = out()
     interactive = sys.stdin.isatty()
-    teacher = TerminalTeacher(task, objects, console, echo=not interactive)
+    if teacher_id is not None and not teacher_id.strip():
+        raise InputError("must not be empty", field="--teacher-id")
+    teacher = TerminalTeacher(task, objects, console, echo=not interactive,
+                              teacher_id=teacher_id.strip() if teacher_id else None)
     console.print(escape(f"Teaching {task.name} — {len(task.actions)} actions, bottom of the stack first: "
                          + ", ".join(a.label for a in task.actions)), style="bold", highlight=False)
     console.print(draw_table(task.domain, [], Table(task.domain, objects).parked))

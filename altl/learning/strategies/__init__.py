@@ -1,6 +1,19 @@
-"""Query-selection strategies, by name (``--strategy``)."""
+"""Query-selection strategies, by name (``--strategy``): the built-in ones and plug-ins.
+
+A separate package adds a strategy by declaring an entry point in the ``altl.strategies`` group::
+
+    [project.entry-points."altl.strategies"]
+    my-strategy = "my_package.module:MyStrategy"
+
+The object named is called with no arguments and must give a ``Strategy`` (its ``name`` is the
+entry point's name). A plug-in runs with the same generators and is recorded like a built-in
+strategy; a plug-in with a built-in strategy's name is ignored (the built-in one wins).
+"""
 
 from __future__ import annotations
+
+from collections.abc import Callable
+from importlib.metadata import entry_points
 
 from altl.errors import InputError
 from altl.learning.strategies.base import Choice, Strategy, pick_best
@@ -11,7 +24,9 @@ from altl.learning.strategies.passive import PassiveStrategy
 from altl.learning.strategies.per_action import PerActionStrategy
 from altl.learning.strategies.uniform import RandomStrategy
 
-STRATEGIES: dict[str, type] = {
+ENTRY_POINT_GROUP = "altl.strategies"
+
+STRATEGIES: dict[str, Callable[[], Strategy]] = {
     s.name: s
     for s in (
         PaperStrategy,
@@ -24,14 +39,61 @@ STRATEGIES: dict[str, type] = {
 }
 
 
+def plugin_strategies() -> dict[str, Callable[[], Strategy]]:
+    """The strategies installed packages add, by entry-point name (not loaded until used)."""
+    found: dict[str, Callable[[], Strategy]] = {}
+    for ep in entry_points(group=ENTRY_POINT_GROUP):
+        if ep.name not in STRATEGIES and ep.name not in found:
+            found[ep.name] = _loader(ep.name, ep.load)
+    return found
+
+
+def _loader(name: str, load: Callable[[], object]) -> Callable[[], Strategy]:
+    def make() -> Strategy:
+        try:
+            factory = load()
+        except Exception as e:  # a broken plug-in is the user's input, not altl's bug
+            raise InputError(f"the plug-in strategy {name!r} could not be loaded ({type(e).__name__}: {e})",
+                             field="--strategy") from None
+        if not callable(factory):
+            raise InputError(f"the plug-in strategy {name!r} names {factory!r}, which cannot be called",
+                             field="--strategy")
+        strategy = factory()
+        if not callable(getattr(strategy, "choose", None)):
+            raise InputError(f"the plug-in strategy {name!r} gave {strategy!r}, which has no choose()",
+                             field="--strategy")
+        return strategy  # type: ignore[no-any-return]
+
+    return make
+
+
+def register_strategy(name: str, factory: Callable[[], Strategy]) -> None:
+    """Make ``factory()`` the strategy called ``name`` in this process (for use from Python; a
+    package that others install declares an entry point instead). Worker processes started with
+    ``--workers`` do not see it.
+
+    Raises:
+        InputError: ``name`` is taken by a built-in strategy or an earlier registration.
+    """
+    if name in STRATEGIES:
+        raise InputError(f"there is already a strategy called {name!r}", field="--strategy")
+    STRATEGIES[name] = factory
+
+
+def strategy_names() -> list[str]:
+    """Every strategy ``get_strategy`` knows: the built-in ones, then the plug-ins."""
+    return [*STRATEGIES, *plugin_strategies()]
+
+
 def get_strategy(name: str) -> Strategy:
     """The strategy called ``name``; an ``InputError`` listing the known ones otherwise."""
-    try:
+    if name in STRATEGIES:
         return STRATEGIES[name]()
-    except KeyError:
-        raise InputError(
-            f"unknown strategy {name!r} (known: {', '.join(STRATEGIES)})", field="--strategy"
-        ) from None
+    plugins = plugin_strategies()
+    if name in plugins:
+        return plugins[name]()
+    raise InputError(f"unknown strategy {name!r} (known: {', '.join(strategy_names())})", field="--strategy")
 
 
-__all__ = ["STRATEGIES", "Choice", "Strategy", "get_strategy", "pick_best"]
+__all__ = ["ENTRY_POINT_GROUP", "STRATEGIES", "Choice", "Strategy", "get_strategy", "plugin_strategies",
+           "pick_best", "register_strategy", "strategy_names"]

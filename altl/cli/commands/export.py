@@ -1,0 +1,69 @@
+"""``altl export``: recorded sessions (a user study's) as the tidy tables ``evaluate`` writes."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from altl.cli.output import err, fail, say
+from altl.cli.writable import writable_file
+from altl.errors import AltlError, InputError
+
+
+def export(
+    session_files: Annotated[
+        list[Path], typer.Argument(metavar="SESSION.mcap...", help="Recorded session files (cut-off ones too).",
+                                   show_default=False)
+    ],
+    csv_file: Annotated[
+        Path | None, typer.Option("--csv", metavar="FILE", help="Write one row per session as CSV to FILE.")
+    ] = None,
+    queries_csv: Annotated[
+        Path | None, typer.Option("--queries-csv", metavar="FILE", help="Write one row per question as CSV "
+                                  "to FILE.")
+    ] = None,
+) -> None:
+    """Turn recorded sessions into the tables of altl evaluate --csv/--queries-csv, with who taught
+    (teacher, teacher_id) and how long each answer took. Each file is replayed; a cut-off file gives
+    what was recorded before the cut (and is said to be read only in part), a file that cannot be
+    read or replayed is named and left out (exit 1).
+    """
+    try:
+        failed = _export(session_files, csv_file, queries_csv)
+    except AltlError as e:
+        fail(e)
+    if failed:
+        raise typer.Exit(code=1)
+
+
+def _export(paths: list[Path], csv_file: Path | None, queries_csv: Path | None) -> int:
+    from altl.evaluation.studies import SessionRun, read_session_run
+    from altl.evaluation.tables import write_run_tables
+
+    if csv_file is None and queries_csv is None:
+        raise InputError("nothing to write: give --csv FILE and/or --queries-csv FILE", field="--csv")
+    for path, option in ((csv_file, "--csv"), (queries_csv, "--queries-csv")):
+        if path is not None:
+            writable_file(path, option)
+    messages = err()
+    read: list[SessionRun] = []
+    failed = 0
+    for path in paths:
+        try:
+            session = read_session_run(path)
+        except AltlError as e:
+            failed += 1
+            say(messages, "red", f"{path}: left out: {e}")
+            continue
+        if not session.complete:
+            say(messages, "yellow", f"{path}: read only in part: {session.note}")
+        read.append(session)
+    write_run_tables([s.run for s in read], csv_file, queries_csv, [s.times for s in read])
+    n = f"{len(read)} session{'' if len(read) == 1 else 's'}"
+    if csv_file is not None:
+        say(messages, "", f"wrote {n} to {csv_file}")
+    if queries_csv is not None:
+        say(messages, "", f"wrote the questions of {n} to {queries_csv}")
+    return failed

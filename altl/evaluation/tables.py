@@ -1,0 +1,142 @@
+"""Tidy tables of runs: one row per run and one row per question, with flat columns, as CSV.
+
+``altl evaluate --csv/--queries-csv`` and ``altl export`` write the same columns, so simulated runs
+and recorded sessions of people are analysed alike. A value a run does not have (the teacher id
+of a simulated run, ``min_answers`` of an older run, the response time of an untimed answer) is an
+empty cell, which pandas reads as NaN.
+"""
+
+from __future__ import annotations
+
+import csv
+import statistics
+from collections.abc import Iterable, Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+# The columns that say which run a row belongs to, first in both tables.
+RUN_KEYS = ("task", "strategy", "teacher", "teacher_id", "criteria_prior", "noise", "teacher_error", "recovery",
+            "scene", "seed", "trial")
+
+RUN_COLUMNS = (
+    *RUN_KEYS, "demos", "converged", "correct", "stopped_by", "confidence",
+    "answers_demo", "answers_label", "answers_feature", "answers_location", "answers_total",
+    "executions", "min_answers", "bound_bits", "efficiency", "contradictions",
+    "response_seconds_mean", "response_seconds_median", "answers_timed", "seconds", "session_file", "complete",
+)
+
+QUERY_COLUMNS = (
+    *RUN_KEYS, "iteration", "execution", "action", "label", "kind", "object", "feature", "value",
+    "gain", "n_best", "answer", "V_before", "V_after", "deviation", "again", "response_seconds",
+)
+
+# A question's response time is found by (iteration, kind, action): an answer taken back (undo)
+# and given again keeps the iteration, and the later answer is the one that stands.
+AnswerKey = tuple[int, str, int | None]
+
+
+def _cell(value: Any) -> Any:
+    """A CSV cell: ``None`` empty, booleans as ``true``/``false`` (pandas reads them as bool)."""
+    if value is None:
+        return ""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    return value
+
+
+def answer_times(answers: Iterable[Mapping[str, Any]]) -> dict[AnswerKey, float]:
+    """The response time of each answer that stands, from ``/altl/answer`` messages in file order.
+
+    Answers without ``seconds`` (simulated teachers, files recorded before it existed) are left out.
+    """
+    times: dict[AnswerKey, float] = {}
+    for a in answers:
+        if a.get("kind") == "undo" or a.get("seconds") is None:
+            continue
+        times[(int(a["iteration"]), str(a["kind"]), a.get("action"))] = float(a["seconds"])
+    return times
+
+
+def run_row(run: Mapping[str, Any], times: Mapping[AnswerKey, float] | None = None) -> dict[str, Any]:
+    """The ``RUN_COLUMNS`` of one run (the run JSON of ``evaluate --json`` or ``replay --json``).
+
+    Args:
+        run: the run; ``teacher_id``, ``session_file`` and ``complete`` are read when present.
+        times: response times of its answers (``answer_times``); none for a simulated run.
+    """
+    q = run["queries"]
+    seconds = list((times or {}).values())
+    row: dict[str, Any] = {k: run.get(k) for k in RUN_KEYS}
+    row.update(
+        demos=run["demos"], converged=run["converged"], correct=run["correct"], stopped_by=run["stopped_by"],
+        confidence=run.get("confidence"),
+        answers_demo=q["demo"], answers_label=q["label"], answers_feature=q["feature"],
+        answers_location=q["location"], answers_total=q["total"], executions=run["executions"],
+        min_answers=run.get("min_answers"), bound_bits=run.get("bound_bits"), efficiency=run.get("efficiency"),
+        contradictions=len(run.get("contradictions", [])),
+        response_seconds_mean=statistics.fmean(seconds) if seconds else None,
+        response_seconds_median=statistics.median(seconds) if seconds else None,
+        answers_timed=len(seconds), seconds=run.get("seconds"), session_file=run.get("session_file"),
+        complete=run.get("complete", True),
+    )
+    return row
+
+
+def query_rows(run: Mapping[str, Any], times: Mapping[AnswerKey, float] | None = None) -> list[dict[str, Any]]:
+    """The ``QUERY_COLUMNS`` of every question of ``run``, in the order asked.
+
+    A criteria question and the location question asked with it ("can it go here?") are two rows
+    of the same iteration; the location row's ``V_before`` and ``V_after`` are both ``|V|`` after
+    the criteria answer (a location answer does not change the version spaces). The final trace
+    entry of a stopped learner is not a question and gives no row.
+    """
+    times = times or {}
+    keys = {k: run.get(k) for k in RUN_KEYS}
+    rows: list[dict[str, Any]] = []
+    for entry in run["trace"]:
+        query = entry.get("query")
+        if query is None:
+            continue
+        kind, action, it = query["kind"], entry.get("action"), entry["iteration"]
+        rows.append({
+            **keys, "iteration": it, "execution": entry.get("execution"), "action": action,
+            "label": entry.get("label"), "kind": kind, "object": query.get("object"),
+            "feature": query.get("feature"), "value": query.get("value"), "gain": entry.get("info_gain"),
+            "n_best": entry.get("n_best"), "answer": entry.get("answer"), "V_before": entry.get("V"),
+            "V_after": entry.get("V_after"), "deviation": None, "again": entry.get("again"),
+            "response_seconds": times.get((it, kind, None if kind == "demo" else action)),
+        })
+        where = entry.get("location")
+        if where:
+            rows.append({
+                **keys, "iteration": it, "execution": entry.get("execution"), "action": action,
+                "label": entry.get("label"), "kind": "location", "object": query.get("object"),
+                "feature": None, "value": None, "gain": None, "n_best": None, "answer": where.get("answer"),
+                "V_before": entry.get("V_after"), "V_after": entry.get("V_after"),
+                "deviation": where.get("deviation"), "again": None,
+                "response_seconds": times.get((it, "location", action)),
+            })
+    return rows
+
+
+def write_csv(path: Path, columns: Sequence[str], rows: Iterable[Mapping[str, Any]]) -> int:
+    """Write ``rows`` under the header ``columns`` to ``path``; return the number of rows."""
+    n = 0
+    with open(path, "w", newline="", encoding="utf-8") as f:
+        writer = csv.writer(f)
+        writer.writerow(columns)
+        for row in rows:
+            writer.writerow([_cell(row.get(c)) for c in columns])
+            n += 1
+    return n
+
+
+def write_run_tables(runs: Sequence[Mapping[str, Any]], runs_csv: Path | None, queries_csv: Path | None,
+                     times: Sequence[Mapping[AnswerKey, float] | None] | None = None) -> None:
+    """Write the run table and/or the question table of ``runs`` (``times[k]``: run k's response times)."""
+    per_run = list(times) if times is not None else [None] * len(runs)
+    if runs_csv is not None:
+        write_csv(runs_csv, RUN_COLUMNS, (run_row(r, t) for r, t in zip(runs, per_run, strict=True)))
+    if queries_csv is not None:
+        write_csv(queries_csv, QUERY_COLUMNS,
+                  (row for r, t in zip(runs, per_run, strict=True) for row in query_rows(r, t)))

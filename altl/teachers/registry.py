@@ -1,0 +1,82 @@
+"""Simulated teachers by name (``altl evaluate --teacher``): the oracle and plug-ins.
+
+A separate package adds a teacher by declaring an entry point in the ``altl.teachers`` group::
+
+    [project.entry-points."altl.teachers"]
+    my-teacher = "my_package.module:MyTeacher"
+
+The object named is called as ``factory(task, options, rng)`` — the task with its ground truth,
+the session's options and the teacher's own generator (every random draw of the teacher comes from
+it, so the same seed gives the same runs) — and must give a ``Teacher``. ``--noise`` wraps it in
+``NoisyTeacher`` like the oracle. A plug-in named like a built-in teacher is ignored.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from importlib.metadata import entry_points
+
+import numpy as np
+
+from altl.core.domain import Task
+from altl.core.options import Options
+from altl.errors import InputError
+from altl.teachers.oracle import OracleTeacher
+from altl.teachers.protocol import Teacher
+
+ENTRY_POINT_GROUP = "altl.teachers"
+TeacherFactory = Callable[[Task, Options, np.random.Generator], Teacher]
+
+TEACHERS: dict[str, TeacherFactory] = {"oracle": OracleTeacher}
+
+
+def plugin_teachers() -> dict[str, Callable[[], TeacherFactory]]:
+    """The teachers installed packages add, by entry-point name: each a loader of its factory."""
+    found: dict[str, Callable[[], TeacherFactory]] = {}
+    for ep in entry_points(group=ENTRY_POINT_GROUP):
+        if ep.name not in TEACHERS and ep.name not in found:
+            found[ep.name] = ep.load
+    return found
+
+
+def teacher_names() -> list[str]:
+    """Every teacher ``make_teacher`` knows: the built-in ones, then the plug-ins."""
+    return [*TEACHERS, *plugin_teachers()]
+
+
+def teacher_factory(name: str) -> TeacherFactory:
+    """The factory of the teacher called ``name``.
+
+    Raises:
+        InputError: no such teacher, or its plug-in cannot be loaded or called.
+    """
+    if name in TEACHERS:
+        return TEACHERS[name]
+    plugins = plugin_teachers()
+    if name not in plugins:
+        raise InputError(f"unknown teacher {name!r} (known: {', '.join(teacher_names())})", field="--teacher")
+    try:
+        factory = plugins[name]()
+    except Exception as e:  # a broken plug-in is the user's input, not altl's bug
+        raise InputError(f"the plug-in teacher {name!r} could not be loaded ({type(e).__name__}: {e})",
+                         field="--teacher") from None
+    if not callable(factory):
+        raise InputError(f"the plug-in teacher {name!r} names {factory!r}, which cannot be called",
+                         field="--teacher")
+    return factory  # type: ignore[no-any-return]
+
+
+def make_teacher(name: str, task: Task, options: Options, rng: np.random.Generator) -> Teacher:
+    """The teacher called ``name`` for one session of ``task`` drawing from ``rng``."""
+    return teacher_factory(name)(task, options, rng)
+
+
+def register_teacher(name: str, factory: TeacherFactory) -> None:
+    """Make ``factory`` the teacher called ``name`` in this process (for use from Python).
+
+    Raises:
+        InputError: ``name`` is already taken.
+    """
+    if name in TEACHERS:
+        raise InputError(f"there is already a teacher called {name!r}", field="--teacher")
+    TEACHERS[name] = factory
