@@ -1,0 +1,115 @@
+"""Human studies: who taught and how long each answer took, recorded by ``altl teach`` and read
+back by ``altl export`` (cut-off files too) into the tables of ``altl evaluate``."""
+
+from __future__ import annotations
+
+import io
+import shutil
+from pathlib import Path
+
+import pandas as pd
+from rich.console import Console
+from typer.testing import CliRunner
+
+from altl.cli.app import app
+from altl.cli.terminal import TerminalTeacher
+from altl.files.sessionfile import read_session
+from altl.teachers import LabelQuestion, No, Quit, Yes
+
+runner = CliRunner()
+SESSIONS = Path(__file__).resolve().parents[2] / "sessions"
+DEMOS = "\n" * 8  # accept the task file's two demonstrations, step by step
+
+
+def _timed_teacher(sandwich, lines: list[str], ticks: list[float]) -> TerminalTeacher:
+    pending, clock = iter(lines), iter(ticks)
+    console = Console(file=io.StringIO(), width=80, color_system=None)
+    return TerminalTeacher(sandwich, sandwich.scenes["paper"], console, read=lambda: next(pending),
+                           clock=lambda: next(clock))
+
+
+def test_an_answer_carries_the_seconds_from_the_question_shown_to_the_answer(sandwich):
+    question = LabelQuestion(action=0, text="Can I use object 4?", obj=sandwich.scenes["paper"][3])
+    teacher = _timed_teacher(sandwich, ["maybe", "?", "n"], [100.0, 107.25])  # shown at 100, answered at 107.25
+    answer = teacher.answer(question)
+    assert isinstance(answer, No) and answer.seconds == 7.25  # the re-prompt and the help count too
+    assert answer == No()  # the time is not part of what was answered: a replay gives the same answer
+
+
+def test_quit_carries_no_time(sandwich):
+    question = LabelQuestion(action=0, text="Can I use object 4?", obj=sandwich.scenes["paper"][3])
+    assert _timed_teacher(sandwich, ["q"], [1.0, 2.0]).answer(question) == Quit("quit")
+
+
+def _teach(tmp_path: Path, answers: str, *args: str) -> Path:
+    out = tmp_path / "s.mcap"
+    result = runner.invoke(app, ["teach", *args, "--out", str(out)], input=answers, env={"COLUMNS": "100"})
+    assert result.exit_code == 0, result.output
+    return out
+
+
+def test_teach_records_the_teacher_id_and_every_answers_time_and_still_replays(tmp_path):
+    out = _teach(tmp_path, DEMOS + "y\n" * 40, "--teacher-id", "P07")
+    record = read_session(out)
+    assert record.session["teacher_id"] == "P07" and record.session["teacher"] == "terminal"
+    answers = [a for a in record.by_topic("/altl/answer") if a["kind"] != "undo"]
+    assert answers and all(a["seconds"] >= 0 for a in answers)
+    result = runner.invoke(app, ["replay", str(out)])
+    assert result.exit_code == 0, result.output  # the person's clock is not compared
+
+
+def test_an_empty_teacher_id_is_refused(tmp_path):
+    result = runner.invoke(app, ["teach", "--teacher-id", " ", "--out", str(tmp_path / "s.mcap")], input="")
+    assert result.exit_code == 2 and "--teacher-id" in result.output
+    assert not (tmp_path / "s.mcap").exists()
+
+
+def test_export_gives_one_row_per_session_with_teacher_id_and_response_times(tmp_path):
+    studied = _teach(tmp_path, DEMOS + "y\n" * 40, "--teacher-id", "P07")
+    old = SESSIONS / "paper-sandwich.mcap"  # recorded before teacher ids and response times existed
+    result = runner.invoke(app, ["export", str(studied), str(old), "--csv", str(tmp_path / "s.csv"),
+                                 "--queries-csv", str(tmp_path / "q.csv")])
+    assert result.exit_code == 0, result.output
+    sessions = pd.read_csv(tmp_path / "s.csv")
+    assert len(sessions) == 2
+    mine, paper = sessions.iloc[0], sessions.iloc[1]
+    assert mine["teacher_id"] == "P07" and mine["teacher"] == "terminal"
+    record = read_session(studied)
+    timed = [a["seconds"] for a in record.by_topic("/altl/answer") if a["kind"] != "undo"]
+    assert mine["answers_timed"] == len(timed) and mine["response_seconds_mean"] >= 0
+    assert pd.isna(paper["teacher_id"]) and pd.isna(paper["response_seconds_mean"]) and paper["answers_timed"] == 0
+    assert (paper["answers_label"], paper["answers_feature"], paper["converged"]) == (3, 4, True)  # its replay --json
+    questions = pd.read_csv(tmp_path / "q.csv")
+    ours = questions[questions["teacher_id"] == "P07"]
+    answered = ours[ours["kind"] != "demo"]
+    assert answered["response_seconds"].notna().all() and len(answered) == mine["answers_total"] - mine["answers_demo"]
+
+
+def test_export_reads_a_cut_off_session_in_part_and_says_so(tmp_path):
+    whole = SESSIONS / "paper-sandwich.mcap"
+    cut = tmp_path / "cut.mcap"
+    cut.write_bytes(whole.read_bytes()[: whole.stat().st_size // 2])
+    shutil.copy(whole, tmp_path / "whole.mcap")
+    result = runner.invoke(app, ["export", str(cut), str(tmp_path / "whole.mcap"), "--csv", str(tmp_path / "s.csv")])
+    assert result.exit_code == 0, result.output
+    assert "cut.mcap: read only in part" in result.output
+    rows = pd.read_csv(tmp_path / "s.csv")
+    assert list(rows["complete"]) == [False, True]
+    assert rows.iloc[0]["answers_total"] < rows.iloc[1]["answers_total"]
+
+
+def test_export_names_a_file_it_cannot_read_and_exports_the_rest(tmp_path):
+    (tmp_path / "junk.mcap").write_text("not a session")
+    result = runner.invoke(app, ["export", str(tmp_path / "junk.mcap"), str(SESSIONS / "paper-coffee.mcap"),
+                                 "--csv", str(tmp_path / "s.csv")])
+    assert result.exit_code == 1 and "junk.mcap: left out" in result.output
+    assert list(pd.read_csv(tmp_path / "s.csv")["task"]) == ["serve-coffee"]
+
+
+def test_export_without_a_table_to_write_is_a_usage_error():
+    result = runner.invoke(app, ["export", str(SESSIONS / "paper-coffee.mcap")])
+    assert result.exit_code == 2 and "--csv" in result.output
+
+
+def test_yes_with_a_time_is_still_yes():
+    assert Yes(seconds=3.5) == Yes() and Yes(seconds=3.5).seconds == 3.5
