@@ -1,13 +1,15 @@
 """Figures of an evaluation (matplotlib, the optional ``plot`` extra), and the data behind them.
 
-- ``|V|`` against criteria answers, per strategy: the mean over runs and the 10–90 % band, one panel
-  per task;
+- ``|V|`` against criteria answers, per strategy: the mean over runs with its 95 % interval (Student's
+  t) as error bars and the 10–90 % band of the runs, one panel per task;
 - when several conditions ran (answer noise, assumed teacher error), the share of runs whose learned
   criteria are correct against the noise, with 95 % Wilson intervals and the number of runs, one line
   per (task, strategy, recovery rule, assumed error).
 
 The format follows the file name (``.png``, ``.svg``, ``.pdf``); the numbers drawn are written beside
-the figure as CSV (``fig.png`` → ``fig.csv``), one row per plotted point.
+the figure as CSV (``fig.png`` → ``fig.csv``), one row per plotted point: ``low``/``high`` is the band
+drawn (10–90 % of runs, or the Wilson interval of a share), ``ci_low``/``ci_high`` the 95 % interval
+of the plotted value, ``n`` the number of runs behind it.
 """
 
 from __future__ import annotations
@@ -23,7 +25,8 @@ import numpy as np
 from altl.errors import AltlError
 from altl.evaluation.intervals import wilson
 
-CSV_COLUMNS = ("panel", "task", "strategy", "recovery", "noise", "teacher_error", "x", "y", "low", "high", "n")
+CSV_COLUMNS = ("panel", "task", "strategy", "recovery", "noise", "teacher_error", "x", "y", "low", "high", "n",
+               "ci_low", "ci_high")
 _HATCHES = ("////", "\\\\\\\\", "....", "xxxx", "oo", "++")
 
 
@@ -37,6 +40,18 @@ def _curve(run: dict[str, Any]) -> tuple[np.ndarray, np.ndarray]:
                  run["version_space"][-1])
     sizes = [start] + [e["V_after"] for e in asked]
     return np.arange(len(sizes), dtype=float), np.array(sizes, dtype=float)
+
+
+def mean_interval(values: np.ndarray) -> tuple[float, float]:
+    """The 95 % interval of the mean of ``values`` (Student's t; NaN left out). One value: itself."""
+    from scipy.stats import t
+
+    v = values[~np.isnan(values)]
+    if v.size < 2:
+        m = float(v[0]) if v.size else float("nan")
+        return m, m
+    half = float(t.ppf(0.975, v.size - 1) * v.std(ddof=1) / np.sqrt(v.size))
+    return float(v.mean()) - half, float(v.mean()) + half
 
 
 def _plain_log_ticks(ax: Any) -> None:
@@ -71,13 +86,20 @@ def _answers_panel(ax: Any, runs: Sequence[dict[str, Any]], task: str, rows: lis
         # Bands of several strategies overlap: each gets its own hatch and edge so they stay apart.
         ax.fill_between(grid, lo, hi, step="post", facecolor="none", edgecolor=line.get_color(),
                         hatch=_HATCHES[k % len(_HATCHES)], linewidth=0.0, alpha=0.45)
-        for x, m, a, b in zip(grid, mean, lo, hi, strict=True):
-            rows.append(("hypotheses", task, strategy, "", first[0], first[1], x, m, a, b, len(curves)))
+        ci = np.array([mean_interval(ys[:, x]) for x in grid]).reshape(-1, 2)
+        # The log axis has no room for a bound at or below 0: such a bound is drawn at |V| = 1.
+        yerr = np.array([mean - np.maximum(ci[:, 0], 1.0), ci[:, 1] - mean]).clip(min=0.0)
+        # Drawn mid-step (the value after x answers holds until the next answer), the last at its point.
+        at = np.minimum(grid + 0.5, top) if top else grid
+        ax.errorbar(at, mean, yerr=yerr, fmt="none", ecolor=line.get_color(), capsize=2, linewidth=0.8)
+        for x, m, a, b, (c0, c1) in zip(grid, mean, lo, hi, ci, strict=True):
+            rows.append(("hypotheses", task, strategy, "", first[0], first[1], x, m, a, b, len(curves), c0, c1))
     ax.set_yscale("log")
     _plain_log_ticks(ax)
     noise_note = f" (noise {first[0]:g})" if first[0] else ""
     ax.set_title(f"{task}: hypotheses left{noise_note}")
-    ax.set_xlabel("criteria answers (label + feature)\nline: mean; hatched band: 10–90 % of runs")
+    ax.set_xlabel("criteria answers (label + feature)\nline: mean, bars: its 95 % interval; "
+                  "hatched band: 10–90 % of runs")
     ax.set_ylabel("|V| (sum over actions)")
     ax.grid(alpha=0.3, which="major")
     ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.28), ncol=1, frameon=False)
@@ -108,7 +130,7 @@ def _correct_panel(ax: Any, runs: Sequence[dict[str, Any]], rows: list[tuple]) -
         ax.errorbar([x + shift for x in xs], ys, yerr=err, marker="o", capsize=3,
                     linestyle=styles[tasks.index(task) % 4], label=label)
         for x, y, (lo, hi), n in zip(xs, ys, bounds, ns, strict=True):
-            rows.append(("correct", task, strategy, recovery or "", x, eps, x, y, lo, hi, n))
+            rows.append(("correct", task, strategy, recovery or "", x, eps, x, y, lo, hi, n, lo, hi))
     ax.set_title("learned criteria correct vs. answer noise")
     ax.set_xlabel("probability a yes/no answer is flipped\nbars: 95 % Wilson intervals")
     ax.set_ylabel("share of runs correct")

@@ -63,7 +63,7 @@ def teacher_factory(name: str) -> TeacherFactory:
     if not callable(factory):
         raise InputError(f"the plug-in teacher {name!r} names {factory!r}, which cannot be called",
                          field="--teacher")
-    return factory  # type: ignore[no-any-return]
+    return factory
 
 
 def make_teacher(name: str, task: Task, options: Options, rng: np.random.Generator) -> Teacher:

@@ -62,7 +62,7 @@ def _loader(name: str, load: Callable[[], object]) -> Callable[[], Strategy]:
         if not callable(getattr(strategy, "choose", None)):
             raise InputError(f"the plug-in strategy {name!r} gave {strategy!r}, which has no choose()",
                              field="--strategy")
-        return strategy  # type: ignore[no-any-return]
+        return strategy
 
     return make
 
