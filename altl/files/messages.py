@@ -37,6 +37,7 @@ class SessionMsg:
     noise: float
     demos: int
     recovery: str = "none"
+    teacher_id: str | None = None  # who taught, in a study (``altl teach --teacher-id``)
 
 
 @dataclass(frozen=True)
@@ -90,6 +91,7 @@ class AnswerMsg:
     settled: list[float] | None = None
     repeated: bool | None = None  # given again by the loop after an undo took back a later answer
     took_back: str | None = None  # an undo: the answer it took back, in words
+    seconds: float | None = None  # from the question shown to the answer given; None: not timed
 
 
 @dataclass(frozen=True)

@@ -26,10 +26,16 @@ UPDATE_HYPOTHESES = 64  # hypotheses an update lists, the most probable first
 
 @dataclass(frozen=True)
 class SessionStarted:
-    """The session begins: its whole config, and who teaches (``oracle``, ``terminal``…)."""
+    """The session begins: its whole config, and who teaches.
+
+    Attributes:
+        teacher: the kind of teacher (``oracle``, ``terminal``…).
+        teacher_id: who the teacher is in a study (``altl teach --teacher-id``), or ``None``.
+    """
 
     config: SessionConfig
     teacher: str
+    teacher_id: str | None = None
 
 
 @dataclass(frozen=True)
@@ -153,6 +159,8 @@ class AnswerGiven:
         settled: for a location answer, where the object settled.
         repeated: the loop gave this answer again itself, after an undo took back a later one (a
             replay teacher must not hand it out again).
+        seconds: how long the person took, from the question shown to the answer given (``None``
+            for a simulated teacher); not compared, so a rerun without the clock is the same event.
     """
 
     iteration: int
@@ -162,6 +170,7 @@ class AnswerGiven:
     teacher: str
     settled: tuple[float, float] | None = None
     repeated: bool = False
+    seconds: float | None = field(default=None, compare=False)
 
 
 @dataclass(frozen=True)

@@ -84,7 +84,7 @@ class Session:
     def run(self) -> SessionResult:
         """Demonstrations, then iterations until no query is worth asking (or the teacher stops)."""
         t0 = time.perf_counter()
-        self._emit(ev.SessionStarted(self.config, self.teacher.kind))
+        self._emit(ev.SessionStarted(self.config, self.teacher.kind, getattr(self.teacher, "teacher_id", None)))
         stopped_by = self._run()
         self._emit(ev.SessionStopped(self.state.iteration, stopped_by))
         return self.state.trace.result(self.config, self.learner, stopped_by, time.perf_counter() - t0,
@@ -273,17 +273,17 @@ class Session:
 
     # -- answers, updates, contradictions ------------------------------------------------------------
     def _answer(self, question: Question, settled: tuple[float, float] | None = None) -> bool | Undo | Quit:
-        repeated = bool(self._again)
+        repeated, seconds = bool(self._again), None
         if repeated:
             value = self._again.pop(0).answer  # given before the answer an undo took back: given again
         else:
             answer = self.teacher.answer(question)
             if isinstance(answer, (Undo, Quit)):
                 return answer
-            value = answer.value
+            value, seconds = answer.value, answer.seconds
         self._given(question.kind, value, question.text)
         self._emit(ev.AnswerGiven(self.state.iteration, question.kind, question.action, value,
-                                  self.teacher.kind, settled, repeated))
+                                  self.teacher.kind, settled, repeated, seconds))
         return value
 
     def _given(self, kind: str, value: bool, question: str) -> None:
@@ -297,17 +297,17 @@ class Session:
         except ContradictionError as e:
             message = str(e)
         self._emit(ev.ContradictionFound(self.state.iteration, action, message))
-        repeated = bool(self._again)
+        repeated, seconds = bool(self._again), None
         if repeated:
             kept = self._again.pop(0).answer
         else:
             keep = self.teacher.confirm_contradiction(message)
             if isinstance(keep, (Undo, Quit)):
                 return keep
-            kept = isinstance(keep, Yes)
+            kept, seconds = isinstance(keep, Yes), keep.seconds
         self._given("contradiction", kept, message)  # so that taking it back undoes this iteration only
         self._emit(ev.AnswerGiven(self.state.iteration, "contradiction", action, kept, self.teacher.kind,
-                                  None, repeated))
+                                  None, repeated, seconds))
         if not kept:
             # Taking the new evidence back: the answer that caused it goes too (a demonstration is
             # simply shown again).
