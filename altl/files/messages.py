@@ -1,13 +1,18 @@
-"""The events a session emits, one type per MCAP topic (design §5).
+"""The events a session emits, one type per MCAP topic.
 
 These dataclasses are the single source of the session file's content: the recorder serialises
-them to JSON and derives each channel's JSON Schema from them, and replay compares them.
+them to JSON and derives each channel's JSON Schema from them, the reader checks every message
+against them (``parse_message``), and replay compares them.
 """
 
 from __future__ import annotations
 
+import json
 from dataclasses import asdict, dataclass, field
+from functools import cache
 from typing import Annotated, Any
+
+from pydantic import TypeAdapter, ValidationError
 
 from altl.files.taskdata import SessionTaskSchema
 
@@ -226,3 +231,47 @@ SCHEMA_NAMES: dict[str, str] = {
 def to_json(message: Any) -> dict[str, Any]:
     """A message as plain JSON-able data."""
     return asdict(message)
+
+
+class MalformedMessage(ValueError):
+    """A recorded message that does not have the shape of its topic's dataclass; the message says
+    which field and why, in one line."""
+
+
+@cache
+def _adapter(topic: str) -> TypeAdapter[Any]:
+    return TypeAdapter(TOPICS[topic])
+
+
+def _shown(value: object, limit: int = 60) -> str:
+    text = repr(value)
+    return text if len(text) <= limit else text[: limit - 1] + "…"
+
+
+def parse_message(topic: str, data: bytes) -> dict[str, Any]:
+    """The JSON of a message on ``topic``, checked against the topic's dataclass.
+
+    The check is strict, as the recorder writes: ``"yes"`` is no boolean and ``1.0`` no integer.
+    Nesting deeper than the JSON parser's limit (a few hundred levels) is refused before Python's
+    own parser could run out of stack. A topic altl does not know is only parsed.
+
+    Raises:
+        MalformedMessage: ``data`` is not JSON, or a field is missing or of the wrong type.
+    """
+    if topic in TOPICS:
+        try:
+            _adapter(topic).validate_json(data, strict=True)
+        except ValidationError as e:
+            first = e.errors(include_url=False)[0]
+            if first["type"] == "json_invalid":
+                raise MalformedMessage(f"not valid JSON ({first['msg'].removeprefix('Invalid JSON: ')})") from None
+            where = ".".join(str(part) for part in first["loc"]) or "the message"
+            got = "" if first["type"] == "missing" else f", got {_shown(first.get('input'))}"
+            raise MalformedMessage(f"{where}: {first['msg']}{got}") from None
+    try:
+        parsed = json.loads(data)
+    except (ValueError, RecursionError) as e:
+        raise MalformedMessage(f"not valid JSON ({type(e).__name__})") from None
+    if not isinstance(parsed, dict):
+        raise MalformedMessage(f"expected a JSON object, got {type(parsed).__name__}")
+    return parsed

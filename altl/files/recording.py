@@ -104,17 +104,32 @@ class Recorder:
         self._guard(write)
         self._last_ns, self._count = log_ns, self._count + 1
 
-    def close(self) -> None:
-        """Finish the file (summary, footer, magic); calling it again does nothing."""
+    def close(self, *, quiet: bool = False) -> None:
+        """Finish the file (summary, footer, magic); calling it again does nothing.
+
+        Args:
+            quiet: ignore a failure to finish (used while another error is already on its way:
+                that one is reported, and every message flushed before it stays readable).
+
+        Raises:
+            SessionFileError: the file could not be finished (a full disk, a file-size limit).
+        """
         if self._closed:
             return
         self._closed = True
         try:
             self._guard(self._writer.finish)
             self._guard(self._stream.flush)
+        except SessionFileError:
+            if not quiet:
+                raise
         finally:
             if self._owns_stream:
-                self._stream.close()
+                try:  # closing flushes what is still buffered, and can fail as writing does
+                    self._guard(self._stream.close)
+                except SessionFileError:
+                    if not quiet:
+                        raise
 
 
 @contextmanager
@@ -132,8 +147,13 @@ def recorded_session(path: str | Path) -> Iterator[Emit]:
     recorder = Recorder(path)
     try:
         yield recorder.emit
-    finally:
+    except SessionFileError:
+        recorder.close(quiet=True)  # writing failed: that first failure is the one to report
+        raise
+    except BaseException:
         recorder.close()
+        raise
+    recorder.close()
 
 
 def default_session_path(task_name: str, directory: str | Path = "sessions", *,

@@ -1,13 +1,21 @@
 """Reading session files back, finished or cut off, and recovering cut-off ones.
 
 The reader reads records in file order and stops at the first one that is cut off or corrupt, so a
-file left by a crashed process gives every message written before the crash.
+file left by a crashed process gives every message written before the crash. Every message is
+checked against its topic's dataclass as it is read: a malformed one is a ``SessionFileError``
+naming the message and the field, never a crash further on.
+
+Only regular files are read (a FIFO would block, ``/dev/zero`` never ends), and at most
+``MAX_SESSION_BYTES`` of them.
 """
 
 from __future__ import annotations
 
+import contextlib
 import io
 import json
+import os
+import stat
 import struct
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -15,15 +23,19 @@ from pathlib import Path
 from typing import Any, BinaryIO
 
 from mcap.decoder import DecoderFactory
-from mcap.exceptions import McapError
+from mcap.exceptions import McapError, RecordLengthLimitExceeded
 from mcap.records import Channel, Message, Metadata, Schema
 from mcap.stream_reader import StreamReader
 from zstandard import ZstdError
 
 from altl.core.version import __version__
 from altl.errors import SessionFileError
+from altl.files.messages import MalformedMessage, parse_message
 from altl.files.recording import open_new, os_error, writer_for
 
+# A session of the paper's length is ~10 KiB and a long taught session well under 1 MiB; a file
+# larger than this is not a session, and reading it whole would only exhaust memory.
+MAX_SESSION_BYTES = 256 * 1024 * 1024
 MAGIC = b"\x89MCAP0\r\n"
 # What a cut-off or corrupt record can raise inside mcap's stream reader: its own errors, short reads
 # in struct.unpack, bad UTF-8 in a cut string, failed chunk decompression (zstd/lz4 raise these).
@@ -79,7 +91,11 @@ def _salvage(data: bytes, name: str) -> _Salvage:
                 metadata.append(record)
             end = stream.tell()
     except _UNREADABLE as e:
-        if stream.tell() < len(data):
+        if isinstance(e, RecordLengthLimitExceeded):  # its length runs past the end of the file
+            problem = (f"it was cut off in the middle of a record at byte {end}: the record is longer than "
+                       f"the {len(data) - end:,} bytes left in the file (written by a process that did not "
+                       "finish, or cut short)")
+        elif stream.tell() < len(data):
             problem = f"the record at byte {end} is corrupt ({type(e).__name__}: {e})"
         elif end == len(data):
             problem = "it stops between two records, without the MCAP footer (written by a process that did not finish)"
@@ -116,34 +132,73 @@ class SessionRecord:
         return [message for t, message in self.messages if t == topic]
 
 
+def _too_big(name: object) -> SessionFileError:
+    return SessionFileError(f"{name}: larger than {MAX_SESSION_BYTES // 2**20} MiB, so not a session file "
+                            "altl wrote; altl does not read it")
+
+
+def _kind(mode: int) -> str:
+    if stat.S_ISDIR(mode):
+        return "a folder"
+    if stat.S_ISFIFO(mode):
+        return "a FIFO"
+    if stat.S_ISCHR(mode) or stat.S_ISBLK(mode):
+        return "a device"
+    return "a socket" if stat.S_ISSOCK(mode) else "not a regular file"
+
+
 def _read_bytes(source: str | Path | BinaryIO) -> tuple[bytes, str]:
-    if isinstance(source, (str, Path)):
-        try:
-            return Path(source).read_bytes(), str(source)
-        except OSError as e:
-            raise os_error(source, "read the file", e) from None
-    return source.read(), getattr(source, "name", "<stream>")
+    """The whole file, refused unless it is a regular file of at most ``MAX_SESSION_BYTES``."""
+    if not isinstance(source, (str, Path)):
+        data = source.read(MAX_SESSION_BYTES + 1)
+        name = getattr(source, "name", "<stream>")
+        if len(data) > MAX_SESSION_BYTES:
+            raise _too_big(name)
+        return data, name
+    try:
+        # O_NONBLOCK: opening a FIFO must not wait for a writer; the type is checked on what was opened
+        fd = os.open(source, os.O_RDONLY | os.O_NONBLOCK)
+    except OSError as e:
+        raise os_error(source, "read the file", e) from None
+    except ValueError:  # a NUL byte in the name
+        raise SessionFileError(f"{source!r}: not a file name (it holds a NUL byte)") from None
+    try:
+        info = os.fstat(fd)
+        if not stat.S_ISREG(info.st_mode):
+            raise SessionFileError(f"{source}: is {_kind(info.st_mode)}, not a session file "
+                                   "(altl reads regular files only)")
+        if info.st_size > MAX_SESSION_BYTES:
+            raise _too_big(source)
+        with os.fdopen(os.dup(fd), "rb") as f:
+            data = f.read(MAX_SESSION_BYTES + 1)
+    except OSError as e:
+        raise os_error(source, "read the file", e) from None
+    finally:
+        os.close(fd)
+    if len(data) > MAX_SESSION_BYTES:  # it grew while being read
+        raise _too_big(source)
+    return data, str(source)
 
 
 def read_session(source: str | Path | BinaryIO) -> SessionRecord:
     """Read a session file, finished or cut off, keeping every complete message in file order.
 
     Raises:
-        SessionFileError: the file is empty, not MCAP, or holds no ``/altl/session`` message.
+        SessionFileError: the file is not a regular file, too large, empty or not MCAP; a message
+            does not have its topic's shape; or it holds no ``/altl/session`` message.
     """
     data, name = _read_bytes(source)
     found = _salvage(data, name)
     messages: list[tuple[str, dict[str, Any]]] = []
     problem = found.problem
-    for record in found.messages:
+    for k, record in enumerate(found.messages, start=1):
         channel = found.channels[record.channel_id]
         if channel.message_encoding != "json":
             continue
         try:
-            messages.append((channel.topic, json.loads(record.data)))
-        except ValueError:
-            problem = f"message {len(messages) + 1} ({channel.topic}) is not valid JSON; reading stopped there"
-            break
+            messages.append((channel.topic, parse_message(channel.topic, record.data)))
+        except MalformedMessage as e:
+            raise SessionFileError(f"{name}: message {k} ({channel.topic}) is malformed: {e}") from None
     n, s = len(messages), "" if len(messages) == 1 else "s"
     note = f"the file ends after {n} message{s}; {problem}" if problem else f"the file is complete: {n} message{s}"
     if not any(topic == "/altl/session" for topic, _ in messages):
@@ -155,11 +210,13 @@ def recover(broken: str | Path, fixed: str | Path) -> int:
     """Copy every complete message of ``broken`` into a new, finished MCAP file at ``fixed``.
 
     Schemas, channels, log and publish times, sequence numbers and metadata are kept. Returns the
-    number of messages copied. Raises ``SessionFileError`` if ``broken`` is empty or not MCAP, or
-    if ``fixed`` exists.
+    number of messages copied. Raises ``SessionFileError`` if ``broken`` is empty or not MCAP, if
+    ``fixed`` exists, or if it cannot be written (a full disk): then the part written is removed,
+    so that a retry is not blocked by it.
     """
     found = _salvage(*_read_bytes(broken))
     stream = open_new(Path(fixed))
+    done = False
     try:
         writer = writer_for(stream)
         writer.start(profile="", library=f"altl/{__version__} recover")
@@ -173,8 +230,20 @@ def recover(broken: str | Path, fixed: str | Path) -> int:
         for m in found.messages:
             writer.add_message(channel_ids[m.channel_id], m.log_time, m.data, m.publish_time, m.sequence)
         writer.finish()
+        stream.close()  # flushes the last buffered bytes: a full disk shows here
+        done = True
     except OSError as e:
         raise os_error(fixed, "write the recovered file", e) from None
     finally:
-        stream.close()
+        if not done:
+            _discard(stream, Path(fixed))
     return len(found.messages)
+
+
+def _discard(stream: BinaryIO, path: Path) -> None:
+    """Close and remove a half-written file that this process created (errors of both ignored: the
+    error being raised is the one to report)."""
+    with contextlib.suppress(OSError):
+        stream.close()
+    with contextlib.suppress(OSError):
+        path.unlink()

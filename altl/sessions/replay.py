@@ -16,10 +16,12 @@ from typing import Any
 from altl.core.domain import SceneObject, Task
 from altl.core.options import recorded_options
 from altl.core.rngs import make_rngs
-from altl.errors import ReplayDivergence, SessionFileError
+from altl.errors import AltlError, ReplayDivergence, SessionFileError
 from altl.files.messages import to_json
 from altl.files.sessionfile import SessionRecord, read_session
 from altl.files.taskdata import task_from_dict
+from altl.learning.recovery import RECOVERY_RULES
+from altl.learning.strategies import STRATEGIES
 from altl.sessions.events import Event
 from altl.sessions.loop import Session
 from altl.sessions.runs import SessionConfig, SessionResult
@@ -52,10 +54,26 @@ def _object(task: Task, msg: dict[str, Any]) -> SceneObject:
     return task.domain.make_object(msg["values"], id=msg.get("id"))
 
 
+# A recorded session asks for at most this many demonstrations before active learning; more is no
+# session altl wrote (and would only make the replay loop on a record that cannot answer).
+MAX_RECORDED_DEMOS = 10_000
+
+
+def _in_range(s: dict[str, Any], name: str, low: float, high: float) -> None:
+    if not low <= s[name] <= high:
+        raise ValueError(f"{name}: {s[name]!r} is outside [{low:g}, {high:g}]")
+
+
 def config_from_record(record: SessionRecord) -> tuple[SessionConfig, Task]:
-    """The session's config, rebuilt from its ``/altl/session`` message."""
+    """The session's config, rebuilt from its ``/altl/session`` message (whose field types the reader
+    has checked); ``SessionFileError`` naming the field when a value cannot be used."""
     s = record.session
     try:
+        for name, high in (("seed", 2**63 - 1), ("trial", 2**63 - 1), ("demos", MAX_RECORDED_DEMOS), ("noise", 1)):
+            _in_range(s, name, 0, high)
+        for name, known in (("strategy", STRATEGIES), ("recovery", RECOVERY_RULES)):
+            if s[name] not in known:
+                raise ValueError(f"{name}: unknown {name} {s[name][:40]!r} (known: {', '.join(known)})")
         task = task_from_dict(s["task"])
         scene = tuple(_object(task, o) for o in s["scene"])
         options = recorded_options(s["options"])
@@ -64,8 +82,8 @@ def config_from_record(record: SessionRecord) -> tuple[SessionConfig, Task]:
             seed=int(s["seed"]), trial=int(s["trial"]), demos=int(s["demos"]), noise=float(s["noise"]),
             recovery=s.get("recovery", "rebuild"),
         )
-    except (KeyError, TypeError, ValueError) as e:
-        raise SessionFileError(f"{record.path}: the /altl/session message is malformed ({e})") from None
+    except (AltlError, KeyError, TypeError, ValueError, OverflowError) as e:
+        raise SessionFileError(f"{record.path}: the /altl/session message is malformed: {e}") from None
     return config, task
 
 
@@ -73,11 +91,20 @@ def teacher_from_record(record: SessionRecord, task: Task) -> ReplayTeacher:
     """A teacher that gives the recorded answers and demonstrations, as the recorded teacher."""
     answers = [(a["kind"], bool(a["answer"])) for a in record.by_topic("/altl/answer")]
     demos = []
-    for d in record.by_topic("/altl/demonstration"):
-        steps = tuple((_object(task, st["object"]), (float(st["commanded"][0]), float(st["commanded"][1])))
-                      for st in d["steps"])
+    for k, d in enumerate(record.by_topic("/altl/demonstration"), start=1):
+        try:
+            steps = tuple((_object(task, st["object"]), _point(st["commanded"])) for st in d["steps"])
+        except (AltlError, KeyError, TypeError, ValueError) as e:
+            raise SessionFileError(f"{record.path}: /altl/demonstration {k} is malformed: {e}") from None
         demos.append(RecordedDemo(steps))
     return ReplayTeacher(answers, demos, kind=str(record.session.get("teacher", "replay")))
+
+
+def _point(values: list[float]) -> tuple[float, float]:
+    """A recorded ``[x, z]`` in cm, finite."""
+    if len(values) != 2 or not all(abs(v) < 1e6 for v in values):
+        raise ValueError(f"commanded: expected two finite numbers [x, z] in cm, got {values!r}"[:200])
+    return float(values[0]), float(values[1])
 
 
 class _Collector:
