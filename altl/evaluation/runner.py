@@ -14,6 +14,7 @@ from typing import Any
 from altl.core.domain import Task
 from altl.core.options import task_options
 from altl.core.rngs import Rngs, make_rngs
+from altl.evaluation.pool import TrialsStopped, run_in_pool, stops_on_signals
 from altl.sessions.loop import Session
 from altl.sessions.runjson import run_json
 from altl.sessions.runs import SessionConfig
@@ -115,31 +116,31 @@ class Progress:
     advance: Callable[[dict[str, Any]], None] = field(default=lambda run: None)
 
 
+def _describe_spec(spec: TrialSpec) -> str:
+    return f"{Path(spec.task_path).stem} {spec.strategy} noise {spec.noise:g} trial {spec.trial}"
+
+
 def run_trials(specs: Sequence[TrialSpec], workers: int = 1, progress: Progress | None = None,
                dask_address: str | None = None) -> list[dict[str, Any]]:
-    """Run every spec; the runs come back in spec order whatever the workers."""
+    """Run every spec; the runs come back in spec order whatever the workers.
+
+    Ctrl-C and SIGTERM stop at once (workers are ended, queued trials dropped) and a worker process
+    that dies stops the rest: each raises ``TrialsStopped`` carrying the runs that finished.
+    """
     progress = progress or Progress()
     if dask_address:
         from altl.evaluation.distributed import run_on_dask
 
         return run_on_dask(run_trial, specs, dask_address, progress.advance)
-    if workers <= 1:
-        runs = []
-        for spec in specs:
-            runs.append(run_trial(spec))
-            progress.advance(runs[-1])
-        return runs
-    from concurrent.futures import ProcessPoolExecutor
-    from multiprocessing import get_context
-
     runs: list[dict[str, Any] | None] = [None] * len(specs)
-    with ProcessPoolExecutor(max_workers=workers, mp_context=get_context("spawn")) as pool:
-        futures = {pool.submit(run_trial, s): k for k, s in enumerate(specs)}
-        from concurrent.futures import as_completed
-
-        for fut in as_completed(futures):
-            runs[futures[fut]] = fut.result()
-            progress.advance(runs[futures[fut]])
+    with stops_on_signals(runs):
+        if workers <= 1:
+            for k, spec in enumerate(specs):
+                run = runs[k] = run_trial(spec)
+                progress.advance(run)
+        else:
+            run_in_pool(run_trial, specs, workers, runs, progress.advance, _describe_spec)
     return [r for r in runs if r is not None]
 
 
+__all__ = ["Progress", "TrialSpec", "TrialsStopped", "build_config", "make_specs", "run_trial", "run_trials"]

@@ -119,10 +119,20 @@ def _evaluate(tasks: list[str] | None, trials: int, seed: int, scene: str | None
         demos=demos, overrides=overrides, recoveries=recoveries,
         record_dir=str(record) if record else None,
     )
-    runs = _run(specs, workers, dask)
+    from altl.evaluation.runner import TrialsStopped
+
+    stop: TrialsStopped | None = None
+    try:
+        runs = _run(specs, workers, dask)
+    except TrialsStopped as e:  # Ctrl-C, SIGTERM or a lost worker: report what finished, then exit
+        stop, runs = e, e.runs
     doc = report(runs)
+    if stop is not None:
+        doc["partial"] = True
     messages = err()
-    if json_file == "-":
+    if stop is not None and not runs:
+        pass  # nothing finished: nothing to show or write
+    elif json_file == "-":
         sys.stdout.write(json.dumps(doc, indent=1) + "\n")
     else:
         console = out()
@@ -133,7 +143,10 @@ def _evaluate(tasks: list[str] | None, trials: int, seed: int, scene: str | None
             console.print(summary_table(doc["summary"], width=console.width))
         if json_file:
             Path(json_file).write_text(json.dumps(doc, indent=1) + "\n")
-            messages.print(f"wrote {len(runs)} runs to {json_file}", highlight=False, markup=False)
+            kind = "finished runs (partial)" if stop else "runs"
+            messages.print(f"wrote {len(runs)} {kind} to {json_file}", highlight=False, markup=False)
+    if stop is not None:
+        raise stop
     if plot is not None:
         from altl.evaluation.plots import plot_runs
 

@@ -1,0 +1,130 @@
+"""Running trials in worker processes so that they can always be stopped: Ctrl-C, SIGTERM, a lost worker.
+
+Ctrl-C (SIGINT) and SIGTERM stop the batch at once: the queued trials are dropped, the running ones
+ended with their workers, and ``TrialsStopped`` carries the runs that had finished. Workers ignore
+SIGINT (a terminal sends it to the whole process group: the main process alone decides) and, on
+Linux, are sent SIGTERM by the kernel when the main process dies, even by SIGKILL, so none is left
+orphaned. A worker that dies stops the batch with one line naming the runs lost.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import signal
+import threading
+from collections.abc import Callable, Iterator, Sequence
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from concurrent.futures.process import BrokenProcessPool
+from multiprocessing import get_context
+from typing import Any, TypeVar
+
+from altl.errors import AltlError
+
+Run = dict[str, Any]
+Spec = TypeVar("Spec")
+_PR_SET_PDEATHSIG = 1  # from <sys/prctl.h>
+
+
+class TrialsStopped(AltlError):
+    """The trials stopped before all had run.
+
+    Attributes:
+        runs: the runs that finished, in spec order (the runs of unfinished specs are absent).
+        exit_code: 130 for Ctrl-C, 143 for SIGTERM (the shell's 128 + signal number), 1 for a lost worker.
+    """
+
+    def __init__(self, message: str, runs: list[Run], exit_code: int) -> None:
+        self.runs = runs
+        self.exit_code = exit_code
+        super().__init__(message)
+
+
+class _Terminated(BaseException):
+    """SIGTERM, raised in the main thread so that the same clean-up as for Ctrl-C runs."""
+
+
+def stopped(why: str, runs: Sequence[Run | None], exit_code: int) -> TrialsStopped:
+    """``TrialsStopped`` keeping the finished ``runs`` (``None`` marks an unfinished one)."""
+    kept = [r for r in runs if r is not None]
+    return TrialsStopped(f"{why}: {len(kept)} of {len(runs)} runs finished and are kept", kept, exit_code)
+
+
+@contextlib.contextmanager
+def stops_on_signals(runs: Sequence[Run | None]) -> Iterator[None]:
+    """Turn Ctrl-C and SIGTERM inside the block into ``TrialsStopped`` with the finished ``runs``.
+
+    SIGTERM is caught only in the main thread (Python delivers signals there); the previous handler
+    is put back afterwards.
+    """
+    previous = None
+    if threading.current_thread() is threading.main_thread():
+
+        def raise_terminated(signum: int, frame: object) -> None:
+            raise _Terminated
+
+        previous = signal.signal(signal.SIGTERM, raise_terminated)
+    try:
+        yield
+    except KeyboardInterrupt:
+        raise stopped("interrupted (Ctrl-C)", runs, 130) from None
+    except _Terminated:
+        raise stopped("terminated (SIGTERM)", runs, 143) from None
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)
+
+
+def _worker_start() -> None:
+    """In each worker: leave Ctrl-C to the main process, and die with it (Linux)."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    with contextlib.suppress(OSError, AttributeError):  # not Linux: SIGTERM and Ctrl-C still end workers
+        import ctypes
+
+        ctypes.CDLL(None).prctl(_PR_SET_PDEATHSIG, signal.SIGTERM)
+    if os.getppid() == 1:  # the main process was gone before prctl took effect
+        os._exit(1)
+
+
+def run_in_pool(function: Callable[[Spec], Run], specs: Sequence[Spec], workers: int, runs: list[Run | None],
+                advance: Callable[[Run], None], describe: Callable[[Spec], str]) -> None:
+    """Fill ``runs[k]`` with ``function(specs[k])`` in ``workers`` spawned processes, calling
+    ``advance(run)`` as each finishes; however the call ends, no worker outlives it.
+
+    Raises:
+        TrialsStopped: a worker process died (``describe(spec)`` names the runs lost).
+    """
+    pool = ProcessPoolExecutor(max_workers=workers, mp_context=get_context("spawn"), initializer=_worker_start)
+    finished = False
+    try:
+        futures = {pool.submit(function, s): k for k, s in enumerate(specs)}
+        for future in as_completed(futures):
+            try:
+                run = runs[futures[future]] = future.result()
+            except BrokenProcessPool:
+                lost = [describe(specs[k]) for k, r in enumerate(runs) if r is None]
+                shown = "; ".join(lost[:3]) + (f" and {len(lost) - 3} more" if len(lost) > 3 else "")
+                raise stopped(f"a worker process died (killed?), losing the unfinished runs ({shown})",
+                              runs, 1) from None
+            advance(run)
+        finished = True
+    finally:
+        if finished:
+            pool.shutdown(wait=True)
+        else:
+            _end_now(pool)
+
+
+def _end_now(pool: ProcessPoolExecutor) -> None:
+    """Drop the queued trials and end the workers now (``shutdown`` alone waits for running trials)."""
+    # The executor has no public way to end running work; its worker processes are ``_processes``.
+    processes = list((getattr(pool, "_processes", None) or {}).values())
+    pool.shutdown(wait=False, cancel_futures=True)
+    for process in processes:
+        if process.is_alive():
+            process.terminate()
+    for process in processes:
+        process.join(timeout=5)
+        if process.is_alive():
+            process.kill()
+            process.join(timeout=1)
