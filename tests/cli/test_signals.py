@@ -1,0 +1,175 @@
+"""Signals and full disks against a real ``python -m altl``: one clear line, nothing acknowledged lost.
+
+Ctrl-C is sent to the process group, as a terminal does; the workers' fate is read from /proc (a
+worker that died but was not reaped by this container's init shows as a zombie, which is dead).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import resource
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+pytestmark = pytest.mark.skipif(not Path("/proc/self/stat").exists(), reason="reads /proc")
+
+
+def start(*args: str, stdin: str | None = None, **kw: object) -> subprocess.Popen[str]:
+    return subprocess.Popen([sys.executable, "-m", "altl", *args], cwd=ROOT, text=True, start_new_session=True,
+                            stdin=subprocess.PIPE if stdin is not None else subprocess.DEVNULL,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, **kw)
+
+
+def children(pid: int) -> list[int]:
+    found = []
+    for entry in os.listdir("/proc"):
+        if entry.isdigit():
+            try:
+                fields = Path(f"/proc/{entry}/stat").read_text().rsplit(")", 1)[1].split()
+            except OSError:
+                continue
+            if int(fields[1]) == pid:
+                found.append(int(entry))
+    return found
+
+
+def running(pid: int) -> bool:
+    """Alive and not a zombie."""
+    try:
+        return Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0] != "Z"
+    except OSError:
+        return False
+
+
+def wait_for_workers(process: subprocess.Popen[str], n: int, timeout: float = 60) -> list[int]:
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        kids = [k for k in children(process.pid) if running(k)]
+        if len(kids) >= n + 1:  # the workers and multiprocessing's resource tracker
+            time.sleep(3)  # let the workers finish starting and take trials
+            return kids
+        time.sleep(0.2)
+    raise AssertionError("the workers did not start")
+
+
+def error_line(process: subprocess.Popen[str], timeout: float = 20) -> str:
+    _, err = process.communicate(timeout=timeout)
+    lines = [line for line in err.strip().splitlines() if line]
+    assert len(lines) >= 1 and lines[-1].startswith("altl: error: "), err
+    assert "Traceback" not in err, err
+    return lines[-1]
+
+
+EVALUATE = ("evaluate", "sandwich", "--trials", "400")
+
+
+def test_ctrl_c_with_workers_stops_at_once_and_leaves_no_worker(tmp_path):
+    process = start(*EVALUATE, "--workers", "2", "--json", str(tmp_path / "runs.json"))
+    kids = wait_for_workers(process, 2)
+    sent = time.monotonic()
+    os.killpg(process.pid, signal.SIGINT)
+    line = error_line(process)
+    assert time.monotonic() - sent < 10  # it used to run every queued trial first (minutes here)
+    assert process.returncode == 130
+    assert "interrupted (Ctrl-C)" in line and "of 400 runs finished and are kept" in line
+    time.sleep(0.5)
+    assert not [k for k in kids if running(k)]
+    if (tmp_path / "runs.json").exists():
+        assert json.loads((tmp_path / "runs.json").read_text())["partial"] is True
+
+
+def test_ctrl_c_keeps_and_writes_the_runs_finished_so_far(tmp_path):
+    out = tmp_path / "runs.json"
+    process = start(*EVALUATE, "--json", str(out))
+    time.sleep(6)  # a sandwich trial takes well under a second
+    os.killpg(process.pid, signal.SIGINT)
+    line = error_line(process)
+    assert process.returncode == 130
+    doc = json.loads(out.read_text())
+    assert doc["partial"] is True
+    assert 0 < len(doc["runs"]) < 400
+    assert f"{len(doc['runs'])} of 400 runs finished" in line
+    assert [r["trial"] for r in doc["runs"]] == list(range(len(doc["runs"])))
+
+
+def test_sigterm_takes_the_workers_with_it():
+    process = start(*EVALUATE, "--workers", "2")
+    kids = wait_for_workers(process, 2)
+    process.send_signal(signal.SIGTERM)
+    line = error_line(process)
+    assert process.returncode == 143
+    assert "terminated (SIGTERM)" in line
+    time.sleep(0.5)
+    assert not [k for k in kids if running(k)]
+
+
+def test_workers_die_when_the_main_process_is_killed():
+    process = start(*EVALUATE, "--workers", "2")
+    kids = wait_for_workers(process, 2)
+    process.kill()
+    process.communicate(timeout=20)
+    end = time.monotonic() + 10
+    while [k for k in kids if running(k)] and time.monotonic() < end:
+        time.sleep(0.2)
+    assert not [k for k in kids if running(k)]
+
+
+def test_a_killed_worker_is_one_line_naming_what_was_lost():
+    process = start(*EVALUATE, "--workers", "2")
+    kids = wait_for_workers(process, 2)
+    workers = [k for k in kids if "resource_tracker" not in Path(f"/proc/{k}/cmdline").read_text()]
+    os.kill(workers[0], signal.SIGKILL)
+    line = error_line(process)
+    assert process.returncode == 1
+    assert "a worker process died" in line and "sandwich paper noise 0 trial" in line
+    assert "BrokenProcessPool" not in line
+
+
+def _file_limit(size: int):  # noqa: ANN202 - a preexec_fn
+    def apply() -> None:
+        # A real full disk gives ENOSPC; a size limit gives SIGXFSZ first, which would kill at once.
+        signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
+        resource.setrlimit(resource.RLIMIT_FSIZE, (size, size))
+
+    return apply
+
+
+def test_teach_on_a_full_disk_is_one_line_and_keeps_what_was_written(tmp_path):
+    out = tmp_path / "s.mcap"
+    process = start("teach", "--out", str(out), stdin="", preexec_fn=_file_limit(6000))
+    _, err = process.communicate("y\n" * 60, timeout=60)
+    line = err.strip().splitlines()[-1]
+    assert line.startswith("altl: error: ") and "Traceback" not in err, err
+    assert process.returncode == 2
+    assert f"{out}: cannot write the session file (File too large)" in line
+    replayed = subprocess.run([sys.executable, "-m", "altl", "replay", str(out)], cwd=ROOT, capture_output=True,
+                              text=True, timeout=60)
+    assert replayed.returncode == 0, replayed.stderr  # every message flushed before the failure replays
+    assert "replay matches the record" in replayed.stderr
+
+
+def test_evaluate_record_on_a_full_disk_is_one_line(tmp_path):
+    process = start(*EVALUATE[:2], "--trials", "2", "--record", str(tmp_path / "rec"),
+                    preexec_fn=_file_limit(6000))
+    line = error_line(process, timeout=60)
+    assert process.returncode == 2
+    assert "cannot write the session file (File too large)" in line
+
+
+def test_recover_on_a_full_disk_leaves_no_target_and_a_retry_works(tmp_path):
+    target = tmp_path / "fixed.mcap"
+    process = start("recover", "sessions/paper-sandwich.mcap", str(target), preexec_fn=_file_limit(6000))
+    line = error_line(process)
+    assert process.returncode == 2
+    assert "cannot write the recovered file (File too large)" in line
+    assert not target.exists()
+    again = start("recover", "sessions/paper-sandwich.mcap", str(target))
+    again.communicate(timeout=60)
+    assert again.returncode == 0 and target.stat().st_size > 6000

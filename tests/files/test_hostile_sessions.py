@@ -1,0 +1,181 @@
+"""Hostile session files: what is not a regular file, cut-off files, malformed messages, a fuzz sample.
+
+Every case must end in one ``altl: error:`` line (exit 2) or a replay, never a traceback. The files are
+made from the committed sessions and written back with the real mcap writer, so only the part under
+test is wrong.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from altl.errors import SessionFileError
+from altl.files.sessionfile import read_session, recover
+
+ROOT = Path(__file__).resolve().parents[2]
+SANDWICH = ROOT / "sessions" / "paper-sandwich.mcap"
+
+
+def _fuzz() -> Any:
+    spec = importlib.util.spec_from_file_location("fuzz_sessions", ROOT / "benchmarks" / "fuzz_sessions.py")
+    module = importlib.util.module_from_spec(spec)
+    sys.modules["fuzz_sessions"] = module
+    spec.loader.exec_module(module)
+    return module
+
+
+fuzz = _fuzz()
+RECORDS = fuzz.read_records(SANDWICH)
+
+
+def altl(*args: str, cwd: Path = ROOT, timeout: float = 30) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([sys.executable, "-m", "altl", *args], capture_output=True, text=True, cwd=cwd,
+                          timeout=timeout, stdin=subprocess.DEVNULL)
+
+
+def one_error_line(result: subprocess.CompletedProcess[str]) -> str:
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("altl: error: "), result.stderr
+    return lines[0]
+
+
+def with_edit(tmp_path: Path, topic: str, edit: Any) -> Path:
+    """The sandwich session with the first message of ``topic`` edited by ``edit(message)`` (which
+    changes it in place, or returns the new JSON bytes)."""
+    index = next(k for k, record in enumerate(RECORDS) if record[0] == topic)
+    message = json.loads(RECORDS[index][5])
+    returned = edit(message)
+    data = returned if isinstance(returned, bytes) else json.dumps(message).encode()
+    path = tmp_path / "edited.mcap"
+    fuzz.write_records(fuzz.edited(RECORDS, index, data), path)
+    return path
+
+
+def test_a_fifo_is_refused_at_once_by_replay_and_recover(tmp_path):
+    fifo = tmp_path / "pipe.mcap"
+    os.mkfifo(fifo)
+    for args in (["replay", str(fifo)], ["recover", str(fifo), str(tmp_path / "fixed.mcap")]):
+        result = altl(*args, timeout=20)  # blocking on the FIFO would hit the timeout
+        assert result.returncode == 2
+        assert "is a FIFO, not a session file" in one_error_line(result)
+    assert not (tmp_path / "fixed.mcap").exists()
+
+
+@pytest.mark.parametrize("device", ["/dev/zero", "/dev/urandom"])
+def test_an_endless_device_is_refused_without_reading_it(device):
+    result = altl("replay", device, timeout=20)
+    assert result.returncode == 2
+    assert "is a device, not a session file" in one_error_line(result)
+
+
+def test_a_folder_is_refused_in_words(tmp_path):
+    result = altl("replay", str(tmp_path))
+    assert result.returncode == 2
+    assert "is a folder" in one_error_line(result)
+
+
+def test_a_file_over_the_size_limit_is_refused(tmp_path, monkeypatch):
+    import altl.files.sessionfile as sessionfile
+
+    big = tmp_path / "big.mcap"
+    big.write_bytes(SANDWICH.read_bytes())
+    monkeypatch.setattr(sessionfile, "MAX_SESSION_BYTES", 1000)
+    with pytest.raises(SessionFileError, match="larger than"):
+        read_session(big)
+
+
+def test_a_file_cut_inside_its_first_chunk_is_called_cut_off_for_replay_and_recover(tmp_path):
+    cut = tmp_path / "cut.mcap"
+    cut.write_bytes(SANDWICH.read_bytes()[:200])
+    for args in (["replay", str(cut)], ["recover", str(cut), str(tmp_path / "fixed.mcap")]):
+        line = one_error_line(altl(*args))
+        assert "cut off in the middle of a record" in line
+        assert "RecordLengthLimitExceeded" not in line
+
+
+MALFORMED = {
+    "an answer that is a list": ("/altl/answer", lambda m: b"[1]", "(/altl/answer) is malformed: the message"),
+    "an answer without kind": ("/altl/answer", lambda m: m.pop("kind"), "kind: Field required"),
+    "an answer that is a word": ("/altl/answer", lambda m: m.update(answer="no"), "answer: Input should be a valid"),
+    "a demonstration without steps": ("/altl/demonstration", lambda m: m.pop("steps"), "steps: Field required"),
+    "a step with no point": ("/altl/demonstration", lambda m: m["steps"][0].update(commanded=[]),
+                             "commanded: expected two finite numbers"),
+    "seed -1": ("/altl/session", lambda m: m.update(seed=-1), "seed: -1 is outside"),
+    "trial -1": ("/altl/session", lambda m: m.update(trial=-1), "trial: -1 is outside"),
+    "options not a mapping": ("/altl/session", lambda m: m.update(options=[1]), "options: Input should be an object"),
+    "an unknown option value": ("/altl/session", lambda m: m["options"].update(confidence_threshold="x"),
+                                "options.confidence_threshold"),
+    "std: [1]": ("/altl/session", lambda m: m["task"]["actions"][0]["expectations"].update(std=[1]),
+                 "expectations.std.1: Field required"),
+    "a label that is a list": ("/altl/session", lambda m: m["task"]["actions"][0].update(label=[1]), "label"),
+    "demos: 1000000000": ("/altl/session", lambda m: m.update(demos=10**9), "demos: 1000000000 is outside"),
+    "an unknown strategy": ("/altl/session", lambda m: m.update(strategy="nope"), "strategy: unknown strategy"),
+    "a scene object of unknown values": ("/altl/session", lambda m: m["scene"][0].update(values={"x": "y"}),
+                                         "unknown attribute 'x'"),
+    "JSON nested 100,000 deep": ("/altl/session", lambda m: b"[" * 100_000 + b"]" * 100_000, "not valid JSON"),
+    "an option nested 100,000 deep": (
+        "/altl/session",
+        lambda m: (json.dumps({k: v for k, v in m.items() if k != "options"})[:-1]
+                   + ', "options": {"a": ' + "[" * 100_000 + "]" * 100_000 + "}}").encode(),
+        "not valid JSON"),
+}
+
+
+@pytest.mark.parametrize("case", list(MALFORMED))
+def test_a_malformed_message_is_one_line_naming_the_message_and_field(tmp_path, case):
+    topic, edit, expected = MALFORMED[case]
+    path = with_edit(tmp_path, topic, edit)
+    result = altl("replay", str(path))
+    assert result.returncode == 2, result.stderr
+    line = one_error_line(result)
+    assert expected in line and str(path) in line
+    assert len(line) < 1000
+
+
+def test_recover_reads_through_deep_nesting_without_recursion_error(tmp_path):
+    path = with_edit(tmp_path, "/altl/answer", lambda m: b"{\"a\":" * 100_000 + b"1" + b"}" * 100_000)
+    result = altl("recover", str(path), str(tmp_path / "fixed.mcap"))
+    assert result.returncode == 2
+    assert "(/altl/answer) is malformed: not valid JSON" in one_error_line(result)
+
+
+def test_a_recover_that_fails_leaves_no_target_so_a_retry_works(tmp_path, monkeypatch):
+    import altl.files.sessionfile as sessionfile
+
+    target = tmp_path / "fixed.mcap"
+
+    def full_disk(stream: Any) -> Any:
+        class Full:
+            def __init__(self) -> None:
+                self.stream = stream
+
+            def write(self, data: bytes) -> int:
+                raise OSError(28, "No space left on device")
+
+            def __getattr__(self, name: str) -> Any:
+                return getattr(self.stream, name)
+
+        return fuzz.Writer(Full())
+
+    monkeypatch.setattr(sessionfile, "writer_for", full_disk)
+    with pytest.raises(SessionFileError, match="No space left on device"):
+        recover(SANDWICH, target)
+    assert not target.exists()
+    monkeypatch.undo()
+    assert recover(SANDWICH, target) == len(RECORDS)
+
+
+def test_a_fuzz_sample_gives_no_crash_no_slow_case_and_short_messages():
+    result = fuzz.fuzz(200, seed=2024, report=lambda line: None)
+    assert result["failures"] == []
+    refused = sum(n for kind, n in result["counts"].items() if kind.endswith("refused"))
+    assert refused > 50  # the mutations really hit: most edited files are refused
+    assert result["longest_message"] <= fuzz.MAX_MESSAGE
