@@ -1,4 +1,10 @@
-"""What ``altl validate`` checks beyond loading: where a task's canonical stack really settles."""
+"""What ``altl validate`` and ``altl evaluate`` check beyond loading: what only the table can tell.
+
+A task can load and still not run: a tile placed off the table, a scene too wide to park, or
+expectations so narrow that no stack the simulated teacher builds settles inside them. These are
+found here, before any trial, as ``Problem``s naming the field (``actions[1].expectations``), which
+the caller turns into ``file:line`` with the task file's source marks.
+"""
 
 from __future__ import annotations
 
@@ -6,6 +12,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from altl.core.domain import Domain, SceneObject, Task
+from altl.core.validation import Problem
+from altl.errors import InputError
 
 
 @dataclass(frozen=True)
@@ -28,12 +36,19 @@ class SettledAction:
 
 @dataclass
 class CheckReport:
+    """``altl validate``'s findings on one file.
+
+    Attributes:
+        problems: what makes the task unable to run (each one is an error, located by the caller).
+    """
+
     path: Path
     kind: str  # task | domain
     name: str
     facts: list[str] = field(default_factory=list)
     stack: list[SettledAction] = field(default_factory=list)
     warnings: list[str] = field(default_factory=list)
+    problems: list[Problem] = field(default_factory=list)
 
 
 def canonical_objects(task: Task) -> list[SceneObject]:
@@ -49,7 +64,11 @@ def canonical_objects(task: Task) -> list[SceneObject]:
 
 
 def settle_task(task: Task) -> list[SettledAction]:
-    """Place the canonical stack at each action's expected x and report where it settles."""
+    """Place the canonical stack at each action's expected x and report where it settles.
+
+    Raises:
+        InputError: a tile of the stack would lie off the table (``runnable_problems`` names it).
+    """
     from altl.world.table import Table
 
     table = Table(task.domain, ())
@@ -61,19 +80,77 @@ def settle_task(task: Task) -> list[SettledAction]:
     return out
 
 
+def runnable_problems(task: Task, accept_radius: float) -> list[Problem]:
+    """What stops ``task`` from running although it loaded, each at the field to change.
+
+    Args:
+        task: a loaded task.
+        accept_radius: the ``accept_radius`` option in force: how many std (Mahalanobis) from an
+            expectation's mean a settled tile may be for the simulated teacher to accept it.
+    """
+    from altl.world.table import Table
+
+    problems: list[Problem] = []
+    for name, objects in task.scenes.items():
+        try:
+            Table(task.domain, objects)
+        except InputError as e:
+            problems.append(Problem(("scenes", name), f"scene {name!r}: {e.message}"))
+    empty = Table(task.domain, ())
+    left, right = empty.extent_cm
+    for i, (action, obj) in enumerate(zip(task.actions, canonical_objects(task), strict=True)):
+        half = task.domain.tile(obj).width_cm / 2
+        x = action.expectation.mean[0]
+        if x - half < left or x + half > right:
+            problems.append(Problem(("actions", i, "expectations", "mean"),
+                                    f"{action.label}: x = {x:g} cm puts the {task.domain.describe(obj)} off the "
+                                    f"table, which spans {left:g} to {right:g} cm"))
+    for d, demo in enumerate(task.demonstrations):
+        for k, step in enumerate(demo):
+            half = task.domain.tile(step.obj).width_cm / 2
+            if step.at is not None and (step.at[0] - half < left or step.at[0] + half > right):
+                problems.append(Problem(("demonstrations", d, k),
+                                        f"x = {step.at[0]:g} cm puts the {task.domain.describe(step.obj)} off "
+                                        f"the table, which spans {left:g} to {right:g} cm"))
+    if problems:
+        return problems
+    for i, s in enumerate(settle_task(task)):
+        # The stack's height is fixed by the tiles and x settles where it is aimed: a stack aimed at
+        # the means that settles farther than accept_radius std from them is never accepted, however
+        # often the teacher tries (a z std of 1e-300 made it try for minutes).
+        if s.distance > accept_radius:
+            problems.append(Problem(("actions", i, "expectations"),
+                                    f"{s.label}: the stack settles at ({s.settled[0]:.2f}, {s.settled[1]:.2f}) cm, "
+                                    f"{s.distance:.3g} std from the expected ({s.expected[0]:g}, {s.expected[1]:g}) "
+                                    f"(std {s.std[0]:g}, {s.std[1]:g}); the simulated teacher accepts at most "
+                                    f"{accept_radius:g} std (accept_radius), so it could never demonstrate this task"))
+    return problems
+
+
 def _domain_facts(domain: Domain) -> list[str]:
     attrs = ", ".join(f"{a} ({len(v)})" for a, v in domain.attributes)
     return [f"attributes: {attrs}", f"hypotheses per action: {domain.hypothesis_count()}"]
 
 
-def check_loaded(path: Path, loaded: Domain | Task) -> CheckReport:
-    """The report on a loaded task or domain file; for a task, settle its canonical stack."""
+def check_loaded(path: Path, loaded: Domain | Task, accept_radius: float | None = None) -> CheckReport:
+    """The report on a loaded task or domain file; for a task, settle its canonical stack.
+
+    ``accept_radius`` defaults to the task's own option (or the default); ``report.problems`` lists
+    what would stop the task from running, and the stack is settled only when there is none.
+    """
     if isinstance(loaded, Domain):
         return CheckReport(Path(path), "domain", loaded.name, _domain_facts(loaded))
     task = loaded
     report = CheckReport(Path(path), "task", task.name, _domain_facts(task.domain))
     report.facts.append(f"actions: {task.n_actions}; demonstrations: {len(task.demonstrations)}; "
                         f"scenes: {', '.join(task.scenes) or 'none (random)'}")
+    if accept_radius is None:
+        from altl.core.options import task_options
+
+        accept_radius = task_options(task).accept_radius
+    report.problems = runnable_problems(task, accept_radius)
+    if report.problems:
+        return report
     report.stack = settle_task(task)
     for s in report.stack:
         if s.distance > 1.0:

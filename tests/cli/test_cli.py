@@ -83,13 +83,13 @@ def test_validate_reports_where_the_stack_settles(tmp_path):
 
 
 def test_validate_warns_when_an_expectation_is_far_from_the_settled_stack(tmp_path):
-    text = Path("tasks/coffee.yaml").read_text().replace("mean: [0.0, 29.40]", "mean: [0.0, 35.0]")
+    text = Path("tasks/coffee.yaml").read_text().replace("mean: [0.0, 29.40]", "mean: [0.0, 32.0]")
     (tmp_path / "domains").mkdir()
     (tmp_path / "domains" / "blocks.yaml").write_text(Path("tasks/domains/blocks.yaml").read_text())
     (tmp_path / "far.yaml").write_text(text)
     result = runner.invoke(app, ["validate", str(tmp_path / "far.yaml")], env={"COLUMNS": "160"})
     assert result.exit_code == 0, result.output
-    assert "warning: coffee" in result.output and "2.8 std" in result.output
+    assert "warning: coffee" in result.output and "1.3 std" in result.output
 
 
 def test_validate_bad_file_names_file_line_and_field(tmp_path):

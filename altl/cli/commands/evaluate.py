@@ -82,6 +82,18 @@ def _check_extras(plot: Path | None, dask: str | None) -> None:
             raise AltlError("--dask needs dask.distributed: python -m pip install 'altl[dask]'") from None
 
 
+def _check_runnable(path: Path, task: Any, overrides: dict[str, Any]) -> None:
+    """A task that loads but cannot run (a tile off the table, a scene too wide, expectations no
+    stack settles in) is an input error at its line, found before the first trial."""
+    from altl.core.options import task_options
+    from altl.files.sourcemarks import locate_in
+    from altl.world.checks import runnable_problems
+
+    problems = runnable_problems(task, task_options(task, overrides).accept_radius)
+    if problems:
+        raise locate_in(path, problems[0])
+
+
 def _evaluate(tasks: list[str] | None, trials: int, seed: int, scene: str | None, strategy: str,
               noise: str, recovery: str, demos: int, workers: int, dask: str | None,
               json_file: str | None, record: Path | None, plot: Path | None,
@@ -95,7 +107,9 @@ def _evaluate(tasks: list[str] | None, trials: int, seed: int, scene: str | None
     from altl.world.scenes import check_scene
 
     paths = [resolve_task(t) for t in tasks] if tasks else bundled_task_paths()
+    overrides = parse_sets(sets)
     for p in paths:
+        _check_runnable(p, load_task(p), overrides)
         if scene is not None:
             check_scene(load_task(p), scene)
     strategies = split_list(strategy, "--strategy")
@@ -106,7 +120,6 @@ def _evaluate(tasks: list[str] | None, trials: int, seed: int, scene: str | None
         if r not in RECOVERY_RULES:
             raise InputError(f"unknown recovery {r!r} (known: {', '.join(RECOVERY_RULES)})", field="--recovery")
     noises = parse_noise(noise)
-    overrides = parse_sets(sets)
     if json_file not in (None, "-"):
         writable_file(Path(json_file), "--json")
     if plot is not None:

@@ -26,6 +26,7 @@ def validate(
     every action settles (a warning when an expectation mean is more than one std away).
     """
     from altl.cli.render import render_check
+    from altl.files.sourcemarks import locate_in
     from altl.files.taskfile import load_any
     from altl.world.checks import check_loaded
 
@@ -34,7 +35,12 @@ def validate(
     for name in files:
         try:
             path = _path(name)
-            results.print(render_check(check_loaded(path, load_any(path))))
+            report = check_loaded(path, load_any(path))
+            for problem in report.problems:  # found on the table after loading: named at their line
+                bad += 1
+                messages.print(error_line(locate_in(path, problem)), highlight=False, soft_wrap=True)
+            if not report.problems:
+                results.print(render_check(report))
         except AltlError as e:
             bad += 1
             messages.print(error_line(e), highlight=False, soft_wrap=True)

@@ -1,0 +1,74 @@
+"""Values that load but cannot run: ``validate`` names them at file:line, ``evaluate`` exits 2 at once."""
+
+from __future__ import annotations
+
+import shutil
+from pathlib import Path
+
+import pytest
+from typer.testing import CliRunner
+
+from altl.cli.app import app
+
+TASKS = Path(__file__).resolve().parents[2] / "tasks"
+runner = CliRunner()
+CHEESE = "expectations: {mean: [0.0, 26.43], std: [5.0, 2.0]}"
+BOTTOM_SCENE = "    - {id: 4, size: large, color: green, shape: rectangle}    # intended: bread (bottom)\n"
+
+
+def _task(tmp_path: Path, old: str, new: str) -> Path:
+    shutil.copytree(TASKS / "domains", tmp_path / "domains")
+    text = (TASKS / "sandwich.yaml").read_text()
+    assert old in text
+    path = tmp_path / "task.yaml"
+    path.write_text(text.replace(old, new))
+    return path
+
+
+def _line_of(path: Path, text: str) -> int:
+    return next(n for n, line in enumerate(path.read_text().splitlines(), start=1) if text in line)
+
+
+CASES = {
+    "a tile off the table": (CHEESE, "expectations: {mean: [600.0, 26.43], std: [5.0, 2.0]}", "mean: [600.0",
+                             "actions[1].expectations.mean: cheese: x = 600 cm puts the small yellow triangle off "
+                             "the table"),
+    "a z std of 1e-300": (CHEESE, "expectations: {mean: [0.0, 27.43], std: [5.0, 1e-300]}", "1e-300",
+                          "actions[1].expectations: cheese: the stack settles at"),
+    "a scene too wide for the table": (
+        BOTTOM_SCENE, BOTTOM_SCENE + "".join(f"    - {{id: {k}, size: large, color: red, shape: circle}}\n"
+                                             for k in range(5, 90)),
+        "{id: 1, size: small", "scenes.paper: scene 'paper': a scene of 89 objects does not fit on the table"),
+}
+
+
+@pytest.mark.parametrize("case", list(CASES))
+def test_validate_names_the_line_of_a_value_that_cannot_run(tmp_path, case):
+    old, new, marker, message = CASES[case]
+    path = _task(tmp_path, old, new)
+    result = runner.invoke(app, ["validate", str(path)])
+    assert result.exit_code == 2
+    assert result.output.count("altl: error:") == 1
+    assert f"{path}:{_line_of(path, marker)}:" in result.output
+    assert message in result.output
+
+
+@pytest.mark.parametrize("case", list(CASES))
+def test_evaluate_refuses_it_as_an_input_error_before_any_trial(tmp_path, case):
+    old, new, marker, message = CASES[case]
+    path = _task(tmp_path, old, new)
+    result = runner.invoke(app, ["evaluate", str(path)])
+    assert result.exit_code == 2
+    assert f"{path}:{_line_of(path, marker)}:" in result.output and message in result.output
+    assert "Demonstrat" not in result.output.replace("demonstrate this task", "")  # no trial ran
+
+
+def test_a_wider_accept_radius_on_the_command_line_is_the_one_checked(tmp_path):
+    path = _task(tmp_path, CHEESE, "expectations: {mean: [0.0, 26.93], std: [5.0, 0.1]}")  # 5 std off
+    assert runner.invoke(app, ["evaluate", str(path), "--set", "accept_radius=2"]).exit_code == 2
+    assert runner.invoke(app, ["evaluate", str(path), "--set", "accept_radius=6"]).exit_code == 0
+
+
+def test_the_bundled_tasks_still_validate():
+    result = runner.invoke(app, ["validate", "sandwich", "coffee"])
+    assert result.exit_code == 0, result.output
