@@ -128,7 +128,14 @@ def _describe(topic: str, payload: dict[str, Any] | None) -> str:
     brief = {k: payload[k] for k in keys if k in payload}
     if "object" in brief and isinstance(brief["object"], dict):
         brief["object"] = brief["object"].get("text")
-    return f"{topic} {brief}"
+    # a recorded value can be anything (a 5,000-character label): the line stays readable
+    shown = ", ".join(f"{k!r}: {_short(v)}" for k, v in brief.items())
+    return f"{topic} {{{shown}}}"
+
+
+def _short(value: object, limit: int = 40) -> str:
+    text = repr(value)
+    return text if len(text) <= limit else text[: limit - 1] + "…"
 
 
 def replay(path: str | Path) -> ReplayReport:
@@ -145,7 +152,7 @@ def replay(path: str | Path) -> ReplayReport:
         # The learner asked something the record does not answer: the first differing message
         # (usually an update just before) says more than the mismatch itself.
         first = _first_difference(recorded, produced, partial=True)
-        raise ReplayDivergence(f"{record.path}: {first or e}") from None
+        raise ReplayDivergence(f"{record.path}: {first or _short(str(e), 600)}") from None
     report = ReplayReport(record, result, compared=0)
     if not record.complete:
         report.notes.append(record.end_note)

@@ -179,3 +179,25 @@ def test_a_fuzz_sample_gives_no_crash_no_slow_case_and_short_messages():
     refused = sum(n for kind, n in result["counts"].items() if kind.endswith("refused"))
     assert refused > 50  # the mutations really hit: most edited files are refused
     assert result["longest_message"] <= fuzz.MAX_MESSAGE
+
+
+def test_an_unreadable_file_is_one_line_not_a_usage_box(tmp_path, monkeypatch):
+    from typer.testing import CliRunner
+
+    from altl.cli.app import app
+
+    locked = tmp_path / "locked.mcap"
+    locked.write_bytes(SANDWICH.read_bytes())
+    real_open = os.open
+
+    def refuse(path: Any, flags: int, *args: Any) -> int:  # root reads any file: refuse as for a user
+        if Path(path) == locked:
+            raise PermissionError(13, "Permission denied", str(path))
+        return real_open(path, flags, *args)
+
+    monkeypatch.setattr(os, "open", refuse)
+    for args in (["replay", str(locked)], ["recover", str(locked), str(tmp_path / "fixed.mcap")]):
+        result = CliRunner().invoke(app, args)
+        assert result.exit_code == 2
+        assert result.output.strip() == f"altl: error: {locked}: cannot read the file (Permission denied)"
+    assert not (tmp_path / "fixed.mcap").exists()
