@@ -173,3 +173,35 @@ def test_recover_on_a_full_disk_leaves_no_target_and_a_retry_works(tmp_path):
     again = start("recover", "sessions/paper-sandwich.mcap", str(target))
     again.communicate(timeout=60)
     assert again.returncode == 0 and target.stat().st_size > 6000
+
+
+@pytest.mark.parametrize(("sig", "code", "said"), [(signal.SIGINT, 130, "interrupted"),
+                                                    (signal.SIGTERM, 143, "terminated (SIGTERM)")])
+def test_teach_stopped_by_a_signal_finishes_the_file_with_every_answer(tmp_path, sig, code, said):
+    from altl.files.sessionfile import read_session
+
+    out = tmp_path / "s.mcap"
+    process = start("teach", "--out", str(out), stdin="")
+    process.stdin.write("4\n3\n2\n1\ny\ny\n")  # the demonstration, two answers, then it waits for more
+    process.stdin.flush()
+    end = time.monotonic() + 60
+    while time.monotonic() < end and len([t for t, _ in _messages(out) if t == "/altl/answer"]) < 2:
+        time.sleep(0.2)
+    assert len([t for t, _ in _messages(out) if t == "/altl/answer"]) == 2
+    os.killpg(process.pid, sig) if sig == signal.SIGINT else process.send_signal(sig)
+    _, err = process.communicate(timeout=30)
+    assert process.returncode == code, err
+    assert f"{said}; the session so far is saved in {out}" in err and "Traceback" not in err
+    record = read_session(out)
+    assert record.complete  # finished with footer, not merely cut off
+    assert len(record.by_topic("/altl/answer")) == 2
+
+
+def _messages(path: Path) -> list[tuple[str, object]]:
+    from altl.errors import AltlError
+    from altl.files.sessionfile import read_session
+
+    try:
+        return read_session(path).messages
+    except AltlError:
+        return []

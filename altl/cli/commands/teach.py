@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import signal
 import sys
 from pathlib import Path
 from typing import Annotated
@@ -12,6 +13,14 @@ import typer
 from altl.cli.arguments import SetOption, parse_sets
 from altl.cli.output import err, fail, out, say
 from altl.errors import AltlError
+
+
+class _Terminated(BaseException):
+    """SIGTERM during a session: raised so that the file is finished as on Ctrl-C."""
+
+
+def _raise_terminated(signum: int, frame: object) -> None:
+    raise _Terminated
 
 
 def teach(
@@ -71,6 +80,7 @@ def _teach(task_name: str | None, scene: str | None, demos: int, seed: int, out_
     console.print(draw_table(task.domain, [], Table(task.domain, objects).parked))
     say(console, "dim", HELP)
     say(console, "dim", f"recording to {path}")
+    previous = signal.signal(signal.SIGTERM, _raise_terminated)
     try:
         with recorded_session(path) as emit:
             session = Session(config, teacher, rngs, EventRecorder(emit))
@@ -79,6 +89,11 @@ def _teach(task_name: str | None, scene: str | None, demos: int, seed: int, out_
     except KeyboardInterrupt:
         say(err(), "", f"interrupted; the session so far is saved in {path}")
         raise typer.Exit(code=130) from None
+    except _Terminated:
+        say(err(), "", f"terminated (SIGTERM); the session so far is saved in {path}")
+        raise typer.Exit(code=143) from None
+    finally:
+        signal.signal(signal.SIGTERM, previous)
     console.print(learned_table(result))
     if result.stopped_by.startswith("teacher"):
         why = result.stopped_by.partition(": ")[2] or "stopped"
