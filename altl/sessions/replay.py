@@ -83,7 +83,8 @@ def config_from_record(record: SessionRecord) -> tuple[SessionConfig, Task]:
             recovery=s.get("recovery", "rebuild"),
         )
     except (AltlError, KeyError, TypeError, ValueError, OverflowError) as e:
-        raise SessionFileError(f"{record.path}: the /altl/session message is malformed: {e}") from None
+        raise SessionFileError(f"{record.path}: the /altl/session message is malformed: {_short(str(e), 300)}") \
+            from None
     return config, task
 
 
@@ -95,7 +96,8 @@ def teacher_from_record(record: SessionRecord, task: Task) -> ReplayTeacher:
         try:
             steps = tuple((_object(task, st["object"]), _point(st["commanded"])) for st in d["steps"])
         except (AltlError, KeyError, TypeError, ValueError) as e:
-            raise SessionFileError(f"{record.path}: /altl/demonstration {k} is malformed: {e}") from None
+            raise SessionFileError(f"{record.path}: /altl/demonstration {k} is malformed: {_short(str(e), 300)}") \
+                from None
         demos.append(RecordedDemo(steps))
     return ReplayTeacher(answers, demos, kind=str(record.session.get("teacher", "replay")))
 
