@@ -107,6 +107,18 @@ def _check_extras(plot: Path | None, dask_address: str | None) -> None:
             raise AltlError("--dask needs dask.distributed: python -m pip install 'altl[dask]'") from None
 
 
+def _check_runnable(path: Path, task: Any, overrides: dict[str, Any]) -> None:
+    """A task that loads but cannot run (a tile off the table, a scene too wide, expectations no
+    stack settles in) is an input error at its line, found before the first trial."""
+    from altl.core.options import task_options
+    from altl.files.sourcemarks import locate_in
+    from altl.world.checks import runnable_problems
+
+    problems = runnable_problems(task, task_options(task, overrides).accept_radius)
+    if problems:
+        raise locate_in(path, problems[0])
+
+
 def _evaluate(tasks: list[str] | None, trials: int, seed: int, scene: str | None, strategy: str,
               noise: str, recovery: str, demos: int, workers: int, dask: str | None,
               json_file: str | None, record: Path | None, plot: Path | None,
@@ -122,7 +134,9 @@ def _evaluate(tasks: list[str] | None, trials: int, seed: int, scene: str | None
     from altl.world.scenes import check_scene
 
     paths = [resolve_task(t) for t in tasks] if tasks else bundled_task_paths()
+    overrides = parse_sets(sets)
     for p in paths:
+        _check_runnable(p, load_task(p), overrides)
         if scene is not None:
             check_scene(load_task(p), scene)
     strategies = split_list(strategy, "--strategy")
@@ -137,7 +151,6 @@ def _evaluate(tasks: list[str] | None, trials: int, seed: int, scene: str | None
     errors: list[float | None] = [None]
     if teacher_error is not None:
         errors = list(parse_probabilities(teacher_error, "--teacher-error", below=0.5, closed=False))
-    overrides = parse_sets(sets)
     if json_file not in (None, "-"):
         writable_file(Path(json_file), "--json")
     if plot is not None:
@@ -155,10 +168,20 @@ def _evaluate(tasks: list[str] | None, trials: int, seed: int, scene: str | None
         demos=demos, overrides=overrides, recoveries=recoveries,
         record_dir=str(record) if record else None, teacher_errors=errors, teacher=teacher,
     )
-    runs = _run(specs, workers, dask)
+    from altl.evaluation.runner import TrialsStopped
+
+    stop: TrialsStopped | None = None
+    try:
+        runs = _run(specs, workers, dask)
+    except TrialsStopped as e:  # Ctrl-C, SIGTERM or a lost worker: report what finished, then exit
+        stop, runs = e, e.runs
     doc = report(runs)
+    if stop is not None:
+        doc["partial"] = True
     messages = err()
-    if json_file == "-":
+    if stop is not None and not runs:
+        pass  # nothing finished: nothing to show or write
+    elif json_file == "-":
         sys.stdout.write(json.dumps(doc, indent=1) + "\n")
     else:
         console = out()
@@ -169,7 +192,8 @@ def _evaluate(tasks: list[str] | None, trials: int, seed: int, scene: str | None
             console.print(summary_table(doc["summary"], width=console.width))
         if json_file:
             Path(json_file).write_text(json.dumps(doc, indent=1) + "\n")
-            messages.print(f"wrote {len(runs)} runs to {json_file}", highlight=False, markup=False)
+            kind = "finished runs (partial)" if stop else "runs"
+            messages.print(f"wrote {len(runs)} {kind} to {json_file}", highlight=False, markup=False)
     if tables.runs is not None or tables.queries is not None:
         from altl.evaluation.tables import write_run_tables
 
@@ -177,6 +201,8 @@ def _evaluate(tasks: list[str] | None, trials: int, seed: int, scene: str | None
         for what, path in (("runs", tables.runs), ("questions", tables.queries)):
             if path is not None:
                 messages.print(f"wrote the {what} table to {path}", highlight=False, markup=False)
+    if stop is not None:
+        raise stop
     if plot is not None:
         from altl.evaluation.plots import plot_runs
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import signal
 import sys
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated
@@ -15,6 +16,14 @@ from altl.errors import AltlError, InputError
 
 if TYPE_CHECKING:
     from altl.sessions.runs import SessionResult
+
+
+class _Terminated(BaseException):
+    """SIGTERM during a session: raised so that the file is finished as on Ctrl-C."""
+
+
+def _raise_terminated(signum: int, frame: object) -> None:
+    raise _Terminated
 
 
 def teach(
@@ -92,6 +101,7 @@ def _teach(task_name: str | None, scene: str | None, demos: int, seed: int, out_
     console.print(draw_table(task.domain, [], Table(task.domain, objects).parked))
     console.print(HELP, style="dim", highlight=False)
     say(console, "dim", f"recording to {path}")
+    previous = signal.signal(signal.SIGTERM, _raise_terminated)
     try:
         with recorded_session(path) as emit:
             record = EventRecorder(emit)
@@ -108,6 +118,11 @@ def _teach(task_name: str | None, scene: str | None, demos: int, seed: int, out_
     except KeyboardInterrupt:
         say(err(), "", f"interrupted; the session so far is saved in {path}")
         raise typer.Exit(code=130) from None
+    except _Terminated:
+        say(err(), "", f"terminated (SIGTERM); the session so far is saved in {path}")
+        raise typer.Exit(code=143) from None
+    finally:
+        signal.signal(signal.SIGTERM, previous)
     console.print(learned_table(result))
     for line in summary_lines(result, session.iteration):
         console.print(escape(line), highlight=False)  # wrapped at words, unlike say()
