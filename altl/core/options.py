@@ -38,6 +38,7 @@ class Options:
     stop_confidence: Annotated[Number, within(0, 1, above=True)] = 0.965
     criteria_prior: Literal["uniform", "sparse"] = "uniform"
     prior_mean_attributes: Positive = 2.0
+    solvable_scenes: Annotated[bool, Strict()] = False
     location_query: Literal["exact", "ray"] = "exact"
     rest_rule: Literal["windowed", "every-step"] = "windowed"
     demo_rule: Literal["stable", "any"] = "stable"

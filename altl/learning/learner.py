@@ -13,58 +13,15 @@ import numpy as np
 
 from altl.core.domain import Criteria, Domain, SceneObject, Task
 from altl.core.options import Options
-from altl.errors import AltlError, ContradictionError
+from altl.errors import ContradictionError
+from altl.learning.evidence import Evidence, Pairing, Update
 from altl.learning.location import LocationModel
 from altl.learning.posterior import RankedHypotheses, map_hypothesis, map_probability, ranked
 from altl.learning.priors import CriteriaPrior
 from altl.learning.queries import Candidate, answer_information
 from altl.learning.version_space import VersionSpace
 
-
-@dataclass(frozen=True)
-class Pairing:
-    """Objects paired with actions by maximum total positive-vote probability.
-
-    Attributes:
-        object_ids: the object paired with each action (execution order).
-        probabilities: ``pos_vote_prob_i`` of each pair.
-        confidence: their mean over actions.
-    """
-
-    object_ids: tuple[int | None, ...]
-    probabilities: tuple[float, ...]
-    confidence: float
-
-
-@dataclass(frozen=True)
-class Update:
-    """One change to an action's models, as recorded in ``/altl/update``."""
-
-    action: int
-    cause: str  # demonstration | label | feature | location | execution
-    size_before: int
-    size_after: int
-
-
-@dataclass(frozen=True)
-class Evidence:
-    """One thing learned about an action's criteria: what it was and what the teacher said."""
-
-    cause: str  # demonstration | label | feature | execution
-    answer: bool
-    obj: SceneObject | None = None
-    attribute: int | None = None
-
-    def apply(self, space: VersionSpace) -> VersionSpace:
-        """The space after this evidence: answers to queries are soft under assumed teacher error,
-        demonstrations and executions are hard (they keep only the hypotheses that fit)."""
-        if self.attribute is not None:
-            return space.with_feature(self.attribute, self.answer)
-        if self.obj is None:
-            raise AltlError(f"{self.cause} evidence names no object")
-        if self.cause == "label":
-            return space.with_label(self.obj, self.answer)
-        return space.with_positive(self.obj) if self.answer else space.with_negative(self.obj)
+__all__ = ["Evidence", "Learner", "Pairing", "Update"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -204,6 +161,24 @@ class Learner:
         return scene[carriers[0]].id
 
     # -- updates ---------------------------------------------------------------------------------
+    def knows_scene(self, action: int) -> bool:
+        """Whether the usable-scene promise is already part of the action's evidence."""
+        return any(e.cause == "scene" for e in self.evidence[action])
+
+    def with_scene(self, scene: Sequence[SceneObject]) -> tuple[Learner, list[Update]]:
+        """Hard evidence that every action can use some object of ``scene`` (``solvable_scenes``).
+
+        Applied to each action that has a positive example and not yet the promise; returns the
+        learner and one update per action it was applied to. ``ContradictionError`` (with the action)
+        when no hypothesis of an action left accepts any object of ``scene``.
+        """
+        learner, updates = self, []
+        for i, space in enumerate(self.spaces):
+            if space.has_positive and not self.knows_scene(i):
+                learner, update = learner.observe(i, Evidence.usable_scene(scene))
+                updates.append(update)
+        return learner, updates
+
     def observe(self, action: int, evidence: Evidence) -> tuple[Learner, Update]:
         """Apply one piece of criteria evidence; ``ContradictionError`` if it would empty V_i."""
         before = self.spaces[action]
@@ -225,6 +200,8 @@ class Learner:
         if evidence.attribute is not None:
             name = d.attributes[evidence.attribute][0]
             new = f"the answer that the {name} {'matters' if evidence.answer else 'does not matter'}"
+        elif evidence.cause == "scene":
+            new = "the promise that some object on the table can be used"
         elif evidence.cause == "demonstration":
             new = f"this demonstration's {thing}"
         elif evidence.cause == "label":

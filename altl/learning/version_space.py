@@ -213,6 +213,17 @@ class VersionSpace:
         self._need_positive("a negative example")
         return self._keep(~self.accepts(obj), f"no hypothesis left rejects object {_name(obj)}")
 
+    def with_scene(self, objects: Sequence[SceneObject]) -> VersionSpace:
+        """Hard evidence: keep the hypotheses that accept at least one of ``objects`` (a usable scene)."""
+        masks = self._need_positive("a usable scene")
+        if not objects:
+            raise ContradictionError("an empty scene has no usable object", action=-1)
+        misses = ~self.match(objects) & np.uint32(self._full_mask())
+        usable = np.zeros(masks.size, dtype=bool)
+        for miss in np.unique(misses).tolist():  # objects with one match pattern accept the same masks
+            usable |= (masks & np.uint32(miss)) == 0
+        return self._keep(usable, "no hypothesis left accepts any object on the table")
+
     def with_label(self, obj: SceneObject, meets: bool) -> VersionSpace:
         """A label answer ("can I use ``obj``?"): delete (ε = 0) or re-weigh (ε > 0) what disagrees."""
         self._need_positive("a label answer")

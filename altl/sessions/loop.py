@@ -175,6 +175,12 @@ class Session:
             learner, _ = self.learner.observe_location(i, p.settled, "demonstration")
             self._set(learner=learner)
             self._emit_update(update)
+            if self.options.solvable_scenes and not self.learner.knows_scene(i):  # hard evidence, once
+                update = self._observe(i, Evidence.usable_scene(self.scene))
+                if not isinstance(update, Update):
+                    return update
+                if update.size_after != update.size_before:
+                    self._emit_update(update)
         return None
 
     # -- executions ------------------------------------------------------------------------------

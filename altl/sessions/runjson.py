@@ -1,8 +1,9 @@
 """A finished session as a run: the JSON object ``altl evaluate --json`` and ``altl replay --json`` write.
 
-It holds the session's config, what was learned, Table II (``trace``), the counters, the bound on
-the answers needed (``bound_bits``: Σ log2 |V_i| when the first criteria question was asked) and how
-well the location models match the ground truth.
+It holds the session's config, what was learned, Table II (``trace``), the counters, what the
+criteria answers had to tell (``bound_bits``: Σ log2 |V_i| over the hypotheses the session's
+demonstrations leave), the fewest truthful answers that could have isolated the true criteria with
+the run's scene and features (``min_answers``) and how well the location models match the ground truth.
 """
 
 from __future__ import annotations
@@ -10,6 +11,7 @@ from __future__ import annotations
 import math
 from typing import Any
 
+from altl.learning.min_answers import min_answers
 from altl.sessions.quality import location_quality
 from altl.sessions.runs import SessionResult
 
@@ -59,6 +61,7 @@ def run_json(result: SessionResult, task_path: str | None = None) -> dict[str, A
     ]
     criteria_answers = result.queries["label"] + result.queries["feature"]
     bound = result.bound_bits
+    fewest = min_answers(result.learner, [a.criteria for a in c.task.actions], c.scene)
     return {
         "task": c.task.name,
         "task_file": task_path,
@@ -66,6 +69,7 @@ def run_json(result: SessionResult, task_path: str | None = None) -> dict[str, A
         "noise": c.noise,
         "teacher_error": c.options.teacher_error,
         "criteria_prior": c.options.criteria_prior,
+        "solvable_scenes": c.options.solvable_scenes,
         "recovery": c.recovery,
         "scene": c.scene_name,
         "scene_objects": [
@@ -84,7 +88,11 @@ def run_json(result: SessionResult, task_path: str | None = None) -> dict[str, A
         "trace": trace,
         "learned": _learned(result),
         "bound_bits": None if math.isnan(bound) else bound,
-        "efficiency": (bound / criteria_answers) if criteria_answers and not math.isnan(bound) else None,
+        # Bits per answer means something only where the answers told everything: converged runs.
+        "efficiency": (bound / criteria_answers) if result.converged and criteria_answers and not math.isnan(bound)
+        else None,
+        "min_answers": fewest,
+        "answers_over_min": criteria_answers / fewest if fewest else None,
         "contradictions": result.contradictions,
         "location_quality": location_quality(result),
         "seconds": result.seconds,

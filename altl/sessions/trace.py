@@ -10,6 +10,7 @@ from dataclasses import dataclass, replace
 from typing import Any
 
 from altl.learning.learner import Learner
+from altl.learning.min_answers import demonstrated_bits
 from altl.sessions.events import (
     AnswerGiven,
     ContradictionFound,
@@ -53,7 +54,6 @@ class Trace:
         version_space: |V| before each first demonstration and at the start of each iteration.
         counts: answers by kind (``demo`` counts demonstration queries).
         executions: how many times the robot executed the task.
-        bound_bits: Σ log2 |V_i| when the first criteria question was about to be asked.
         contradictions: every contradiction found (and not taken back), in order.
     """
 
@@ -61,7 +61,6 @@ class Trace:
     version_space: tuple[int, ...] = ()
     counts: tuple[tuple[str, int], ...] = (("demo", 0), ("label", 0), ("feature", 0), ("location", 0))
     executions: int = 0
-    bound_bits: float | None = None
     contradictions: tuple[str, ...] = ()
     V: int = 0
     confidence: float = 0.0
@@ -81,8 +80,6 @@ class Trace:
         if isinstance(event, IterationStarted):
             out = replace(self, version_space=(*self.version_space, event.V), V=event.V,
                           confidence=event.pairing.confidence, task_confidence=event.task_confidence)
-            if not event.demonstration and out.bound_bits is None:
-                out = replace(out, bound_bits=event.bound_bits)
             if event.stopping:
                 row = TraceEntry(event.iteration, event.V, None, None, None, None, None, None,
                                  event.pairing.confidence, task_confidence=event.task_confidence)
@@ -141,7 +138,7 @@ class Trace:
             version_space=list(self.version_space),
             queries={**queries, "total": sum(queries.values())},
             executions=self.executions,
-            bound_bits=self.bound_bits if self.bound_bits is not None else float("nan"),
+            bound_bits=demonstrated_bits(learner) if not learner.needs_demonstration else float("nan"),
             stopped_by=stopped_by,
             contradictions=list(self.contradictions),
             seconds=seconds,

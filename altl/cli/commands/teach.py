@@ -83,6 +83,9 @@ def _teach(task_name: str | None, scene: str | None, demos: int, seed: int, out_
                          + ", ".join(a.label for a in task.actions)), style="bold", highlight=False)
     console.print(draw_table(task.domain, [], Table(task.domain, objects).parked))
     console.print(HELP, style="dim", highlight=False)
+    if options.solvable_scenes:
+        say(console, "", "solvable_scenes is on: the robot assumes every step can use some object on this "
+            "table; if none can, it reports a contradiction.")
     say(console, "dim", f"recording to {path}")
     try:
         with recorded_session(path) as emit:

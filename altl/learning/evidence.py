@@ -1,0 +1,68 @@
+"""What the learner is told, one piece at a time, and what each piece changed.
+
+Demonstrations, executed objects and the usable-scene promise are hard evidence (they keep only the
+hypotheses that fit them); label and feature answers are soft under an assumed teacher error.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+from altl.core.domain import SceneObject
+from altl.errors import AltlError
+from altl.learning.version_space import VersionSpace
+
+
+@dataclass(frozen=True)
+class Pairing:
+    """Objects paired with actions by maximum total positive-vote probability.
+
+    Attributes:
+        object_ids: the object paired with each action (execution order).
+        probabilities: ``pos_vote_prob_i`` of each pair.
+        confidence: their mean over actions.
+    """
+
+    object_ids: tuple[int | None, ...]
+    probabilities: tuple[float, ...]
+    confidence: float
+
+
+@dataclass(frozen=True)
+class Update:
+    """One change to an action's models, as recorded in ``/altl/update``."""
+
+    action: int
+    cause: str  # demonstration | label | feature | location | execution | scene
+    size_before: int
+    size_after: int
+
+
+@dataclass(frozen=True)
+class Evidence:
+    """One thing learned about an action's criteria: what it was and what the teacher said."""
+
+    cause: str  # demonstration | label | feature | execution | scene
+    answer: bool
+    obj: SceneObject | None = None
+    attribute: int | None = None
+    scene: tuple[SceneObject, ...] = ()
+
+    @classmethod
+    def usable_scene(cls, scene: Sequence[SceneObject]) -> Evidence:
+        """The promise that some object of ``scene`` meets the action's criteria (``solvable_scenes``)."""
+        return cls("scene", True, scene=tuple(scene))
+
+    def apply(self, space: VersionSpace) -> VersionSpace:
+        """The space after this evidence: answers to queries are soft under assumed teacher error,
+        demonstrations and executions are hard (they keep only the hypotheses that fit)."""
+        if self.attribute is not None:
+            return space.with_feature(self.attribute, self.answer)
+        if self.cause == "scene":
+            return space.with_scene(self.scene)
+        if self.obj is None:
+            raise AltlError(f"{self.cause} evidence names no object")
+        if self.cause == "label":
+            return space.with_label(self.obj, self.answer)
+        return space.with_positive(self.obj) if self.answer else space.with_negative(self.obj)
