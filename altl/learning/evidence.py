@@ -65,4 +65,6 @@ class Evidence:
             raise AltlError(f"{self.cause} evidence names no object")
         if self.cause == "label":
             return space.with_label(self.obj, self.answer)
+        if self.cause == "demonstration":
+            return space.with_demonstration(self.obj)
         return space.with_positive(self.obj) if self.answer else space.with_negative(self.obj)

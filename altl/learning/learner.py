@@ -210,9 +210,12 @@ class Learner:
             new = f"the {thing} {'used' if evidence.answer else 'refused'} in the execution"
         earlier = self.evidence[action] if self.evidence else ()
         demos = sum(e.cause == "demonstration" for e in earlier)
-        answers = len(earlier) - demos
+        promised = any(e.cause == "scene" for e in earlier)
+        answers = len(earlier) - demos - promised
         parts = [word if n == 1 else f"{n} {word}s" for n, word in ((demos, "earlier demonstration"),
                                                                      (answers, "earlier answer")) if n]
+        if promised:
+            parts.append("the promise that some object on the table can be used")
         return f"{new} conflicts with the {' and '.join(parts) or 'earlier evidence'}: no rule fits both"
 
     def _replaced(self, action: int, space: VersionSpace, evidence: Evidence) -> Learner:

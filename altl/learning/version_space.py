@@ -208,6 +208,25 @@ class VersionSpace:
             return replace(self, anchor=tuple(obj.codes), masks=masks, log_weights=weights, _cache={})
         return self._keep(self.accepts(obj), f"no hypothesis left accepts object {_name(obj)}")
 
+    def with_demonstration(self, obj: SceneObject) -> VersionSpace:
+        """A demonstration: ``with_positive``, and under a sparse prior also its likelihood.
+
+        The sparse prior models how demonstrations arise too: an object meets the criteria, and
+        each attribute the criteria leave free takes any of its ``k_a`` values with probability
+        ``1/k_a``. So every demonstration after the first multiplies a mask's weight by ``k_a`` for
+        each attribute it constrains (the demonstrations agree there by necessity, elsewhere by
+        chance). The first one only creates the masks: its likelihood, ``Π_{a free} 1/k_a`` over
+        the prior ``ρ/k_a`` of each constraint's value, leaves ``ρ^k (1 − ρ)^(m − k)``.
+        """
+        if self.masks is None or self.prior.is_uniform:
+            return self.with_positive(obj)
+        kept = self.with_positive(obj)
+        if kept.masks is None or kept.log_weights is None:
+            return kept
+        logs = np.log(np.array(self.cardinalities, dtype=np.float64))
+        bits = (kept.masks[:, None] >> np.arange(self.m, dtype=np.uint32)) & np.uint32(1)
+        return replace(kept, log_weights=kept.log_weights + bits @ logs, _cache={})
+
     def with_negative(self, obj: SceneObject) -> VersionSpace:
         """Hard evidence: keep the hypotheses that reject ``obj``."""
         self._need_positive("a negative example")

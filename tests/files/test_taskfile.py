@@ -151,13 +151,13 @@ def test_coffee_is_the_papers_with_its_ids():
 
 
 def test_bundled_tasks_are_listed_and_resolved(tmp_path):
-    assert bundled_task_paths() == [COFFEE, SANDWICH]
+    assert bundled_task_paths() == [COFFEE, TASKS / "lunch.yaml", SANDWICH]
     assert resolve_task(None) == SANDWICH
     assert resolve_task("coffee") == COFFEE
     assert resolve_task("coffee.yaml") == COFFEE
     own = _write(tmp_path, TASK)
     assert resolve_task(str(own)) == own
-    with pytest.raises(InputError, match="bundled: coffee, sandwich"):
+    with pytest.raises(InputError, match="bundled: coffee, lunch, sandwich"):
         resolve_task("tea")
     with pytest.raises(InputError, match="folder"):
         resolve_task(str(tmp_path))
