@@ -1,7 +1,9 @@
 """Figures of an evaluation (matplotlib, the optional ``plot`` extra), and the data behind them.
 
 - ``|V|`` against criteria answers, per strategy: the mean over runs and the 10–90 % band, one panel
-  per task;
+  per task, with a dotted line at the runs' mean ``min_answers`` (the fewest truthful answers that
+  could have isolated the true criteria; its CSV row has the mean answers as ``y`` and the 10 and
+  90 % points of each run's ``answers / min_answers`` as ``low`` and ``high``);
 - when several conditions ran (answer noise, assumed teacher error), the share of runs whose learned
   criteria are correct against the noise, with 95 % Wilson intervals and the number of runs, one line
   per (task, strategy, recovery rule, assumed error).
@@ -52,10 +54,13 @@ def _answers_panel(ax: Any, runs: Sequence[dict[str, Any]], task: str, rows: lis
     first = min((r["noise"], r.get("teacher_error", 0.0)) for r in runs if r["task"] == task)
     by_strategy: dict[str, list] = defaultdict(list)
     demos: dict[str, list[int]] = defaultdict(list)
+    fewest: dict[str, list[tuple[int, int]]] = defaultdict(list)  # (min_answers, answers) of each run
     for r in runs:
         if r["task"] == task and (r["noise"], r.get("teacher_error", 0.0)) == first:
             by_strategy[r["strategy"]].append(_curve(r))
             demos[r["strategy"]].append(r["demos"] + r["queries"]["demo"])
+            if r.get("min_answers"):
+                fewest[r["strategy"]].append((r["min_answers"], r["queries"]["label"] + r["queries"]["feature"]))
     for k, (strategy, curves) in enumerate(sorted(by_strategy.items())):
         top = int(max((a.max() for a, _ in curves if a.size), default=0))
         grid = np.arange(top + 1)
@@ -73,11 +78,18 @@ def _answers_panel(ax: Any, runs: Sequence[dict[str, Any]], task: str, rows: lis
                         hatch=_HATCHES[k % len(_HATCHES)], linewidth=0.0, alpha=0.45)
         for x, m, a, b in zip(grid, mean, lo, hi, strict=True):
             rows.append(("hypotheses", task, strategy, "", first[0], first[1], x, m, a, b, len(curves)))
+        if fewest[strategy]:
+            least, answers = np.array(fewest[strategy], dtype=float).T
+            ax.axvline(least.mean(), color=line.get_color(), linestyle=":", linewidth=1.2)
+            ratio = answers / least
+            rows.append(("min_answers", task, strategy, "", first[0], first[1], least.mean(), answers.mean(),
+                         np.percentile(ratio, 10), np.percentile(ratio, 90), len(least)))
     ax.set_yscale("log")
     _plain_log_ticks(ax)
     noise_note = f" (noise {first[0]:g})" if first[0] else ""
     ax.set_title(f"{task}: hypotheses left{noise_note}")
-    ax.set_xlabel("criteria answers (label + feature)\nline: mean; hatched band: 10–90 % of runs")
+    ax.set_xlabel("criteria answers (label + feature)\nline: mean; hatched band: 10–90 % of runs; "
+                  "dotted: mean min_answers")
     ax.set_ylabel("|V| (sum over actions)")
     ax.grid(alpha=0.3, which="major")
     ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.28), ncol=1, frameon=False)

@@ -33,7 +33,8 @@ def claimed(run: dict[str, Any]) -> bool:
 
 def summarize(runs: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
     """One row per (task, strategy, noise, assumed teacher error, recovery): rates, answers by
-    kind, executions, the learner's confidence, the bounds, time."""
+    kind, executions, the learner's confidence, the bounds (``min_answers``, and each run's criteria
+    answers over it as ``answers_over_min``), time."""
     groups: dict[tuple, list[dict[str, Any]]] = {}
     for r in runs:
         key = (r["task"], r["strategy"], r["noise"], r.get("teacher_error", 0.0), r["recovery"])
@@ -63,6 +64,8 @@ def summarize(runs: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
                 "noisy_bound": _stats(None if r["bound_bits"] is None else r["bound_bits"] / channel_capacity(noise)
                                       for r in rs),
                 "efficiency": _stats(r["efficiency"] for r in rs),
+                "min_answers": _stats(r.get("min_answers") for r in rs),
+                "answers_over_min": _stats(r.get("answers_over_min") for r in rs),
                 "contradictions": _stats(len(r["contradictions"]) for r in rs),
                 "hellinger": _stats(q["hellinger"] for q in quality),
                 "placement_accept": _stats(q["accepted_share"] for q in quality),

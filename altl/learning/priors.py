@@ -8,9 +8,13 @@ number of attributes a criterion is expected to constrain, ``μ``: ``ρ = min(1/
 the prior means the same at 3 attributes as at 16. At ``ρ = 1/2`` it is the uniform prior, which
 already expects ``m/2 ≤ μ`` constraints: a prior cannot be sparser than that by favouring more.
 
-Seen demonstrations condition the prior by restriction (a hypothesis that rejects a
-demonstration has probability 0), so after the first positive example the prior of a mask is
-the same formula over the masks that are left.
+A hypothesis that rejects a demonstration has probability 0. After the first positive example a
+mask's weight is the same formula over the masks that are left. The sparse prior is also a model of
+how demonstrations arise (the criteria's values, the other attributes uniform), so each later
+demonstration multiplies a mask's weight by ``k_a`` for every attribute ``a`` it constrains: two
+demonstrations that agree on an attribute by chance are less likely than by necessity
+(``VersionSpace.with_demonstration``). Under the uniform prior demonstrations only restrict, as in
+the paper.
 """
 
 from __future__ import annotations

@@ -41,3 +41,8 @@ def test_plot_writes_the_figure_and_the_numbers_behind_it(tmp_path, suffix):
     shares = sum(run["correct"] for run in runs if run["noise"] == 0.0) / 4
     assert float(clean["y"]) == shares
     assert any(r["panel"] == "hypotheses" for r in rows)
+    least = next(r for r in rows if r["panel"] == "min_answers")
+    clean_runs = [run for run in runs if run["noise"] == 0.0]
+    assert float(least["x"]) == pytest.approx(sum(run["min_answers"] for run in clean_runs) / 4)
+    assert float(least["y"]) == pytest.approx(sum(run["queries"]["label"] + run["queries"]["feature"]
+                                                  for run in clean_runs) / 4)
