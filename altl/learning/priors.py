@@ -13,7 +13,7 @@ mask's weight is the same formula over the masks that are left. The sparse prior
 how demonstrations arise (the criteria's values, the other attributes uniform), so each later
 demonstration multiplies a mask's weight by ``k_a`` for every attribute ``a`` it constrains: two
 demonstrations that agree on an attribute by chance are less likely than by necessity
-(``VersionSpace.with_demonstration``). Under the uniform prior demonstrations only restrict, as in
+(``demonstration_log_factor``). Under the uniform prior demonstrations only restrict, as in
 the paper.
 """
 
@@ -80,6 +80,22 @@ class CriteriaPrior:
         if self.is_uniform:
             return None
         return popcount(masks, m).astype(np.float64) * self.log_odds
+
+    def demonstration_log_factor(self, masks: np.ndarray | None, cardinalities: Sequence[int]) -> np.ndarray | None:
+        """What a demonstration after the first adds to each mask's log-weight, or ``None`` (uniform).
+
+        The sparse prior models how demonstrations arise: an object that meets the criteria, each
+        attribute they leave free taking any of its ``k_a`` values with probability ``1/k_a``. So a
+        later demonstration multiplies a mask's weight by ``k_a`` for every attribute it constrains
+        (the demonstrations agree there by necessity, elsewhere by chance). The first one only creates
+        the masks: its likelihood ``Π_{a free} 1/k_a``, over the prior ``ρ/k_a`` of each constraint's
+        value, leaves ``ρ^k (1 − ρ)^(m − k)``.
+        """
+        if self.is_uniform or masks is None:
+            return None
+        logs = np.log(np.asarray(cardinalities, dtype=np.float64))
+        bits = (masks[:, None] >> np.arange(len(cardinalities), dtype=np.uint32)) & np.uint32(1)
+        return bits @ logs
 
     # -- the full space, before the first positive example ---------------------------------------
     # Each attribute independently: "any" (weight 1 − ρ) or one of its k_a values (ρ each), less

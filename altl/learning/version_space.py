@@ -197,10 +197,7 @@ class VersionSpace:
 
     # -- updates (each returns a new space) ------------------------------------------------------
     def with_positive(self, obj: SceneObject) -> VersionSpace:
-        """Hard evidence: keep the hypotheses that accept ``obj`` (a demonstration, an executed object).
-
-        The first positive example creates the masks, weighted by the prior.
-        """
+        """Hard evidence: keep the hypotheses accepting ``obj``; the first one creates the masks, prior-weighted."""
         if self.masks is None:
             start = 0 if self.allow_empty else 1
             masks = np.arange(start, 1 << self.m, dtype=np.uint32)
@@ -209,23 +206,12 @@ class VersionSpace:
         return self._keep(self.accepts(obj), f"no hypothesis left accepts object {_name(obj)}")
 
     def with_demonstration(self, obj: SceneObject) -> VersionSpace:
-        """A demonstration: ``with_positive``, and under a sparse prior also its likelihood.
-
-        The sparse prior models how demonstrations arise too: an object meets the criteria, and
-        each attribute the criteria leave free takes any of its ``k_a`` values with probability
-        ``1/k_a``. So every demonstration after the first multiplies a mask's weight by ``k_a`` for
-        each attribute it constrains (the demonstrations agree there by necessity, elsewhere by
-        chance). The first one only creates the masks: its likelihood, ``Π_{a free} 1/k_a`` over
-        the prior ``ρ/k_a`` of each constraint's value, leaves ``ρ^k (1 − ρ)^(m − k)``.
-        """
-        if self.masks is None or self.prior.is_uniform:
-            return self.with_positive(obj)
+        """A demonstration: ``with_positive``, then (a later one) the prior's likelihood of it."""
         kept = self.with_positive(obj)
-        if kept.masks is None or kept.log_weights is None:
+        factor = None if self.masks is None else self.prior.demonstration_log_factor(kept.masks, self.cardinalities)
+        if factor is None or kept.log_weights is None:
             return kept
-        logs = np.log(np.array(self.cardinalities, dtype=np.float64))
-        bits = (kept.masks[:, None] >> np.arange(self.m, dtype=np.uint32)) & np.uint32(1)
-        return replace(kept, log_weights=kept.log_weights + bits @ logs, _cache={})
+        return replace(kept, log_weights=kept.log_weights + factor, _cache={})
 
     def with_negative(self, obj: SceneObject) -> VersionSpace:
         """Hard evidence: keep the hypotheses that reject ``obj``."""
@@ -235,12 +221,8 @@ class VersionSpace:
     def with_scene(self, objects: Sequence[SceneObject]) -> VersionSpace:
         """Hard evidence: keep the hypotheses that accept at least one of ``objects`` (a usable scene)."""
         masks = self._need_positive("a usable scene")
-        if not objects:
-            raise ContradictionError("an empty scene has no usable object", action=-1)
-        misses = ~self.match(objects) & np.uint32(self._full_mask())
-        usable = np.zeros(masks.size, dtype=bool)
-        for miss in np.unique(misses).tolist():  # objects with one match pattern accept the same masks
-            usable |= (masks & np.uint32(miss)) == 0
+        misses = np.unique(~self.match(objects) & np.uint32(self._full_mask()))  # one per match pattern
+        usable = ((masks[:, None] & misses[None, :]) == 0).any(axis=1)
         return self._keep(usable, "no hypothesis left accepts any object on the table")
 
     def with_label(self, obj: SceneObject, meets: bool) -> VersionSpace:
@@ -251,8 +233,7 @@ class VersionSpace:
         return self._weigh(self.accepts(obj) == meets)
 
     def with_feature(self, attribute: int, relevant: bool) -> VersionSpace:
-        """Feature answer: keep (ε = 0) or favour (ε > 0) hypotheses that constrain ``attribute``
-        (yes) or don't (no)."""
+        """Feature answer: keep (ε = 0) or favour (ε > 0) the hypotheses that agree on ``attribute``."""
         self._need_positive("a feature answer")
         agrees = self.constrains(attribute) == relevant
         if self.teacher_error > 0:
