@@ -39,6 +39,7 @@ class Options:
     stop_confidence: Annotated[Number, within(0, 1, above=True)] = 0.965
     criteria_prior: Literal["uniform", "sparse"] = "uniform"
     prior_mean_attributes: Positive = 2.0
+    solvable_scenes: Annotated[bool, Strict()] = False
     location_query: Literal["exact", "ray"] = "exact"
     location_questions: Literal["informative", "always"] = "informative"
     undo: Literal["last-answer", "iteration"] = "last-answer"

@@ -60,8 +60,11 @@ class Recorder:
 
     def __init__(self, output: str | Path | BinaryIO, *, clock: Callable[[], int] | None = None) -> None:
         self._owns_stream = isinstance(output, (str, Path))
-        self.name = str(output) if self._owns_stream else getattr(output, "name", "<stream>")
-        self._stream: IO[bytes] = open_new(Path(output)) if self._owns_stream else output  # type: ignore[arg-type]
+        self._stream: IO[bytes]
+        if isinstance(output, (str, Path)):
+            self.name, self._stream = str(output), open_new(Path(output))
+        else:
+            self.name, self._stream = getattr(output, "name", "<stream>"), output
         self._clock = clock or time.time_ns
         self._last_ns, self._count, self._closed = -1, 0, False
         self._writer = writer_for(self._stream)

@@ -197,10 +197,7 @@ class VersionSpace:
 
     # -- updates (each returns a new space) ------------------------------------------------------
     def with_positive(self, obj: SceneObject) -> VersionSpace:
-        """Hard evidence: keep the hypotheses that accept ``obj`` (a demonstration, an executed object).
-
-        The first positive example creates the masks, weighted by the prior.
-        """
+        """Hard evidence: keep the hypotheses accepting ``obj``; the first one creates the masks, prior-weighted."""
         if self.masks is None:
             start = 0 if self.allow_empty else 1
             masks = np.arange(start, 1 << self.m, dtype=np.uint32)
@@ -208,10 +205,25 @@ class VersionSpace:
             return replace(self, anchor=tuple(obj.codes), masks=masks, log_weights=weights, _cache={})
         return self._keep(self.accepts(obj), f"no hypothesis left accepts object {_name(obj)}")
 
+    def with_demonstration(self, obj: SceneObject) -> VersionSpace:
+        """A demonstration: ``with_positive``, then (a later one) the prior's likelihood of it."""
+        kept = self.with_positive(obj)
+        factor = None if self.masks is None else self.prior.demonstration_log_factor(kept.masks, self.cardinalities)
+        if factor is None or kept.log_weights is None:
+            return kept
+        return replace(kept, log_weights=kept.log_weights + factor, _cache={})
+
     def with_negative(self, obj: SceneObject) -> VersionSpace:
         """Hard evidence: keep the hypotheses that reject ``obj``."""
         self._need_positive("a negative example")
         return self._keep(~self.accepts(obj), f"no hypothesis left rejects object {_name(obj)}")
+
+    def with_scene(self, objects: Sequence[SceneObject]) -> VersionSpace:
+        """Hard evidence: keep the hypotheses that accept at least one of ``objects`` (a usable scene)."""
+        masks = self._need_positive("a usable scene")
+        misses = np.unique(~self.match(objects) & np.uint32(self._full_mask()))  # one per match pattern
+        usable = ((masks[:, None] & misses[None, :]) == 0).any(axis=1)
+        return self._keep(usable, "no hypothesis left accepts any object on the table")
 
     def with_label(self, obj: SceneObject, meets: bool) -> VersionSpace:
         """A label answer ("can I use ``obj``?"): delete (ε = 0) or re-weigh (ε > 0) what disagrees."""
@@ -221,8 +233,7 @@ class VersionSpace:
         return self._weigh(self.accepts(obj) == meets)
 
     def with_feature(self, attribute: int, relevant: bool) -> VersionSpace:
-        """Feature answer: keep (ε = 0) or favour (ε > 0) hypotheses that constrain ``attribute``
-        (yes) or don't (no)."""
+        """Feature answer: keep (ε = 0) or favour (ε > 0) the hypotheses that agree on ``attribute``."""
         self._need_positive("a feature answer")
         agrees = self.constrains(attribute) == relevant
         if self.teacher_error > 0:

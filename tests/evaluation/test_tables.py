@@ -42,7 +42,7 @@ def test_one_row_per_run_with_the_documented_columns(tables):
     assert list(runs.columns) == _documented("### The run table")
     assert runs["converged"].dtype == bool and runs["converged"].all()
     assert runs["teacher"].eq("oracle").all() and runs["teacher_id"].isna().all()
-    assert runs["min_answers"].isna().all()  # this run JSON has no min_answers: empty, not 0
+    assert (runs["min_answers"] <= runs["answers_label"] + runs["answers_feature"]).all()  # never above the answers
     # The flat columns say what the nested JSON says.
     assert list(runs["answers_total"]) == [r["queries"]["total"] for r in as_json]
     assert list(runs["executions"]) == [r["executions"] for r in as_json]

@@ -102,7 +102,8 @@ def test_a_file_cut_inside_its_first_chunk_is_called_cut_off_for_replay_and_reco
 
 
 MALFORMED = {
-    "an answer that is a list": ("/altl/answer", lambda m: b"[1]", "(/altl/answer) is malformed: expected a JSON object, got list"),
+    "an answer that is a list": ("/altl/answer", lambda m: b"[1]",
+                                 "(/altl/answer) is malformed: expected a JSON object, got list"),
     "an answer without kind": ("/altl/answer", lambda m: m.pop("kind"), "kind: Field required"),
     "an answer that is a word": ("/altl/answer", lambda m: m.update(answer="no"), "answer: Input should be a valid"),
     "a demonstration without steps": ("/altl/demonstration", lambda m: m.pop("steps"), "steps: Field required"),
