@@ -33,7 +33,7 @@ from bench_physics import run_round, step_seconds  # noqa: E402
 from altl.evaluation.runner import make_specs  # noqa: E402
 from altl.files.bundled import bundled_tasks_dir  # noqa: E402
 from altl.files.taskfile import load_task  # noqa: E402
-from altl.world.table import settle_stack  # noqa: E402
+from altl.world.stacks import settle_stack  # noqa: E402
 
 # (criteria, an object meeting them) of the sandwich task's four actions, cycled
 CYCLE = [

@@ -7,13 +7,8 @@ against them (``parse_message``), and replay compares them.
 
 from __future__ import annotations
 
-import json
-from dataclasses import asdict, dataclass, field, fields, is_dataclass
-from functools import cache
-from types import UnionType
-from typing import Annotated, Any, Union, get_args, get_origin, get_type_hints
-
-from pydantic import TypeAdapter, ValidationError
+from dataclasses import asdict, dataclass, field
+from typing import Annotated, Any
 
 from altl.files.taskdata import SessionTaskSchema
 
@@ -259,72 +254,3 @@ def without_none(data: Any) -> Any:
     if isinstance(data, list):
         return [without_none(v) for v in data if v is not None]
     return data
-
-
-class MalformedMessage(ValueError):
-    """A recorded message that does not have the shape of its topic's dataclass; the message says
-    which field and why, in one line."""
-
-
-@cache
-def _adapter(topic: str) -> TypeAdapter[Any]:
-    return TypeAdapter(TOPICS[topic])
-
-
-def _shown(value: object, limit: int = 60) -> str:
-    text = repr(value)
-    return text if len(text) <= limit else text[: limit - 1] + "…"
-
-
-def parse_message(topic: str, data: bytes) -> dict[str, Any]:
-    """The JSON of a message on ``topic``, checked against the topic's dataclass.
-
-    The check is strict, as the recorder writes: ``"yes"`` is no boolean and ``1.0`` no integer.
-    Nesting deeper than the JSON parser's limit (a few hundred levels) is refused before Python's
-    own parser could run out of stack. A topic altl does not know is only parsed.
-
-    Raises:
-        MalformedMessage: ``data`` is not JSON, or a field is missing or of the wrong type.
-    """
-    try:
-        parsed = json.loads(data)
-    except (ValueError, RecursionError) as e:
-        raise MalformedMessage(f"not valid JSON ({type(e).__name__})") from None
-    if not isinstance(parsed, dict):
-        raise MalformedMessage(f"expected a JSON object, got {type(parsed).__name__}")
-    if topic in TOPICS:
-        try:
-            # The session's task is read by the task model itself, whose validators rebuild nested
-            # parts in Python (where strict mode would refuse a JSON array for a tuple).
-            filled = json.dumps(_filled(TOPICS[topic], parsed))
-            _adapter(topic).validate_json(filled, strict=topic != "/altl/session")
-        except ValidationError as e:
-            first = e.errors(include_url=False)[0]
-            where = ".".join(str(part) for part in first["loc"]) or "the message"
-            got = "" if first["type"] == "missing" else f", got {_shown(first.get('input'))}"
-            raise MalformedMessage(f"{where}: {first['msg']}{got}") from None
-    return parsed
-
-
-def _nullable(tp: Any) -> bool:
-    return get_origin(tp) in (Union, UnionType) and type(None) in get_args(tp)
-
-
-def _filled(tp: Any, value: Any) -> Any:
-    """``value`` with every field of ``tp`` that may be ``None`` and is left out set to ``None``: the
-    writer leaves such fields out, and the dataclasses declare some of them without a default."""
-    if _nullable(tp):
-        rest = [a for a in get_args(tp) if a is not type(None)]
-        return _filled(rest[0], value) if len(rest) == 1 else value
-    if get_origin(tp) is list and isinstance(value, list):
-        return [_filled(get_args(tp)[0], v) for v in value]
-    if is_dataclass(tp) and isinstance(value, dict):
-        hints = get_type_hints(tp)
-        out = dict(value)
-        for f in fields(tp):
-            if f.name in out:
-                out[f.name] = _filled(hints[f.name], out[f.name])
-            elif _nullable(hints[f.name]):
-                out[f.name] = None
-        return out
-    return value

@@ -30,7 +30,7 @@ from zstandard import ZstdError
 
 from altl.core.version import __version__
 from altl.errors import SessionFileError
-from altl.files.messages import MalformedMessage, parse_message
+from altl.files.message_check import MalformedMessage, parse_message
 from altl.files.recording import open_new, os_error, writer_for
 
 # A session of the paper's length is ~10 KiB and a long taught session well under 1 MiB; a file

@@ -14,19 +14,20 @@ from typing import Any
 
 from altl.core.domain import SceneObject
 from altl.core.rngs import Rngs
-from altl.errors import AltlError, ContradictionError
+from altl.errors import AltlError
 from altl.learning.learner import Evidence, Learner, Update
 from altl.learning.recovery import get_policy
 from altl.learning.strategies import Choice, get_strategy
 from altl.sessions import events as ev
+from altl.sessions.answering import Answering
 from altl.sessions.asked_again import again_reason, asked_key, remember, yes_probability
+from altl.sessions.location_questions import answered_here, skips_location
 from altl.sessions.questions import criteria_question, location_question
 from altl.sessions.runs import SessionConfig, SessionResult
-from altl.sessions.state import Given, LoopState, undo_target
-from altl.teachers import FeatureQuestion, Question, Quit, TableSnapshot, Teacher, Undo, Yes
+from altl.sessions.state import Given, LoopState
+from altl.teachers import FeatureQuestion, Quit, TableSnapshot, Teacher, Undo
 
 Listener = Callable[[ev.Event], None]
-SAME_POINT_CM = 0.01  # settled points closer than this are one point: a question about it is not asked twice
 
 
 @dataclass(frozen=True)
@@ -37,7 +38,7 @@ class _Stop:
 Flow = Undo | Quit | _Stop | None  # what ends an iteration early (None: it went to its end)
 
 
-class Session:
+class Session(Answering):
     """Runs one session of ``config`` with ``teacher``; see ``run``.
 
     Args:
@@ -238,14 +239,14 @@ class Session:
             return update
         self._emit_update(update)
 
-        if self._skips_location(c.action, asked.question, answer):
+        if skips_location(self.options, asked.question, answer):
             # A rejected object never teaches where the action's object goes: the robot puts its best
             # object at its current idea of the place, and asks nothing about it.
             best, _ = self.learner.best_object(c.action, self.scene)
             self._place(best, tuple(self.learner.locations[c.action].mean))
             return None
         placement = self._place(obj, point)
-        if self._answered_here(c.action, placement.settled):
+        if answered_here(self.options, self.state.located, c.action, placement.settled):
             return None  # the same settled point again: its answer is known, nothing to ask
         self._set(located=(*self.state.located, (c.action, *placement.settled)))
         where = location_question(self.task, c.action, obj, placement, point, deviation, self.state.iteration)
@@ -259,92 +260,9 @@ class Session:
             self._emit_update(update)
         return None
 
-    def _skips_location(self, action: int, question: Question, answer: bool) -> bool:
-        """``informative`` location questions: none about an object just rejected for the action."""
-        return self.options.location_questions == "informative" and question.kind == "label" and not answer
-
-    def _answered_here(self, action: int, settled: tuple[float, float]) -> bool:
-        """Whether a location question about this settled point (within 0.01 cm) was answered before."""
-        if self.options.location_questions != "informative":
-            return False
-        return any(a == action and abs(x - settled[0]) < SAME_POINT_CM and abs(z - settled[1]) < SAME_POINT_CM
-                   for a, x, z in self.state.located)
-
     def _place(self, obj: SceneObject, point: tuple[float, ...]) -> Any:
         t = time.perf_counter()
         placement = self.table.place(obj, (point[0], point[1]))
         self.physics_s += time.perf_counter() - t
         self._emit(ev.ObjectPlaced(self.state.iteration, placement, TableSnapshot.of(self.table)))
         return placement
-
-    # -- answers, updates, contradictions ------------------------------------------------------------
-    def _answer(self, question: Question, settled: tuple[float, float] | None = None) -> bool | Undo | Quit:
-        repeated, seconds = bool(self._again), None
-        if repeated:
-            value = self._again.pop(0).answer  # given before the answer an undo took back: given again
-        else:
-            answer = self.teacher.answer(question)
-            if isinstance(answer, (Undo, Quit)):
-                return answer
-            value, seconds = answer.value, answer.seconds
-        self._given(question.kind, value, question.text)
-        self._emit(ev.AnswerGiven(self.state.iteration, question.kind, question.action, value,
-                                  self.teacher.kind, settled, repeated, seconds))
-        return value
-
-    def _given(self, kind: str, value: bool, question: str) -> None:
-        self._set(answers=self.state.answers + 1, given=(*self.state.given, Given(kind, value, question)))
-
-    def _observe(self, action: int, evidence: Evidence) -> Update | Undo | Quit:
-        try:
-            learner, update = self.learner.observe(action, evidence)
-            self._set(learner=learner)
-            return update
-        except ContradictionError as e:
-            message = str(e)
-        self._emit(ev.ContradictionFound(self.state.iteration, action, message))
-        repeated, seconds = bool(self._again), None
-        if repeated:
-            kept = self._again.pop(0).answer
-        else:
-            keep = self.teacher.confirm_contradiction(message)
-            if isinstance(keep, (Undo, Quit)):
-                return keep
-            kept, seconds = isinstance(keep, Yes), keep.seconds
-        self._given("contradiction", kept, message)  # so that taking it back undoes this iteration only
-        self._emit(ev.AnswerGiven(self.state.iteration, "contradiction", action, kept, self.teacher.kind,
-                                  None, repeated, seconds))
-        if not kept:
-            # Taking the new evidence back: the answer that caused it goes too (a demonstration is
-            # simply shown again).
-            self._take_back = 2 if evidence.cause in ("label", "feature") else 1
-            return Undo()
-        resolved = self.policy.resolve(self.learner, action, evidence, message)
-        self._set(learner=resolved.learner)
-        self._emit_update(resolved.update, contradiction=resolved.note)
-        size = resolved.update.size_after
-        return Update(action, evidence.cause, size, size)
-
-    def _emit_update(self, update: Update, contradiction: str | None = None) -> None:
-        self._emit(ev.model_updated(self.state.iteration, update, self.learner, contradiction))
-
-    # -- undo ------------------------------------------------------------------------------------
-    def _undo(self) -> None:
-        """Take back the last answer: go back to the start of its iteration and give that iteration's
-        earlier answers again (option ``undo: iteration``, altl 0.1's rule: take back the whole
-        iteration)."""
-        drop, self._take_back = self._take_back, 1
-        saved, given = undo_target(self._saved, self.state)
-        if saved.rng is not None:
-            self.rng.bit_generator.state = saved.rng
-        took_back = None
-        if given:
-            last = given[-drop] if len(given) >= drop else given[0]
-            if last.kind == "contradiction":  # the evidence taken back was a demonstration
-                took_back = "the demonstration that conflicted with what was shown before; it is asked again"
-            else:
-                took_back = f"{'yes' if last.answer else 'no'!r} to {last.question}"
-        if self.options.undo == "last-answer":
-            self._again = list(given[:-drop]) if len(given) > drop else []
-        self.state = replace(saved, answers=0, rng=None, given=())
-        self._emit(ev.Undone(self.state.iteration + 1, self.teacher.kind, took_back))

@@ -54,6 +54,16 @@ class LoopState:
     given: tuple[Given, ...] = ()
 
 
+def taken_back(given: tuple[Given, ...], drop: int) -> str | None:
+    """What an undo takes back, in words (``drop``: how many of the iteration's last answers go)."""
+    if not given:
+        return None
+    last = given[-drop] if len(given) >= drop else given[0]
+    if last.kind == "contradiction":  # the evidence taken back was a demonstration
+        return "the demonstration that conflicted with what was shown before; it is asked again"
+    return f"{'yes' if last.answer else 'no'!r} to {last.question}"
+
+
 def undo_target(saved: list[LoopState], current: LoopState) -> tuple[LoopState, tuple[Given, ...]]:
     """The state to go back to for an undo, taken off ``saved`` (the state at the end of each
     iteration so far, the latest last; never empty while an iteration runs), and the answers of that

@@ -9,7 +9,8 @@ import pytest
 
 from altl.core.domain import Domain, SceneObject, Tile
 from altl.errors import InputError
-from altl.world.table import Table, TileState, settle_stack
+from altl.world.stacks import settle_stack
+from altl.world.table import Table, TileState
 
 SURFACE = 21.0
 SMALL = Tile(8.0, 3.0)

@@ -1,0 +1,99 @@
+"""The loop's side of answers: asking the teacher (or giving an answer again after an undo), the
+prompt when evidence contradicts, and undo itself. ``Session`` takes these from ``Answering``."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import replace
+from typing import Any
+
+import numpy as np
+
+from altl.core.options import Options
+from altl.errors import ContradictionError
+from altl.learning.learner import Evidence, Update
+from altl.learning.recovery import RecoveryPolicy
+from altl.sessions import events as ev
+from altl.sessions.state import Given, LoopState, taken_back, undo_target
+from altl.teachers import Question, Quit, Teacher, Undo, Yes
+
+
+class Answering:
+    """Answers, contradictions and undo over the loop's ``state`` (see ``Session``)."""
+
+    state: LoopState
+    teacher: Teacher
+    options: Options
+    policy: RecoveryPolicy
+    rng: np.random.Generator
+    _saved: list[LoopState]
+    _again: list[Given]  # answers to give again after an undo, before asking the teacher
+    _take_back: int  # how many of the iteration's last answers the next undo takes back
+    _set: Callable[..., None]
+    _emit: Callable[[Any], None]
+
+    # -- answers, updates, contradictions ------------------------------------------------------------
+    def _answer(self, question: Question, settled: tuple[float, float] | None = None) -> bool | Undo | Quit:
+        repeated, seconds = bool(self._again), None
+        if repeated:
+            value = self._again.pop(0).answer  # given before the answer an undo took back: given again
+        else:
+            answer = self.teacher.answer(question)
+            if isinstance(answer, (Undo, Quit)):
+                return answer
+            value, seconds = answer.value, answer.seconds
+        self._given(question.kind, value, question.text)
+        self._emit(ev.AnswerGiven(self.state.iteration, question.kind, question.action, value,
+                                  self.teacher.kind, settled, repeated, seconds))
+        return value
+
+    def _given(self, kind: str, value: bool, question: str) -> None:
+        self._set(answers=self.state.answers + 1, given=(*self.state.given, Given(kind, value, question)))
+
+    def _observe(self, action: int, evidence: Evidence) -> Update | Undo | Quit:
+        try:
+            learner, update = self.state.learner.observe(action, evidence)
+            self._set(learner=learner)
+            return update
+        except ContradictionError as e:
+            message = str(e)
+        self._emit(ev.ContradictionFound(self.state.iteration, action, message))
+        repeated, seconds = bool(self._again), None
+        if repeated:
+            kept = self._again.pop(0).answer
+        else:
+            keep = self.teacher.confirm_contradiction(message)
+            if isinstance(keep, (Undo, Quit)):
+                return keep
+            kept, seconds = isinstance(keep, Yes), keep.seconds
+        self._given("contradiction", kept, message)  # so that taking it back undoes this iteration only
+        self._emit(ev.AnswerGiven(self.state.iteration, "contradiction", action, kept, self.teacher.kind,
+                                  None, repeated, seconds))
+        if not kept:
+            # Taking the new evidence back: the answer that caused it goes too (a demonstration is
+            # simply shown again).
+            self._take_back = 2 if evidence.cause in ("label", "feature") else 1
+            return Undo()
+        resolved = self.policy.resolve(self.state.learner, action, evidence, message)
+        self._set(learner=resolved.learner)
+        self._emit_update(resolved.update, contradiction=resolved.note)
+        size = resolved.update.size_after
+        return Update(action, evidence.cause, size, size)
+
+    def _emit_update(self, update: Update, contradiction: str | None = None) -> None:
+        self._emit(ev.model_updated(self.state.iteration, update, self.state.learner, contradiction))
+
+    # -- undo ------------------------------------------------------------------------------------
+    def _undo(self) -> None:
+        """Take back the last answer: go back to the start of its iteration and give that iteration's
+        earlier answers again (option ``undo: iteration``, altl 0.1's rule: take back the whole
+        iteration)."""
+        drop, self._take_back = self._take_back, 1
+        saved, given = undo_target(self._saved, self.state)
+        if saved.rng is not None:
+            self.rng.bit_generator.state = saved.rng
+        took_back = taken_back(given, drop)
+        if self.options.undo == "last-answer":
+            self._again = list(given[:-drop]) if len(given) > drop else []
+        self.state = replace(saved, answers=0, rng=None, given=())
+        self._emit(ev.Undone(self.state.iteration + 1, self.teacher.kind, took_back))
