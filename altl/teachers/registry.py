@@ -20,6 +20,7 @@ import numpy as np
 
 from altl.core.domain import Task
 from altl.core.options import Options
+from altl.core.plugins import loaded_factory
 from altl.errors import InputError
 from altl.teachers.oracle import OracleTeacher
 from altl.teachers.protocol import Teacher
@@ -55,15 +56,7 @@ def teacher_factory(name: str) -> TeacherFactory:
     plugins = plugin_teachers()
     if name not in plugins:
         raise InputError(f"unknown teacher {name!r} (known: {', '.join(teacher_names())})", field="--teacher")
-    try:
-        factory = plugins[name]()
-    except Exception as e:  # a broken plug-in is the user's input, not altl's bug
-        raise InputError(f"the plug-in teacher {name!r} could not be loaded ({type(e).__name__}: {e})",
-                         field="--teacher") from None
-    if not callable(factory):
-        raise InputError(f"the plug-in teacher {name!r} names {factory!r}, which cannot be called",
-                         field="--teacher")
-    return factory
+    return loaded_factory("teacher", name, plugins[name], "--teacher")
 
 
 def make_teacher(name: str, task: Task, options: Options, rng: np.random.Generator) -> Teacher:

@@ -15,6 +15,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from importlib.metadata import entry_points
 
+from altl.core.plugins import loaded_factory
 from altl.errors import InputError
 from altl.learning.strategies.base import Choice, Strategy, pick_best
 from altl.learning.strategies.feature_only import FeatureOnlyStrategy
@@ -50,15 +51,7 @@ def plugin_strategies() -> dict[str, Callable[[], Strategy]]:
 
 def _loader(name: str, load: Callable[[], object]) -> Callable[[], Strategy]:
     def make() -> Strategy:
-        try:
-            factory = load()
-        except Exception as e:  # a broken plug-in is the user's input, not altl's bug
-            raise InputError(f"the plug-in strategy {name!r} could not be loaded ({type(e).__name__}: {e})",
-                             field="--strategy") from None
-        if not callable(factory):
-            raise InputError(f"the plug-in strategy {name!r} names {factory!r}, which cannot be called",
-                             field="--strategy")
-        strategy = factory()
+        strategy = loaded_factory("strategy", name, load, "--strategy")()
         if not callable(getattr(strategy, "choose", None)):
             raise InputError(f"the plug-in strategy {name!r} gave {strategy!r}, which has no choose()",
                              field="--strategy")
