@@ -40,7 +40,7 @@ class SessionFileError(AltlError):
 
 
 class ContradictionError(AltlError):
-    """An answer or demonstration would empty a version space (design §7)."""
+    """An answer or demonstration would empty a version space."""
 
     def __init__(self, message: str, *, action: int) -> None:
         self.action = action

@@ -2,7 +2,7 @@
 #
 # Actions are in execution order, the bottom of the stack first; the paper's Table I lists them
 # top-down. The paper lists the cup's shape as `semicircle` but its demonstrations and Table III use
-# `square`, and so does altl (design §2). The paper's z means are 23 (saucer), 28 (cup) and 34
+# `square`, and so does altl. The paper's z means are 23 (saucer), 28 (cup) and 34
 # (coffee); the means below are where the canonical stack settles on altl's table (surface 21 cm, a
 # large tile 4 cm thick, a small one 3 cm). The x means and the standard deviations are Table I's.
 name: serve-coffee

@@ -2,7 +2,7 @@
 #
 # The paper lists `semicircle` among the shapes, but its demonstrations, its Table III and its numbers
 # use `square` (74 hypotheses per action = 5·3·5 − 1 needs exactly four shapes), so altl's fourth
-# shape is `square` (design §2).
+# shape is `square`.
 name: blocks
 attributes:                      # attribute: [values], in display order
   color: [red, yellow, blue, green]

@@ -1,4 +1,4 @@
-"""The paper's Table II, row by row, by driving its own query choices and answers (design §8)."""
+"""The paper's Table II, row by row, by driving its own query choices and answers."""
 
 from __future__ import annotations
 

@@ -51,7 +51,7 @@ class AskingStrategy:
 
 
 def pick_best(candidates: list[Candidate], rng: np.random.Generator) -> Choice | None:
-    """The highest-gain candidate, ties broken uniformly with ``rng`` (design §3)."""
+    """The highest-gain candidate, ties broken uniformly with ``rng``."""
     best = best_candidates(candidates)
     if not best:
         return None

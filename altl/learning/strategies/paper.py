@@ -1,4 +1,4 @@
-"""``paper``: the highest information gain over label and feature queries of every action (§3)."""
+"""``paper``: the highest information gain over label and feature queries of every action (the paper's rule)."""
 
 from __future__ import annotations
 
