@@ -203,3 +203,18 @@ def write_json(path: str | None, doc: dict[str, Any]) -> None:
     if path:
         Path(path).write_text(json.dumps(doc, indent=2, default=float) + "\n")
         print(f"\nwrote {path}")
+
+
+def run_arguments(ap: Any, argv: list[str] | None, *, trials: int,
+                  quick_trials: int) -> tuple[Any, int, int, dict[str, Any]]:
+    """Add the options every session benchmark takes (``--quick``, ``--trials``, ``--rounds``, ``--seed``,
+    ``--json``), parse ``argv``, print the machine; return the arguments, trials, rounds and the machine."""
+    ap.add_argument("--quick", action="store_true", help=f"{quick_trials} trials, 2 rounds")
+    ap.add_argument("--trials", type=int, help=f"trials per round (default {trials}, quick {quick_trials})")
+    ap.add_argument("--rounds", type=int, help="rounds per configuration (default 3, quick 2)")
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--json", metavar="FILE", help="write every figure as JSON")
+    args = ap.parse_args(argv)
+    info = machine()
+    print_machine(info)
+    return args, args.trials or (quick_trials if args.quick else trials), args.rounds or (2 if args.quick else 3), info

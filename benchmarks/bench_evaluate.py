@@ -35,7 +35,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from _common import machine, median, print_machine, print_table, write_json  # noqa: E402
+from _common import median, print_table, run_arguments, write_json  # noqa: E402
 
 from altl.evaluation.runner import make_specs, run_trials  # noqa: E402
 from altl.files.taskfile import bundled_task_paths  # noqa: E402
@@ -131,17 +131,8 @@ def efficiency(runs: list[dict]) -> dict:
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--quick", action="store_true", help="20 trials per task, 2 rounds")
     ap.add_argument("--max-workers", type=int, default=2, help="largest worker count timed (default 2)")
-    ap.add_argument("--trials", type=int, help="trials per task (default 100, quick 20)")
-    ap.add_argument("--rounds", type=int, help="timed rounds per worker count (default 3, quick 2)")
-    ap.add_argument("--seed", type=int, default=0)
-    ap.add_argument("--json", metavar="FILE", help="write every figure as JSON")
-    args = ap.parse_args(argv)
-    trials = args.trials or (20 if args.quick else 100)
-    rounds = args.rounds or (2 if args.quick else 3)
-    info = machine()
-    print_machine(info)
+    args, trials, rounds, info = run_arguments(ap, argv, trials=100, quick_trials=20)
 
     paths = [str(p) for p in bundled_task_paths()]
     specs = make_specs(paths, ["paper"], [0.0], trials=trials, seed=args.seed, scene="random", demos=1)

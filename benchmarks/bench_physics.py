@@ -25,7 +25,7 @@ from typing import Any
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from _common import machine, print_machine, print_table, write_json  # noqa: E402
+from _common import print_table, run_arguments, write_json  # noqa: E402
 
 from altl.core.domain import Tile  # noqa: E402
 from altl.evaluation.runner import _task, build_config, make_specs  # noqa: E402
@@ -117,18 +117,9 @@ def run_round(specs: list[Any], floor: dict[int, float]) -> dict[str, float]:
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--quick", action="store_true", help="30 trials, 2 rounds")
-    ap.add_argument("--trials", type=int, help="trials per round (default 200, quick 30)")
-    ap.add_argument("--rounds", type=int, help="rounds per configuration (default 3, quick 2)")
     ap.add_argument("--task", default=None, help="task file (default: the bundled sandwich task)")
     ap.add_argument("--max-tiles", type=int, default=8, help="largest stack whose step time is measured")
-    ap.add_argument("--seed", type=int, default=0)
-    ap.add_argument("--json", metavar="FILE", help="write every figure as JSON")
-    args = ap.parse_args(argv)
-    trials = args.trials or (30 if args.quick else 200)
-    rounds = args.rounds or (2 if args.quick else 3)
-    info = machine()
-    print_machine(info)
+    args, trials, rounds, info = run_arguments(ap, argv, trials=200, quick_trials=30)
     task = args.task or next(str(p) for p in bundled_task_paths() if Path(p).stem == "sandwich")
     sizes = list(range(1, args.max_tiles + 1))
     floors: list[dict[int, float]] = []
