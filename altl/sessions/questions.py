@@ -32,9 +32,10 @@ def criteria_question(task: Task, learner: Learner, choice: Choice, obj: SceneOb
     if c.kind == "feature" and c.attribute is not None and c.value is not None:
         feature, values = task.domain.attributes[c.attribute]
         value = values[c.value]
-        question = FeatureQuestion(i, text, c.attribute, c.value, obj, explain, again)
+        question = FeatureQuestion(action=i, text=text, attribute=c.attribute, value=c.value, obj=obj,
+                                   explain=explain, again=again)
     else:
-        question = LabelQuestion(i, text, obj, explain, again)
+        question = LabelQuestion(action=i, text=text, obj=obj, explain=explain, again=again)
     names_object = c.kind == "label" or c.object_id is not None
     return CriteriaAsked(iteration, question, task.actions[i].label, feature, value, names_object, c.gain,
                          choice.n_best, confidence, again)

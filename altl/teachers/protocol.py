@@ -20,19 +20,18 @@ if TYPE_CHECKING:
 
 
 # -- questions -------------------------------------------------------------------------------------
-@dataclass(frozen=True)
-class LabelQuestion:
-    """Can ``obj`` be used for the action?
+@dataclass(frozen=True, kw_only=True)
+class CriteriaQuestion:
+    """What a label and a feature question share (given by keyword).
 
     Attributes:
         action: the action's index (execution order).
         text: the question in words, as the terminal shows it.
-        obj: the object asked about.
+        obj: the object asked about (label), or the one the robot then places (feature).
         explain: why the robot asks, in words (the terminal's ``?``).
         again: when the robot asks this a second time, why (said before the question).
     """
 
-    kind: ClassVar[str] = "label"
     action: int
     text: str
     obj: SceneObject
@@ -40,28 +39,25 @@ class LabelQuestion:
     again: str | None = None
 
 
-@dataclass(frozen=True)
-class FeatureQuestion:
+@dataclass(frozen=True, kw_only=True)
+class LabelQuestion(CriteriaQuestion):
+    """Can ``obj`` be used for the action?"""
+
+    kind: ClassVar[str] = "label"
+
+
+@dataclass(frozen=True, kw_only=True)
+class FeatureQuestion(CriteriaQuestion):
     """Does the attribute matter for the action (only objects with value ``value`` will do)?
 
     Attributes:
-        action: the action's index (execution order).
-        text: the question in words.
         attribute: the attribute's index in the domain.
         value: the value index the question names (the one the action's examples share).
-        obj: the object the robot then places for the action.
-        explain: why the robot asks, in words.
-        again: when the robot asks this a second time, why (said before the question).
     """
 
     kind: ClassVar[str] = "feature"
-    action: int
-    text: str
     attribute: int
     value: int
-    obj: SceneObject
-    explain: str = ""
-    again: str | None = None
 
 
 @dataclass(frozen=True)

@@ -26,10 +26,11 @@ def _questions(task, n):
     for k in range(n):
         action = k % task.n_actions
         if k % 2:
-            out.append(LabelQuestion(action, "label?", task.domain.random_object(rng, id=k)))
+            out.append(LabelQuestion(action=action, text="label?", obj=task.domain.random_object(rng, id=k)))
         else:
             obj = task.domain.random_object(rng, id=k)
-            out.append(FeatureQuestion(action, "feature?", k % len(task.domain.attributes), 0, obj))
+            attribute = k % len(task.domain.attributes)
+            out.append(FeatureQuestion(action=action, text="feature?", attribute=attribute, value=0, obj=obj))
     return out
 
 
