@@ -73,7 +73,7 @@ def _cube(x_cm: float, z_cm: float, angle_rad: float, w_cm: float, t_cm: float, 
     """A box centred at (x, 0, z) cm, ``w`` wide, ``t`` thick and ``depth`` (default ``w``) deep."""
     half = -angle_rad / 2
     return CubePrimitive(
-        pose=Pose(Vec3(x_cm * _CM, 0.0, z_cm * _CM), Quat(0.0, math.sin(half), 0.0, math.cos(half))),
+        pose=Pose(Vec3(x_cm * _CM, 0.0, z_cm * _CM), Quat(y=math.sin(half), w=math.cos(half))),
         size=Vec3(w_cm * _CM, (w_cm if depth_cm is None else depth_cm) * _CM, t_cm * _CM),
         color=color,
     )
@@ -81,10 +81,10 @@ def _cube(x_cm: float, z_cm: float, angle_rad: float, w_cm: float, t_cm: float, 
 
 def _entity(id: str, cubes: list[CubePrimitive], meta: dict[str, str]) -> SceneEntity:
     return SceneEntity(
-        timestamp=Time(0, 0),
+        timestamp=Time(),
         frame_id="world",
         id=id,
-        lifetime=Time(0, 0),
+        lifetime=Time(),
         frame_locked=False,
         metadata=[KeyValuePair(k, v) for k, v in meta.items()],
         cubes=cubes,
@@ -129,7 +129,7 @@ def table_message(domain: Domain, table: TableView, iteration: int, *, cleared: 
         tile = domain.tile(obj)
         cube = _cube(x, z, 0.0, tile.width_cm, tile.thickness_cm, _color(domain.color(obj), 0.6))
         entities.append(_entity(f"parked-{obj.id}", [cube], _describe(domain, obj)))
-    deletions = [SceneEntityDeletion(Time(0, 0), _DELETE_ALL, "")] if cleared else []
+    deletions = [SceneEntityDeletion(Time(), _DELETE_ALL, "")] if cleared else []
     return SceneUpdateMsg(deletions=deletions, entities=entities)
 
 

@@ -132,6 +132,8 @@ class IterationMsg:
 
 @dataclass(frozen=True)
 class Vec3:
+    """A point or a size in metres: x along the table, y across it (the side view does not show it), z up."""
+
     x: float
     y: float
     z: float
@@ -139,10 +141,12 @@ class Vec3:
 
 @dataclass(frozen=True)
 class Quat:
-    x: float
-    y: float
-    z: float
-    w: float
+    """A rotation as a unit quaternion; by default no rotation."""
+
+    x: float = 0.0
+    y: float = 0.0
+    z: float = 0.0
+    w: float = 1.0
 
 
 @dataclass(frozen=True)
@@ -153,16 +157,20 @@ class Pose:
 
 @dataclass(frozen=True)
 class Color:
+    """Red, green, blue and opacity, each from 0 to 1; opaque by default."""
+
     r: float
     g: float
     b: float
-    a: float
+    a: float = 1.0
 
 
 @dataclass(frozen=True)
 class Time:
-    sec: int
-    nsec: int
+    """Seconds and nanoseconds since the epoch; 0 until the writer stamps a message with its log time."""
+
+    sec: int = 0
+    nsec: int = 0
 
 
 @dataclass(frozen=True)

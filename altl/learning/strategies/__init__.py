@@ -18,8 +18,7 @@ from importlib.metadata import entry_points
 from altl.core.plugins import loaded_factory
 from altl.errors import InputError
 from altl.learning.strategies.base import Choice, Strategy, pick_best
-from altl.learning.strategies.feature_only import FeatureOnlyStrategy
-from altl.learning.strategies.label_only import LabelOnlyStrategy
+from altl.learning.strategies.one_kind import FeatureOnlyStrategy, LabelOnlyStrategy
 from altl.learning.strategies.paper import PaperStrategy
 from altl.learning.strategies.passive import PassiveStrategy
 from altl.learning.strategies.per_action import PerActionStrategy
