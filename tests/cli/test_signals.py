@@ -64,6 +64,17 @@ def wait_for_workers(process: subprocess.Popen[str], n: int, timeout: float = 60
     raise AssertionError("the workers did not start")
 
 
+def wait_for_cpu(process: subprocess.Popen[str], seconds: float, timeout: float = 120) -> None:
+    """Until ``process`` has used ``seconds`` of CPU: trials take CPU, however loaded the machine is."""
+    tick, end = os.sysconf("SC_CLK_TCK"), time.monotonic() + timeout
+    while time.monotonic() < end and process.poll() is None:
+        fields = Path(f"/proc/{process.pid}/stat").read_text().rsplit(")", 1)[1].split()
+        if (int(fields[11]) + int(fields[12])) / tick >= seconds:
+            return
+        time.sleep(0.1)
+    raise AssertionError("the process did not get going")
+
+
 def error_line(process: subprocess.Popen[str], timeout: float = 20) -> str:
     _, err = process.communicate(timeout=timeout)
     lines = [line for line in err.strip().splitlines() if line]
@@ -93,7 +104,7 @@ def test_ctrl_c_with_workers_stops_at_once_and_leaves_no_worker(tmp_path):
 def test_ctrl_c_keeps_and_writes_the_runs_finished_so_far(tmp_path):
     out = tmp_path / "runs.json"
     process = start(*EVALUATE, "--json", str(out))
-    time.sleep(6)  # a sandwich trial takes well under a second
+    wait_for_cpu(process, 4)  # start-up takes under 1 s of CPU, a sandwich trial well under 0.1 s
     os.killpg(process.pid, signal.SIGINT)
     line = error_line(process)
     assert process.returncode == 130
