@@ -15,6 +15,7 @@ from dataclasses import replace
 from typing import Protocol
 
 from altl.core.domain import Domain, SceneObject
+from altl.core.tiles import TileState
 from altl.files.messages import (
     Color,
     CubePrimitive,
@@ -29,30 +30,13 @@ from altl.files.messages import (
 )
 
 
-class TileView(Protocol):
-    """A tile on the table as the message needs it (centre and roll, size in cm)."""
-
-    @property
-    def obj(self) -> SceneObject: ...
-    @property
-    def x(self) -> float: ...
-    @property
-    def z(self) -> float: ...
-    @property
-    def angle_rad(self) -> float: ...
-    @property
-    def width_cm(self) -> float: ...
-    @property
-    def thickness_cm(self) -> float: ...
-
-
 class TableView(Protocol):
     """What the message reads of the table, live or a snapshot: its tiles and its parked objects."""
 
     @property
     def parked(self) -> Sequence[tuple[SceneObject, float, float]]: ...
 
-    def tiles(self) -> Sequence[TileView]: ...
+    def tiles(self) -> Sequence[TileState]: ...
 
 _GREY = "#9a9a9a"
 _TABLE_COLOR = "#8c6d46"

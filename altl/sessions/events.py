@@ -7,14 +7,20 @@ hold values only (no learner, no table), so two runs that did the same thing emi
 
 from __future__ import annotations
 
+import sys
 from dataclasses import dataclass, field
 from functools import cached_property
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from altl.core.domain import Criteria
 from altl.learning.learner import Learner, Pairing, Update
 from altl.learning.posterior import RankedHypotheses
 from altl.teachers import FeatureQuestion, LabelQuestion, LocationQuestion, TableSnapshot
+
+if sys.version_info >= (3, 11):
+    from typing import dataclass_transform
+else:
+    from typing_extensions import dataclass_transform
 
 if TYPE_CHECKING:
     from altl.sessions.runs import SessionConfig
@@ -22,6 +28,24 @@ if TYPE_CHECKING:
 
 
 UPDATE_HYPOTHESES = 64  # hypotheses an update lists, the most probable first
+
+
+@dataclass_transform(frozen_default=True, field_specifiers=(field,))
+@dataclass(frozen=True)
+class IterationEvent:
+    """What every event but the first is: a frozen record of something that happened in an iteration.
+
+    A subclass is a frozen dataclass without saying so, its own fields after ``iteration``.
+
+    Attributes:
+        iteration: the iteration's number, from 1 (0 during the demonstrations before the first).
+    """
+
+    iteration: int
+
+    def __init_subclass__(cls, **kwargs: Any) -> None:
+        super().__init_subclass__(**kwargs)
+        dataclass(frozen=True)(cls)
 
 
 @dataclass(frozen=True)
@@ -38,8 +62,7 @@ class SessionStarted:
     teacher_id: str | None = None
 
 
-@dataclass(frozen=True)
-class IterationStarted:
+class IterationStarted(IterationEvent):
     """The state at the start of an iteration and what the learner decided to do in it.
 
     Attributes:
@@ -53,7 +76,6 @@ class IterationStarted:
             (``1/Π|V_i|`` for the paper's learner).
     """
 
-    iteration: int
     V: int
     pairing: Pairing
     demonstration: bool
@@ -62,58 +84,47 @@ class IterationStarted:
     task_confidence: float = 0.0
 
 
-@dataclass(frozen=True)
-class DemonstrationAsked:
+class DemonstrationAsked(IterationEvent):
     """The learner asks for the whole task to be shown (``confidence``: of its current pairing)."""
 
-    iteration: int
     V: int
     confidence: float
 
 
-@dataclass(frozen=True)
-class DemonstrationStarted:
+class DemonstrationStarted(IterationEvent):
     """The table is cleared for a demonstration (``requested``: asked for, not one of the first)."""
 
-    iteration: int
     V: int
     requested: bool
 
 
-@dataclass(frozen=True)
-class DemonstrationGiven:
+class DemonstrationGiven(IterationEvent):
     """The teacher showed the task: each step's placement and the table right after it.
 
     Attributes:
         index: the demonstration's number in the session, from 1.
     """
 
-    iteration: int
     index: int
     requested: bool
     placements: tuple[Placement, ...]
     snapshots: tuple[TableSnapshot, ...]
 
 
-@dataclass(frozen=True)
-class ExecutionStarted:
+class ExecutionStarted(IterationEvent):
     """The table is cleared and the robot starts executing the task (``execution``: from 1)."""
 
-    iteration: int
     execution: int
 
 
-@dataclass(frozen=True)
-class ObjectPlaced:
+class ObjectPlaced(IterationEvent):
     """The robot placed an object; ``table`` is the table right after it."""
 
-    iteration: int
     placement: Placement
     table: TableSnapshot
 
 
-@dataclass(frozen=True)
-class CriteriaAsked:
+class CriteriaAsked(IterationEvent):
     """A label or feature question.
 
     Attributes:
@@ -128,7 +139,6 @@ class CriteriaAsked:
             learner believed), or ``None`` the first time.
     """
 
-    iteration: int
     question: LabelQuestion | FeatureQuestion
     label: str
     feature: str | None
@@ -140,19 +150,16 @@ class CriteriaAsked:
     again: str | None = None
 
 
-@dataclass(frozen=True)
-class LocationAsked:
+class LocationAsked(IterationEvent):
     """"Can it go here?" after placing at ``point``, ``deviation`` of the way to the region's edge."""
 
-    iteration: int
     question: LocationQuestion
     label: str
     point: tuple[float, float]
     deviation: float
 
 
-@dataclass(frozen=True)
-class AnswerGiven:
+class AnswerGiven(IterationEvent):
     """A yes/no answer to the latest question of ``kind`` (label, feature, location, contradiction).
 
     Attributes:
@@ -163,7 +170,6 @@ class AnswerGiven:
             for a simulated teacher); not compared, so a rerun without the clock is the same event.
     """
 
-    iteration: int
     kind: str
     action: int | None
     answer: bool
@@ -173,17 +179,14 @@ class AnswerGiven:
     seconds: float | None = field(default=None, compare=False)
 
 
-@dataclass(frozen=True)
-class ContradictionFound:
+class ContradictionFound(IterationEvent):
     """An answer or demonstration would leave the action with no hypothesis (``message`` says how)."""
 
-    iteration: int
     action: int
     message: str
 
 
-@dataclass(frozen=True)
-class ModelUpdated:
+class ModelUpdated(IterationEvent):
     """One change to an action's models, and the state they are in after it.
 
     The action's hypotheses and location model are read from ``learner`` (immutable) only when asked
@@ -199,7 +202,6 @@ class ModelUpdated:
         mean, cov, n: the action's location model (``mean`` ``None`` before any point).
     """
 
-    iteration: int
     action: int
     cause: str
     size_before: int
@@ -244,24 +246,20 @@ def model_updated(iteration: int, update: Update, learner: Learner, contradictio
                         learner.total_size, contradiction, learner)
 
 
-@dataclass(frozen=True)
-class Undone:
+class Undone(IterationEvent):
     """The teacher took the last answer back; the session went back to before ``iteration``.
 
     Attributes:
         took_back: the answer taken back and its question, in words (``None``: nothing to take back).
     """
 
-    iteration: int
     teacher: str
     took_back: str | None = None
 
 
-@dataclass(frozen=True)
-class SessionStopped:
+class SessionStopped(IterationEvent):
     """The session ended: converged, no-query, max-iterations or ``teacher: <why>``."""
 
-    iteration: int
     reason: str
 
 

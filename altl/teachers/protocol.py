@@ -16,7 +16,8 @@ from typing import TYPE_CHECKING, ClassVar, Protocol
 from altl.core.domain import SceneObject
 
 if TYPE_CHECKING:
-    from altl.world.table import Placement, Table, TileState
+    from altl.core.tiles import TileState
+    from altl.world.table import Placement, Table
 
 
 # -- questions -------------------------------------------------------------------------------------

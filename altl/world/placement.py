@@ -1,4 +1,4 @@
-"""What the table reports: one placement and where it settled, and the pose of a placed tile."""
+"""What the table reports of one pick-and-place: where the object was placed and where it settled."""
 
 from __future__ import annotations
 
@@ -25,24 +25,3 @@ class Placement:
     settled: tuple[float, float]
     angle_rad: float
     steps: int
-
-
-@dataclass(frozen=True)
-class TileState:
-    """The current pose of a placed tile, for drawing and for the session's table snapshot.
-
-    Attributes:
-        obj: the object the tile stands for.
-        x: centre x in cm.
-        z: centre z (height) in cm.
-        angle_rad: tilt, counter-clockwise, in radians.
-        width_cm: the tile's width.
-        thickness_cm: the tile's thickness (height when flat).
-    """
-
-    obj: SceneObject
-    x: float
-    z: float
-    angle_rad: float
-    width_cm: float
-    thickness_cm: float

@@ -19,10 +19,11 @@ from dataclasses import dataclass
 import pymunk
 
 from altl.core.domain import Domain, SceneObject, Tile
+from altl.core.tiles import TileState
 from altl.errors import InputError
 from altl.world.outline import highest_over
 from altl.world.physics import GRAVITY_CM_S2, TABLE_HALF_WIDTH_CM, new_space, new_tile
-from altl.world.placement import Placement, TileState
+from altl.world.placement import Placement
 from altl.world.rest import RULES, RestRule
 
 DROP_GAP_CM = 0.3
