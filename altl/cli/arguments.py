@@ -1,7 +1,8 @@
-"""Command-line values shared by several commands: comma lists, noise levels, ``--set`` options."""
+"""Command-line values shared by several commands: comma lists, noise levels, ``--set`` and file options."""
 
 from __future__ import annotations
 
+from pathlib import Path
 from typing import Annotated, Any
 
 import typer
@@ -62,3 +63,12 @@ SetOption = Annotated[
         "(see docs/options.md). Repeatable.",
     ),
 ]
+
+
+def file_option(flag: str | None, help: str, metavar: str = "FILE") -> Any:
+    """An option naming a file (or, with ``metavar="DIR"``, a folder) to write; ``flag`` ``None``:
+    the option is named after its parameter."""
+    return typer.Option(*([flag] if flag else []), metavar=metavar, help=help)
+
+
+QueriesCsvOption = Annotated[Path | None, file_option("--queries-csv", "Write one row per question as CSV to FILE.")]

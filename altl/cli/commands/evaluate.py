@@ -10,7 +10,15 @@ from typing import Annotated, Any
 
 import typer
 
-from altl.cli.arguments import SetOption, parse_noise, parse_probabilities, parse_sets, split_list
+from altl.cli.arguments import (
+    QueriesCsvOption,
+    SetOption,
+    file_option,
+    parse_noise,
+    parse_probabilities,
+    parse_sets,
+    split_list,
+)
 from altl.cli.output import err, fail, out
 from altl.cli.writable import writable_file, writable_folder
 from altl.errors import AltlError, InputError
@@ -55,25 +63,19 @@ def evaluate(
                                  "(needs the extra altl\\[dask]).")
     ] = None,
     json_file: Annotated[
-        str | None, typer.Option("--json", metavar="FILE", help="Write every run as JSON to FILE "
-                                 "('-' for stdout).")
+        str | None, file_option("--json", "Write every run as JSON to FILE ('-' for stdout).")
     ] = None,
     record: Annotated[
-        Path | None, typer.Option(metavar="DIR", help="Record every run as an MCAP session in DIR.")
+        Path | None, file_option(None, "Record every run as an MCAP session in DIR.", metavar="DIR")
     ] = None,
     plot: Annotated[
-        Path | None, typer.Option(metavar="FILE", help="Plot |V| against answers (and correctness "
-                                  "against noise) as PNG, SVG or PDF by the file name, with the data "
-                                  "beside it as CSV; needs the extra altl\\[plot].")
+        Path | None, file_option(None, "Plot |V| against answers (and correctness against noise) as PNG, SVG or "
+                                 "PDF by the file name, with the data beside it as CSV; needs the extra altl\\[plot].")
     ] = None,
     csv_file: Annotated[
-        Path | None, typer.Option("--csv", metavar="FILE", help="Write one row per run as CSV to FILE "
-                                  "(columns: docs/evaluate.md).")
+        Path | None, file_option("--csv", "Write one row per run as CSV to FILE (columns: docs/evaluate.md).")
     ] = None,
-    queries_csv: Annotated[
-        Path | None, typer.Option("--queries-csv", metavar="FILE", help="Write one row per question as CSV "
-                                  "to FILE.")
-    ] = None,
+    queries_csv: QueriesCsvOption = None,
     sets: SetOption = None,
 ) -> None:
     """Run simulated sessions with the oracle teacher (or a plug-in's) and report them (Table II for

@@ -7,6 +7,7 @@ from typing import Annotated
 
 import typer
 
+from altl.cli.arguments import QueriesCsvOption, file_option
 from altl.cli.output import err, fail, say
 from altl.cli.writable import writable_file
 from altl.errors import AltlError, InputError
@@ -17,13 +18,8 @@ def export(
         list[Path], typer.Argument(metavar="SESSION.mcap...", help="Recorded session files (cut-off ones too).",
                                    show_default=False)
     ],
-    csv_file: Annotated[
-        Path | None, typer.Option("--csv", metavar="FILE", help="Write one row per session as CSV to FILE.")
-    ] = None,
-    queries_csv: Annotated[
-        Path | None, typer.Option("--queries-csv", metavar="FILE", help="Write one row per question as CSV "
-                                  "to FILE.")
-    ] = None,
+    csv_file: Annotated[Path | None, file_option("--csv", "Write one row per session as CSV to FILE.")] = None,
+    queries_csv: QueriesCsvOption = None,
 ) -> None:
     """Turn recorded sessions into the tables of altl evaluate --csv/--queries-csv, with who taught
     (teacher, teacher_id) and how long each answer took. Each file is replayed; a cut-off file gives

@@ -10,7 +10,7 @@ from typing import TYPE_CHECKING, Annotated
 
 import typer
 
-from altl.cli.arguments import SetOption, parse_sets
+from altl.cli.arguments import SetOption, file_option, parse_sets
 from altl.cli.output import err, fail, out, say
 from altl.errors import AltlError, InputError
 
@@ -34,9 +34,8 @@ def teach(
     demos: Annotated[int, typer.Option(min=0, help="Demonstrations you give before the robot asks.")] = 1,
     seed: Annotated[int, typer.Option(help="Seed of the robot's random choices (tie-breaks, query points).")] = 0,
     out_file: Annotated[
-        Path | None, typer.Option("--out", metavar="FILE",
-                                  help="Session file to write (default: sessions/<time>-<task>.mcap); "
-                                  "never overwritten.")
+        Path | None, file_option("--out", "Session file to write (default: sessions/<time>-<task>.mcap); "
+                                 "never overwritten.")
     ] = None,
     teacher_error: Annotated[
         float | None, typer.Option(help="The error rate the robot assumes you make (ε, below 0.5): it weighs "
