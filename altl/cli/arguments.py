@@ -39,6 +39,19 @@ def parse_noise(text: str) -> list[float]:
     return parse_probabilities(text, "--noise")
 
 
+def teacher_error_option(more: str) -> Any:
+    """``--teacher-error`` as evaluate and teach declare it: what ε does, then ``more``."""
+    return typer.Option("--teacher-error", metavar="E", help="The teacher error rate ε the learner assumes (below "
+                        "0.5): answers are weighed instead of trusted, a question may come back, and learning stops "
+                        "when sure enough (stop_confidence). 0 is the paper's learner, which trusts every answer. "
+                        + more)
+
+
+def parse_teacher_errors(text: str) -> list[float]:
+    """``--teacher-error``: one or more error rates ε in [0, 0.5)."""
+    return parse_probabilities(text, "--teacher-error", below=0.5, closed=False)
+
+
 def parse_sets(items: list[str] | None) -> dict[str, Any]:
     """``--set name=value`` options: values read as in a task file (``[1.0, 0.5]``, ``true``)."""
     from altl.core.options import Options

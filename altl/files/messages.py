@@ -7,14 +7,14 @@ against them (``parse_message``), and replay compares them.
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, field
 from typing import Annotated, Any
 
+from altl.core.records import Record
 from altl.files.taskdata import SessionTaskSchema
 
 
-@dataclass(frozen=True)
-class ObjectMsg:
+class ObjectMsg(Record):
     """An object: its scene id (``None`` for one drawn from the domain), values and words."""
 
     id: int | None
@@ -22,8 +22,7 @@ class ObjectMsg:
     text: str
 
 
-@dataclass(frozen=True)
-class SessionMsg:
+class SessionMsg(Record):
     """``/altl/session``: everything needed to rebuild the learner and re-run the session."""
 
     altl_version: str
@@ -41,8 +40,7 @@ class SessionMsg:
     teacher_id: str | None = None  # who taught, in a study (``altl teach --teacher-id``)
 
 
-@dataclass(frozen=True)
-class DemoStepMsg:
+class DemoStepMsg(Record):
     action: int
     label: str
     object: ObjectMsg
@@ -50,8 +48,7 @@ class DemoStepMsg:
     settled: list[float]
 
 
-@dataclass(frozen=True)
-class DemonstrationMsg:
+class DemonstrationMsg(Record):
     """``/altl/demonstration``: one whole demonstration of the task."""
 
     iteration: int
@@ -60,8 +57,7 @@ class DemonstrationMsg:
     steps: list[DemoStepMsg]
 
 
-@dataclass(frozen=True)
-class QueryMsg:
+class QueryMsg(Record):
     """``/altl/query``: a question the learner asks (criteria, location or demonstration)."""
 
     iteration: int
@@ -80,8 +76,7 @@ class QueryMsg:
     again: str | None = None  # why a question is asked a second time (a doubtful earlier answer)
 
 
-@dataclass(frozen=True)
-class AnswerMsg:
+class AnswerMsg(Record):
     """``/altl/answer``: the teacher's answer to the latest query of ``kind`` in ``iteration``."""
 
     iteration: int
@@ -95,15 +90,13 @@ class AnswerMsg:
     seconds: float | None = None  # from the question shown to the answer given; None: not timed
 
 
-@dataclass(frozen=True)
-class LocationStateMsg:
+class LocationStateMsg(Record):
     mean: list[float] | None
     cov: list[list[float]]
     n: int
 
 
-@dataclass(frozen=True)
-class UpdateMsg:
+class UpdateMsg(Record):
     """``/altl/update``: one change to an action's models."""
 
     iteration: int
@@ -118,8 +111,7 @@ class UpdateMsg:
     cut: bool = False  # more hypotheses are left than are listed
 
 
-@dataclass(frozen=True)
-class IterationMsg:
+class IterationMsg(Record):
     """``/altl/iteration``: the state at the start of an iteration (and whether it stopped)."""
 
     iteration: int
@@ -130,8 +122,7 @@ class IterationMsg:
     task_confidence: float | None = None  # P(every action's most probable criteria are right)
 
 
-@dataclass(frozen=True)
-class Vec3:
+class Vec3(Record):
     """A point or a size in metres: x along the table, y across it (the side view does not show it), z up."""
 
     x: float
@@ -139,8 +130,7 @@ class Vec3:
     z: float
 
 
-@dataclass(frozen=True)
-class Quat:
+class Quat(Record):
     """A rotation as a unit quaternion; by default no rotation."""
 
     x: float = 0.0
@@ -149,14 +139,12 @@ class Quat:
     w: float = 1.0
 
 
-@dataclass(frozen=True)
-class Pose:
+class Pose(Record):
     position: Vec3
     orientation: Quat
 
 
-@dataclass(frozen=True)
-class Color:
+class Color(Record):
     """Red, green, blue and opacity, each from 0 to 1; opaque by default."""
 
     r: float
@@ -165,29 +153,25 @@ class Color:
     a: float = 1.0
 
 
-@dataclass(frozen=True)
-class Time:
+class Time(Record):
     """Seconds and nanoseconds since the epoch; 0 until the writer stamps a message with its log time."""
 
     sec: int = 0
     nsec: int = 0
 
 
-@dataclass(frozen=True)
-class CubePrimitive:
+class CubePrimitive(Record):
     pose: Pose
     size: Vec3
     color: Color
 
 
-@dataclass(frozen=True)
-class KeyValuePair:
+class KeyValuePair(Record):
     key: str
     value: str
 
 
-@dataclass(frozen=True)
-class SceneEntity:
+class SceneEntity(Record):
     timestamp: Time
     frame_id: str
     id: str
@@ -204,15 +188,13 @@ class SceneEntity:
     models: list[dict[str, Any]] = field(default_factory=list)
 
 
-@dataclass(frozen=True)
-class SceneEntityDeletion:
+class SceneEntityDeletion(Record):
     timestamp: Time
     type: int
     id: str
 
 
-@dataclass(frozen=True)
-class SceneUpdateMsg:
+class SceneUpdateMsg(Record):
     """``/altl/table``: the table after a placement, as ``foxglove.SceneUpdate`` (cm → m)."""
 
     deletions: list[SceneEntityDeletion]

@@ -7,20 +7,15 @@ hold values only (no learner, no table), so two runs that did the same thing emi
 
 from __future__ import annotations
 
-import sys
-from dataclasses import dataclass, field
+from dataclasses import field
 from functools import cached_property
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 from altl.core.domain import Criteria
+from altl.core.records import Record
 from altl.learning.learner import Learner, Pairing, Update
 from altl.learning.posterior import RankedHypotheses
 from altl.teachers import FeatureQuestion, LabelQuestion, LocationQuestion, TableSnapshot
-
-if sys.version_info >= (3, 11):
-    from typing import dataclass_transform
-else:
-    from typing_extensions import dataclass_transform
 
 if TYPE_CHECKING:
     from altl.sessions.runs import SessionConfig
@@ -30,12 +25,8 @@ if TYPE_CHECKING:
 UPDATE_HYPOTHESES = 64  # hypotheses an update lists, the most probable first
 
 
-@dataclass_transform(frozen_default=True, field_specifiers=(field,))
-@dataclass(frozen=True)
-class IterationEvent:
-    """What every event but the first is: a frozen record of something that happened in an iteration.
-
-    A subclass is a frozen dataclass without saying so, its own fields after ``iteration``.
+class IterationEvent(Record):
+    """What every event but the first is: a record of something that happened in an iteration.
 
     Attributes:
         iteration: the iteration's number, from 1 (0 during the demonstrations before the first).
@@ -43,13 +34,8 @@ class IterationEvent:
 
     iteration: int
 
-    def __init_subclass__(cls, **kwargs: Any) -> None:
-        super().__init_subclass__(**kwargs)
-        dataclass(frozen=True)(cls)
 
-
-@dataclass(frozen=True)
-class SessionStarted:
+class SessionStarted(Record):
     """The session begins: its whole config, and who teaches.
 
     Attributes:

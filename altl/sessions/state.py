@@ -3,16 +3,15 @@
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass
 from typing import Any
 
+from altl.core.records import Record
 from altl.learning.learner import Learner
 from altl.sessions.asked_again import Asked
 from altl.sessions.trace import Trace
 
 
-@dataclass(frozen=True)
-class Given:
+class Given(Record):
     """One answer of an iteration: its kind, the yes/no, and the question in words."""
 
     kind: str
@@ -20,8 +19,7 @@ class Given:
     question: str
 
 
-@dataclass(frozen=True)
-class LoopState:
+class LoopState(Record):
     """Everything the loop knows that an undo takes back.
 
     Attributes:

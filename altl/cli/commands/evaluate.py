@@ -15,9 +15,10 @@ from altl.cli.arguments import (
     SetOption,
     file_option,
     parse_noise,
-    parse_probabilities,
     parse_sets,
+    parse_teacher_errors,
     split_list,
+    teacher_error_option,
 )
 from altl.cli.output import err, fail, out
 from altl.cli.writable import writable_file, writable_folder
@@ -48,9 +49,7 @@ def evaluate(
         str, typer.Option(help="Probabilities that the teacher flips a yes/no answer, comma-separated.")
     ] = "0",
     teacher_error: Annotated[
-        str | None, typer.Option(help="Teacher error rates the learner assumes (ε, below 0.5), comma-separated: "
-                                 "answers are weighed instead of trusted; 0 is the paper's learner. Each runs "
-                                 "beside every --noise. Default: the task's option (0).")
+        str | None, teacher_error_option("Comma-separated, each beside every --noise. Default: the task's option.")
     ] = None,
     recovery: Annotated[
         str, typer.Option(help="What the learner does on a contradiction: rebuild, verify or none "
@@ -152,7 +151,7 @@ def _evaluate(tasks: list[str] | None, trials: int, seed: int, scene: str | None
     noises = parse_noise(noise)
     errors: list[float | None] = [None]
     if teacher_error is not None:
-        errors = list(parse_probabilities(teacher_error, "--teacher-error", below=0.5, closed=False))
+        errors = list[float | None](parse_teacher_errors(teacher_error))
     if json_file not in (None, "-"):
         writable_file(Path(json_file), "--json")
     if plot is not None:

@@ -10,7 +10,7 @@ from typing import TYPE_CHECKING, Annotated
 
 import typer
 
-from altl.cli.arguments import SetOption, file_option, parse_sets
+from altl.cli.arguments import SetOption, file_option, parse_sets, parse_teacher_errors, teacher_error_option
 from altl.cli.output import err, fail, out, say
 from altl.errors import AltlError, InputError
 
@@ -38,9 +38,8 @@ def teach(
                                  "never overwritten.")
     ] = None,
     teacher_error: Annotated[
-        float | None, typer.Option(help="The error rate the robot assumes you make (ε, below 0.5): it weighs "
-                                   "your answers instead of trusting each, may ask again, and stops when sure "
-                                   "enough (stop_confidence). Default 0: every answer is trusted.")
+        str | None, teacher_error_option("One value, the rate the robot thinks you err at. Default: "
+                                         "the task's option (0).")
     ] = None,
     teacher_id: Annotated[
         str | None, typer.Option(help="Who teaches, for a study (e.g. P07): recorded in the session, and a "
@@ -62,7 +61,7 @@ def teach(
 
 
 def _teach(task_name: str | None, scene: str | None, demos: int, seed: int, out_file: Path | None,
-           sets: list[str] | None, teacher_error: float | None = None, teacher_id: str | None = None) -> None:
+           sets: list[str] | None, teacher_error: str | None = None, teacher_id: str | None = None) -> None:
     from rich.markup import escape
 
     from altl.cli.render import draw_table, learned_table
@@ -81,7 +80,10 @@ def _teach(task_name: str | None, scene: str | None, demos: int, seed: int, out_
     task = load_task(resolve_task(task_name))
     overrides = parse_sets(sets)
     if teacher_error is not None:
-        overrides["teacher_error"] = teacher_error
+        errors = parse_teacher_errors(teacher_error)
+        if len(errors) > 1:
+            raise InputError("teach takes one error rate (evaluate compares several)", field="--teacher-error")
+        overrides["teacher_error"] = errors[0]
     options = task_options(task, overrides)
     rngs = make_rngs(seed)
     scene_name, objects = scene_objects(task, scene or default_scene(task), rngs.scene, options.scene_objects)
