@@ -119,7 +119,8 @@ def test_the_paper_learner_learns_the_wrong_sandwich_from_one_wrong_answer(tmp_p
     assert result.converged and not result.correct
 
 
-@pytest.mark.parametrize(("value", "says"), [("0.1,0.2", "teach takes one error rate"), ("abc", "'abc' is not a number"),
+@pytest.mark.parametrize(("value", "says"), [("0.1,0.2", "teach takes one error rate"),
+                                             ("abc", "'abc' is not a number"),
                                              ("0.5", "not a probability in [0, 0.5)")])
 def test_a_bad_teacher_error_is_one_line_before_anything_is_asked(tmp_path, value, says):
     result = CliRunner().invoke(app, ["teach", "sandwich", "--teacher-error", value, "--out", str(tmp_path / "s.mcap")],
