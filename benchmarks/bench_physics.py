@@ -41,9 +41,10 @@ DT_S = 1 / 240
 CONFIGS = {"current": {}, "altl-0.1": {"rest_rule": "every-step", "demo_rule": "any"}}
 
 
-def step_seconds(n_tiles: int, steps: int) -> float:
-    """CPU seconds of one bare ``Space.step`` on a settled stack of ``n_tiles`` 8 × 3 cm tiles."""
-    tile = Tile(8.0, 3.0)
+def step_seconds(n_tiles: int, steps: int, tile: Tile | None = None) -> float:
+    """CPU seconds of one bare ``Space.step`` on a settled stack of ``n_tiles`` tiles (8 × 3 cm unless
+    ``tile`` is given)."""
+    tile = tile or Tile(8.0, 3.0)
     space = new_space((-500.0, 500.0), 21.0, 30, 0.03)
     for k in range(n_tiles):
         space.add(*new_tile(tile, (0.0, 21.0 + tile.thickness_cm * (k + 0.5) + 0.01)))
