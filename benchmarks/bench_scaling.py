@@ -15,7 +15,8 @@ reports its arrays to tracemalloc), in a separate run from the timed ones since 
 code; *state* is what the fresh learner holds (tracemalloc's current size after building it). The
 process's peak resident size (``ru_maxrss``) is printed at the end.
 
-The attribute sweep goes up to ``--max-attributes`` (default 26; quick 16) and stops at the first point that is
+The attribute sweep goes up to ``--max-attributes`` (default: altl's limit, ``MAX_ATTRIBUTES`` = 24;
+quick 16) and stops at the first point that is
 not feasible: a cold selection (or building its state) over ``--cap`` seconds (default 60), or a
 predicted next point over the cap or over ``--max-gib`` of memory (default 12 GiB, half this
 machine's), predicted from the growth of the last step. Where it stops is printed.
@@ -47,10 +48,11 @@ from _common import World, machine, make_world, median, print_machine, print_tab
 from altl.core.options import Options  # noqa: E402
 from altl.learning.learner import Learner  # noqa: E402
 from altl.learning.strategies import get_strategy  # noqa: E402
+from altl.learning.version_space import MAX_ATTRIBUTES  # noqa: E402
 
 ANCHORS = {"small": (8, 12, 8), "large": (16, 32, 16)}
 SWEEPS = {
-    "attributes": [4, 6, 8, 10, 12, 14, 16, 17, 18, 19, 20, 21, 22, 23, 24, 25, 26],
+    "attributes": [4, 6, 8, 10, 12, 14, 16, *range(17, MAX_ATTRIBUTES + 1)],  # altl's limit is the end
     "objects": [4, 8, 12, 16, 24, 32],
     "actions": [2, 4, 8, 12, 16],
 }
@@ -180,7 +182,8 @@ def main(argv: list[str] | None = None) -> int:
                         break
             else:
                 if var == "attributes":
-                    stops[name] = f"ran to {values[-1]} attributes (--max-attributes {max_m})"
+                    limit = "altl's limit" if values[-1] == MAX_ATTRIBUTES else f"--max-attributes {max_m}"
+                    stops[name] = f"ran to {values[-1]} attributes ({limit}) within the cap"
             for k, r in enumerate(out):
                 growth = r["cold_ms"] / out[k - 1]["cold_ms"] if k else float("nan")
                 rows.append([r[var], str((r["actions"], r["objects"], r["attributes"])), r["V"], r["cold_ms"],
