@@ -10,9 +10,11 @@ strategy, no noise, one demonstration), as ``altl evaluate --scene random --tria
 - a 1-trial ``altl evaluate`` (what one run costs beyond its sessions: start-up and imports);
 - from the runs of 1 worker in this process: the share of session time spent in physics
   (``physics_seconds / seconds``, summed over runs) and in
-  everything else ("learning": pairing, candidates, updates, location queries, the oracle's answers);
-- the mean learning time of one iteration beside the mean physics time of one execution of the task
-  on the table (a demonstration counts as an execution: it places one object per action too);
+  everything outside physics (the learner's pairing, candidates and updates, the location-query search,
+  the oracle's answers, the loop's events and the run JSON: not the learner alone, so it is labelled
+  "outside physics", not "learning");
+- the mean time outside physics of one iteration beside the mean physics time of one execution of the
+  task on the table (a demonstration counts as an execution: it places one object per action too);
 - per task, the teacher's criteria answers (label + feature) beside the information bound
   ``bound_bits = Σ log2 |V_i|`` when the first criteria question is asked.
 
@@ -86,7 +88,7 @@ def evaluate_process(trials: int, workers: int, seed: int) -> dict[str, float]:
 
 
 def timing(runs: list[dict]) -> dict:
-    """Physics versus learning, from the runs' own clocks."""
+    """Physics versus everything outside it, from the runs' own clocks (the JSON keys say "learning")."""
     seconds = sum(r["seconds"] for r in runs)
     physics = sum(r["physics_seconds"] for r in runs)
     iterations = sum(len(r["trace"]) for r in runs)  # each entry is one Session._iterate
@@ -183,8 +185,8 @@ def main(argv: list[str] | None = None) -> int:
                      m["physics_ms_per_execution"], m["physics_ms_per_placement"],
                      m["physics_ms_per_execution"] / m["learning_ms_per_iteration"]])
     print_table(
-        ["workers", "physics %", "learning %", "learning ms / iteration", "physics ms / execution",
-         "physics ms / placement", "execution / iteration"],
+        ["workers", "physics %", "outside physics %", "outside physics ms / iteration",
+         "physics ms / execution (demos too)", "physics ms / placement", "execution / iteration"],
         rows, "where the session time goes (the sessions' own clocks; median over rounds)",
     )
     by_task = {}
@@ -193,7 +195,8 @@ def main(argv: list[str] | None = None) -> int:
         tt = [timing(rs) for rs in task_runs_rounds]
         by_task[path] = {k: statistics.median(t[k] for t in tt) for k in keys}
     print_table(
-        ["task", "physics %", "learning ms / iteration", "physics ms / execution", "physics ms / placement"],
+        ["task", "physics %", "outside physics ms / iteration", "physics ms / execution (demos too)",
+         "physics ms / placement"],
         [[Path(p).stem, 100 * v["physics_share"], v["learning_ms_per_iteration"], v["physics_ms_per_execution"],
           v["physics_ms_per_placement"]] for p, v in by_task.items()],
         "per task (1 worker)",
