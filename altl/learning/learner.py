@@ -7,11 +7,13 @@ replay is feeding the same answers to a fresh one.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
+from functools import partial
 
 import numpy as np
 
 from altl.core.domain import Criteria, Domain, SceneObject, Task
+from altl.core.evolve import evolve
 from altl.core.options import Options
 from altl.errors import ContradictionError
 from altl.learning.assignment import max_assignment
@@ -114,10 +116,17 @@ class Learner:
 
     def best_object(self, action: int, scene: Sequence[SceneObject]) -> tuple[SceneObject, float]:
         """The object most likely to meet the action's criteria (ties: lowest id)."""
+        space = self.spaces[action]
+        key = ("best", *((o.id, o.codes) for o in scene))  # asked for every action of every execution
+        k, p = space.memo(key, partial(self._best_index, space, scene))
+        return scene[k], p
+
+    @staticmethod
+    def _best_index(space: VersionSpace, scene: Sequence[SceneObject]) -> tuple[int, float]:
         order = sorted(range(len(scene)), key=lambda k: (scene[k].id is None, scene[k].id))
-        probs = self.spaces[action].vote_probabilities([scene[k] for k in order])
+        probs = space.vote_probabilities([scene[k] for k in order])
         k = int(np.argmax(probs))  # argmax returns the first maximum: the lowest id
-        return scene[order[k]], float(probs[k])
+        return order[k], float(probs[k])
 
     # -- candidate queries ------------------------------------------------------------------------
     def candidates(self, scene: Sequence[SceneObject]) -> list[Candidate]:
@@ -131,22 +140,32 @@ class Learner:
         expected information of the answer under the posterior and the assumed teacher error.
         """
         out: list[Candidate] = []
-        eps = self.options.teacher_error
+        # An action's candidates depend on its space, the scene and ε only: between two iterations
+        # usually one action's space changed, so the others' are kept with their spaces.
+        key = ("candidates", self.options.teacher_error, *((o.id, o.codes) for o in scene))
         for i, space in enumerate(self.spaces):
             if space.size <= 1 or not space.has_positive or space.anchor is None:
                 continue
-            size = space.size
-            votes, probs = space.votes(scene)
-            gains = answer_information(probs, eps)
-            for k in np.flatnonzero((votes > 0) & (votes < size) & (gains > 0)).tolist():
-                out.append(Candidate("label", i, float(gains[k]), object_id=scene[k].id))
-            counts = space.feature_counts()
-            gains = answer_information(space.feature_shares(), eps)
-            for a in np.flatnonzero((counts > 0) & (counts < size) & (gains > 0)).tolist():
-                value = space.anchor[a]
-                obj = self._phrase_object(probs, scene, a, value)
-                out.append(Candidate("feature", i, float(gains[a]), obj, attribute=a, value=value))
+            out += space.memo((i, key), partial(self._action_candidates, i, space, scene))
         return out
+
+    def _action_candidates(self, i: int, space: VersionSpace, scene: Sequence[SceneObject]) -> tuple[Candidate, ...]:
+        out: list[Candidate] = []
+        eps = self.options.teacher_error
+        size = space.size
+        votes, probs = space.votes(scene)
+        gains = answer_information(probs, eps)
+        for k in np.flatnonzero((votes > 0) & (votes < size) & (gains > 0)).tolist():
+            out.append(Candidate("label", i, float(gains[k]), object_id=scene[k].id))
+        counts = space.feature_counts()
+        gains = answer_information(space.feature_shares(), eps)
+        anchor = space.anchor
+        assert anchor is not None  # candidates() asks only actions with a positive example
+        for a in np.flatnonzero((counts > 0) & (counts < size) & (gains > 0)).tolist():
+            value = anchor[a]
+            obj = self._phrase_object(probs, scene, a, value)
+            out.append(Candidate("feature", i, float(gains[a]), obj, attribute=a, value=value))
+        return tuple(out)
 
     @staticmethod
     def _phrase_object(
@@ -219,7 +238,7 @@ class Learner:
     def _replaced(self, action: int, space: VersionSpace, evidence: Evidence) -> Learner:
         spaces = self.spaces[:action] + (space,) + self.spaces[action + 1 :]
         ev = self.evidence[:action] + ((*self.evidence[action], evidence),) + self.evidence[action + 1 :]
-        return replace(self, spaces=spaces, evidence=ev)
+        return evolve(self, spaces=spaces, evidence=ev)
 
     def observe_location(self, action: int, point: tuple[float, float], cause: str) -> tuple[Learner, Update]:
         """A settled point the teacher accepted (demonstration, or "yes" to "can it go here?")."""
@@ -227,7 +246,7 @@ class Learner:
         # Only an answer can be a teacher's mistake: demonstrations are never down-weighted.
         locs[action] = locs[action].with_point(point, trusted=cause == "demonstration")
         size = self.spaces[action].size
-        return replace(self, locations=tuple(locs)), Update(action, cause, size, size)
+        return evolve(self, locations=tuple(locs)), Update(action, cause, size, size)
 
     # -- reading ---------------------------------------------------------------------------------
     def learned_criteria(self, action: int) -> Criteria | None:

@@ -20,7 +20,7 @@ from functools import cached_property
 import numpy as np
 
 from altl.errors import AltlError
-from altl.learning.location_query import RULES, QueryRule, exact_query, ray_query
+from altl.learning.location_query import RULES, ExactQuery, QueryRule, ray_query
 
 # The leave-one-out model of the others needs this many points before it may outvote one: with
 # fewer, the floor dominates it and a correct "yes" at the edge of the query disk would look far.
@@ -105,27 +105,35 @@ class LocationModel:
         """The number of points Eq. 2 counts: ``n``, or the weights' sum when some are down-weighted."""
         return float(self.weights.sum()) if self.weighted else self.n
 
-    @property
+    # The model is immutable, so its statistics are computed once (read-only arrays): the loop asks
+    # for the mean of every action it executes and for a query point of the asked ones, and an
+    # action whose model did not change keeps the same object across the learner's updates.
+    @cached_property
     def mean(self) -> np.ndarray:
         if self.n == 0:
             raise AltlError("the location model has no points yet")
         if self.weighted:
-            return self.weights @ self.points / self.weights.sum()
-        return self.points.mean(axis=0)
+            return _frozen(self.weights @ self.points / self.weights.sum())
+        return _frozen(self.points.mean(axis=0))
 
-    @property
+    @cached_property
     def prior(self) -> np.ndarray:
-        return np.diag(np.square(self.prior_std))
+        return _frozen(np.diag(np.square(self.prior_std)))
 
-    @property
+    @cached_property
     def cov(self) -> np.ndarray:
         """Σ_D: maximum-likelihood (weighted) sample covariance plus the prior floor."""
         if self.n == 0:
             return self.prior
         d = self.points - self.mean
         if self.weighted:
-            return (self.weights[:, None] * d).T @ d / self.weights.sum() + self.prior
-        return d.T @ d / self.n + self.prior
+            return _frozen((self.weights[:, None] * d).T @ d / self.weights.sum() + self.prior)
+        return _frozen(d.T @ d / self.n + self.prior)
+
+    @cached_property
+    def _exact_plan(self) -> ExactQuery:
+        """Everything of the exact Eq. 2 maximiser that does not depend on the drawn angle."""
+        return ExactQuery.of(self.mean, self.cov - self.prior, self.prior, self.effective_n)
 
     def mahalanobis(self, point: np.ndarray) -> np.ndarray:
         """dist(q, D_i) for one point or an array of points."""
@@ -170,7 +178,12 @@ class LocationModel:
             raise AltlError("the location model has no points yet: no query point without a mean")
         angle = float(rng.uniform(0.0, 2 * np.pi))
         if rule == "exact":
-            point, r = exact_query(self.mean, self.cov - self.prior, self.prior, self.effective_n, angle, theta_dist)
+            point, r = self._exact_plan.point(angle, theta_dist)
         else:
             point, r = ray_query(self.utility, self.mean, self.cov, angle, theta_dist)
         return point, r / theta_dist
+
+
+def _frozen(a: np.ndarray) -> np.ndarray:
+    a.setflags(write=False)
+    return a

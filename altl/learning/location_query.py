@@ -36,6 +36,7 @@ is optimal and the drawn angle is the direction, as in the ray rule.
 from __future__ import annotations
 
 from collections.abc import Callable
+from dataclasses import dataclass
 from typing import Literal
 
 import numpy as np
@@ -47,10 +48,68 @@ _GRID = 241  # radii tried by the ray rule before its local refinement
 _TIE_RTOL = 1e-9  # eigenvalues of M this close (relative) count as a tie: any direction is optimal
 
 
+@dataclass(frozen=True, eq=False)
+class ExactQuery:
+    """The closed-form Eq. 2 maximiser of one model, up to the drawn angle.
+
+    Everything but the sign of the direction (or, on a tie, the direction) depends on the model
+    alone, so a model computes it once (``ExactQuery.of``) and each query only applies the angle.
+
+    Attributes:
+        mean: the model's mean (cm).
+        chol: ``L``, the Cholesky factor of the model's covariance ``Σ = S + P``.
+        m_mat: ``M = Lᵀ B⁻¹ L``, symmetrised.
+        direction: ``v``, the top eigenvector of ``M`` signed so that its larger component is
+            positive, or ``None`` when the two eigenvalues tie (every direction is optimal).
+        det_b: ``|B|``.
+        det_cov: ``|Σ|``.
+        n: the number of points behind ``S`` (a weighted count when points are down-weighted).
+    """
+
+    mean: np.ndarray
+    chol: np.ndarray
+    m_mat: np.ndarray
+    direction: np.ndarray | None
+    det_b: float
+    det_cov: float
+    n: float
+
+    @classmethod
+    def of(cls, mean: np.ndarray, sample_cov: np.ndarray, prior: np.ndarray, n: float) -> ExactQuery:
+        """The plan of the model with ``mean``, sample covariance ``S`` (cm²), diagonal prior floor
+        ``P`` (cm²) and ``n`` > 0 points behind ``S``."""
+        cov = sample_cov + prior
+        chol = np.linalg.cholesky(cov)
+        shrunk = (n / (n + 1)) * sample_cov + prior  # B: Σ' without the new point's own term
+        m_mat = chol.T @ np.linalg.solve(shrunk, chol)
+        m_mat = 0.5 * (m_mat + m_mat.T)  # symmetric in exact arithmetic; make eigh see it so
+        eigvals, eigvecs = np.linalg.eigh(m_mat)
+        direction = None
+        if not eigvals[1] - eigvals[0] <= _TIE_RTOL * eigvals[1]:
+            v = eigvecs[:, 1]
+            direction = v if v[int(np.argmax(np.abs(v)))] > 0 else -v  # eigh's sign is arbitrary: fix one
+        return cls(mean, chol, m_mat, direction, float(np.linalg.det(shrunk)), float(np.linalg.det(cov)), n)
+
+    def point(self, angle: float, theta_dist: float) -> tuple[np.ndarray, float]:
+        """The query point (cm) for the drawn ``angle`` in [0, 2π) and its Mahalanobis radius ``r``
+        (``0 ≤ r ≤ theta_dist``)."""
+        if self.direction is None:
+            u = np.array([np.cos(angle), np.sin(angle)])
+        else:
+            u = self.direction if angle < np.pi else -self.direction
+        lam = float(u @ self.m_mat @ u)
+        n = self.n
+        a = self.det_b - self.det_cov
+        b = (n / (n + 1) ** 2) * self.det_b * lam
+        t_star = 2.0 - a / b
+        r = min(float(theta_dist), float(np.sqrt(max(t_star, 0.0))))
+        return self.mean + r * (self.chol @ u), r
+
+
 def exact_query(
     mean: np.ndarray, sample_cov: np.ndarray, prior: np.ndarray, n: float, angle: float, theta_dist: float
 ) -> tuple[np.ndarray, float]:
-    """The closed-form Eq. 2 maximiser within Mahalanobis radius ``theta_dist``.
+    """The closed-form Eq. 2 maximiser within Mahalanobis radius ``theta_dist`` (``ExactQuery`` in one go).
 
     Args:
         mean: the model's mean (cm).
@@ -63,25 +122,7 @@ def exact_query(
     Returns:
         The query point (cm) and its Mahalanobis radius ``r`` (``0 ≤ r ≤ theta_dist``).
     """
-    cov = sample_cov + prior
-    chol = np.linalg.cholesky(cov)
-    shrunk = (n / (n + 1)) * sample_cov + prior  # B: Σ' without the new point's own term
-    m_mat = chol.T @ np.linalg.solve(shrunk, chol)
-    m_mat = 0.5 * (m_mat + m_mat.T)  # symmetric in exact arithmetic; make eigh see it so
-    eigvals, eigvecs = np.linalg.eigh(m_mat)
-    if eigvals[1] - eigvals[0] <= _TIE_RTOL * eigvals[1]:
-        u = np.array([np.cos(angle), np.sin(angle)])
-    else:
-        v = eigvecs[:, 1]
-        v = v if v[int(np.argmax(np.abs(v)))] > 0 else -v  # eigh's sign is arbitrary: fix one
-        u = v if angle < np.pi else -v
-    lam = float(u @ m_mat @ u)
-    det_b, det_cov = float(np.linalg.det(shrunk)), float(np.linalg.det(cov))
-    a = det_b - det_cov
-    b = (n / (n + 1) ** 2) * det_b * lam
-    t_star = 2.0 - a / b
-    r = min(float(theta_dist), float(np.sqrt(max(t_star, 0.0))))
-    return mean + r * (chol @ u), r
+    return ExactQuery.of(mean, sample_cov, prior, n).point(angle, theta_dist)
 
 
 def ray_query(

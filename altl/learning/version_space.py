@@ -17,9 +17,9 @@ answer can contradict. While the posterior is uniform (no log-weights: the unifo
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Hashable, Sequence
 from dataclasses import dataclass, field, replace
-from typing import Any
+from typing import Any, TypeVar
 
 import numpy as np
 
@@ -27,6 +27,8 @@ from altl.core.domain import Criteria, SceneObject
 from altl.errors import AltlError, ContradictionError
 from altl.learning.mask_sums import disjoint_sums, feature_sums, normalise, soft_update, subset_sums
 from altl.learning.priors import CriteriaPrior
+
+T = TypeVar("T")
 
 MAX_ATTRIBUTES = 24  # 2**24 masks is 64 MiB as uint32: far beyond any task we know of
 ZETA_MAX_ATTRIBUTES = 20  # the subset-sum table has 2^m entries (4 MiB at 20 attributes)
@@ -57,7 +59,7 @@ class VersionSpace:
     teacher_error: float = 0.0
     prior: CriteriaPrior = field(default_factory=CriteriaPrior)
     # Derived arrays, computed once per (immutable) space: subset sums, feature sums, weights.
-    _cache: dict[Any, np.ndarray] = field(default_factory=dict, repr=False, compare=False)
+    _cache: dict[Any, Any] = field(default_factory=dict, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         if len(self.cardinalities) > MAX_ATTRIBUTES:
@@ -106,14 +108,27 @@ class VersionSpace:
         return self._cache["weights"]
 
     # -- votes -----------------------------------------------------------------------------------
+    def memo(self, key: Hashable, compute: Callable[[], T]) -> T:
+        """``compute()``, once per space and ``key`` (which names all else the value depends on): the
+        space never changes, so what is derived from it can be kept with it. Never mutate the value."""
+        full = ("memo", key)
+        if full not in self._cache:
+            self._cache[full] = compute()
+        return self._cache[full]
+
     def match(self, objects: Sequence[SceneObject]) -> np.ndarray:
-        """``match(o)`` for each object: bit ``a`` set where ``o[a]`` equals the anchor's value."""
+        """``match(o)`` for each object: bit ``a`` set where ``o[a]`` equals the anchor's value (read-only)."""
         if self.anchor is None:
             raise AltlError("match() needs a positive example")
-        codes = np.array([o.codes for o in objects], dtype=np.int64).reshape(len(objects), self.m)
-        eq = codes == np.array(self.anchor, dtype=np.int64)
-        bit = (1 << np.arange(self.m, dtype=np.uint32)).astype(np.uint32)
-        return (eq.astype(np.uint32) * bit).sum(axis=1, dtype=np.uint32)
+        key = ("match", *(o.codes for o in objects))  # the same scene is matched every iteration
+        if key not in self._cache:
+            codes = np.array([o.codes for o in objects], dtype=np.int64).reshape(len(objects), self.m)
+            eq = codes == np.array(self.anchor, dtype=np.int64)
+            bit = (1 << np.arange(self.m, dtype=np.uint32)).astype(np.uint32)
+            match = (eq.astype(np.uint32) * bit).sum(axis=1, dtype=np.uint32)
+            match.setflags(write=False)
+            self._cache[key] = match
+        return self._cache[key]
 
     def positive_votes(self, objects: Sequence[SceneObject]) -> np.ndarray:
         """v+(o): how many hypotheses say each object meets the criteria (Eq. 1's v(l+))."""
@@ -249,6 +264,8 @@ class VersionSpace:
         if not keep.any():
             raise ContradictionError(why, action=-1)
         masks = self._need_positive("an update")
+        if keep.all():  # nothing ruled out (e.g. an execution the learner was sure of): the same space
+            return self
         weights = None if self.log_weights is None else self.log_weights[keep]
         return replace(self, masks=masks[keep], log_weights=weights, _cache={})
 

@@ -9,10 +9,11 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from typing import Any
 
 from altl.core.domain import SceneObject
+from altl.core.evolve import evolve
 from altl.core.rngs import Rngs
 from altl.errors import AltlError
 from altl.learning.learner import Evidence, Learner, Update
@@ -74,7 +75,7 @@ class Session(Answering):
         return self.state.iteration
 
     def _set(self, **changes: Any) -> None:
-        self.state = replace(self.state, **changes)
+        self.state = evolve(self.state, **changes)
 
     def _emit(self, event: ev.Event) -> None:
         self._set(trace=self.state.trace.fold(event))
@@ -114,7 +115,7 @@ class Session(Answering):
 
     def _iterate(self) -> Flow:
         """One iteration, to its end or to what ended it."""
-        self._saved.append(replace(self.state, rng=self.rng.bit_generator.state))
+        self._saved.append(evolve(self.state, rng=self.rng.bit_generator.state))
         self._set(iteration=self.state.iteration + 1, answers=0, given=())
         s, learner = self.state, self.state.learner
         pairing = learner.pairing(self.scene)

@@ -6,9 +6,10 @@ state and an undo takes it back with everything else.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from typing import Any
 
+from altl.core.evolve import evolve
 from altl.learning.learner import Learner
 from altl.learning.min_answers import demonstrated_bits
 from altl.sessions.events import (
@@ -85,40 +86,40 @@ class Trace:
             # A criteria question whose location question never came (not asked): its row ends here.
             return self._closed().fold(event)
         if isinstance(event, IterationStarted):
-            out = replace(self, version_space=(*self.version_space, event.V), V=event.V,
+            out = evolve(self, version_space=(*self.version_space, event.V), V=event.V,
                           confidence=event.pairing.confidence, task_confidence=event.task_confidence)
             if event.stopping:
                 row = TraceEntry(event.iteration, event.V, None, None, None, None, None, None,
                                  event.pairing.confidence, task_confidence=event.task_confidence)
-                out = replace(out, rows=(*out.rows, row))
+                out = evolve(out, rows=(*out.rows, row))
             return out
         if isinstance(event, DemonstrationStarted) and not event.requested:
-            return replace(self, version_space=(*self.version_space, event.V))
+            return evolve(self, version_space=(*self.version_space, event.V))
         if isinstance(event, DemonstrationAsked):
             row = TraceEntry(event.iteration, event.V, None, None, query_dict("demo"), True, None, None,
                              event.confidence, task_confidence=self.task_confidence)
-            return replace(self, rows=(*self.rows, row), counts=self._count("demo"))
+            return evolve(self, rows=(*self.rows, row), counts=self._count("demo"))
         if isinstance(event, ExecutionStarted):
-            return replace(self, executions=event.execution)
+            return evolve(self, executions=event.execution)
         if isinstance(event, ModelUpdated):
-            return replace(self, size_now=event.total_size)
+            return evolve(self, size_now=event.total_size)
         if isinstance(event, ContradictionFound):
-            return replace(self, contradictions=(*self.contradictions, event.message))
+            return evolve(self, contradictions=(*self.contradictions, event.message))
         if isinstance(event, CriteriaAsked):
-            return replace(self, pending=_Row(self.V, event))
+            return evolve(self, pending=_Row(self.V, event))
         if isinstance(event, LocationAsked) and self.pending is not None:
-            return replace(self, pending=replace(self.pending, location=event))
+            return evolve(self, pending=evolve(self.pending, location=event))
         if isinstance(event, AnswerGiven) and event.kind in ANSWERED:
             return self._answered(event)
         return self
 
     def _answered(self, event: AnswerGiven) -> Trace:
-        out = replace(self, counts=self._count(event.kind))
+        out = evolve(self, counts=self._count(event.kind))
         row = self.pending
         if row is None:
             return out
         if event.kind != "location":
-            return replace(out, pending=replace(row, answer=event.answer))
+            return evolve(out, pending=evolve(row, answer=event.answer))
         return out._closed(event)
 
     def _closed(self, location: AnswerGiven | None = None) -> Trace:
@@ -141,7 +142,7 @@ class Trace:
             task_confidence=self.task_confidence,
             again=asked.again,
         )
-        return replace(self, rows=(*self.rows, entry), pending=None)
+        return evolve(self, rows=(*self.rows, entry), pending=None)
 
     def result(self, config: SessionConfig, learner: Learner, stopped_by: str, seconds: float,
                physics_seconds: float) -> SessionResult:
