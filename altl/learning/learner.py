@@ -94,7 +94,8 @@ class Learner:
     def vote_matrix(self, scene: Sequence[SceneObject]) -> np.ndarray:
         """``pos_vote_prob_i(o)``, the posterior probability that ``o`` meets action i's criteria,
         as an (actions × objects) array."""
-        rows = [v.vote_probabilities(scene) for v in self.spaces]
+        key = ("p", *(o.codes for o in scene))  # kept with each space: one changes per answer
+        rows = [v.memo(key, partial(v.vote_probabilities, scene)) for v in self.spaces]
         return np.array(rows, dtype=float).reshape(self.n_actions, len(scene))
 
     def pairing(self, scene: Sequence[SceneObject]) -> Pairing:

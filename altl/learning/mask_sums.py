@@ -13,6 +13,14 @@ import math
 import numpy as np
 
 
+def match_patterns(codes: list[tuple[int, ...]], anchor: tuple[int, ...]) -> np.ndarray:
+    """For each object's value codes, the bitmask of the attributes where it has the anchor's value."""
+    m = len(anchor)
+    eq = np.array(codes, dtype=np.int64).reshape(len(codes), m) == np.array(anchor, dtype=np.int64)
+    bit = (1 << np.arange(m, dtype=np.uint32)).astype(np.uint32)
+    return (eq.astype(np.uint32) * bit).sum(axis=1, dtype=np.uint32)
+
+
 def normalise(log_weights: np.ndarray) -> np.ndarray:
     """Probabilities from unnormalised log-weights: ``exp(lw − max)``, divided by their sum."""
     w = np.exp(log_weights - log_weights.max())

@@ -19,13 +19,14 @@ from __future__ import annotations
 
 from collections.abc import Callable, Hashable, Sequence
 from dataclasses import dataclass, field, replace
+from functools import partial
 from typing import Any, TypeVar
 
 import numpy as np
 
 from altl.core.domain import Criteria, SceneObject
 from altl.errors import AltlError, ContradictionError
-from altl.learning.mask_sums import disjoint_sums, feature_sums, normalise, soft_update, subset_sums
+from altl.learning.mask_sums import disjoint_sums, feature_sums, match_patterns, normalise, soft_update, subset_sums
 from altl.learning.priors import CriteriaPrior
 
 T = TypeVar("T")
@@ -100,35 +101,26 @@ class VersionSpace:
 
     def weights(self) -> np.ndarray:
         """The posterior probability of each mask (sums to 1); needs a positive example."""
-        masks = self._need_positive("weights")
-        if "weights" not in self._cache:
-            w = np.full(masks.size, 1.0 / masks.size) if self.log_weights is None else normalise(self.log_weights)
-            w.setflags(write=False)
-            self._cache["weights"] = w
-        return self._cache["weights"]
+        masks, lw = self._need_positive("weights"), self.log_weights
+        return self.memo("weights", lambda: np.full(masks.size, 1.0 / masks.size) if lw is None else normalise(lw))
 
     # -- votes -----------------------------------------------------------------------------------
     def memo(self, key: Hashable, compute: Callable[[], T]) -> T:
         """``compute()``, once per space and ``key`` (which names all else the value depends on): the
-        space never changes, so what is derived from it can be kept with it. Never mutate the value."""
-        full = ("memo", key)
-        if full not in self._cache:
-            self._cache[full] = compute()
-        return self._cache[full]
+        space never changes, so what is derived from it is kept with it. Arrays are made read-only."""
+        if ("memo", key) not in self._cache:
+            value = compute()
+            if isinstance(value, np.ndarray):
+                value.setflags(write=False)
+            self._cache["memo", key] = value
+        return self._cache["memo", key]
 
     def match(self, objects: Sequence[SceneObject]) -> np.ndarray:
         """``match(o)`` for each object: bit ``a`` set where ``o[a]`` equals the anchor's value (read-only)."""
         if self.anchor is None:
             raise AltlError("match() needs a positive example")
-        key = ("match", *(o.codes for o in objects))  # the same scene is matched every iteration
-        if key not in self._cache:
-            codes = np.array([o.codes for o in objects], dtype=np.int64).reshape(len(objects), self.m)
-            eq = codes == np.array(self.anchor, dtype=np.int64)
-            bit = (1 << np.arange(self.m, dtype=np.uint32)).astype(np.uint32)
-            match = (eq.astype(np.uint32) * bit).sum(axis=1, dtype=np.uint32)
-            match.setflags(write=False)
-            self._cache[key] = match
-        return self._cache[key]
+        codes = [o.codes for o in objects]  # the same scene is matched every iteration: kept
+        return self.memo(("match", *codes), partial(match_patterns, codes, self.anchor))
 
     def positive_votes(self, objects: Sequence[SceneObject]) -> np.ndarray:
         """v+(o): how many hypotheses say each object meets the criteria (Eq. 1's v(l+))."""
@@ -166,28 +158,22 @@ class VersionSpace:
     def _sums(self, match: np.ndarray, weighted: bool) -> np.ndarray:
         """Total count (or posterior weight) of the masks accepting each match pattern."""
         masks = self._need_positive("votes")
+        weights = self.weights() if weighted else None
         if self.m <= ZETA_MAX_ATTRIBUTES and masks.size * match.size > self.m << self.m:
             # Many hypotheses: sum, for every attribute pattern at once, the hypotheses inside it
             # (a subset-sum transform, m·2^m adds), then look each object's pattern up.
-            table_key = ("subset", weighted)
-            if table_key not in self._cache:
-                self._cache[table_key] = subset_sums(masks, self.m, self.weights() if weighted else None)
-            table = self._cache[table_key]
+            table = self.memo(("subset", weighted), partial(subset_sums, masks, self.m, weights))
             return table[match].astype(np.float64 if weighted else np.int64)
-        key = ("votes", weighted, match.tobytes())
-        if key not in self._cache:  # the pairing and the candidates ask for the same votes
-            misses = ~match & np.uint32(self._full_mask())
-            self._cache[key] = disjoint_sums(masks, misses, self.weights() if weighted else None)
-        return self._cache[key].copy()
+        # The pairing and the candidates ask for the same votes: kept.
+        sums = partial(disjoint_sums, masks, ~match & np.uint32(self._full_mask()), weights)
+        return self.memo(("votes", weighted, match.tobytes()), sums).copy()
 
     def feature_counts(self) -> np.ndarray:
         """j(f) for each attribute: how many hypotheses constrain it (Eq. 3)."""
         if self.masks is None:
             total = np.prod([k + 1 for k in self.cardinalities], dtype=np.int64)
             return np.array([total // (k + 1) * k for k in self.cardinalities], dtype=np.int64)
-        if "features" not in self._cache:
-            self._cache["features"] = feature_sums(self.masks, self.m)
-        return self._cache["features"].copy()
+        return self.memo("features", partial(feature_sums, self.masks, self.m)).copy()
 
     def feature_shares(self) -> np.ndarray:
         """j(f) = Σ_{h constrains f} w_h / Σ w_h for each attribute (exactly j(f)/|V_i| while uniform)."""
@@ -195,9 +181,7 @@ class VersionSpace:
             return self.feature_counts() / self.size
         if self.masks is None:
             return self.prior.full_feature_shares(self.cardinalities, self.allow_empty)
-        if "feature_shares" not in self._cache:
-            self._cache["feature_shares"] = feature_sums(self.masks, self.m, self.weights())
-        return self._cache["feature_shares"].copy()
+        return self.memo("feature_shares", partial(feature_sums, self.masks, self.m, self.weights())).copy()
 
     def accepts(self, obj: SceneObject) -> np.ndarray:
         """For each hypothesis, whether it accepts ``obj``."""
@@ -218,7 +202,8 @@ class VersionSpace:
             masks = np.arange(start, 1 << self.m, dtype=np.uint32)
             weights = self.prior.log_weights(masks, self.m)
             return replace(self, anchor=tuple(obj.codes), masks=masks, log_weights=weights, _cache={})
-        return self._keep(self.accepts(obj), f"no hypothesis left accepts object {_name(obj)}")
+        why = f"no hypothesis left accepts object {_name(obj)}"
+        return self.memo(("positive", obj.codes), lambda: self._keep(self.accepts(obj), why))  # executions repeat
 
     def with_demonstration(self, obj: SceneObject) -> VersionSpace:
         """A demonstration: ``with_positive``, then (a later one) the prior's likelihood of it."""

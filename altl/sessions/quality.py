@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -40,14 +41,25 @@ def accepted_share(mean: np.ndarray, cov: np.ndarray, truth: Expectation, radius
     scale = np.asarray(truth.std, dtype=float)
     a = (np.asarray(mean, dtype=float) - np.asarray(truth.mean, dtype=float)) / scale
     b = np.asarray(cov, dtype=float) / np.outer(scale, scale)
-    r = (_RADII + 1.0) * radius / 2.0  # Gauss–Legendre nodes mapped from [−1, 1] to [0, radius]
-    pts = r[:, None, None] * np.stack([np.cos(_ANGLES), np.sin(_ANGLES)], axis=-1)[None, :, :]
-    d = pts - a
+    r, x, z = _nodes(float(radius))
+    dx, dz = x - a[0], z - a[1]
     inv = np.linalg.inv(b)
-    q = np.einsum("...i,ij,...j->...", d, inv, d)
+    # The quadratic form dᵀ B⁻¹ d at every node, term by term in the order einsum("...i,ij,...j")
+    # sums them (so the same bits), without its general loop: this is most of a run's JSON time.
+    q = ((dx * inv[0, 0] * dx + dx * inv[0, 1] * dz) + dz * inv[1, 0] * dx) + dz * inv[1, 1] * dz
     density = np.exp(-0.5 * q) / (2 * np.pi * np.sqrt(np.linalg.det(b)))
     ring = density.sum(axis=1) * (2 * np.pi / _ANGLES.size) * r  # ∫ dθ, times the Jacobian r
     return float(min(1.0, (ring * _RADIUS_WEIGHTS).sum() * radius / 2.0))
+
+
+@functools.lru_cache(maxsize=8)
+def _nodes(radius: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The quadrature's radii and the x and z of its nodes (radii × angles) for an accepted radius."""
+    r = (_RADII + 1.0) * radius / 2.0  # Gauss–Legendre nodes mapped from [−1, 1] to [0, radius]
+    x, z = r[:, None] * np.cos(_ANGLES)[None, :], r[:, None] * np.sin(_ANGLES)[None, :]
+    for array in (r, x, z):
+        array.setflags(write=False)
+    return r, x, z
 
 
 def location_quality(result: SessionResult) -> dict[str, Any] | None:
