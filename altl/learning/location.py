@@ -95,12 +95,14 @@ class LocationModel:
                 w[i] = (k / dist) ** 2
         return w
 
-    @property
+    @cached_property
     def weighted(self) -> bool:
         """True when the robust rule down-weights at least one point."""
+        if self.outlier_radius is None:
+            return False  # every weight is 1
         return bool(np.any(self.weights < 1.0))
 
-    @property
+    @cached_property
     def effective_n(self) -> float:
         """The number of points Eq. 2 counts: ``n``, or the weights' sum when some are down-weighted."""
         return float(self.weights.sum()) if self.weighted else self.n

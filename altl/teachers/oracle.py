@@ -128,5 +128,6 @@ class OracleTeacher:
         # The point of the box the tile may settle in that lies nearest the mean (the metric is
         # diagonal, so clamping each coordinate finds it): accepted anywhere in it is possible.
         low = z_rest - SINK_PER_CONTACT_CM * (len(table.placements) + 1)
-        nearest = (float(np.clip(e.mean[0], x - X_DRIFT_CM, x + X_DRIFT_CM)), float(np.clip(e.mean[1], low, z_rest)))
+        # (min/max of floats rather than np.clip: the same value, without numpy's call on scalars.)
+        nearest = (min(max(float(e.mean[0]), x - X_DRIFT_CM), x + X_DRIFT_CM), min(max(float(e.mean[1]), low), z_rest))
         return e.mahalanobis(nearest) <= self.options.accept_radius

@@ -22,6 +22,7 @@ from collections.abc import Callable, Sequence
 from typing import Literal
 
 import pymunk
+from pymunk._chipmunk import lib
 
 RestRule = Literal["windowed", "every-step"]
 
@@ -40,21 +41,26 @@ windows; a placement that reaches it is returned as it is, with ``steps == MAX_S
 
 Settle = Callable[[pymunk.Space, Sequence[pymunk.Body], float], int]
 
+_position, _angle = lib.cpBodyGetPosition, lib.cpBodyGetAngle
+
 
 def _poses(bodies: Sequence[pymunk.Body]) -> list[tuple[float, float, float]]:
+    # Read from Chipmunk directly: ``Body.position`` builds a Vec2d for every read, and this runs for
+    # every body once a window of every placement (the same floats either way).
     out = []
     for b in bodies:
-        p = b.position
-        out.append((p.x, p.y, b.angle))
+        body = b._body
+        p = _position(body)
+        out.append((p.x, p.y, _angle(body)))
     return out
 
 
 def _calm(before: Sequence[tuple[float, float, float]], after: Sequence[tuple[float, float, float]],
           max_move: float, max_turn: float) -> bool:
-    return all(
-        math.hypot(x1 - x0, z1 - z0) < max_move and abs(a1 - a0) < max_turn
-        for (x0, z0, a0), (x1, z1, a1) in zip(before, after, strict=True)
-    )
+    for (x0, z0, a0), (x1, z1, a1) in zip(before, after, strict=True):
+        if not (math.hypot(x1 - x0, z1 - z0) < max_move and abs(a1 - a0) < max_turn):
+            return False
+    return True
 
 
 def settle_windowed(space: pymunk.Space, bodies: Sequence[pymunk.Body], dt_s: float) -> int:

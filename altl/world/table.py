@@ -125,6 +125,8 @@ class Table:
 
         self._placed: list[_Placed] = []
         self._placements: list[Placement] = []
+        self._tiles: tuple[TileState, ...] | None = None  # poses, read once between placements
+        self._outlines: dict[int, list[pymunk.Vec2d]] = {}  # nothing moves between placements
         self._space = self._new_space()
 
     def _park(self) -> list[tuple[SceneObject, float, float]]:
@@ -160,17 +162,23 @@ class Table:
         Exact for tilted tiles too (the tile's outline is clipped to the interval), not a bounding box.
         """
         best = self.surface_cm
-        for placed in reversed(self._placed):  # the top of a stack first: it usually sets ``best``
+        for k in reversed(range(len(self._placed))):  # the top of a stack first: it usually sets ``best``
+            placed = self._placed[k]
             # The bounding box (pymunk's, from the same corners) skips, exactly, every tile that lies
             # beside the interval or entirely below the best so far: most of a stack.
             bb = placed.shape.bb
             if bb.top <= best or bb.right < x0_cm or bb.left > x1_cm:
                 continue
-            corners = [placed.body.local_to_world(v) for v in placed.corners]
-            top = highest_over(corners, x0_cm, x1_cm)
+            top = highest_over(self._outline(k), x0_cm, x1_cm)
             if top is not None and top > best:
                 best = top
         return best
+
+    def _outline(self, k: int) -> list[pymunk.Vec2d]:
+        """Tile ``k``'s corners on the table, read once per placement (the teacher's tries ask again)."""
+        if k not in self._outlines:
+            self._outlines[k] = [self._placed[k].body.local_to_world(v) for v in self._placed[k].corners]
+        return self._outlines[k]
 
     def place(self, obj: SceneObject, target: tuple[float, float]) -> Placement:
         """Pick a copy of ``obj``, release it at ``target`` and let the physics settle.
@@ -210,10 +218,12 @@ class Table:
                                     corners=tuple(shape.get_vertices())))
 
         steps = self._settle()
+        self._tiles, self._outlines = None, {}
+        settled = body.position
         placement = Placement(
             obj=obj,
             commanded=(x, z),
-            settled=(float(body.position.x), float(body.position.y)),
+            settled=(float(settled.x), float(settled.y)),
             angle_rad=float(body.angle),
             steps=steps,
         )
@@ -232,17 +242,13 @@ class Table:
 
     def tiles(self) -> list[TileState]:
         """The current poses of all placed tiles, in the order they were placed."""
-        return [
-            TileState(
-                obj=p.obj,
-                x=float(p.body.position.x),
-                z=float(p.body.position.y),
-                angle_rad=float(p.body.angle),
-                width_cm=p.tile.width_cm,
-                thickness_cm=p.tile.thickness_cm,
+        if self._tiles is None:
+            self._tiles = tuple(
+                TileState(obj=p.obj, x=float(p.body.position.x), z=float(p.body.position.y),
+                          angle_rad=float(p.body.angle), width_cm=p.tile.width_cm, thickness_cm=p.tile.thickness_cm)
+                for p in self._placed
             )
-            for p in self._placed
-        ]
+        return list(self._tiles)
 
     def reset(self) -> None:
         """Take every placed tile away: the table is as it was built, with only the parked scene."""
@@ -251,6 +257,7 @@ class Table:
         # on a new table.
         self._placed = []
         self._placements = []
+        self._tiles, self._outlines = None, {}
         self._space = self._new_space()
 
     def copy(self) -> Table:
