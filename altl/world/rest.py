@@ -22,7 +22,11 @@ from collections.abc import Callable, Sequence
 from typing import Literal
 
 import pymunk
-from pymunk._chipmunk import lib
+
+try:  # pymunk's own C bindings: ``Body.position`` builds a Vec2d for every read, and this runs for every
+    from pymunk._chipmunk import lib  # body once a window of every placement (the same floats either way)
+except ImportError:  # a pymunk laid out otherwise: the public reads
+    lib = None
 
 RestRule = Literal["windowed", "every-step"]
 
@@ -41,17 +45,15 @@ windows; a placement that reaches it is returned as it is, with ``steps == MAX_S
 
 Settle = Callable[[pymunk.Space, Sequence[pymunk.Body], float], int]
 
-_position, _angle = lib.cpBodyGetPosition, lib.cpBodyGetAngle
-
 
 def _poses(bodies: Sequence[pymunk.Body]) -> list[tuple[float, float, float]]:
-    # Read from Chipmunk directly: ``Body.position`` builds a Vec2d for every read, and this runs for
-    # every body once a window of every placement (the same floats either way).
+    if lib is None:
+        return [(b.position.x, b.position.y, b.angle) for b in bodies]
     out = []
     for b in bodies:
         body = b._body
-        p = _position(body)
-        out.append((p.x, p.y, _angle(body)))
+        p = lib.cpBodyGetPosition(body)
+        out.append((p.x, p.y, lib.cpBodyGetAngle(body)))
     return out
 
 
