@@ -8,7 +8,10 @@ settled stack built with altl's own space and tiles, and sessions are timed in t
 alternating rounds, so that the ratio is taken under the same load. Times are CPU seconds of this
 process (``time.process_time``), which other processes on the machine disturb less than wall time.
 
-    python benchmarks/bench_physics.py [--quick] [--trials N] [--rounds R] [--json FILE]
+    python benchmarks/bench_physics.py [--quick] [--trials N] [--rounds R] [--json FILE] [--profile]
+
+``--profile`` runs one more round of the current rules under cProfile and prints the cumulative time of
+the session's parts (profiled times run about 1.7× slow; the shares are what to read).
 
 Each configuration (``--config NAME=OVERRIDES``, default the current rules and altl 0.1's) runs the same
 trials: random scenes of the bundled sandwich task (``--task`` for another), paper strategy, no noise.
@@ -116,10 +119,46 @@ def run_round(specs: list[Any], floor: dict[int, float]) -> dict[str, float]:
             "steps_per_placement_all": count.steps / count.placements}
 
 
+WHOLE = "the whole session (Session.run and the run JSON)"
+PARTS = {  # (file suffix, function) → what it is
+    WHOLE: ("sessions/loop.py", "run"),
+    "Space.step (the floor's unit)": ("pymunk/space.py", "step"),
+    "  of which Chipmunk's own cpSpaceStep": ("~", "<built-in method pymunk._chipmunk.cpSpaceStep>"),
+    "the rest check around the steps (settle, minus steps)": ("world/rest.py", "settle_windowed"),
+    "Table.place (settle included)": ("world/table.py", "place"),
+    "Table.reset (a new space)": ("world/table.py", "reset"),
+    "the oracle's demonstrations (placements included)": ("teachers/oracle.py", "demonstrate"),
+    "learner: pairing": ("learning/learner.py", "pairing"),
+    "learner: candidates": ("learning/learner.py", "candidates"),
+    "learner: observe": ("learning/learner.py", "observe"),
+    "learner: location query point": ("learning/location.py", "query_point"),
+    "the loop's events and trace": ("sessions/loop.py", "_emit"),
+    "the run JSON": ("sessions/runjson.py", "run_json"),
+}
+
+
+def profile_parts(specs: list[Any]) -> dict[str, float]:
+    """Cumulative ms per session of ``PARTS`` over one profiled round of ``specs``."""
+    import cProfile
+    import pstats
+
+    profile = cProfile.Profile()
+    profile.runcall(run_round, specs, {1: 1.0})
+    stats = pstats.Stats(profile).stats  # type: ignore[attr-defined]
+    out = {}
+    for name, (suffix, function) in PARTS.items():
+        cumulative = sum(v[3] for (file, _, fn), v in stats.items() if file.endswith(suffix) and fn == function)
+        out[name] = 1e3 * cumulative / len(specs)
+    out["the rest check around the steps (settle, minus steps)"] -= out["Space.step (the floor's unit)"]
+    out[WHOLE] += out["the run JSON"]
+    return out
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--task", default=None, help="task file (default: the bundled sandwich task)")
     ap.add_argument("--max-tiles", type=int, default=8, help="largest stack whose step time is measured")
+    ap.add_argument("--profile", action="store_true", help="print where a session's time goes (cProfile)")
     args, trials, rounds, info = run_arguments(ap, argv, trials=200, quick_trials=30)
     task = args.task or next(str(p) for p in bundled_task_paths() if Path(p).stem == "sandwich")
     sizes = list(range(1, args.max_tiles + 1))
@@ -152,7 +191,13 @@ def main(argv: list[str] | None = None) -> int:
           m["all_placements"], m["steps_per_needed"]] for name, m in med.items()],
         f"{trials} sessions per round, {rounds} rounds ({Path(task).stem}, random scenes, paper strategy; medians)",
     )
-    write_json(args.json, {"benchmark": "physics", "machine": info, "task": task, "trials": trials,
+    parts = profile_parts(specs["current"]) if args.profile else None
+    if parts:
+        print_table(["part", "ms per session (profiled)", "% of the session"],
+                    [[name, ms, 100 * ms / parts[WHOLE]] for name, ms in parts.items()],
+                    "where the current rules' session goes (cProfile cumulative times; parts overlap where one "
+                    "calls another)")
+    write_json(args.json, {"benchmark": "physics", "profile_ms": parts, "machine": info, "task": task, "trials": trials,
                            "rounds": rounds, "step_seconds": [{str(k): v for k, v in f.items()} for f in floors],
                            "configs": CONFIGS, "rounds_by_config": results, "median": med})
     return 0
