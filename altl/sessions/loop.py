@@ -78,7 +78,10 @@ class Session(Answering):
         self.state = evolve(self.state, **changes)
 
     def _emit(self, event: ev.Event) -> None:
-        self._set(trace=self.state.trace.fold(event))
+        trace = self.state.trace
+        folded = trace.fold(event)
+        if folded is not trace:  # most events leave the trace as it is: then the state is kept too
+            self._set(trace=folded)
         for listen in self.listeners:
             listen(event)
 
