@@ -18,15 +18,18 @@ Two rules, both deterministic (the same placements always take the same steps):
 from __future__ import annotations
 
 import math
+import threading
 from collections.abc import Callable, Sequence
 from typing import Literal
 
 import pymunk
 
-try:  # pymunk's own C bindings: ``Body.position`` builds a Vec2d for every read, and this runs for every
-    from pymunk._chipmunk import lib  # body once a window of every placement (the same floats either way)
+try:  # pymunk's C layer: one call reads every body's pose (``Body.position`` builds a Vec2d per read), and
+    # this runs once a window of every placement; the floats are the same either way
+    from pymunk import batch
+    from pymunk._chipmunk import ffi, lib
 except ImportError:  # a pymunk laid out otherwise: the public reads
-    lib = None
+    batch = None  # type: ignore[assignment]
 
 RestRule = Literal["windowed", "every-step"]
 
@@ -46,21 +49,61 @@ windows; a placement that reaches it is returned as it is, with ``steps == MAX_S
 Settle = Callable[[pymunk.Space, Sequence[pymunk.Body], float], int]
 
 
-def _poses(bodies: Sequence[pymunk.Body]) -> list[tuple[float, float, float]]:
-    if lib is None:
-        return [(b.position.x, b.position.y, b.angle) for b in bodies]
-    out = []
+Poses = Callable[[], list[float]]  # reads (angle, x, z) of every body, flat, in the same order each time
+
+
+def _public_poses(bodies: Sequence[pymunk.Body]) -> list[float]:
+    out: list[float] = []
     for b in bodies:
-        body = b._body
-        p = lib.cpBodyGetPosition(body)
-        out.append((p.x, p.y, lib.cpBodyGetAngle(body)))
+        p = b.position
+        out += (b.angle, p.x, p.y)
     return out
 
 
-def _calm(before: Sequence[tuple[float, float, float]], after: Sequence[tuple[float, float, float]],
-          max_move: float, max_turn: float) -> bool:
-    for (x0, z0, a0), (x1, z1, a1) in zip(before, after, strict=True):
-        if not (math.hypot(x1 - x0, z1 - z0) < max_move and abs(a1 - a0) < max_turn):
+class _Batch(threading.local):
+    """pymunk's batch buffers, one set per thread (sessions may run in threads), reused by every read."""
+
+    def __init__(self) -> None:
+        self.buffer = batch.Buffer()
+        self.data = ffi.new("pmBatchedData *")
+        self.data.fields, self.data.floatArray, self.data.intArray = (
+            _FIELDS.value, self.buffer._float_arr, self.buffer._int_arr)
+
+
+if batch is not None:
+    _FIELDS = batch.BodyFields.ANGLE | batch.BodyFields.POSITION
+    _layout = batch.get_body_layout(_FIELDS)
+    if (_layout.float_stride, _layout[batch.BodyFields.ANGLE], _layout[batch.BodyFields.POSITION]) == (
+            3, (0, 1), (1, 2)):  # (angle, x, z) per body, as ``_calm`` reads them
+        _BATCH: _Batch | None = _Batch()
+        _VISIT = ffi.addressof(lib, "pmSpaceBodyGetIteratorFuncBatched")
+    else:
+        _BATCH = None
+else:
+    _BATCH = None
+
+
+def _reader(space: pymunk.Space, bodies: Sequence[pymunk.Body]) -> Poses:
+    """What reads the poses of ``bodies`` in ``space``: pymunk's batch read of the whole space when
+    ``bodies`` are all of its bodies, else one body at a time."""
+    if _BATCH is None or len(space.bodies) != len(bodies):
+        return lambda: _public_poses(bodies)
+    batched = _BATCH
+    array, data, each, handle = batched.buffer._float_arr, batched.data, lib.cpSpaceEachBody, space._space
+    n = 3 * len(bodies)  # the dynamic bodies come first; the static ones after them never move
+
+    def read() -> list[float]:
+        array.num = 0
+        each(handle, _VISIT, data)
+        return ffi.unpack(array.arr, n)
+
+    return read
+
+
+def _calm(before: list[float], after: list[float], max_move: float, max_turn: float) -> bool:
+    for k in range(0, len(after), 3):
+        if not (math.hypot(after[k + 1] - before[k + 1], after[k + 2] - before[k + 2]) < max_move
+                and abs(after[k] - before[k]) < max_turn):
             return False
     return True
 
@@ -69,12 +112,12 @@ def settle_windowed(space: pymunk.Space, bodies: Sequence[pymunk.Body], dt_s: fl
     """Step ``space`` by ``dt_s`` until ``bodies`` were calm over a whole window; return the steps taken."""
     max_move = CALM_SPEED_CM_S * dt_s * CALM_STEPS
     max_turn = CALM_SPIN_RAD_S * dt_s * CALM_STEPS
-    step = space.step
-    before = _poses(bodies)
+    step, poses = space.step, _reader(space, bodies)
+    before = poses()
     for window in range(1, MAX_STEPS // CALM_STEPS + 1):
         for _ in range(CALM_STEPS):
             step(dt_s)
-        after = _poses(bodies)
+        after = poses()
         if _calm(before, after, max_move, max_turn):
             return window * CALM_STEPS
         before = after
@@ -86,11 +129,12 @@ def settle_every_step(space: pymunk.Space, bodies: Sequence[pymunk.Body], dt_s: 
     the steps taken."""
     max_move = CALM_SPEED_CM_S * dt_s
     max_turn = CALM_SPIN_RAD_S * dt_s
-    before = _poses(bodies)
+    poses = _reader(space, bodies)
+    before = poses()
     calm = 0
     for step in range(1, MAX_STEPS + 1):
         space.step(dt_s)
-        after = _poses(bodies)
+        after = poses()
         calm = calm + 1 if _calm(before, after, max_move, max_turn) else 0
         if calm >= CALM_STEPS:
             return step
