@@ -128,7 +128,8 @@ class Table:
         self._placements: list[Placement] = []
         self._tiles: tuple[TileState, ...] | None = None  # poses, read once between placements
         self._outlines: dict[int, list[pymunk.Vec2d]] = {}  # nothing moves between placements
-        self._space = self._new_space()
+        self._bounds: list[tuple[float, float, float]] | None = None  # (top, left, right) of each tile's bb
+        self._space: pymunk.Space | None = None  # built at the first placement (see ``reset``)
 
     def _park(self) -> list[tuple[SceneObject, float, float]]:
         """Where each scene object is drawn: (object, centre x, centre z), side by side on the top."""
@@ -156,6 +157,13 @@ class Table:
     def _new_space(self) -> pymunk.Space:
         return new_space(self.extent_cm, self.surface_cm, self.iterations, self.collision_slop_cm)
 
+    def _physics(self) -> pymunk.Space:
+        """The space, built when the first tile goes in: a table that is reset or copied before anything
+        is placed on it (a session's own table before its demonstrations) never needs one."""
+        if self._space is None:
+            self._space = self._new_space()
+        return self._space
+
     # -- placing --------------------------------------------------------------------------------
     def support_cm(self, x0_cm: float, x1_cm: float) -> float:
         """The highest point of the table or of any placed tile above ``[x0_cm, x1_cm]``, in cm.
@@ -163,16 +171,18 @@ class Table:
         Exact for tilted tiles too (the tile's outline is clipped to the interval), not a bounding box.
         """
         best = self.surface_cm
-        for k in reversed(range(len(self._placed))):  # the top of a stack first: it usually sets ``best``
-            placed = self._placed[k]
+        if self._bounds is None:  # read once per placement (the teacher's tries ask again)
+            self._bounds = [(bb.top, bb.left, bb.right) for bb in (p.shape.bb for p in self._placed)]
+        bounds = self._bounds
+        for k in reversed(range(len(bounds))):  # the top of a stack first: it usually sets ``best``
             # The bounding box (pymunk's, from the same corners) skips, exactly, every tile that lies
             # beside the interval or entirely below the best so far: most of a stack.
-            bb = placed.shape.bb
-            if bb.top <= best or bb.right < x0_cm or bb.left > x1_cm:
+            top, left, right = bounds[k]
+            if top <= best or right < x0_cm or left > x1_cm:
                 continue
-            top = highest_over(self._outline(k), x0_cm, x1_cm)
-            if top is not None and top > best:
-                best = top
+            high = highest_over(self._outline(k), x0_cm, x1_cm)
+            if high is not None and high > best:
+                best = high
         return best
 
     def _outline(self, k: int) -> list[pymunk.Vec2d]:
@@ -214,12 +224,13 @@ class Table:
         bottom = min(max(z - tile.thickness_cm / 2, support), support + self.max_drop_cm) + DROP_GAP_CM
 
         body, shape = new_tile(tile, (x, bottom + tile.thickness_cm / 2))
-        self._space.add(body, shape)
+        space = self._physics()
+        space.add(body, shape)
         self._placed.append(_Placed(obj=obj, tile=tile, body=body, shape=shape,
                                     corners=tuple(shape.get_vertices())))
 
         steps = self._settle()
-        self._tiles, self._outlines = None, {}
+        self._tiles, self._outlines, self._bounds = None, {}, None
         settled = body.position
         placement = Placement(
             obj=obj,
@@ -233,7 +244,7 @@ class Table:
 
     def _settle(self) -> int:
         """Step until every placed body is at rest (by ``rest_rule``); return the number of steps taken."""
-        return self._rest(self._space, [p.body for p in self._placed], self.dt_s)
+        return self._rest(self._physics(), [p.body for p in self._placed], self.dt_s)
 
     # -- state ----------------------------------------------------------------------------------
     @property
@@ -244,22 +255,24 @@ class Table:
     def tiles(self) -> list[TileState]:
         """The current poses of all placed tiles, in the order they were placed."""
         if self._tiles is None:
-            self._tiles = tuple(
-                TileState(obj=p.obj, x=float(p.body.position.x), z=float(p.body.position.y),
-                          angle_rad=float(p.body.angle), width_cm=p.tile.width_cm, thickness_cm=p.tile.thickness_cm)
-                for p in self._placed
-            )
+            states = []
+            for p in self._placed:
+                at = p.body.position  # one read: each builds a Vec2d
+                states.append(TileState(obj=p.obj, x=float(at.x), z=float(at.y), angle_rad=float(p.body.angle),
+                                        width_cm=p.tile.width_cm, thickness_cm=p.tile.thickness_cm))
+            self._tiles = tuple(states)
         return list(self._tiles)
 
     def reset(self) -> None:
         """Take every placed tile away: the table is as it was built, with only the parked scene."""
         # A new space rather than removing bodies: pymunk's shape ids and contact caches carry over
         # in a used space, and a fresh one makes every execution after a reset bit-identical to one
-        # on a new table.
+        # on a new table. It is built at the next placement (none may follow: a demonstration is
+        # given on a copy of the table).
         self._placed = []
         self._placements = []
-        self._tiles, self._outlines = None, {}
-        self._space = self._new_space()
+        self._tiles, self._outlines, self._bounds = None, {}, None
+        self._space = None
 
     def copy(self) -> Table:
         """An independent what-if copy, whose future placements settle exactly as this table's would.
