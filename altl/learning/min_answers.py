@@ -18,6 +18,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from contextlib import suppress
+from functools import partial
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -84,8 +85,18 @@ def fewest_answers(space: VersionSpace, truth: Criteria, scene: Sequence[SceneOb
     cuts = ruling_out(space, truth, scene)
     wrong = cuts.any(axis=0)  # every hypothesis but the truth differs from it on some attribute
     packed = np.packbits(cuts[:, wrong].T, axis=1, bitorder="little")
-    groups = {int.from_bytes(row.tobytes(), "little") for row in np.unique(packed, axis=0)}
-    return _hitting_set_size(_minimal(groups), n_queries=cuts.shape[0])
+    return _hitting_set_size(_minimal(_row_sets(packed)), n_queries=cuts.shape[0])
+
+
+def _row_sets(packed: np.ndarray) -> set[int]:
+    """The distinct rows of ``packed`` (bits packed little-endian, a row per hypothesis) as bitsets."""
+    width = packed.shape[1]
+    if width <= 8:  # up to 64 queries: each row is one little-endian 64-bit integer
+        wide = np.zeros((packed.shape[0], 8), dtype=np.uint8)
+        wide[:, :width] = packed
+        return set(wide.view("<u8").ravel().tolist())
+    data = packed.tobytes()
+    return {int.from_bytes(data[i:i + width], "little") for i in range(0, len(data), width)}
 
 
 def _minimal(groups: set[int]) -> list[int]:
@@ -146,7 +157,9 @@ def _hitting_set_size(groups: list[int], n_queries: int) -> int:
 
 def demonstrated_spaces(learner: Learner) -> list[VersionSpace]:
     """``demonstrated_space`` of every action of ``learner``."""
-    return [demonstrated_space(v, ev) for v, ev in zip(learner.spaces, learner.evidence, strict=True)]
+    # Kept with each space, named by its evidence: a finished session asks twice (bits and answers).
+    return [v.memo(("demonstrated", ev), partial(demonstrated_space, v, ev))
+            for v, ev in zip(learner.spaces, learner.evidence, strict=True)]
 
 
 def demonstrated_bits(learner: Learner) -> float:

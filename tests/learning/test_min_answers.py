@@ -132,3 +132,14 @@ def test_the_usable_scene_promise_counts_and_a_broken_one_is_left_out():
     broken = [SceneObject((1, 1, 1), id=1)]  # accepted by no mask at all
     kept = demonstrated_space(space, [Evidence("demonstration", True, obj=demo), Evidence.usable_scene(broken)])
     assert kept.size == 7
+
+
+@pytest.mark.parametrize("width", [1, 8, 9, 12])
+def test_distinct_rows_are_read_as_little_endian_bitsets_of_any_width(width):
+    from altl.learning.min_answers import _row_sets
+
+    ones = np.zeros((4, width), dtype=np.uint8)
+    ones[0, 0] = 0b101  # queries 0 and 2
+    ones[1, width - 1] = 0b10000000  # the last query of the row
+    ones[2, 0] = 0b101  # the same as row 0: counted once
+    assert _row_sets(ones) == {0b101, 1 << (8 * width - 1), 0}
