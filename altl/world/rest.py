@@ -46,7 +46,9 @@ MAX_STEPS = 4000
 """Hard cap on the steps of one placement (≈17 s of simulated time at 240 Hz), a whole number of
 windows; a placement that reaches it is returned as it is, with ``steps == MAX_STEPS``."""
 
-Settle = Callable[[pymunk.Space, Sequence[pymunk.Body], float], int]
+Settle = Callable[[pymunk.Space, Sequence[pymunk.Body], float], tuple[int, list[float]]]
+"""A rest rule: steps the space until the bodies are at rest; returns the steps taken and the bodies'
+poses at the end, ``(angle, x, z)`` of each body in turn (flat, in the bodies' order)."""
 
 
 Poses = Callable[[], list[float]]  # reads (angle, x, z) of every body, flat, in the same order each time
@@ -101,15 +103,17 @@ def _reader(space: pymunk.Space, bodies: Sequence[pymunk.Body]) -> Poses:
 
 
 def _calm(before: list[float], after: list[float], max_move: float, max_turn: float) -> bool:
-    for k in range(0, len(after), 3):
+    # The newest body first: it is the one still moving, so a restless window is told at once.
+    for k in range(len(after) - 3, -1, -3):
         if not (math.hypot(after[k + 1] - before[k + 1], after[k + 2] - before[k + 2]) < max_move
                 and abs(after[k] - before[k]) < max_turn):
             return False
     return True
 
 
-def settle_windowed(space: pymunk.Space, bodies: Sequence[pymunk.Body], dt_s: float) -> int:
-    """Step ``space`` by ``dt_s`` until ``bodies`` were calm over a whole window; return the steps taken."""
+def settle_windowed(space: pymunk.Space, bodies: Sequence[pymunk.Body], dt_s: float) -> tuple[int, list[float]]:
+    """Step ``space`` by ``dt_s`` until ``bodies`` were calm over a whole window; return the steps taken
+    and the final poses (see ``Settle``)."""
     max_move = CALM_SPEED_CM_S * dt_s * CALM_STEPS
     max_turn = CALM_SPIN_RAD_S * dt_s * CALM_STEPS
     step, poses = space.step, _reader(space, bodies)
@@ -119,14 +123,14 @@ def settle_windowed(space: pymunk.Space, bodies: Sequence[pymunk.Body], dt_s: fl
             step(dt_s)
         after = poses()
         if _calm(before, after, max_move, max_turn):
-            return window * CALM_STEPS
+            return window * CALM_STEPS, after
         before = after
-    return MAX_STEPS
+    return MAX_STEPS, before  # (the last window's poses: ``before = after`` ran)
 
 
-def settle_every_step(space: pymunk.Space, bodies: Sequence[pymunk.Body], dt_s: float) -> int:
+def settle_every_step(space: pymunk.Space, bodies: Sequence[pymunk.Body], dt_s: float) -> tuple[int, list[float]]:
     """Step ``space`` by ``dt_s`` until ``bodies`` were calm for ``CALM_STEPS`` steps in a row; return
-    the steps taken."""
+    the steps taken and the final poses (see ``Settle``)."""
     max_move = CALM_SPEED_CM_S * dt_s
     max_turn = CALM_SPIN_RAD_S * dt_s
     poses = _reader(space, bodies)
@@ -137,9 +141,9 @@ def settle_every_step(space: pymunk.Space, bodies: Sequence[pymunk.Body], dt_s: 
         after = poses()
         calm = calm + 1 if _calm(before, after, max_move, max_turn) else 0
         if calm >= CALM_STEPS:
-            return step
+            return step, after
         before = after
-    return MAX_STEPS
+    return MAX_STEPS, before  # (the last window's poses: ``before = after`` ran)
 
 
 RULES: dict[str, Settle] = {"windowed": settle_windowed, "every-step": settle_every_step}

@@ -130,6 +130,7 @@ class Table:
         self._outlines: dict[int, list[pymunk.Vec2d]] = {}  # nothing moves between placements
         self._bounds: list[tuple[float, float, float]] | None = None  # (top, left, right) of each tile's bb
         self._space: pymunk.Space | None = None  # built at the first placement (see ``reset``)
+        self._poses: list[float] = []  # (angle, x, z) of each placed tile, read when the last one settled
 
     def _park(self) -> list[tuple[SceneObject, float, float]]:
         """Where each scene object is drawn: (object, centre x, centre z), side by side on the top."""
@@ -229,22 +230,18 @@ class Table:
         self._placed.append(_Placed(obj=obj, tile=tile, body=body, shape=shape,
                                     corners=tuple(shape.get_vertices())))
 
-        steps = self._settle()
+        steps, self._poses = self._rest(space, [p.body for p in self._placed], self.dt_s)
         self._tiles, self._outlines, self._bounds = None, {}, None
-        settled = body.position
+        angle, settled_x, settled_z = self._poses[-3:]  # the new tile's, as the rest rule last read them
         placement = Placement(
             obj=obj,
             commanded=(x, z),
-            settled=(float(settled.x), float(settled.y)),
-            angle_rad=float(body.angle),
+            settled=(float(settled_x), float(settled_z)),
+            angle_rad=float(angle),
             steps=steps,
         )
         self._placements.append(placement)
         return placement
-
-    def _settle(self) -> int:
-        """Step until every placed body is at rest (by ``rest_rule``); return the number of steps taken."""
-        return self._rest(self._physics(), [p.body for p in self._placed], self.dt_s)
 
     # -- state ----------------------------------------------------------------------------------
     @property
@@ -255,12 +252,13 @@ class Table:
     def tiles(self) -> list[TileState]:
         """The current poses of all placed tiles, in the order they were placed."""
         if self._tiles is None:
-            states = []
-            for p in self._placed:
-                at = p.body.position  # one read: each builds a Vec2d
-                states.append(TileState(obj=p.obj, x=float(at.x), z=float(at.y), angle_rad=float(p.body.angle),
-                                        width_cm=p.tile.width_cm, thickness_cm=p.tile.thickness_cm))
-            self._tiles = tuple(states)
+            # Nothing moved since the rest rule read every pose at the end of the last placement.
+            poses = self._poses
+            self._tiles = tuple(
+                TileState(obj=p.obj, x=float(poses[3 * k + 1]), z=float(poses[3 * k + 2]),
+                          angle_rad=float(poses[3 * k]), width_cm=p.tile.width_cm, thickness_cm=p.tile.thickness_cm)
+                for k, p in enumerate(self._placed)
+            )
         return list(self._tiles)
 
     def reset(self) -> None:
@@ -272,6 +270,7 @@ class Table:
         self._placed = []
         self._placements = []
         self._tiles, self._outlines, self._bounds = None, {}, None
+        self._poses = []
         self._space = None
 
     def copy(self) -> Table:

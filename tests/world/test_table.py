@@ -174,3 +174,17 @@ def test_a_long_scene_parks_on_both_sides_and_a_huge_one_is_refused(domain, larg
     assert all(table.extent_cm[0] <= x <= table.extent_cm[1] for x in xs)
     with pytest.raises(InputError, match="does not fit"):
         Table(domain, [large] * 100)
+
+
+@pytest.mark.parametrize("rule", ["windowed", "every-step"])
+def test_tiles_and_placements_are_the_bodies_poses_bit_for_bit(domain, small, large, rule):
+    # The table reports the poses its rest rule read last; they must be pymunk's own, tilted tiles too.
+    table = Table(domain, (), rest_rule=rule)
+    for obj, target in [(large, (0.0, SURFACE)), (small, (-3.0, 40.0)), (small, (8.0, SURFACE))]:  # the last leans
+        placement = table.place(obj, target)
+        body = table._placed[-1].body
+        assert placement.settled == (body.position.x, body.position.y)
+        assert placement.angle_rad == body.angle
+    assert [(t.x, t.z, t.angle_rad) for t in table.tiles()] == [
+        (p.body.position.x, p.body.position.y, p.body.angle) for p in table._placed]
+    assert any(abs(t.angle_rad) > 1e-3 for t in table.tiles())  # a tilted tile is among them
