@@ -6,6 +6,8 @@ a flat box (a tile) whose width and thickness the domain gives.
 
 from __future__ import annotations
 
+from functools import lru_cache
+
 import pymunk
 
 from altl.core.domain import Tile
@@ -79,3 +81,10 @@ def new_tile(tile: Tile, centre: tuple[float, float]) -> tuple[pymunk.Body, pymu
     shape.friction = FRICTION
     shape.elasticity = 0.0
     return body, shape
+
+
+@lru_cache(maxsize=64)
+def box_corners(tile: Tile) -> tuple[pymunk.Vec2d, ...]:
+    """The corners of ``new_tile``'s shape for ``tile``, in the body's frame (pymunk's own order):
+    the same for every tile of that size, so read from pymunk once."""
+    return tuple(pymunk.Poly.create_box(None, (tile.width_cm, tile.thickness_cm), radius=0.0).get_vertices())

@@ -22,7 +22,7 @@ from altl.core.domain import Domain, SceneObject, Tile
 from altl.core.tiles import TileState
 from altl.errors import InputError
 from altl.world.outline import highest_over
-from altl.world.physics import GRAVITY_CM_S2, TABLE_HALF_WIDTH_CM, new_space, new_tile
+from altl.world.physics import GRAVITY_CM_S2, TABLE_HALF_WIDTH_CM, box_corners, new_space, new_tile
 from altl.world.placement import Placement
 from altl.world.rest import RULES, RestRule
 
@@ -227,8 +227,7 @@ class Table:
         body, shape = new_tile(tile, (x, bottom + tile.thickness_cm / 2))
         space = self._physics()
         space.add(body, shape)
-        self._placed.append(_Placed(obj=obj, tile=tile, body=body, shape=shape,
-                                    corners=tuple(shape.get_vertices())))
+        self._placed.append(_Placed(obj=obj, tile=tile, body=body, shape=shape, corners=box_corners(tile)))
 
         steps, self._poses = self._rest(space, [p.body for p in self._placed], self.dt_s)
         self._tiles, self._outlines, self._bounds = None, {}, None

@@ -188,3 +188,11 @@ def test_tiles_and_placements_are_the_bodies_poses_bit_for_bit(domain, small, la
     assert [(t.x, t.z, t.angle_rad) for t in table.tiles()] == [
         (p.body.position.x, p.body.position.y, p.body.angle) for p in table._placed]
     assert any(abs(t.angle_rad) > 1e-3 for t in table.tiles())  # a tilted tile is among them
+
+
+def test_the_corners_kept_per_tile_size_are_the_shapes_own(domain, small, large):
+    table = Table(domain, ())
+    table.place(large, (0.0, SURFACE))
+    table.place(small, (8.0, SURFACE))  # leans: its body frame is turned, its corners are not
+    for p in table._placed:
+        assert p.corners == tuple(p.shape.get_vertices())
