@@ -155,14 +155,11 @@ class Table:
         return parked
 
     # -- the physics space ----------------------------------------------------------------------
-    def _new_space(self) -> pymunk.Space:
-        return new_space(self.extent_cm, self.surface_cm, self.iterations, self.collision_slop_cm)
-
     def _physics(self) -> pymunk.Space:
         """The space, built when the first tile goes in: a table that is reset or copied before anything
         is placed on it (a session's own table before its demonstrations) never needs one."""
         if self._space is None:
-            self._space = self._new_space()
+            self._space = new_space(self.extent_cm, self.surface_cm, self.iterations, self.collision_slop_cm)
         return self._space
 
     # -- placing --------------------------------------------------------------------------------
@@ -225,8 +222,7 @@ class Table:
         bottom = min(max(z - tile.thickness_cm / 2, support), support + self.max_drop_cm) + DROP_GAP_CM
 
         body, shape = new_tile(tile, (x, bottom + tile.thickness_cm / 2))
-        space = self._physics()
-        space.add(body, shape)
+        (space := self._physics()).add(body, shape)
         self._placed.append(_Placed(obj=obj, tile=tile, body=body, shape=shape, corners=box_corners(tile)))
 
         steps, self._poses = self._rest(space, [p.body for p in self._placed], self.dt_s)
@@ -251,8 +247,7 @@ class Table:
     def tiles(self) -> list[TileState]:
         """The current poses of all placed tiles, in the order they were placed."""
         if self._tiles is None:
-            # Nothing moved since the rest rule read every pose at the end of the last placement.
-            poses = self._poses
+            poses = self._poses  # nothing moved since the rest rule read them, as the last tile settled
             self._tiles = tuple(
                 TileState(obj=p.obj, x=float(poses[3 * k + 1]), z=float(poses[3 * k + 2]),
                           angle_rad=float(poses[3 * k]), width_cm=p.tile.width_cm, thickness_cm=p.tile.thickness_cm)
@@ -266,11 +261,8 @@ class Table:
         # in a used space, and a fresh one makes every execution after a reset bit-identical to one
         # on a new table. It is built at the next placement (none may follow: a demonstration is
         # given on a copy of the table).
-        self._placed = []
-        self._placements = []
+        self._placed, self._placements, self._poses, self._space = [], [], [], None
         self._tiles, self._outlines, self._bounds = None, {}, None
-        self._poses = []
-        self._space = None
 
     def copy(self) -> Table:
         """An independent what-if copy, whose future placements settle exactly as this table's would.
