@@ -22,7 +22,7 @@ from altl.core.domain import Domain, SceneObject, Tile
 from altl.core.tiles import TileState
 from altl.errors import InputError
 from altl.world.outline import highest_over
-from altl.world.physics import GRAVITY_CM_S2, TABLE_HALF_WIDTH_CM, new_space, new_tile
+from altl.world.physics import GRAVITY_CM_S2, TABLE_HALF_WIDTH_CM, box_corners, new_space, new_tile
 from altl.world.placement import Placement
 from altl.world.rest import RULES, RestRule
 
@@ -128,7 +128,9 @@ class Table:
         self._placements: list[Placement] = []
         self._tiles: tuple[TileState, ...] | None = None  # poses, read once between placements
         self._outlines: dict[int, list[pymunk.Vec2d]] = {}  # nothing moves between placements
-        self._space = self._new_space()
+        self._bounds: list[tuple[float, float, float]] | None = None  # (top, left, right) of each tile's bb
+        self._space: pymunk.Space | None = None  # built at the first placement (see ``reset``)
+        self._poses: list[float] = []  # (angle, x, z) of each placed tile, read when the last one settled
 
     def _park(self) -> list[tuple[SceneObject, float, float]]:
         """Where each scene object is drawn: (object, centre x, centre z), side by side on the top."""
@@ -153,8 +155,12 @@ class Table:
         return parked
 
     # -- the physics space ----------------------------------------------------------------------
-    def _new_space(self) -> pymunk.Space:
-        return new_space(self.extent_cm, self.surface_cm, self.iterations, self.collision_slop_cm)
+    def _physics(self) -> pymunk.Space:
+        """The space, built when the first tile goes in: a table that is reset or copied before anything
+        is placed on it (a session's own table before its demonstrations) never needs one."""
+        if self._space is None:
+            self._space = new_space(self.extent_cm, self.surface_cm, self.iterations, self.collision_slop_cm)
+        return self._space
 
     # -- placing --------------------------------------------------------------------------------
     def support_cm(self, x0_cm: float, x1_cm: float) -> float:
@@ -163,16 +169,18 @@ class Table:
         Exact for tilted tiles too (the tile's outline is clipped to the interval), not a bounding box.
         """
         best = self.surface_cm
-        for k in reversed(range(len(self._placed))):  # the top of a stack first: it usually sets ``best``
-            placed = self._placed[k]
+        if self._bounds is None:  # read once per placement (the teacher's tries ask again)
+            self._bounds = [(bb.top, bb.left, bb.right) for bb in (p.shape.bb for p in self._placed)]
+        bounds = self._bounds
+        for k in reversed(range(len(bounds))):  # the top of a stack first: it usually sets ``best``
             # The bounding box (pymunk's, from the same corners) skips, exactly, every tile that lies
             # beside the interval or entirely below the best so far: most of a stack.
-            bb = placed.shape.bb
-            if bb.top <= best or bb.right < x0_cm or bb.left > x1_cm:
+            top, left, right = bounds[k]
+            if top <= best or right < x0_cm or left > x1_cm:
                 continue
-            top = highest_over(self._outline(k), x0_cm, x1_cm)
-            if top is not None and top > best:
-                best = top
+            high = highest_over(self._outline(k), x0_cm, x1_cm)
+            if high is not None and high > best:
+                best = high
         return best
 
     def _outline(self, k: int) -> list[pymunk.Vec2d]:
@@ -214,26 +222,21 @@ class Table:
         bottom = min(max(z - tile.thickness_cm / 2, support), support + self.max_drop_cm) + DROP_GAP_CM
 
         body, shape = new_tile(tile, (x, bottom + tile.thickness_cm / 2))
-        self._space.add(body, shape)
-        self._placed.append(_Placed(obj=obj, tile=tile, body=body, shape=shape,
-                                    corners=tuple(shape.get_vertices())))
+        (space := self._physics()).add(body, shape)
+        self._placed.append(_Placed(obj=obj, tile=tile, body=body, shape=shape, corners=box_corners(tile)))
 
-        steps = self._settle()
-        self._tiles, self._outlines = None, {}
-        settled = body.position
+        steps, self._poses = self._rest(space, [p.body for p in self._placed], self.dt_s)
+        self._tiles, self._outlines, self._bounds = None, {}, None
+        angle, settled_x, settled_z = self._poses[-3:]  # the new tile's, as the rest rule last read them
         placement = Placement(
             obj=obj,
             commanded=(x, z),
-            settled=(float(settled.x), float(settled.y)),
-            angle_rad=float(body.angle),
+            settled=(float(settled_x), float(settled_z)),
+            angle_rad=float(angle),
             steps=steps,
         )
         self._placements.append(placement)
         return placement
-
-    def _settle(self) -> int:
-        """Step until every placed body is at rest (by ``rest_rule``); return the number of steps taken."""
-        return self._rest(self._space, [p.body for p in self._placed], self.dt_s)
 
     # -- state ----------------------------------------------------------------------------------
     @property
@@ -244,10 +247,11 @@ class Table:
     def tiles(self) -> list[TileState]:
         """The current poses of all placed tiles, in the order they were placed."""
         if self._tiles is None:
+            poses = self._poses  # nothing moved since the rest rule read them, as the last tile settled
             self._tiles = tuple(
-                TileState(obj=p.obj, x=float(p.body.position.x), z=float(p.body.position.y),
-                          angle_rad=float(p.body.angle), width_cm=p.tile.width_cm, thickness_cm=p.tile.thickness_cm)
-                for p in self._placed
+                TileState(obj=p.obj, x=float(poses[3 * k + 1]), z=float(poses[3 * k + 2]),
+                          angle_rad=float(poses[3 * k]), width_cm=p.tile.width_cm, thickness_cm=p.tile.thickness_cm)
+                for k, p in enumerate(self._placed)
             )
         return list(self._tiles)
 
@@ -255,11 +259,10 @@ class Table:
         """Take every placed tile away: the table is as it was built, with only the parked scene."""
         # A new space rather than removing bodies: pymunk's shape ids and contact caches carry over
         # in a used space, and a fresh one makes every execution after a reset bit-identical to one
-        # on a new table.
-        self._placed = []
-        self._placements = []
-        self._tiles, self._outlines = None, {}
-        self._space = self._new_space()
+        # on a new table. It is built at the next placement (none may follow: a demonstration is
+        # given on a copy of the table).
+        self._placed, self._placements, self._poses, self._space = [], [], [], None
+        self._tiles, self._outlines, self._bounds = None, {}, None
 
     def copy(self) -> Table:
         """An independent what-if copy, whose future placements settle exactly as this table's would.
