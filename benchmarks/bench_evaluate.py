@@ -1,4 +1,4 @@
-"""``altl evaluate`` throughput with physics, 1 and 2 workers, and where the time goes (issue point (b)).
+"""``altl evaluate`` throughput with physics, 1 and 2 workers, and where the time goes.
 
 Runs ``altl.evaluation.runner.make_specs`` + ``run_trials`` on the bundled tasks with random scenes (the paper
 strategy, no noise, one demonstration), as ``altl evaluate --scene random --trials N`` does, and reports:
