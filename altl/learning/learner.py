@@ -104,16 +104,20 @@ class Learner:
         With fewer objects than actions each action takes its own best object (objects are reused,
         as the paper assumes several copies exist).
         """
-        probs = self.vote_matrix(scene)
         if len(scene) == 0:
             return Pairing((None,) * self.n_actions, (0.0,) * self.n_actions, 0.0)
-        if len(scene) >= self.n_actions:
-            chosen = dict(enumerate(max_assignment(probs.tolist())))  # scipy's assignment, without its import
-        else:
-            chosen = {i: int(np.argmax(probs[i])) for i in range(self.n_actions)}
-        ids = tuple(scene[chosen[i]].id for i in range(self.n_actions))
-        ps = tuple(float(probs[i, chosen[i]]) for i in range(self.n_actions))
-        return Pairing(ids, ps, float(np.mean(ps)))
+        # Plain lists of the cached rows, not a fresh (actions × objects) array every iteration: the
+        # pairing only reads single entries, and the assignment works on lists anyway.
+        key = ("p-list", *(o.codes for o in scene))
+        rows = [v.memo(key, partial(_row_list, v, scene)) for v in self.spaces]
+        # scipy's assignment without its import; with too few objects, each action's first maximum.
+        chosen = (max_assignment(rows) if len(scene) >= self.n_actions
+                  else [row.index(max(row)) for row in rows])
+        ids = tuple(scene[k].id for k in chosen)
+        ps = tuple(row[k] for row, k in zip(rows, chosen, strict=True))
+        # numpy's mean adds fewer than 8 numbers one after another (pairwise from 8 on): the same bits.
+        mean = sum(ps) / len(ps) if len(ps) < 8 else float(np.mean(ps))
+        return Pairing(ids, ps, mean)
 
     def best_object(self, action: int, scene: Sequence[SceneObject]) -> tuple[SceneObject, float]:
         """The object most likely to meet the action's criteria (ties: lowest id)."""
@@ -271,3 +275,8 @@ class Learner:
     def ranked_hypotheses(self, action: int, limit: int) -> RankedHypotheses:
         """The action's ``limit`` most probable hypotheses with their probabilities (update messages)."""
         return ranked(self.spaces[action], limit)
+
+
+def _row_list(space: VersionSpace, scene: Sequence[SceneObject]) -> tuple[float, ...]:
+    """``space``'s vote probabilities of ``scene`` as a tuple of floats (the same values)."""
+    return tuple(space.vote_probabilities(scene).tolist())
