@@ -15,10 +15,12 @@ import numpy as np
 
 def match_patterns(codes: list[tuple[int, ...]], anchor: tuple[int, ...]) -> np.ndarray:
     """For each object's value codes, the bitmask of the attributes where it has the anchor's value."""
-    m = len(anchor)
-    eq = np.array(codes, dtype=np.int64).reshape(len(codes), m) == np.array(anchor, dtype=np.int64)
-    bit = (1 << np.arange(m, dtype=np.uint32)).astype(np.uint32)
-    return (eq.astype(np.uint32) * bit).sum(axis=1, dtype=np.uint32)
+    # Integer bit sums in Python: a scene is a dozen objects of a few attributes, for which building
+    # numpy arrays costs more than the sums (the masks are the same integers either way).
+    bits = [1 << a for a in range(len(anchor))]
+    pairs = list(zip(bits, anchor, strict=True))
+    return np.array([sum(bit for (bit, want), got in zip(pairs, code, strict=True) if got == want)
+                     for code in codes], dtype=np.uint32)
 
 
 def normalise(log_weights: np.ndarray) -> np.ndarray:
