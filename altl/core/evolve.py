@@ -40,8 +40,9 @@ def _fields(cls: type) -> frozenset[str]:
 
 def evolve(obj: T, **changes: Any) -> T:
     """``dataclasses.replace(obj, **changes)`` for a plain frozen dataclass (see the module)."""
-    unknown = changes.keys() - _fields(type(obj))
-    if unknown:
+    names = _FIELDS.get(type(obj)) or _fields(type(obj))
+    if not changes.keys() <= names:  # a subset test builds no set when every name is known
+        unknown = changes.keys() - names
         raise AltlError(f"{type(obj).__name__} has no field {', '.join(sorted(unknown))}")
     new = object.__new__(type(obj))
     attrs = new.__dict__
