@@ -20,11 +20,18 @@ def highest_over(corners: Sequence[pymunk.Vec2d], x0: float, x1: float) -> float
     for i in range(n):
         ax, az = corners[i]
         bx, bz = corners[(i + 1) % n]
-        if x0 <= ax <= x1:
-            best = az if best is None else max(best, az)
+        # (Comparisons instead of min/max calls and a loop over the two ends: a placement asks this of
+        # every tile under it, and a maximum is the same whichever way it is found.)
+        if x0 <= ax <= x1 and (best is None or az > best):
+            best = az
+        lo, hi = (ax, bx) if ax < bx else (bx, ax)
         # Where an edge crosses an end of the interval, the outline's height there counts as well.
-        for edge_x in (x0, x1):
-            if min(ax, bx) < edge_x < max(ax, bx):
-                zc = az + (bz - az) * (edge_x - ax) / (bx - ax)
-                best = zc if best is None else max(best, zc)
+        if lo < x0 < hi:
+            zc = az + (bz - az) * (x0 - ax) / (bx - ax)
+            if best is None or zc > best:
+                best = zc
+        if lo < x1 < hi:
+            zc = az + (bz - az) * (x1 - ax) / (bx - ax)
+            if best is None or zc > best:
+                best = zc
     return best
