@@ -53,12 +53,13 @@ def new_space(
     # Thick segments, with their top face where the surface should be, so that nothing can pass
     # through them in one step; a segment's radius rounds its ends, which lie far from any stack.
     top_radius = 5.0
-    top = pymunk.Segment(space.static_body, (left, surface_cm - top_radius), (right, surface_cm - top_radius),
+    static = space.static_body  # (read once: pymunk's property builds it on the first read, then looks it up)
+    top = pymunk.Segment(static, (left, surface_cm - top_radius), (right, surface_cm - top_radius),
                          top_radius)
     floor_radius = 20.0
     floor_z = surface_cm - FLOOR_DROP_CM - floor_radius
     floor = pymunk.Segment(
-        space.static_body,
+        static,
         (left - 2 * TABLE_HALF_WIDTH_CM, floor_z),
         (right + 2 * TABLE_HALF_WIDTH_CM, floor_z),
         floor_radius,
