@@ -246,3 +246,16 @@ def test_pairing_scales_to_sixteen_actions_and_thirty_two_objects(sandwich):
         greedy += probs[i, k]
         free.remove(k)
     assert sum(pairing.probabilities) >= greedy - 1e-12
+
+
+@pytest.mark.parametrize(("copies", "n_objects"), [(1, 6), (2, 10), (4, 32), (1, 2)])
+def test_pairing_confidence_is_numpys_mean_to_the_bit(sandwich, copies, n_objects):
+    # Recorded sessions hold the confidence numpy's mean gave: fewer than 8 actions and from 8 on
+    # (where numpy adds pairwise), and with fewer objects than actions (objects reused).
+    task = replace(sandwich, actions=sandwich.actions * copies)
+    for seed in range(20):
+        rng = np.random.default_rng(seed)
+        learner = _random_learner(task, rng)
+        objs = [task.domain.random_object(rng, id=k + 1) for k in range(n_objects)]
+        pairing = learner.pairing(objs)
+        assert pairing.confidence == float(np.mean(np.array(pairing.probabilities)))
