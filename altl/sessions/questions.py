@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from functools import partial
 from typing import TYPE_CHECKING
 
 from altl.core.domain import SceneObject, Task
@@ -26,7 +27,8 @@ def criteria_question(task: Task, learner: Learner, choice: Choice, obj: SceneOb
     c = choice.candidate
     i = c.action
     text = question_text(task, c.kind, i, obj, c.attribute, c.value)
-    explain = explain_criteria(task, learner.spaces[i], c.kind, i, obj, c.attribute)
+    # Worded only if the teacher asks why (the terminal's ``?``); the space it reads never changes.
+    explain = partial(explain_criteria, task, learner.spaces[i], c.kind, i, obj, c.attribute)
     question: LabelQuestion | FeatureQuestion
     feature = value = None
     if c.kind == "feature" and c.attribute is not None and c.value is not None:
@@ -46,5 +48,5 @@ def location_question(task: Task, action: int, obj: SceneObject, placement: Plac
     """"Can it go here?" about ``obj`` placed at ``point`` (``deviation`` of the way to the edge)."""
     label = task.actions[action].label
     where = LocationQuestion(action, question_text(task, "location", action, obj, point=placement.settled), obj,
-                             placement, explain_location(label, obj, placement.settled, deviation))
+                             placement, partial(explain_location, label, obj, placement.settled, deviation))
     return LocationAsked(iteration, where, label, point, deviation)

@@ -9,7 +9,7 @@ prints and reads).
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, ClassVar, Protocol
 
@@ -29,15 +29,20 @@ class CriteriaQuestion:
         action: the action's index (execution order).
         text: the question in words, as the terminal shows it.
         obj: the object asked about (label), or the one the robot then places (feature).
-        explain: why the robot asks, in words (the terminal's ``?``).
+        explain: why the robot asks, in words (the terminal's ``?``), or what words it when asked
+            (``explanation``): a simulated teacher never reads it, so a session does not word it.
         again: when the robot asks this a second time, why (said before the question).
     """
 
     action: int
     text: str
     obj: SceneObject
-    explain: str = ""
+    explain: str | Callable[[], str] = field(default="", compare=False)  # worded from the rest
     again: str | None = None
+
+    def explanation(self) -> str:
+        """``explain`` in words."""
+        return self.explain if isinstance(self.explain, str) else self.explain()
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -70,7 +75,7 @@ class LocationQuestion:
         text: the question in words.
         obj: the object placed.
         placement: where the robot placed it and where it settled.
-        explain: what the question is about, in words.
+        explain: what the question is about, in words, or what words it when asked (``explanation``).
     """
 
     kind: ClassVar[str] = "location"
@@ -78,7 +83,11 @@ class LocationQuestion:
     text: str
     obj: SceneObject
     placement: Placement
-    explain: str = ""
+    explain: str | Callable[[], str] = field(default="", compare=False)  # worded from the rest
+
+    def explanation(self) -> str:
+        """``explain`` in words."""
+        return self.explain if isinstance(self.explain, str) else self.explain()
 
 
 Question = LabelQuestion | FeatureQuestion | LocationQuestion
