@@ -129,7 +129,7 @@ class TerminalTeacher:
         again = getattr(question, "again", None)
         if again:
             self.console.print(f"[yellow]{escape(again)}[/]", highlight=False)
-        return self._yes_no(f"[bold]{escape(question.text)}[/]", question.explanation(), shown=shown)
+        return self._yes_no(f"[bold]{escape(question.text)}[/]", question.explain, shown=shown)
 
     def confirm_contradiction(self, message: str) -> Answer:
         shown = self.clock()

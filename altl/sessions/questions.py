@@ -35,9 +35,9 @@ def criteria_question(task: Task, learner: Learner, choice: Choice, obj: SceneOb
         feature, values = task.domain.attributes[c.attribute]
         value = values[c.value]
         question = FeatureQuestion(action=i, text=text, attribute=c.attribute, value=c.value, obj=obj,
-                                   explain=explain, again=again)
+                                   words=explain, again=again)
     else:
-        question = LabelQuestion(action=i, text=text, obj=obj, explain=explain, again=again)
+        question = LabelQuestion(action=i, text=text, obj=obj, words=explain, again=again)
     names_object = c.kind == "label" or c.object_id is not None
     return CriteriaAsked(iteration, question, task.actions[i].label, feature, value, names_object, c.gain,
                          choice.n_best, confidence, again)

@@ -29,20 +29,21 @@ class CriteriaQuestion:
         action: the action's index (execution order).
         text: the question in words, as the terminal shows it.
         obj: the object asked about (label), or the one the robot then places (feature).
-        explain: why the robot asks, in words (the terminal's ``?``), or what words it when asked
-            (``explanation``): a simulated teacher never reads it, so a session does not word it.
+        words: what gives ``explain``, the words of why the robot asks (the terminal's ``?``), when they
+            are read: a simulated teacher never reads them, so a simulated session never words them.
         again: when the robot asks this a second time, why (said before the question).
     """
 
     action: int
     text: str
     obj: SceneObject
-    explain: str | Callable[[], str] = field(default="", compare=False)  # worded from the rest
+    words: Callable[[], str] = field(default=str, compare=False, repr=False)  # worded from the fields above
     again: str | None = None
 
-    def explanation(self) -> str:
-        """``explain`` in words."""
-        return self.explain if isinstance(self.explain, str) else self.explain()
+    @property
+    def explain(self) -> str:
+        """Why the robot asks, in words (the terminal's ``?``)."""
+        return self.words()
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -75,7 +76,7 @@ class LocationQuestion:
         text: the question in words.
         obj: the object placed.
         placement: where the robot placed it and where it settled.
-        explain: what the question is about, in words, or what words it when asked (``explanation``).
+        words: what gives ``explain``, the words of what the question is about, when they are read.
     """
 
     kind: ClassVar[str] = "location"
@@ -83,11 +84,12 @@ class LocationQuestion:
     text: str
     obj: SceneObject
     placement: Placement
-    explain: str | Callable[[], str] = field(default="", compare=False)  # worded from the rest
+    words: Callable[[], str] = field(default=str, compare=False, repr=False)  # worded from the fields above
 
-    def explanation(self) -> str:
-        """``explain`` in words."""
-        return self.explain if isinstance(self.explain, str) else self.explain()
+    @property
+    def explain(self) -> str:
+        """What the question is about, in words (the terminal's ``?``)."""
+        return self.words()
 
 
 Question = LabelQuestion | FeatureQuestion | LocationQuestion

@@ -198,7 +198,7 @@ def test_a_question_over_the_robot_s_execution_says_so(sandwich):
     teacher, out = _teacher(sandwich, ["4", "", "", "", "y", "y"])
     table = Table(sandwich.domain, sandwich.scenes["paper"])
     teacher.demonstrate(table, 0)
-    question = LabelQuestion(action=0, text="Can I use object 4?", obj=sandwich.scenes["paper"][3], explain="")
+    question = LabelQuestion(action=0, text="Can I use object 4?", obj=sandwich.scenes["paper"][3])
     teacher.table = table
     teacher.answer(question)  # nothing moved since the demonstration: still yours
     assert out.getvalue().count("your demonstration, bottom first") == 5

@@ -156,5 +156,5 @@ def test_a_sandwich_session_asks_in_these_words(sandwich):
     locations = [q for q in teacher.questions if q.kind == "location"]
     assert all(q.text.startswith("Can object ") and " go here for " in q.text and q.text.endswith(" cm")
                for q in locations)
-    assert locations[0].explanation().startswith("The robot placed object 2 where it settled at x = ")
-    assert all(q.explanation() for q in teacher.questions)  # every question can be explained with '?'
+    assert locations[0].explain.startswith("The robot placed object 2 where it settled at x = ")
+    assert all(q.explain for q in teacher.questions)  # every question can be explained with '?'
