@@ -85,6 +85,14 @@ class Table:
         InputError: a bad time step or iteration count, or a scene too large to park on the table.
     """
 
+    _placed: list[_Placed]
+    _placements: list[Placement]
+    _space: pymunk.Space | None
+    _poses: list[float]  # (angle, x, z) of each placed tile, read when the last one settled
+    _tiles: tuple[TileState, ...] | None  # what was read of the tiles since they last moved (``_moved``)
+    _outlines: dict[int, list[pymunk.Vec2d]]
+    _bounds: list[tuple[float, float, float]] | None  # (top, left, right) of each tile's bounding box
+
     def __init__(
         self,
         domain: Domain,
@@ -124,13 +132,7 @@ class Table:
         )
         self.parked: list[tuple[SceneObject, float, float]] = self._park()
 
-        self._placed: list[_Placed] = []
-        self._placements: list[Placement] = []
-        self._tiles: tuple[TileState, ...] | None = None  # poses, read once between placements
-        self._outlines: dict[int, list[pymunk.Vec2d]] = {}  # nothing moves between placements
-        self._bounds: list[tuple[float, float, float]] | None = None  # (top, left, right) of each tile's bb
-        self._space: pymunk.Space | None = None  # built at the first placement (see ``reset``)
-        self._poses: list[float] = []  # (angle, x, z) of each placed tile, read when the last one settled
+        self.reset()
 
     def _park(self) -> list[tuple[SceneObject, float, float]]:
         """Where each scene object is drawn: (object, centre x, centre z), side by side on the top."""
@@ -153,14 +155,6 @@ class Table:
                     f"({2 * TABLE_HALF_WIDTH_CM:g} cm wide)"
                 )
         return parked
-
-    # -- the physics space ----------------------------------------------------------------------
-    def _physics(self) -> pymunk.Space:
-        """The space, built when the first tile goes in: a table that is reset or copied before anything
-        is placed on it (a session's own table before its demonstrations) never needs one."""
-        if self._space is None:
-            self._space = new_space(self.extent_cm, self.surface_cm, self.iterations, self.collision_slop_cm)
-        return self._space
 
     # -- placing --------------------------------------------------------------------------------
     def support_cm(self, x0_cm: float, x1_cm: float) -> float:
@@ -222,11 +216,13 @@ class Table:
         bottom = min(max(z - tile.thickness_cm / 2, support), support + self.max_drop_cm) + DROP_GAP_CM
 
         body, shape = new_tile(tile, (x, bottom + tile.thickness_cm / 2))
-        (space := self._physics()).add(body, shape)
+        if self._space is None:  # the first tile since a reset (see ``reset``)
+            self._space = new_space(self.extent_cm, self.surface_cm, self.iterations, self.collision_slop_cm)
+        (space := self._space).add(body, shape)
         self._placed.append(_Placed(obj=obj, tile=tile, body=body, shape=shape, corners=box_corners(tile)))
 
         steps, self._poses = self._rest(space, [p.body for p in self._placed], self.dt_s)
-        self._tiles, self._outlines, self._bounds = None, {}, None
+        self._moved()
         angle, settled_x, settled_z = self._poses[-3:]  # the new tile's, as the rest rule last read them
         placement = Placement(
             obj=obj,
@@ -259,9 +255,13 @@ class Table:
         """Take every placed tile away: the table is as it was built, with only the parked scene."""
         # A new space rather than removing bodies: pymunk's shape ids and contact caches carry over
         # in a used space, and a fresh one makes every execution after a reset bit-identical to one
-        # on a new table. It is built at the next placement (none may follow: a demonstration is
-        # given on a copy of the table).
-        self._placed, self._placements, self._poses, self._space = [], [], [], None
+        # on a new table. It is built at the next placement: a table reset or copied before any (a
+        # session's own table before its demonstrations, which are given on a copy) never needs one.
+        self._placed, self._placements, self._space, self._poses = [], [], None, []
+        self._moved()
+
+    def _moved(self) -> None:
+        """Forget what was read of the tiles (they moved or went): it is read again when asked for."""
         self._tiles, self._outlines, self._bounds = None, {}, None
 
     def copy(self) -> Table:
