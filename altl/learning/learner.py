@@ -94,9 +94,12 @@ class Learner:
     def vote_matrix(self, scene: Sequence[SceneObject]) -> np.ndarray:
         """``pos_vote_prob_i(o)``, the posterior probability that ``o`` meets action i's criteria,
         as an (actions × objects) array."""
-        key = ("p", *(o.codes for o in scene))  # kept with each space: one changes per answer
-        rows = [v.memo(key, partial(v.vote_probabilities, scene)) for v in self.spaces]
-        return np.array(rows, dtype=float).reshape(self.n_actions, len(scene))
+        return np.array(self._vote_rows(scene), dtype=float).reshape(self.n_actions, len(scene))
+
+    def _vote_rows(self, scene: Sequence[SceneObject]) -> list[tuple[float, ...]]:
+        """``vote_matrix``'s rows as tuples, each kept with its space (one space changes per answer)."""
+        key = ("vote rows", *(o.codes for o in scene))
+        return [v.memo(key, partial(_row_list, v, scene)) for v in self.spaces]
 
     def pairing(self, scene: Sequence[SceneObject]) -> Pairing:
         """Maximum-total pairing, one-to-one when there are at least as many objects as actions.
@@ -106,10 +109,9 @@ class Learner:
         """
         if len(scene) == 0:
             return Pairing((None,) * self.n_actions, (0.0,) * self.n_actions, 0.0)
-        # Plain lists of the cached rows, not a fresh (actions × objects) array every iteration: the
-        # pairing only reads single entries, and the assignment works on lists anyway.
-        key = ("p-list", *(o.codes for o in scene))
-        rows = [v.memo(key, partial(_row_list, v, scene)) for v in self.spaces]
+        # The cached rows, not a fresh (actions × objects) array every iteration: the pairing only
+        # reads single entries, and the assignment works on lists anyway.
+        rows = self._vote_rows(scene)
         # scipy's assignment without its import; with too few objects, each action's first maximum.
         chosen = (max_assignment(rows) if len(scene) >= self.n_actions
                   else [row.index(max(row)) for row in rows])
