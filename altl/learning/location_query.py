@@ -106,25 +106,6 @@ class ExactQuery:
         return self.mean + r * (self.chol @ u), r
 
 
-def exact_query(
-    mean: np.ndarray, sample_cov: np.ndarray, prior: np.ndarray, n: float, angle: float, theta_dist: float
-) -> tuple[np.ndarray, float]:
-    """The closed-form Eq. 2 maximiser within Mahalanobis radius ``theta_dist`` (``ExactQuery`` in one go).
-
-    Args:
-        mean: the model's mean (cm).
-        sample_cov: ``S``, its maximum-likelihood sample covariance (cm²).
-        prior: ``P``, the diagonal prior floor (cm²); the model's covariance is ``S + P``.
-        n: the number of points behind ``S`` (a weighted count when points are down-weighted); > 0.
-        angle: the one drawn angle in [0, 2π): the sign of the direction, or the direction on a tie.
-        theta_dist: the largest Mahalanobis radius of a query point.
-
-    Returns:
-        The query point (cm) and its Mahalanobis radius ``r`` (``0 ≤ r ≤ theta_dist``).
-    """
-    return ExactQuery.of(mean, sample_cov, prior, n).point(angle, theta_dist)
-
-
 def ray_query(
     utility: Callable[[np.ndarray], np.ndarray], mean: np.ndarray, cov: np.ndarray, angle: float, theta_dist: float
 ) -> tuple[np.ndarray, float]:
