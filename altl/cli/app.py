@@ -9,11 +9,12 @@ from __future__ import annotations
 import os
 import sys
 import traceback
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from typing import Annotated, Any
 
 import typer
-from typer.core import TyperOption
+from typer.core import TyperGroup, TyperOption
 
 from altl.cli.commands.evaluate import evaluate
 from altl.cli.commands.export import export
@@ -23,8 +24,50 @@ from altl.cli.commands.teach import teach
 from altl.cli.output import err, error_line
 from altl.core.version import __version__
 
+# Click's exceptions, wherever this Typer takes Click from (recent Typers carry their own copy).
+_CLICK = sys.modules[typer.BadParameter.__module__]
+_HELP_ALONE = getattr(_CLICK, "NoArgsIsHelpError", ())  # plain ``altl``: its help (Click ≥ 8.2)
+
+
+@contextmanager
+def _usage_in_one_line() -> Iterator[None]:
+    """A usage error (an unknown option, a missing or malformed value) printed as the one ``altl: error:``
+    line every other error is, naming the help to read, instead of Click's usage line and box; exit 2."""
+    try:
+        yield
+    except _HELP_ALONE:
+        raise
+    except _CLICK.UsageError as e:
+        hint = e.param_hint if isinstance(getattr(e, "param_hint", None), str) else None
+        named = isinstance(e, _CLICK.BadParameter) and not isinstance(e, _CLICK.MissingParameter) and (hint or e.param)
+        message = _lower(e.message) if named else _lower(e.format_message()).rstrip(".")
+        if named:
+            message = f"{hint or e.param.opts[0]}: {message}"
+        where = f"; see '{e.ctx.command_path} --help'" if e.ctx else ""
+        err().print(error_line(message + where), highlight=False, soft_wrap=True)
+        raise typer.Exit(code=e.exit_code) from None
+
+
+def _lower(text: str) -> str:
+    """``text`` with a capital first letter made small, as altl's messages start (not one of ``OK``, ``CLI``)."""
+    return text[0].lower() + text[1:] if text[1:2].islower() else text
+
+
+class _Commands(TyperGroup):
+    """altl's commands, whose usage errors read like every other altl error."""
+
+    def make_context(self, *args: Any, **kwargs: Any) -> Any:
+        with _usage_in_one_line():
+            return super().make_context(*args, **kwargs)
+
+    def invoke(self, ctx: Any) -> Any:
+        with _usage_in_one_line():
+            return super().invoke(ctx)
+
+
 app = typer.Typer(
     name="altl",
+    cls=_Commands,
     help="Active task learning: teach a robot a pick-and-place task; it asks the most informative "
     "questions it can (Bullard & Thomaz).",
     no_args_is_help=True,

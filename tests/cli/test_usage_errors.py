@@ -1,0 +1,49 @@
+"""Usage errors (an unknown option, a bad or missing value) are one ``altl: error:`` line, like every other."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+import pytest
+from typer.testing import CliRunner
+
+from altl.cli.app import app
+
+runner = CliRunner()
+
+
+@pytest.mark.parametrize(("args", "says"), [
+    (["evaluate", "--trials", "abc"], "--trials: input should be a valid integer"),
+    (["evaluate", "--trials", "0"], "--trials:"),
+    (["evaluate", "--sed", "1"], "no such option: --sed (Possible options: --scene, --seed, --set)"),
+    (["teach", "--scene"], "option '--scene' requires an argument"),
+    (["replay"], "missing argument 'SESSION.mcap'; see 'altl replay --help'"),
+    (["frobnicate"], "no such command 'frobnicate'; see 'altl --help'"),
+    (["show", "a", "b"], "unexpected extra argument"),
+    (["--bogus"], "no such option: --bogus; see 'altl --help'"),
+])
+def test_a_usage_error_is_one_line_naming_what_is_wrong(args, says):
+    result = runner.invoke(app, args, env={"COLUMNS": "80"})
+    assert result.exit_code == 2
+    lines = [line for line in result.output.splitlines() if line.strip()]
+    assert len(lines) == 1, result.output
+    assert lines[0].startswith("altl: error: ") and says in lines[0], lines[0]
+
+
+def test_a_bad_value_names_the_help_of_its_command():
+    result = runner.invoke(app, ["evaluate", "--workers", "0"])
+    assert result.output.strip().endswith("; see 'altl evaluate --help'"), result.output
+
+
+def test_in_a_real_process_the_line_goes_to_stderr():
+    done = subprocess.run([sys.executable, "-m", "altl", "evaluate", "--bogus"], capture_output=True, text=True,
+                          timeout=60)
+    assert done.returncode == 2 and done.stdout == ""
+    # Click names the program as it was run
+    assert done.stderr == "altl: error: no such option: --bogus; see 'python -m altl evaluate --help'\n"
+
+
+def test_plain_altl_still_shows_its_help():
+    result = runner.invoke(app, [])
+    assert "Usage: altl" in result.output and "evaluate" in result.output and "altl: error" not in result.output
