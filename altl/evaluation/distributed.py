@@ -1,7 +1,8 @@
 """Running trials on a Dask cluster (the optional ``dask`` extra): ``altl evaluate --dask ADDRESS``.
 
 Each trial is a ``TrialSpec`` computed by the runner's ``run_trial`` alone, so a worker needs only altl installed;
-the runs come back in spec order and equal the ones computed locally for the same seed.
+the runs come back in spec order and equal the ones computed locally for the same seed. Ctrl-C and
+SIGTERM stop the batch as they do with local workers, keeping the runs that finished.
 """
 
 from __future__ import annotations
@@ -10,18 +11,27 @@ from collections.abc import Callable, Sequence
 from typing import Any
 
 from altl.errors import AltlError
+from altl.evaluation.pool import stopped
 
 
 def run_on_dask(
     run_trial: Callable[[Any], dict[str, Any]],
     specs: Sequence[Any],
     address: str,
+    runs: list[dict[str, Any] | None],
     advance: Callable[[dict[str, Any]], None],
-) -> list[dict[str, Any]]:
-    """Submit ``run_trial(spec)`` for every spec to the scheduler at ``address``; ``advance(run)``
-    as each one finishes."""
+    describe: Callable[[Any], str],
+) -> None:
+    """Fill ``runs[k]`` with ``run_trial(specs[k])``, submitted to the scheduler at ``address``, calling
+    ``advance(run)`` as each one finishes. However the call ends (Ctrl-C too), the trials not yet run
+    are released, and the scheduler forgets them.
+
+    Raises:
+        TrialsStopped: the workers running a trial died, and the scheduler gave up on it
+            (``describe(spec)`` names it).
+    """
     try:
-        from dask.distributed import Client, as_completed
+        from dask.distributed import Client, KilledWorker, as_completed
     except ImportError:
         raise AltlError("--dask needs dask.distributed: python -m pip install 'altl[dask]'") from None
     try:
@@ -32,11 +42,12 @@ def run_on_dask(
         # pure=False: two identical specs are two trials, never one cached result
         futures = client.map(run_trial, list(specs), pure=False)
         index = {f.key: k for k, f in enumerate(futures)}
-        runs: list[dict[str, Any] | None] = [None] * len(futures)
         for fut in as_completed(futures):
-            run = fut.result()
-            runs[index[fut.key]] = run
+            k = index[fut.key]
+            if fut.status == "error" and isinstance(fut.exception(), KilledWorker):
+                raise stopped(f"the Dask workers running {describe(specs[k])} died, and the scheduler gave up "
+                              "on it", runs, 1)
+            run = runs[k] = fut.result()
             advance(run)
-        return [r for r in runs if r is not None]
     finally:
-        client.close()
+        client.close()  # releases the futures: the scheduler forgets the trials not yet run

@@ -141,17 +141,18 @@ def run_trials(specs: Sequence[TrialSpec], workers: int = 1, progress: Progress 
                dask_address: str | None = None) -> list[dict[str, Any]]:
     """Run every spec; the runs come back in spec order whatever the workers.
 
-    Ctrl-C and SIGTERM stop at once (workers are ended, queued trials dropped) and a worker process
-    that dies stops the rest: each raises ``TrialsStopped`` carrying the runs that finished.
+    Ctrl-C and SIGTERM stop at once (workers are ended, queued trials dropped, on a Dask cluster
+    released) and a worker process that dies stops the rest: each raises ``TrialsStopped`` carrying
+    the runs that finished.
     """
     progress = progress or Progress()
-    if dask_address:
-        from altl.evaluation.distributed import run_on_dask
-
-        return run_on_dask(run_trial, specs, dask_address, progress.advance)
     runs: list[dict[str, Any] | None] = [None] * len(specs)
     with stops_on_signals(runs):
-        if workers <= 1:
+        if dask_address:
+            from altl.evaluation.distributed import run_on_dask
+
+            run_on_dask(run_trial, specs, dask_address, runs, progress.advance, _describe_spec)
+        elif workers <= 1:
             for k, spec in enumerate(specs):
                 run = runs[k] = run_trial(spec)
                 progress.advance(run)

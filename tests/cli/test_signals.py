@@ -221,3 +221,31 @@ def _messages(path: Path) -> list[tuple[str, object]]:
         return read_session(path).messages
     except AltlError:
         return []
+
+
+def _scheduler_tasks(client, state: str | None = None) -> int:  # noqa: ANN001 - a dask Client
+    return client.run_on_scheduler(lambda dask_scheduler, state=state: sum(
+        1 for t in dask_scheduler.tasks.values() if state is None or t.state == state))
+
+
+@pytest.mark.parametrize(("sig", "code", "said"), [(signal.SIGINT, 130, "interrupted (Ctrl-C)"),
+                                                   (signal.SIGTERM, 143, "terminated (SIGTERM)")])
+def test_a_signal_on_dask_keeps_the_finished_runs_and_cancels_the_rest(tmp_path, sig, code, said):
+    distributed = pytest.importorskip("dask.distributed")
+    out = tmp_path / "runs.json"
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as c, \
+            distributed.Client(c) as client:
+        process = start("evaluate", "sandwich", "--trials", "5000", "--dask", c.scheduler_address, "--json", str(out))
+        end = time.monotonic() + 60
+        while _scheduler_tasks(client, "memory") < 20 and time.monotonic() < end:  # trials have finished
+            time.sleep(0.1)
+        os.killpg(process.pid, sig) if sig == signal.SIGINT else process.send_signal(sig)
+        line = error_line(process)
+        assert process.returncode == code and said in line and "of 5000 runs finished and are kept" in line
+        doc = json.loads(out.read_text())
+        assert doc["partial"] is True and 0 < len(doc["runs"]) < 5000
+        assert f"{len(doc['runs'])} of 5000 runs finished" in line
+        end = time.monotonic() + 10
+        while _scheduler_tasks(client) and time.monotonic() < end:  # the queued trials are forgotten
+            time.sleep(0.1)
+        assert _scheduler_tasks(client) == 0

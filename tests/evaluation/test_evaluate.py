@@ -3,12 +3,17 @@
 from __future__ import annotations
 
 import json
+import os
+import re
+import signal
+import threading
+import time
 
 import pytest
 from typer.testing import CliRunner
 
 from altl.cli.app import app
-from altl.evaluation.runner import make_specs, run_trials
+from altl.evaluation.runner import TrialsStopped, make_specs, run_trials
 from altl.evaluation.summary import summarize
 
 runner = CliRunner()
@@ -38,6 +43,34 @@ def test_a_dask_local_cluster_gives_the_same_runs(specs, serial):
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as c:
         runs = run_trials(specs, dask_address=c.scheduler_address)
     assert _strip(runs) == _strip(serial)
+
+
+def test_a_trial_lost_with_its_dask_workers_stops_the_batch_keeping_what_finished():
+    distributed = pytest.importorskip("dask.distributed")
+    import dask
+
+    many = make_specs(["tasks/sandwich.yaml"], ["paper"], [0.0], trials=3000, seed=0, scene="random", demos=1)
+    # The scheduler gives up on a trial the first time a worker dies running it (it retries 3 times by default).
+    with dask.config.set({"distributed.scheduler.allowed-failures": 0}), distributed.LocalCluster(
+            n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as c, \
+            distributed.Client(c) as client:
+
+        def kill_a_worker() -> None:
+            while client.run_on_scheduler(lambda dask_scheduler: sum(
+                    t.state == "memory" for t in dask_scheduler.tasks.values())) < 10:
+                time.sleep(0.1)
+            os.kill(next(iter(client.run(os.getpid).values())), signal.SIGKILL)
+
+        killer = threading.Thread(target=kill_a_worker, daemon=True)
+        killer.start()
+        with pytest.raises(TrialsStopped) as stop:
+            run_trials(many, dask_address=c.scheduler_address)
+    assert stop.value.exit_code == 1
+    assert re.fullmatch(r"the Dask workers running sandwich paper noise 0 trial \d+ died, and the scheduler gave up "
+                        r"on it: \d+ of 3000 runs finished and are kept", str(stop.value)), str(stop.value)
+    assert 10 <= len(stop.value.runs) < 3000
+    kept = stop.value.runs[:20]  # the kept runs are whole runs, as one worker computes them
+    assert _strip(kept) == _strip(run_trials([s for s in many if s.trial in {r["trial"] for r in kept}]))
 
 
 def test_unreachable_dask_scheduler_is_a_clear_error():
