@@ -84,4 +84,5 @@ def file_option(flag: str | None, help: str, metavar: str = "FILE") -> Any:
     return typer.Option(*([flag] if flag else []), metavar=metavar, help=help)
 
 
-QueriesCsvOption = Annotated[Path | None, file_option("--queries-csv", "Write one row per question as CSV to FILE.")]
+QueriesCsvOption = Annotated[Path | None, file_option(
+    "--queries-csv", "Write one row per question as CSV to FILE ('-' for stdout).")]

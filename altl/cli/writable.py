@@ -2,16 +2,37 @@
 
 Missing folders are created (as ``teach --out`` does); a target that cannot be written is an
 ``InputError`` naming the option, found by really creating a file there (permission bits alone say
-nothing for root or a read-only mount).
+nothing for root or a read-only mount). ``-`` means standard output, where an option allows it.
 """
 
 from __future__ import annotations
 
 import os
+import sys
 import tempfile
 from pathlib import Path
+from typing import IO
 
 from altl.errors import InputError
+
+STDOUT = "-"  # as a file name: standard output
+
+
+def one_stdout(**options: object) -> bool:
+    """Whether one of ``options`` (option name → the file given, ``_`` for ``-``) is ``-``; more than one
+    would mix their contents on stdout, an ``InputError``."""
+    named = ["--" + name.replace("_", "-") for name, value in options.items()
+             if value is not None and str(value) == STDOUT]
+    if len(named) > 1:
+        raise InputError(f"only one output can be '-' (stdout), not {' and '.join(named)}", field=named[1])
+    return bool(named)
+
+
+def table_target(path: Path | None, what: str) -> Path | IO[str] | None:
+    """Where a table option (``--csv``, ``--queries-csv``) writes: ``path`` checked, or stdout for ``-``."""
+    if path is None or str(path) != STDOUT:
+        return path if path is None else writable_file(path, what)
+    return sys.stdout
 
 
 def _probe(folder: Path, what: str) -> None:

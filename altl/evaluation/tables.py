@@ -8,11 +8,12 @@ empty cell, which pandas reads as NaN.
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import statistics
 from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
-from typing import Any
+from typing import IO, Any
 
 # The columns that say which run a row belongs to, first in both tables.
 RUN_KEYS = ("task", "strategy", "teacher", "teacher_id", "criteria_prior", "noise", "teacher_error", "recovery",
@@ -119,10 +120,15 @@ def query_rows(run: Mapping[str, Any], times: Mapping[AnswerKey, float] | None =
     return rows
 
 
-def write_csv(path: Path, columns: Sequence[str], rows: Iterable[Mapping[str, Any]]) -> int:
-    """Write ``rows`` under the header ``columns`` to ``path``; return the number of rows."""
+Target = Path | IO[str]  # a file, or a stream such as stdout
+
+
+def write_csv(path: Target, columns: Sequence[str], rows: Iterable[Mapping[str, Any]]) -> int:
+    """Write ``rows`` under the header ``columns`` to ``path`` (a file, or an open stream); return the
+    number of rows."""
     n = 0
-    with open(path, "w", newline="", encoding="utf-8") as f:
+    with (open(path, "w", newline="", encoding="utf-8") if isinstance(path, Path)
+          else contextlib.nullcontext(path)) as f:
         writer = csv.writer(f)
         writer.writerow(columns)
         for row in rows:
@@ -131,7 +137,7 @@ def write_csv(path: Path, columns: Sequence[str], rows: Iterable[Mapping[str, An
     return n
 
 
-def write_run_tables(runs: Sequence[Mapping[str, Any]], runs_csv: Path | None, queries_csv: Path | None,
+def write_run_tables(runs: Sequence[Mapping[str, Any]], runs_csv: Target | None, queries_csv: Target | None,
                      times: Sequence[Mapping[AnswerKey, float] | None] | None = None) -> None:
     """Write the run table and/or the question table of ``runs`` (``times[k]``: run k's response times)."""
     per_run = list(times) if times is not None else [None] * len(runs)

@@ -5,6 +5,8 @@ from __future__ import annotations
 
 import io
 import shutil
+import subprocess
+import sys
 from pathlib import Path
 
 import pandas as pd
@@ -113,3 +115,30 @@ def test_export_without_a_table_to_write_is_a_usage_error():
 
 def test_yes_with_a_time_is_still_yes():
     assert Yes(seconds=3.5) == Yes() and Yes(seconds=3.5).seconds == 3.5
+
+
+def test_a_table_written_to_stdout_is_the_file_alone(tmp_path):
+    """``--csv -`` gives what ``--csv FILE`` writes, on stdout with nothing else, so it pipes into pandas."""
+    sessions = [str(SESSIONS / "paper-coffee.mcap"), str(SESSIONS / "paper-sandwich.mcap")]
+    for option in ("--csv", "--queries-csv"):
+        done = subprocess.run([sys.executable, "-m", "altl", "export", *sessions, option, "-"], capture_output=True,
+                              text=True, timeout=120)
+        assert done.returncode == 0, done.stderr
+        assert runner.invoke(app, ["export", *sessions, option, str(tmp_path / "t.csv")]).exit_code == 0
+        piped, written = pd.read_csv(io.StringIO(done.stdout)), pd.read_csv(tmp_path / "t.csv")
+        clocks = [c for c in piped if "seconds" in c and "response" not in c]  # each replay's own time
+        assert len(piped) >= 2 and piped.drop(columns=clocks).equals(written.drop(columns=clocks))
+        assert "to stdout" in done.stderr
+    done = subprocess.run([sys.executable, "-m", "altl", "evaluate", "coffee", "--trials", "2", "--csv", "-"],
+                          capture_output=True, text=True, timeout=120)
+    table = pd.read_csv(io.StringIO(done.stdout))  # no summary table around it
+    assert done.returncode == 0 and list(table["trial"]) == [0, 1] and "wrote the runs table to stdout" in done.stderr
+
+
+def test_two_tables_cannot_share_stdout(tmp_path):
+    result = runner.invoke(app, ["evaluate", "coffee", "--json", "-", "--csv", "-"])
+    assert result.exit_code == 2
+    assert result.output.strip() == "altl: error: --csv: only one output can be '-' (stdout), not --json and --csv"
+    result = runner.invoke(app, ["export", str(SESSIONS / "paper-coffee.mcap"), "--csv", "-", "--queries-csv", "-"])
+    assert result.exit_code == 2 and "not --csv and --queries-csv" in result.output
+    assert not Path("-").exists()

@@ -6,14 +6,12 @@ import json
 import os
 import re
 import signal
-import threading
-import time
 
 import pytest
 from typer.testing import CliRunner
 
 from altl.cli.app import app
-from altl.evaluation.runner import TrialsStopped, make_specs, run_trials
+from altl.evaluation.runner import Progress, TrialsStopped, make_specs, run_trials
 from altl.evaluation.summary import summarize
 
 runner = CliRunner()
@@ -52,19 +50,16 @@ def test_a_trial_lost_with_its_dask_workers_stops_the_batch_keeping_what_finishe
     many = make_specs(["tasks/sandwich.yaml"], ["paper"], [0.0], trials=3000, seed=0, scene="random", demos=1)
     # The scheduler gives up on a trial the first time a worker dies running it (it retries 3 times by default).
     with dask.config.set({"distributed.scheduler.allowed-failures": 0}), distributed.LocalCluster(
-            n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as c, \
-            distributed.Client(c) as client:
+            n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as c:
+        done: list[dict] = []
 
-        def kill_a_worker() -> None:
-            while client.run_on_scheduler(lambda dask_scheduler: sum(
-                    t.state == "memory" for t in dask_scheduler.tasks.values())) < 10:
-                time.sleep(0.1)
-            os.kill(next(iter(client.run(os.getpid).values())), signal.SIGKILL)
+        def kill_a_worker_after_ten(run: dict) -> None:  # each worker has trials queued by then
+            done.append(run)
+            if len(done) == 10:
+                os.kill(next(iter(c.scheduler.workers.values())).pid, signal.SIGKILL)
 
-        killer = threading.Thread(target=kill_a_worker, daemon=True)
-        killer.start()
         with pytest.raises(TrialsStopped) as stop:
-            run_trials(many, dask_address=c.scheduler_address)
+            run_trials(many, dask_address=c.scheduler_address, progress=Progress(kill_a_worker_after_ten))
     assert stop.value.exit_code == 1
     assert re.fullmatch(r"the Dask workers running sandwich paper noise 0 trial \d+ died, and the scheduler gave up "
                         r"on it: \d+ of 3000 runs finished and are kept", str(stop.value)), str(stop.value)

@@ -21,7 +21,7 @@ from altl.cli.arguments import (
     teacher_error_option,
 )
 from altl.cli.output import err, fail, out
-from altl.cli.writable import writable_file, writable_folder
+from altl.cli.writable import STDOUT, one_stdout, table_target, writable_file, writable_folder
 from altl.errors import AltlError, InputError
 
 
@@ -72,7 +72,8 @@ def evaluate(
                                  "PDF by the file name, with the data beside it as CSV; needs the extra altl\\[plot].")
     ] = None,
     csv_file: Annotated[
-        Path | None, file_option("--csv", "Write one row per run as CSV to FILE (columns: docs/evaluate.md).")
+        Path | None, file_option("--csv", "Write one row per run as CSV to FILE ('-' for stdout; columns: "
+                                 "docs/evaluate.md).")
     ] = None,
     queries_csv: QueriesCsvOption = None,
     sets: SetOption = None,
@@ -152,15 +153,13 @@ def _evaluate(tasks: list[str] | None, trials: int, seed: int, scene: str | None
     errors: list[float | None] = [None]
     if teacher_error is not None:
         errors = list[float | None](parse_teacher_errors(teacher_error))
-    if json_file not in (None, "-"):
+    tables = tables or Tables()
+    piped = one_stdout(json=json_file, csv=tables.runs, queries_csv=tables.queries)
+    if json_file not in (None, STDOUT):
         writable_file(Path(json_file), "--json")
     if plot is not None:
         writable_file(plot, "--plot")
-    tables = tables or Tables()
-    if tables.runs is not None:
-        writable_file(tables.runs, "--csv")
-    if tables.queries is not None:
-        writable_file(tables.queries, "--queries-csv")
+    runs_csv, queries_csv = table_target(tables.runs, "--csv"), table_target(tables.queries, "--queries-csv")
     if record is not None:
         writable_folder(record, "--record")
     _check_extras(plot, dask)
@@ -179,29 +178,28 @@ def _evaluate(tasks: list[str] | None, trials: int, seed: int, scene: str | None
     doc = report(runs)
     if stop is not None:
         doc["partial"] = True
-    messages = err()
-    if stop is not None and not runs:
-        pass  # nothing finished: nothing to show or write
-    elif json_file == "-":
+    messages, nothing = err(), stop is not None and not runs  # nothing finished: nothing to show or write
+    if json_file == STDOUT and not nothing:
         sys.stdout.write(json.dumps(doc, indent=1) + "\n")
-    else:
+    elif not piped and not nothing:  # a table on stdout is written below, alone
         console = out()
         if trials == 1:
             for run in runs:
                 console.print(table_two(run, width=console.width))
         else:
             console.print(summary_table(doc["summary"], width=console.width))
-        if json_file:
-            Path(json_file).write_text(json.dumps(doc, indent=1) + "\n")
-            kind = "finished runs (partial)" if stop else "runs"
-            messages.print(f"wrote {len(runs)} {kind} to {json_file}", highlight=False, markup=False)
+    if json_file not in (None, STDOUT) and not nothing:
+        Path(json_file).write_text(json.dumps(doc, indent=1) + "\n")
+        kind = "finished runs (partial)" if stop else "runs"
+        messages.print(f"wrote {len(runs)} {kind} to {json_file}", highlight=False, markup=False)
     if tables.runs is not None or tables.queries is not None:
         from altl.evaluation.tables import write_run_tables
 
-        write_run_tables(runs, tables.runs, tables.queries)
+        write_run_tables(runs, runs_csv, queries_csv)
         for what, path in (("runs", tables.runs), ("questions", tables.queries)):
             if path is not None:
-                messages.print(f"wrote the {what} table to {path}", highlight=False, markup=False)
+                where = "stdout" if str(path) == STDOUT else path
+                messages.print(f"wrote the {what} table to {where}", highlight=False, markup=False)
     if stop is not None:
         raise stop
     if plot is not None:
@@ -220,8 +218,9 @@ def _run(specs: list[Any], workers: int, dask: str | None) -> list[dict[str, Any
 
     from altl.evaluation.runner import Progress, run_trials
 
+    console = err()  # off a terminal a transient bar shows nothing, but would leave a blank line
     with Bar(TextColumn("evaluating"), BarColumn(), MofNCompleteColumn(), TimeRemainingColumn(),
-             console=err(), transient=True, disable=len(specs) < 2) as bar:
+             console=console, transient=True, disable=len(specs) < 2 or not console.is_terminal) as bar:
         job = bar.add_task("runs", total=len(specs))
         return run_trials(specs, workers=workers, dask_address=dask,
                           progress=Progress(lambda run: bar.advance(job)))

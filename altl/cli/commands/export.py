@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import sys
 from pathlib import Path
 from typing import Annotated
 
@@ -9,7 +10,7 @@ import typer
 
 from altl.cli.arguments import QueriesCsvOption, file_option
 from altl.cli.output import err, fail, say
-from altl.cli.writable import writable_file
+from altl.cli.writable import one_stdout, table_target
 from altl.errors import AltlError, InputError
 
 
@@ -18,7 +19,8 @@ def export(
         list[Path], typer.Argument(metavar="SESSION.mcap...", help="Recorded session files (cut-off ones too).",
                                    show_default=False)
     ],
-    csv_file: Annotated[Path | None, file_option("--csv", "Write one row per session as CSV to FILE.")] = None,
+    csv_file: Annotated[Path | None, file_option(
+        "--csv", "Write one row per session as CSV to FILE ('-' for stdout).")] = None,
     queries_csv: QueriesCsvOption = None,
 ) -> None:
     """Turn recorded sessions into the tables of altl evaluate --csv/--queries-csv, with who taught
@@ -40,9 +42,8 @@ def _export(paths: list[Path], csv_file: Path | None, queries_csv: Path | None) 
 
     if csv_file is None and queries_csv is None:
         raise InputError("nothing to write: give --csv FILE and/or --queries-csv FILE", field="--csv")
-    for path, option in ((csv_file, "--csv"), (queries_csv, "--queries-csv")):
-        if path is not None:
-            writable_file(path, option)
+    one_stdout(csv=csv_file, queries_csv=queries_csv)
+    runs_csv, questions_csv = table_target(csv_file, "--csv"), table_target(queries_csv, "--queries-csv")
     messages = err()
     read: list[SessionRun] = []
     failed = 0
@@ -56,10 +57,10 @@ def _export(paths: list[Path], csv_file: Path | None, queries_csv: Path | None) 
         if not session.complete:
             say(messages, "yellow", f"{path}: read only in part: {session.note}")
         read.append(session)
-    write_run_tables([s.run for s in read], csv_file, queries_csv, [s.times for s in read])
+    write_run_tables([s.run for s in read], runs_csv, questions_csv, [s.times for s in read])
     n = f"{len(read)} session{'' if len(read) == 1 else 's'}"
     if csv_file is not None:
-        say(messages, "", f"wrote {n} to {csv_file}")
+        say(messages, "", f"wrote {n} to {'stdout' if runs_csv is sys.stdout else csv_file}")
     if queries_csv is not None:
-        say(messages, "", f"wrote the questions of {n} to {queries_csv}")
+        say(messages, "", f"wrote the questions of {n} to {'stdout' if questions_csv is sys.stdout else queries_csv}")
     return failed
