@@ -30,9 +30,10 @@ _HELP_ALONE = getattr(_CLICK, "NoArgsIsHelpError", ())  # plain ``altl``: its he
 
 
 @contextmanager
-def _usage_in_one_line() -> Iterator[None]:
+def _usage_in_one_line(parent: Any = None) -> Iterator[None]:
     """A usage error (an unknown option, a missing or malformed value) printed as the one ``altl: error:``
-    line every other error is, naming the help to read, instead of Click's usage line and box; exit 2."""
+    line every other error is, naming the help to read, instead of Click's usage line and box; exit 2.
+    ``parent``: the root's context, which names the command when Click's parser gives none."""
     try:
         yield
     except _HELP_ALONE:
@@ -43,7 +44,12 @@ def _usage_in_one_line() -> Iterator[None]:
         message = _lower(e.message) if named else _lower(e.format_message()).rstrip(".")
         if named:
             message = f"{hint or e.param.opts[0]}: {message}"
-        where = f"; see '{e.ctx.command_path} --help'" if e.ctx else ""
+        path = ""
+        if e.ctx is not None:
+            path = e.ctx.command_path
+        elif parent is not None:  # the parser's own errors (a value missing) carry no context
+            path = " ".join(p for p in (parent.command_path, parent.invoked_subcommand) if p)
+        where = f"; see '{path} --help'" if path else ""
         err().print(error_line(message + where), highlight=False, soft_wrap=True)
         raise typer.Exit(code=e.exit_code) from None
 
@@ -61,7 +67,7 @@ class _Commands(TyperGroup):
             return super().make_context(*args, **kwargs)
 
     def invoke(self, ctx: Any) -> Any:
-        with _usage_in_one_line():
+        with _usage_in_one_line(ctx):
             return super().invoke(ctx)
 
 

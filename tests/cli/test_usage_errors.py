@@ -17,7 +17,7 @@ runner = CliRunner()
     (["evaluate", "--trials", "abc"], "--trials: input should be a valid integer"),
     (["evaluate", "--trials", "0"], "--trials:"),
     (["evaluate", "--sed", "1"], "no such option: --sed (Possible options: --scene, --seed, --set)"),
-    (["teach", "--scene"], "option '--scene' requires an argument"),
+    (["teach", "--scene"], "option '--scene' requires an argument; see 'altl teach --help'"),
     (["replay"], "missing argument 'SESSION.mcap'; see 'altl replay --help'"),
     (["frobnicate"], "no such command 'frobnicate'; see 'altl --help'"),
     (["show", "a", "b"], "unexpected extra argument"),
