@@ -8,8 +8,14 @@ reproduces every choice of the learner even though the replay teacher draws noth
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
-import numpy as np
+from altl.errors import InputError
+
+if TYPE_CHECKING:  # numpy is imported when generators are made: the command line reads MAX_SEED at start-up
+    import numpy as np
+
+MAX_SEED = 2**63 - 1  # seeds and trial numbers are recorded as JSON integers every reader takes as int64
 
 
 @dataclass(frozen=True, eq=False)
@@ -20,7 +26,13 @@ class Rngs:
 
 
 def make_rngs(seed: int, trial: int = 0) -> Rngs:
-    """The generators of trial ``trial`` of a run seeded with ``seed`` (independent of other trials)."""
+    """The generators of trial ``trial`` of a run seeded with ``seed`` (independent of other trials);
+    both from 0 to ``MAX_SEED``, else an ``InputError``."""
+    for name, value in (("seed", seed), ("trial", trial)):
+        if not 0 <= value <= MAX_SEED:
+            raise InputError(f"{value} is not from 0 to {MAX_SEED}", field=name)
+    import numpy as np
+
     root = np.random.default_rng([int(seed), int(trial)])
     learner, teacher, scene = root.spawn(3)
     return Rngs(learner=learner, teacher=teacher, scene=scene)

@@ -15,7 +15,7 @@ from typing import Any
 
 from altl.core.domain import SceneObject, Task
 from altl.core.options import recorded_options
-from altl.core.rngs import make_rngs
+from altl.core.rngs import MAX_SEED, make_rngs
 from altl.errors import AltlError, ReplayDivergence, SessionFileError
 from altl.files.messages import to_json, without_none
 from altl.files.sessionfile import SessionRecord, read_session
@@ -71,7 +71,7 @@ def config_from_record(record: SessionRecord) -> tuple[SessionConfig, Task]:
     has checked); ``SessionFileError`` naming the field when a value cannot be used."""
     s = record.session
     try:
-        for name, high in (("seed", 2**63 - 1), ("trial", 2**63 - 1), ("demos", MAX_RECORDED_DEMOS), ("noise", 1)):
+        for name, high in (("seed", MAX_SEED), ("trial", MAX_SEED), ("demos", MAX_RECORDED_DEMOS), ("noise", 1)):
             _in_range(s, name, 0, high)
         for name, known in (("strategy", strategy_names()), ("recovery", RECOVERY_RULES)):  # plug-ins too
             if s[name] not in known:

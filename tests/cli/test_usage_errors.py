@@ -47,3 +47,20 @@ def test_in_a_real_process_the_line_goes_to_stderr():
 def test_plain_altl_still_shows_its_help():
     result = runner.invoke(app, [])
     assert "Usage: altl" in result.output and "evaluate" in result.output and "altl: error" not in result.output
+
+
+@pytest.mark.parametrize("command", [["evaluate", "coffee"], ["teach"], ["show", "coffee", "--scene", "random"]])
+@pytest.mark.parametrize("seed", ["-1", str(2**63)])
+def test_a_seed_no_session_file_can_hold_is_refused_before_anything_runs(command, seed, tmp_path):
+    result = runner.invoke(app, [*command, "--seed", seed], input="")  # it was a numpy traceback for -1
+    lines = [line for line in result.output.splitlines() if line.strip()]
+    assert result.exit_code == 2 and len(lines) == 1 and lines[0].startswith("altl: error: --seed: "), result.output
+
+
+def test_the_largest_seed_is_recorded_and_replays(tmp_path):
+    result = runner.invoke(app, ["evaluate", "coffee", "--scene", "random", "--seed", str(2**63 - 1),
+                                 "--record", str(tmp_path)])
+    assert result.exit_code == 0, result.output
+    (session,) = tmp_path.glob("*.mcap")
+    replayed = runner.invoke(app, ["replay", str(session)])
+    assert replayed.exit_code == 0 and "replay matches the record" in replayed.output, replayed.output

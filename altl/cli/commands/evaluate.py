@@ -22,6 +22,7 @@ from altl.cli.arguments import (
 )
 from altl.cli.output import err, fail, out
 from altl.cli.writable import STDOUT, one_stdout, table_target, writable_file, writable_folder
+from altl.core.rngs import MAX_SEED
 from altl.errors import AltlError, InputError
 
 
@@ -32,7 +33,9 @@ def evaluate(
                        show_default=False),
     ] = None,
     trials: Annotated[int, typer.Option(min=1, help="Simulated sessions per task and strategy.")] = 1,
-    seed: Annotated[int, typer.Option(help="Seed of every random choice; same seed, same runs.")] = 0,
+    seed: Annotated[
+        int, typer.Option(min=0, max=MAX_SEED, help="Seed of every random choice; same seed, same runs.")
+    ] = 0,
     scene: Annotated[
         str | None,
         typer.Option(help="A scene named in the task file, or 'random' (a new scene per trial). "
