@@ -10,12 +10,11 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
+from altl.core.limits import MAX_SEED
 from altl.errors import InputError
 
 if TYPE_CHECKING:  # numpy is imported when generators are made: the command line reads MAX_SEED at start-up
     import numpy as np
-
-MAX_SEED = 2**63 - 1  # seeds and trial numbers are recorded as JSON integers every reader takes as int64
 
 
 @dataclass(frozen=True, eq=False)

@@ -25,7 +25,7 @@ from typing import Any
 
 import numpy as np
 
-from altl.errors import AltlError
+from altl.errors import AltlError, InputError
 from altl.evaluation.intervals import wilson
 
 CSV_COLUMNS = ("panel", "task", "strategy", "recovery", "noise", "teacher_error", "x", "y", "low", "high", "n",
@@ -179,6 +179,18 @@ def plot_runs(runs: Sequence[dict[str, Any]], path: Path) -> Path:
         writer.writerow(CSV_COLUMNS)
         writer.writerows(rows)
     return data
+
+
+def check_plot_file(path: Path) -> None:
+    """That matplotlib writes the picture format ``path``'s suffix names, else an ``InputError`` (found
+    before the first trial, not after the last); an ``AltlError`` when matplotlib is missing."""
+    load_pyplot()
+    from matplotlib.backend_bases import FigureCanvasBase
+
+    formats = FigureCanvasBase.get_supported_filetypes()
+    if path.suffix.lower().lstrip(".") not in formats:
+        raise InputError(f"{str(path)!r}: the suffix names no picture format matplotlib writes (give one of "
+                         f"{', '.join(sorted(formats))})", field="--plot")
 
 
 def load_pyplot() -> Any:

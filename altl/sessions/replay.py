@@ -14,8 +14,9 @@ from pathlib import Path
 from typing import Any
 
 from altl.core.domain import SceneObject, Task
+from altl.core.limits import MAX_DEMOS, MAX_SEED
 from altl.core.options import recorded_options
-from altl.core.rngs import MAX_SEED, make_rngs
+from altl.core.rngs import make_rngs
 from altl.errors import AltlError, ReplayDivergence, SessionFileError
 from altl.files.messages import to_json, without_none
 from altl.files.sessionfile import SessionRecord, read_session
@@ -56,11 +57,6 @@ def _object(task: Task, msg: dict[str, Any]) -> SceneObject:
     return task.domain.make_object(msg["values"], id=msg.get("id"))
 
 
-# A recorded session asks for at most this many demonstrations before active learning; more is no
-# session altl wrote (and would only make the replay loop on a record that cannot answer).
-MAX_RECORDED_DEMOS = 10_000
-
-
 def _in_range(s: dict[str, Any], name: str, low: float, high: float) -> None:
     if not low <= s[name] <= high:
         raise ValueError(f"{name}: {s[name]!r} is outside [{low:g}, {high:g}]")
@@ -71,7 +67,7 @@ def config_from_record(record: SessionRecord) -> tuple[SessionConfig, Task]:
     has checked); ``SessionFileError`` naming the field when a value cannot be used."""
     s = record.session
     try:
-        for name, high in (("seed", MAX_SEED), ("trial", MAX_SEED), ("demos", MAX_RECORDED_DEMOS), ("noise", 1)):
+        for name, high in (("seed", MAX_SEED), ("trial", MAX_SEED), ("demos", MAX_DEMOS), ("noise", 1)):
             _in_range(s, name, 0, high)
         for name, known in (("strategy", strategy_names()), ("recovery", RECOVERY_RULES)):  # plug-ins too
             if s[name] not in known:

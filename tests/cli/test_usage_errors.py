@@ -64,3 +64,9 @@ def test_the_largest_seed_is_recorded_and_replays(tmp_path):
     (session,) = tmp_path.glob("*.mcap")
     replayed = runner.invoke(app, ["replay", str(session)])
     assert replayed.exit_code == 0 and "replay matches the record" in replayed.output, replayed.output
+
+
+@pytest.mark.parametrize("command", [["evaluate", "coffee"], ["teach"]])
+def test_more_demonstrations_than_a_session_file_holds_are_refused(command):
+    result = runner.invoke(app, [*command, "--demos", "10001"], input="")  # 10**6 ran for hours
+    assert result.exit_code == 2 and result.output.startswith("altl: error: --demos: "), result.output

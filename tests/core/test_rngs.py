@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import pytest
 
-from altl.core.rngs import MAX_SEED, make_rngs
+from altl.core.limits import MAX_SEED
+from altl.core.rngs import make_rngs
 from altl.errors import InputError
 
 

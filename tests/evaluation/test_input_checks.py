@@ -75,3 +75,13 @@ def test_a_wider_accept_radius_on_the_command_line_is_the_one_checked(tmp_path):
 def test_the_bundled_tasks_still_validate():
     result = runner.invoke(app, ["validate", "sandwich", "coffee"])
     assert result.exit_code == 0, result.output
+
+
+def test_a_plot_format_matplotlib_cannot_write_is_refused_before_any_trial(tmp_path):
+    pytest.importorskip("matplotlib")
+    for name in ("runs.txt", "runs"):
+        result = runner.invoke(app, ["evaluate", "coffee", "--plot", str(tmp_path / name)])
+        assert result.exit_code == 2, result.output
+        assert result.output.startswith("altl: error: --plot: ") and "png" in result.output, result.output
+        assert "|V|" not in result.output and "serve-coffee" not in result.output  # no trial ran, no Table II
+    assert not list(tmp_path.iterdir())

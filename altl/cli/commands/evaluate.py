@@ -22,7 +22,7 @@ from altl.cli.arguments import (
 )
 from altl.cli.output import err, fail, out
 from altl.cli.writable import STDOUT, one_stdout, table_target, writable_file, writable_folder
-from altl.core.rngs import MAX_SEED
+from altl.core.limits import MAX_DEMOS, MAX_SEED
 from altl.errors import AltlError, InputError
 
 
@@ -58,7 +58,7 @@ def evaluate(
         str, typer.Option(help="What the learner does on a contradiction: rebuild, verify or none "
                           "(comma-separated to compare; see docs/evaluate.md).")
     ] = "rebuild",
-    demos: Annotated[int, typer.Option(min=0, help="Demonstrations before active learning starts.")] = 1,
+    demos: Annotated[int, typer.Option(min=0, max=MAX_DEMOS, help="Demonstrations before active learning starts.")] = 1,
     workers: Annotated[int, typer.Option(min=1, help="Worker processes.")] = 1,
     dask: Annotated[
         str | None, typer.Option(help="Run the trials on the Dask cluster at this address "
@@ -100,11 +100,12 @@ class Tables:
 
 
 def _check_extras(plot: Path | None, dask_address: str | None) -> None:
-    """A missing optional extra is found before the first trial, not after the last."""
+    """A missing optional extra, or a plot format it cannot write, is found before the first trial,
+    not after the last."""
     if plot is not None:
-        from altl.evaluation.plots import load_pyplot
+        from altl.evaluation.plots import check_plot_file
 
-        load_pyplot()
+        check_plot_file(plot)
     if dask_address is not None:
         try:
             import dask.distributed  # noqa: F401

@@ -8,7 +8,7 @@ from typing import Annotated
 import typer
 
 from altl.cli.output import err, error_line, fail, out
-from altl.core.rngs import MAX_SEED
+from altl.core.limits import MAX_SEED
 from altl.errors import AltlError
 
 

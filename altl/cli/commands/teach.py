@@ -12,7 +12,7 @@ import typer
 
 from altl.cli.arguments import SetOption, file_option, parse_sets, parse_teacher_errors, teacher_error_option
 from altl.cli.output import err, fail, out, say
-from altl.core.rngs import MAX_SEED
+from altl.core.limits import MAX_DEMOS, MAX_SEED
 from altl.errors import AltlError, InputError
 
 if TYPE_CHECKING:
@@ -32,7 +32,9 @@ def teach(
     scene: Annotated[
         str | None, typer.Option(help="A scene named in the task file, or 'random'. Default: the first scene.")
     ] = None,
-    demos: Annotated[int, typer.Option(min=0, help="Demonstrations you give before the robot asks.")] = 1,
+    demos: Annotated[
+        int, typer.Option(min=0, max=MAX_DEMOS, help="Demonstrations you give before the robot asks.")
+    ] = 1,
     seed: Annotated[
         int, typer.Option(min=0, max=MAX_SEED, help="Seed of the robot's random choices (tie-breaks, query points).")
     ] = 0,
