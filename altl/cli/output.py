@@ -6,11 +6,12 @@ read as rich markup: ``[/]`` in a task label must neither crash nor vanish.
 
 from __future__ import annotations
 
-from typing import NoReturn
+from typing import Any, NoReturn
 
 import typer
 from rich.console import Console
 from rich.markup import escape
+from rich.table import Table
 
 from altl.errors import AltlError
 
@@ -39,3 +40,20 @@ def fail(error: AltlError) -> NoReturn:
     """Print one clear line for ``error`` on stderr and exit with its code."""
     err().print(error_line(error), highlight=False, soft_wrap=True)
     raise typer.Exit(code=error.exit_code)
+
+
+class LiteralTable(Table):
+    """A rich table whose text (title, caption, cells) is shown as written, never read as markup: a
+    task named ``[red]odd[/]`` or a label ``[/]base`` is printed as such, not styled or a crash."""
+
+    def __init__(self, *headers: Any, title: Any = None, **kw: Any) -> None:
+        super().__init__(*headers, title=escape(title) if isinstance(title, str) else title, **kw)
+
+    def add_row(self, *cells: Any, **kw: Any) -> None:
+        super().add_row(*(escape(c) if isinstance(c, str) else c for c in cells), **kw)
+
+    def set_caption(self, text: str, **kw: Any) -> None:
+        """The caption ``text`` (and ``caption_justify``, ``caption_style`` …), taken literally."""
+        self.caption = escape(text)
+        for name, value in kw.items():
+            setattr(self, f"caption_{name}", value)

@@ -6,10 +6,10 @@ from collections.abc import Sequence
 from typing import Any
 
 from rich.console import Group
-from rich.table import Table as RichTable
 from rich.text import Text
 
 from altl.cli.drawing import draw_table
+from altl.cli.output import LiteralTable
 
 __all__ = ["draw_table", "learned_table", "render_check", "render_show", "summary_table", "table_two"]
 
@@ -31,7 +31,7 @@ def _yes_no(answer: bool | None) -> str:
 
 
 def table_two(run: dict[str, Any], *, title: str | None = None, width: int = 200,
-              notes: Sequence[str] = ()) -> RichTable:
+              notes: Sequence[str] = ()) -> LiteralTable:
     """The paper's Table II for one run: iteration, |V|, action, label, query, response, gain, and
     where the queried tile settled and whether the teacher accepted that place.
 
@@ -43,7 +43,7 @@ def table_two(run: dict[str, Any], *, title: str | None = None, width: int = 200
     compact, short_place = width < 100, width < 110
     # No min_width on wrapping columns: rich applies it after fitting the table to the terminal,
     # and the right end was then cut off.
-    t = RichTable(title=title or f"{run['task']} — {run['strategy']}, scene {run['scene']}, "
+    t = LiteralTable(title=title or f"{run['task']} — {run['strategy']}, scene {run['scene']}, "
                   f"seed {run['seed']}, trial {run['trial']}", title_justify="left")
     columns: list[tuple[str, dict[str, Any]]] = [
         ("Iter" if compact else "Iteration", {"no_wrap": True}),
@@ -93,7 +93,7 @@ def table_two(run: dict[str, Any], *, title: str | None = None, width: int = 200
     if compact and demos > n_initial:
         caption.insert(0, "* asked for by the robot (a demonstration query)")
     if caption:
-        t.caption, t.caption_justify = "\n".join(caption), "left"
+        t.set_caption("\n".join(caption), justify="left")
     return t
 
 
@@ -129,7 +129,7 @@ def summary_table(summary: Sequence[dict[str, Any]], width: int = 200) -> Group:
 
     noisy = any(s["noise"] > 0 or s.get("teacher_error", 0.0) > 0 for s in summary)
     sure = any(s.get("confidence", {}).get("mean") is not None for s in summary)
-    head = RichTable(title="altl evaluate — summary (means over runs)", title_justify="left",
+    head = LiteralTable(title="altl evaluate — summary (means over runs)", title_justify="left",
                      box=box.SIMPLE_HEAD, pad_edge=False, padding=(0, 1, 0, 1), collapse_padding=True)
     columns = ["#", "task", "strategy"] + (["noise"] if noisy else []) + ["runs", "correct", "answers"]
     for col in columns:
@@ -162,17 +162,17 @@ def summary_table(summary: Sequence[dict[str, Any]], width: int = 200) -> Group:
     return Group(head, *details)
 
 
-def _plain_table(title: str, columns: Sequence[str]) -> RichTable:
+def _plain_table(title: str, columns: Sequence[str]) -> LiteralTable:
     from rich import box
 
-    t = RichTable(title=title, title_justify="left", box=box.SIMPLE_HEAD, pad_edge=False,
+    t = LiteralTable(title=title, title_justify="left", box=box.SIMPLE_HEAD, pad_edge=False,
                   padding=(0, 1, 0, 1), collapse_padding=True)
     for col in columns:
         t.add_column(col, justify="right", no_wrap=True)
     return t
 
 
-def render_check(report: Any) -> RichTable | Text:
+def render_check(report: Any) -> LiteralTable | Text:
     """``altl validate``'s report of one file."""
     head = Text()
     head.append("ok ", style="bold green")
@@ -181,7 +181,7 @@ def render_check(report: Any) -> RichTable | Text:
         head.append(f"  {fact}\n")
     if not report.stack:
         return head
-    t = RichTable(title=head, title_justify="left")
+    t = LiteralTable(title=head, title_justify="left")
     for col in ("action", "object", "expected (x, z)", "settled (x, z)", "distance (std)"):
         t.add_column(col)
     for s in report.stack:
@@ -189,9 +189,7 @@ def render_check(report: Any) -> RichTable | Text:
         t.add_row(s.label, s.object_text, f"({s.expected[0]:.2f}, {s.expected[1]:.2f})",
                   f"({s.settled[0]:.2f}, {s.settled[1]:.2f})", f"{s.distance:.2f}", style=style)
     if report.warnings:
-        t.caption = "\n".join(f"warning: {w}" for w in report.warnings)
-        t.caption_justify = "left"
-        t.caption_style = "yellow"
+        t.set_caption("\n".join(f"warning: {w}" for w in report.warnings), justify="left", style="yellow")
     return t
 
 
@@ -212,7 +210,7 @@ def render_show(task_name: str | None, scene: str | None, seed: int) -> Any:
     table = Table(task.domain, objects)
     for action, obj in zip(task.actions, canonical_objects(task), strict=True):
         table.place(obj, action.expectation.mean)
-    t = RichTable(title=f"{task.name}: actions in execution order (bottom first)", title_justify="left")
+    t = LiteralTable(title=f"{task.name}: actions in execution order (bottom first)", title_justify="left")
     for col in ("#", "label", "criteria (ground truth)", "location mean (x, z)", "std"):
         t.add_column(col)
     for k, a in enumerate(task.actions):
@@ -223,10 +221,10 @@ def render_show(task_name: str | None, scene: str | None, seed: int) -> Any:
     return Group(heading, draw_table(task.domain, table.tiles(), table.parked), t)
 
 
-def learned_table(result: Any) -> RichTable:
+def learned_table(result: Any) -> LiteralTable:
     """What the robot knows at the end of a session, per action."""
     task, learner = result.config.task, result.learner
-    t = RichTable(title="What the robot learned", title_justify="left")
+    t = LiteralTable(title="What the robot learned", title_justify="left")
     for col in ("#", "action", "criteria", "sure", "hypotheses left", "location mean (x, z)"):
         t.add_column(col)
     sure = learner.map_probabilities()

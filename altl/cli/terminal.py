@@ -2,7 +2,8 @@
 
 Answers are ``y``/``n``; ``?`` explains the question, ``u`` takes the last answer back, ``q`` ends
 the session (it is saved). A demonstration is one line per action: a scene id (``3``) or a
-description (``large green rectangle``), optionally ``@ X`` for the x offset in cm. Without a
+description in the domain's words (``large green rectangle`` in the blocks), optionally ``@ X`` for
+the x offset in cm. Without a
 terminal the same lines are read from stdin; at the end of input the session is saved and stops.
 """
 
@@ -24,12 +25,14 @@ from altl.teachers import Answer, Demonstration, No, Question, Quit, TableSnapsh
 if TYPE_CHECKING:
     from altl.world.table import Placement, Table
 
-STEP_HELP = (
-    "A step names the object you put down for this action: its scene id (the number on its tile, "
-    "e.g. 3) or its description (e.g. large green rectangle, values in any order). Add '@ X' to put "
-    "it X cm right of the assembly spot (negative: left; at most 100), e.g. '3 @ 1.5'. Enter takes the "
-    "offered object in brackets; u takes the last step back; q ends the session (it is saved)."
-)
+def step_help(example_id: int, example: str) -> str:
+    """What a demonstration step may be, with an object of the task's own scene as the example."""
+    return (
+        "A step names the object you put down for this action: its scene id (the number on its tile, "
+        f"e.g. {example_id}) or its description (e.g. {example}, values in any order). Add '@ X' to put "
+        f"it X cm right of the assembly spot (negative: left; at most 100), e.g. '{example_id} @ 1.5'. Enter "
+        "takes the offered object in brackets; u takes the last step back; q ends the session (it is saved)."
+    )
 HELP = "y = yes, n = no, ? = explain, u = undo the last answer, q = quit (the session is saved)"
 
 
@@ -106,7 +109,7 @@ class TerminalTeacher:
             if word in ("u", "undo") and allow_undo:
                 return Undo()
             if word in ("?", "h", "help"):
-                self.console.print(explain or "No more to say about this one.", style="cyan", highlight=False)
+                self.console.print(escape(explain or "No more to say about this one."), style="cyan", highlight=False)
                 self.console.print(HELP, style="dim")
                 continue
             self.console.print(f"Please answer y or n ({HELP}).", style="yellow")
@@ -133,7 +136,7 @@ class TerminalTeacher:
 
     def confirm_contradiction(self, message: str) -> Answer:
         shown = self.clock()
-        self.console.print(f"[bold yellow]A contradiction:[/] {self._name_action(message)}.", highlight=False)
+        self.console.print(f"[bold yellow]A contradiction:[/] {escape(self._name_action(message))}.", highlight=False)
         explain = ("y keeps the new answer or demonstration: the robot rebuilds what it knows of this action "
                    "from the demonstrations and drops the older answers that conflict. n takes it back.")
         return self._yes_no("Keep the new one?", explain, allow_undo=False, shown=shown)
@@ -178,7 +181,7 @@ class TerminalTeacher:
                 table.reset()
                 for p in (*before, *placements):
                     table.place(p.obj, p.commanded)
-                self.console.print(f"  Took back step {i}; {self.task.actions[i - 1].label} again.",
+                self.console.print(f"  Took back step {i}; {escape(self.task.actions[i - 1].label)} again.",
                                    style="cyan", highlight=False)
                 self.show(table, caption="your demonstration so far")
                 continue
@@ -198,24 +201,31 @@ class TerminalTeacher:
         """One step's object and x offset, or ``None`` when the person takes the last step back."""
         parked = {tuple(o.codes) for o in self.scene}
         new = default is not None and tuple(parse_step(self.task, self.by_id, default)[0].codes) not in parked
-        hint = f" [dim]\\[{default}{' (new)' if new else ''}][/]" if default else ""
+        hint = f" [dim]\\[{escape(default)}{' (new)' if new else ''}][/]" if default else ""
         while True:
-            line = self._ask(f"  {i + 1}/{len(self.task.actions)} {label}{hint}: ")
+            line = self._ask(f"  {i + 1}/{len(self.task.actions)} {escape(label)}{hint}: ")
             word = line.lower()
             if word in ("q", "quit"):
                 raise _Ended("quit")
             if word in ("u", "undo"):
                 return None
             if word in ("?", "h", "help"):
-                self.console.print(STEP_HELP, style="cyan", highlight=False)
+                self.console.print(escape(step_help(*self._example())), style="cyan", highlight=False)
                 continue
             if not line and default:
                 line = default
             try:
                 return parse_step(self.task, self.by_id, line)
             except InputError as e:
-                self.console.print(f"  {e.message}. Try e.g. '3', 'large green rectangle' or "
-                                   "'large green rectangle @ 1.5'.", style="yellow", highlight=False)
+                oid, example = self._example()
+                self.console.print(escape(f"  {e.message}. Try e.g. '{oid}', '{example}' or '{example} @ 1.5'."),
+                                   style="yellow", highlight=False)
+
+    def _example(self) -> tuple[int, str]:
+        """A parked object's id and description, to show how a step is written in this domain."""
+        obj = self.scene[0] if self.scene else self.task.domain.make_object(
+            {a: vs[0] for a, vs in self.task.domain.attributes})
+        return (obj.id if obj.id is not None else 1), self.task.domain.describe(obj)
 
 
 def parse_step(task: Task, by_id: dict[int | None, SceneObject], line: str) -> tuple[SceneObject, float]:

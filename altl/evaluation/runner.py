@@ -81,11 +81,12 @@ def run_trial(spec: TrialSpec) -> dict[str, Any]:
     if spec.noise > 0:
         teacher = NoisyTeacher(teacher, spec.noise, rngs.teacher)  # the teacher's generator: same draws
     if spec.record_dir:
-        from altl.files.recording import recorded_session
+        from altl.files.recording import file_stem, recorded_session
 
         eps = "" if spec.teacher_error is None else f"-e{spec.teacher_error:g}"
         who = "" if spec.teacher == "oracle" else f"-{spec.teacher}"
-        name = f"{task.name}-{spec.strategy}{who}-n{spec.noise:g}{eps}-s{spec.seed}-t{spec.trial:04d}.mcap"
+        stem = file_stem(f"{task.name}-{spec.strategy}{who}")
+        name = f"{stem}-n{spec.noise:g}{eps}-s{spec.seed}-t{spec.trial:04d}.mcap"
         with recorded_session(Path(spec.record_dir) / name) as emit:
             result = Session(config, teacher, rngs, EventRecorder(emit)).run()
         run = run_json(result, task_path=spec.task_path)

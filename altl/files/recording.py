@@ -161,11 +161,16 @@ def recorded_session(path: str | Path) -> Iterator[Emit]:
     recorder.close()
 
 
+def file_stem(name: str) -> str:
+    """``name`` (a task's, which may be any text) as part of a file name on any system: each run of
+    characters but ASCII letters, digits, ``.``, ``_`` and ``-`` becomes one ``-``."""
+    return re.sub(r"[^A-Za-z0-9._-]+", "-", name).strip("-.") or "session"
+
+
 def default_session_path(task_name: str, directory: str | Path = "sessions", *,
                          now: datetime | None = None) -> Path:
     """``<directory>/<YYYYmmdd-HHMMSS>-<task>.mcap``, with ``-2``, ``-3``… added if that file exists."""
-    safe = re.sub(r"[^A-Za-z0-9._-]+", "-", task_name).strip("-.") or "session"
-    stem = f"{(now or datetime.now()).strftime('%Y%m%d-%H%M%S')}-{safe}"
+    stem = f"{(now or datetime.now()).strftime('%Y%m%d-%H%M%S')}-{file_stem(task_name)}"
     candidate, n = Path(directory) / f"{stem}.mcap", 1
     while candidate.exists():
         n += 1

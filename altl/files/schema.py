@@ -116,7 +116,7 @@ class SceneObjectDoc(ObjectDoc):
 def _step(value: object) -> object:
     """A step written as the string form alone is ``{object: "small red circle"}``."""
     if not isinstance(value, str | dict):
-        raise ValueError(f"expected an object like 'small blue rectangle' or a mapping, got {shown(value)}")
+        raise ValueError(f"expected an object in words or a mapping of its values, got {shown(value)}")
     return {"object": value} if isinstance(value, str) else value
 
 

@@ -133,7 +133,7 @@ def test_a_demonstration_reprompts_after_an_invalid_step_and_uses_the_defaults(s
         "large green rectangle", "small yellow triangle", "small red circle", "small blue rectangle"]
     assert placements[3].commanded[0] == 2.0
     text = " ".join(out.getvalue().split())  # the console wraps long lines at 80 columns
-    assert "there is no object 9 on the table (ids: 1, 2, 3, 4). Try e.g. '3', 'large green rectangle'" in text
+    assert "there is no object 9 on the table (ids: 1, 2, 3, 4). Try e.g. '1', 'small blue rectangle'" in text
     assert "1/4 bread (bottom) [large blue rectangle (new)]: " in text  # the default is offered ...
     assert "(new): not among the parked objects" in text  # ... and said to be not on the table
     assert text.count("1/4 bread (bottom)") == 2  # asked again after the invalid step

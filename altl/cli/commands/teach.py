@@ -55,7 +55,8 @@ def teach(
     """Teach the robot a task by answering its questions in the terminal; the session is recorded.
 
     Answer y or n; ? explains the question, u undoes the last answer, q ends the session (it is
-    saved). A demonstration step is a scene id (3) or a description (large green rectangle),
+    saved). A demonstration step is a scene id (3) or a description (large green rectangle, in the
+    bundled tasks' blocks),
     optionally with '@ X' for the x offset in cm. Without a terminal the same lines are read from
     stdin: altl teach < answers.txt.
     """
