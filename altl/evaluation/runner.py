@@ -85,8 +85,9 @@ def run_trial(spec: TrialSpec) -> dict[str, Any]:
 
         eps = "" if spec.teacher_error is None else f"-e{spec.teacher_error:g}"
         who = "" if spec.teacher == "oracle" else f"-{spec.teacher}"
+        rule = "" if spec.recovery == "rebuild" else f"-r{spec.recovery}"  # rules compared side by side
         stem = file_stem(f"{task.name}-{spec.strategy}{who}")
-        name = f"{stem}-n{spec.noise:g}{eps}-s{spec.seed}-t{spec.trial:04d}.mcap"
+        name = f"{stem}-n{spec.noise:g}{eps}{rule}-s{spec.seed}-t{spec.trial:04d}.mcap"
         with recorded_session(Path(spec.record_dir) / name) as emit:
             result = Session(config, teacher, rngs, EventRecorder(emit)).run()
         run = run_json(result, task_path=spec.task_path)

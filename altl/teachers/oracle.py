@@ -8,12 +8,12 @@ import numpy as np
 
 from altl.core.domain import Expectation, SceneObject, Task
 from altl.core.options import Options
-from altl.errors import AltlError
 from altl.teachers.protocol import (
     Demonstration,
     FeatureQuestion,
     LabelQuestion,
     Question,
+    Quit,
     Reply,
     TableSnapshot,
     Yes,
@@ -24,7 +24,7 @@ if TYPE_CHECKING:
     from altl.world.table import Placement, Table
 
 MAX_STEP_TRIES = 40  # draws from E_i for one step before the demonstration is started again
-MAX_DEMO_ATTEMPTS = 25  # whole demonstrations tried before the oracle gives up (an AltlError)
+MAX_DEMO_ATTEMPTS = 25  # whole demonstrations tried before the oracle gives up (it quits the session)
 X_DRIFT_CM = 0.05  # how far from its release x a tile landing flat may settle (measured: < 0.01 cm)
 
 
@@ -69,17 +69,17 @@ class OracleTeacher:
             out.append((domain.random_object(self.rng, fixed=fixed), None))
         return out
 
-    def demonstrate(self, table: Table, index: int) -> Demonstration:
+    def demonstrate(self, table: Table, index: int) -> Demonstration | Quit:
+        """The demonstration, or ``Quit`` when no attempt settled: the session then stops there (a run
+        of many is lost alone, not the batch), saying why."""
         objects = self.demo_objects(index)
         for _ in range(MAX_DEMO_ATTEMPTS):
             done = self._try_demonstration(table, objects)
             if done is not None:
                 return done
-        raise AltlError(
-            f"the simulated teacher could not demonstrate {self.task.name!r}: in {MAX_DEMO_ATTEMPTS} attempts "
-            "no stack settled with every tile inside its accepted region (check the expectations with "
-            "altl validate)"
-        )
+        names = ", ".join(self.task.domain.describe(obj) for obj, _ in objects)
+        return Quit(f"could not demonstrate the task with {names}: in {MAX_DEMO_ATTEMPTS} attempts no stack "
+                    "settled with every tile inside its accepted region")
 
     def _try_demonstration(
         self, table: Table, objects: list[tuple[SceneObject, tuple[float, float] | None]]

@@ -1,0 +1,53 @@
+"""A simulated teacher that cannot demonstrate ends its own run, not the batch: every run is kept."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+from typer.testing import CliRunner
+
+from altl.cli.app import app
+
+runner = CliRunner()
+
+# A clay tray (5 cm) lifts the steel lid 3.5 cm above where its 0.3 cm std accepts it: when the
+# teacher draws a clay tray, no demonstration can be accepted. A steel one (the canonical) settles.
+DOMAIN = """\
+name: trays
+attributes:
+  kind: [tray, lid]
+  material: [steel, clay]
+tiles: {by: material, steel: {width: 14, thickness: 1.5}, clay: {width: 14, thickness: 5}}
+table: {surface: 5}
+"""
+TASK = """\
+name: covered-tray
+domain: dom.yaml
+actions:
+  - {label: base, criteria: {kind: tray}, expectations: {mean: [0, 5.75], std: [3, 0.3]}}
+  - {label: cover, criteria: {kind: lid, material: steel}, expectations: {mean: [0, 7.25], std: [3, 0.3]}}
+scenes:
+  one: [{id: 1, object: steel tray}, {id: 2, object: steel lid}]
+"""
+
+
+def test_a_run_whose_demonstration_cannot_settle_stops_alone_and_the_batch_is_kept(tmp_path: Path):
+    (tmp_path / "dom.yaml").write_text(DOMAIN)
+    (tmp_path / "task.yaml").write_text(TASK)
+    assert runner.invoke(app, ["validate", str(tmp_path / "task.yaml")]).exit_code == 0
+    result = runner.invoke(app, ["evaluate", str(tmp_path / "task.yaml"), "--trials", "6", "--json",
+                                 str(tmp_path / "runs.json"), "--record", str(tmp_path / "rec")])
+    assert result.exit_code == 1  # a run failed; it used to be an error that threw every run away
+    runs = json.loads((tmp_path / "runs.json").read_text())["runs"]
+    assert len(runs) == 6
+    stopped = [r for r in runs if r["stopped_by"] != "converged"]
+    assert stopped and len(stopped) < 6
+    for r in stopped:
+        assert r["stopped_by"].startswith("teacher: could not demonstrate the task with tray clay, lid steel")
+        assert not r["converged"]
+    line = result.output.strip().splitlines()[-1]
+    assert line.startswith(f"altl: error: {len(stopped)} of 6 runs stopped because the simulated teacher did; "
+                           f"the first, covered-tray paper trial {stopped[0]['trial']}: could not demonstrate")
+    replayed = runner.invoke(app, ["replay", stopped[0]["session_file"]])
+    assert replayed.exit_code == 0 and "replay matches the record" in replayed.output, replayed.output
