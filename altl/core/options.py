@@ -23,7 +23,7 @@ LEGACY_VALUES: dict[str, object] = {"location_query": "ray", "rest_rule": "every
 class Options:
     """Every threshold of the learner and the simulated teacher (lengths in cm); a task file's ``options:``
     and then the command line override them, within the ranges their types state. What each one means is
-    the table "Options" of docs/task-files.md."""
+    the table of docs/options.md."""
 
     confidence_threshold: Fraction = 0.7
     max_demo_queries: Count = 1
@@ -45,6 +45,7 @@ class Options:
     undo: Literal["last-answer", "iteration"] = "last-answer"
     rest_rule: Literal["windowed", "every-step"] = "windowed"
     demo_rule: Literal["stable", "any"] = "stable"
+    demo_objects: Literal["keep", "redraw"] = "keep"
 
     def with_overrides(self, overrides: Mapping[str, object]) -> Options:
         """A copy with ``overrides`` applied; an unknown name or a bad value is an ``InputError``."""

@@ -34,6 +34,9 @@ class OracleTeacher:
     Demonstrations: the task file's demonstrations first, in order, then for each action an object
     drawn from the domain that meets the action's criteria. Each is released at a point drawn from
     E_i, kept only when it actually settles inside the accepted region (Mahalanobis ≤ r_accept).
+    When a whole attempt fails, the next tries the same objects again (option ``demo_objects: keep``,
+    so that every earlier run is reproduced) or draws new ones (``redraw``: a stack that the objects'
+    thicknesses make too tall never fits, however often it is tried).
     """
 
     kind = "oracle"
@@ -73,7 +76,10 @@ class OracleTeacher:
         """The demonstration, or ``Quit`` when no attempt settled: the session then stops there (a run
         of many is lost alone, not the batch), saying why."""
         objects = self.demo_objects(index)
-        for _ in range(MAX_DEMO_ATTEMPTS):
+        drawn = index >= len(self.task.demonstrations)  # the task file's demonstrations are as written
+        for attempt in range(MAX_DEMO_ATTEMPTS):
+            if attempt and drawn and self.options.demo_objects == "redraw":  # these objects may not stack
+                objects = self.demo_objects(index)
             done = self._try_demonstration(table, objects)
             if done is not None:
                 return done

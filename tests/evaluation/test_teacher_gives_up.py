@@ -12,7 +12,7 @@ from altl.cli.app import app
 runner = CliRunner()
 
 # A clay tray (5 cm) lifts the steel lid 3.5 cm above where its 0.3 cm std accepts it: when the
-# teacher draws a clay tray, no demonstration can be accepted. A steel one (the canonical) settles.
+# teacher draws a clay tray, no demonstration with it can be accepted. A steel one (the canonical) settles.
 DOMAIN = """\
 name: trays
 attributes:
@@ -32,12 +32,24 @@ scenes:
 """
 
 
-def test_a_run_whose_demonstration_cannot_settle_stops_alone_and_the_batch_is_kept(tmp_path: Path):
+def _evaluate(tmp_path: Path, *more: str):  # noqa: ANN202 - a click Result
     (tmp_path / "dom.yaml").write_text(DOMAIN)
     (tmp_path / "task.yaml").write_text(TASK)
     assert runner.invoke(app, ["validate", str(tmp_path / "task.yaml")]).exit_code == 0
-    result = runner.invoke(app, ["evaluate", str(tmp_path / "task.yaml"), "--trials", "6", "--json",
-                                 str(tmp_path / "runs.json"), "--record", str(tmp_path / "rec")])
+    return runner.invoke(app, ["evaluate", str(tmp_path / "task.yaml"), "--trials", "6", "--json",
+                               str(tmp_path / "runs.json"), "--record", str(tmp_path / "rec"), *more])
+
+
+def test_with_redraw_the_teacher_tries_other_objects_when_a_demonstration_cannot_settle(tmp_path: Path):
+    result = _evaluate(tmp_path, "--set", "demo_objects=redraw")
+    assert result.exit_code == 0, result.output
+    runs = json.loads((tmp_path / "runs.json").read_text())["runs"]
+    assert [r["stopped_by"] for r in runs] == ["converged"] * 6
+    assert all(r["learned"][0]["criteria"] == {"kind": "tray"} for r in runs)
+
+
+def test_a_run_whose_demonstration_cannot_settle_stops_alone_and_the_batch_is_kept(tmp_path: Path):
+    result = _evaluate(tmp_path)  # by default the teacher tries the same objects again
     assert result.exit_code == 1  # a run failed; it used to be an error that threw every run away
     runs = json.loads((tmp_path / "runs.json").read_text())["runs"]
     assert len(runs) == 6

@@ -216,10 +216,12 @@ def _evaluate(tasks: list[str] | None, trials: int, seed: int, scene: str | None
         messages.print(f"[yellow]{failed} of {len(runs)} runs did not converge[/]")
     gave_up = [r for r in runs if r["stopped_by"].startswith("teacher")]
     if gave_up:  # reported and written with the rest; the batch is not lost for them
-        r = gave_up[0]
+        first = gave_up[0]
         raise AltlError(f"{len(gave_up)} of {len(runs)} runs stopped because the simulated teacher did; the first, "
-                        f"{r['task']} {r['strategy']} trial {r['trial']}: {r['stopped_by'].removeprefix('teacher: ')}"
-                        " (altl validate checks where the stack settles)")
+                        f"{first['task']} {first['strategy']} trial {first['trial']}: "
+                        f"{first['stopped_by'].removeprefix('teacher: ')}"
+                        " (altl validate checks where the stack settles; --set demo_objects=redraw lets the teacher "
+                        "try other objects)")
 
 
 def _run(specs: list[Any], workers: int, dask: str | None) -> list[dict[str, Any]]:
