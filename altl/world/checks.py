@@ -127,9 +127,9 @@ def runnable_problems(task: Task, accept_radius: float) -> list[Problem]:
     return problems
 
 
-def _domain_facts(domain: Domain) -> list[str]:
+def _domain_facts(domain: Domain, allow_empty: bool = False) -> list[str]:
     attrs = ", ".join(f"{a} ({len(v)})" for a, v in domain.attributes)
-    return [f"attributes: {attrs}", f"hypotheses per action: {domain.hypothesis_count()}"]
+    return [f"attributes: {attrs}", f"hypotheses per action: {domain.hypothesis_count(allow_empty)}"]
 
 
 def check_loaded(path: Path, loaded: Domain | Task, accept_radius: float | None = None) -> CheckReport:
@@ -140,14 +140,14 @@ def check_loaded(path: Path, loaded: Domain | Task, accept_radius: float | None 
     """
     if isinstance(loaded, Domain):
         return CheckReport(Path(path), "domain", loaded.name, _domain_facts(loaded))
-    task = loaded
-    report = CheckReport(Path(path), "task", task.name, _domain_facts(task.domain))
+    from altl.core.options import task_options
+
+    task, options = loaded, task_options(loaded)
+    report = CheckReport(Path(path), "task", task.name, _domain_facts(task.domain, options.allow_empty))
     report.facts.append(f"actions: {task.n_actions}; demonstrations: {len(task.demonstrations)}; "
                         f"scenes: {', '.join(task.scenes) or 'none (random)'}")
     if accept_radius is None:
-        from altl.core.options import task_options
-
-        accept_radius = task_options(task).accept_radius
+        accept_radius = options.accept_radius
     report.problems = runnable_problems(task, accept_radius)
     if report.problems:
         return report

@@ -129,3 +129,17 @@ def test_version_and_help():
     assert runner.invoke(app, ["--version"]).output.startswith("altl ")
     out = runner.invoke(app, ["teach", "--help"], env={"COLUMNS": "120"}).output
     assert "stdin" in out and "--scene" in out
+
+
+def test_validate_counts_the_empty_conjunction_when_the_task_allows_it(tmp_path):
+    (tmp_path / "one.yaml").write_text("name: one\nattributes: {kind: [block, ball]}\n"
+                                       "tiles: {by: kind, block: {width: 10, thickness: 3}, ball: {width: 6, "
+                                       "thickness: 3}}\ntable: {surface: 0}\n")
+    task = ("name: {name}\ndomain: one.yaml\n{options}actions:\n  - {{label: only, criteria: {criteria}, "
+            "expectations: {{mean: [0, 1.5], std: [3, 1]}}}}\n")
+    (tmp_path / "any.yaml").write_text(task.format(name="any", options="options: {allow_empty: true}\n",
+                                                   criteria="{}"))
+    (tmp_path / "some.yaml").write_text(task.format(name="some", options="", criteria="{kind: ball}"))
+    # {}, {kind: block}, {kind: ball} with the empty conjunction; without it the last two
+    assert "hypotheses per action: 3" in runner.invoke(app, ["validate", str(tmp_path / "any.yaml")]).output
+    assert "hypotheses per action: 2" in runner.invoke(app, ["validate", str(tmp_path / "some.yaml")]).output
