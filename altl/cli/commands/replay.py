@@ -56,7 +56,8 @@ def _replay(path: Path, json_out: bool, step: bool) -> None:
     for note in report.notes:
         say(messages, "yellow", f"note: {note}")
     check(report)
-    say(messages, "green", f"replay matches the record ({report.compared} messages compared)")
+    n = report.compared
+    say(messages, "green", f"replay matches the record ({n} message{'' if n == 1 else 's'} compared)")
 
 
 def answer_notes(record: SessionRecord, run: dict[str, Any]) -> list[str]:
@@ -103,4 +104,4 @@ def recover(
     except AltlError as e:
         fail(e)
     say(err(), "", f"{broken}: {note}")
-    say(out(), "", f"wrote {n} messages to {fixed}")
+    say(out(), "", f"wrote {n} message{'' if n == 1 else 's'} to {fixed}")
