@@ -14,8 +14,6 @@ from __future__ import annotations
 import contextlib
 import io
 import json
-import os
-import stat
 import struct
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -32,6 +30,7 @@ from altl.core.version import __version__
 from altl.errors import SessionFileError
 from altl.files.message_check import MalformedMessage, parse_message
 from altl.files.recording import open_new, os_error, writer_for
+from altl.files.regular import NotRegular, TooLarge, read_regular
 
 # A session of the paper's length is ~10 KiB and a long taught session well under 1 MiB; a file
 # larger than this is not a session, and reading it whole would only exhaust memory.
@@ -137,16 +136,6 @@ def _too_big(name: object) -> SessionFileError:
                             "altl wrote; altl does not read it")
 
 
-def _kind(mode: int) -> str:
-    if stat.S_ISDIR(mode):
-        return "a folder"
-    if stat.S_ISFIFO(mode):
-        return "a FIFO"
-    if stat.S_ISCHR(mode) or stat.S_ISBLK(mode):
-        return "a device"
-    return "a socket" if stat.S_ISSOCK(mode) else "not a regular file"
-
-
 def _read_bytes(source: str | Path | BinaryIO) -> tuple[bytes, str]:
     """The whole file, refused unless it is a regular file of at most ``MAX_SESSION_BYTES``."""
     if not isinstance(source, (str, Path)):
@@ -156,28 +145,15 @@ def _read_bytes(source: str | Path | BinaryIO) -> tuple[bytes, str]:
             raise _too_big(name)
         return data, name
     try:
-        # O_NONBLOCK: opening a FIFO must not wait for a writer; the type is checked on what was opened
-        fd = os.open(source, os.O_RDONLY | os.O_NONBLOCK)
+        return read_regular(source, MAX_SESSION_BYTES), str(source)
     except OSError as e:
         raise os_error(source, "read the file", e) from None
     except ValueError:  # a NUL byte in the name
         raise SessionFileError(f"{source!r}: not a file name (it holds a NUL byte)") from None
-    try:
-        info = os.fstat(fd)
-        if not stat.S_ISREG(info.st_mode):
-            raise SessionFileError(f"{source}: is {_kind(info.st_mode)}, not a session file "
-                                   "(altl reads regular files only)")
-        if info.st_size > MAX_SESSION_BYTES:
-            raise _too_big(source)
-        with os.fdopen(os.dup(fd), "rb") as f:
-            data = f.read(MAX_SESSION_BYTES + 1)
-    except OSError as e:
-        raise os_error(source, "read the file", e) from None
-    finally:
-        os.close(fd)
-    if len(data) > MAX_SESSION_BYTES:  # it grew while being read
-        raise _too_big(source)
-    return data, str(source)
+    except NotRegular as e:
+        raise SessionFileError(f"{source}: is {e}, not a session file (altl reads regular files only)") from None
+    except TooLarge:
+        raise _too_big(source) from None
 
 
 def read_session(source: str | Path | BinaryIO) -> SessionRecord:

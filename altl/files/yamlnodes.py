@@ -8,9 +8,7 @@ used) to over ``MAX_VALUES`` values. Nothing but ``InputError`` leaves this modu
 
 from __future__ import annotations
 
-import os
 import re
-import stat
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, ClassVar
@@ -20,6 +18,7 @@ from yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
 
 from altl.core.validation import Loc, Problem, brief, field_name
 from altl.errors import InputError
+from altl.files.regular import NotRegular, TooLarge, read_regular
 
 MAX_BYTES, MAX_DEPTH, MAX_VALUES = 1 << 20, 40, 100_000
 _T = "tag:yaml.org,2002:"
@@ -145,18 +144,11 @@ def _line_column(text: str | bytes, position: int) -> str:
 
 def read_yaml(path: Path) -> YamlDoc:
     """The file at ``path`` read; ``InputError`` if it is no regular file, is too big, not UTF-8 or not YAML."""
-    try:  # O_NONBLOCK: opening a FIFO must not wait for a writer; only a regular file is then read
-        fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
-        try:
-            mode = os.fstat(fd).st_mode
-            what = "a folder" if stat.S_ISDIR(mode) else None if stat.S_ISREG(mode) else "not a regular file"
-            data = b"" if what else os.read(fd, MAX_BYTES + 1)  # a regular file's read returns all it asks
-        finally:
-            os.close(fd)
-    except (OSError, ValueError) as e:
-        raise InputError(f"cannot read the file: {getattr(e, 'strerror', None) or e}", where=str(path)) from None
-    if what or len(data) > MAX_BYTES:
-        raise InputError(f"cannot read the file: {what or f'larger than {MAX_BYTES >> 20} MiB'}", where=str(path))
+    try:
+        data = read_regular(path, MAX_BYTES)
+    except (OSError, ValueError, NotRegular, TooLarge) as e:
+        why = f"larger than {MAX_BYTES >> 20} MiB" if isinstance(e, TooLarge) else getattr(e, "strerror", None) or e
+        raise InputError(f"cannot read the file: {why}", where=str(path)) from None
     try:
         return YamlDoc(path).load(data.decode("utf-8-sig"))
     except UnicodeDecodeError as e:

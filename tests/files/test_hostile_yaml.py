@@ -117,14 +117,14 @@ def test_a_fifo_is_refused_without_blocking(tmp_path):
     os.mkfifo(fifo)
     code = f"from altl.files.taskfile import load_task\nload_task({str(fifo)!r})"
     result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=30)
-    assert "cannot read the file: not a regular file" in result.stderr
-    with pytest.raises(InputError, match="not a regular file"):
+    assert "cannot read the file: a FIFO" in result.stderr
+    with pytest.raises(InputError, match="cannot read the file: a FIFO"):
         load_domain(fifo)
 
 
 def test_a_device_is_not_read(tmp_path):
     error = _error(load_task, Path("/dev/zero"))
-    assert error.message == "cannot read the file: not a regular file"
+    assert error.message == "cannot read the file: a device"
 
 
 def test_a_file_over_one_mebibyte_is_refused(tmp_path):
