@@ -1,4 +1,5 @@
-"""The one family of errors altl raises; only ``cli.py`` turns them into messages and exit codes."""
+"""The one family of errors altl raises; only the command line (``altl.cli``) turns them into messages
+and exit codes."""
 
 from __future__ import annotations
 

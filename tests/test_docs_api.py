@@ -30,3 +30,12 @@ def test_every_python_block_of_the_api_page_runs(tmp_path, monkeypatch, capsys):
 
         STRATEGIES.pop("features-first", None)  # the page registers a strategy: other tests must not see it
     assert (tmp_path / "one.mcap").is_file() and (tmp_path / "runs.csv").is_file()
+
+
+def test_the_architecture_page_names_every_module():
+    doc = (DOC.parent / "architecture.md").read_text()
+    table = doc[doc.index("## What lives where"):doc.index("## The import rules")]
+    package = DOC.parent.parent / "altl"
+    missing = [str(p.relative_to(package)) for p in sorted(package.rglob("*.py"))
+               if p.name != "__init__.py" and f"`{p.name}`" not in table]
+    assert not missing, missing
