@@ -7,6 +7,7 @@ before it compares the message with the dataclass.
 from __future__ import annotations
 
 import json
+from collections.abc import Callable
 from dataclasses import fields, is_dataclass
 from functools import cache
 from types import UnionType
@@ -69,18 +70,40 @@ def _nullable(tp: Any) -> bool:
 def _filled(tp: Any, value: Any) -> Any:
     """``value`` with every field of ``tp`` that may be ``None`` and is left out set to ``None``: the
     writer leaves such fields out, and the dataclasses declare some of them without a default."""
+    fill = _filler(tp)
+    return value if fill is None else fill(value)
+
+
+Fill = Callable[[Any], Any]
+
+
+@cache
+def _filler(tp: Any) -> Fill | None:
+    """What fills a value of type ``tp``, worked out once per type; ``None`` when nothing in it can be
+    left out (a list of numbers, say), so that such values are not walked at all."""
     if _nullable(tp):
         rest = [a for a in get_args(tp) if a is not type(None)]
-        return _filled(rest[0], value) if len(rest) == 1 else value
-    if get_origin(tp) is list and isinstance(value, list):
-        return [_filled(get_args(tp)[0], v) for v in value]
-    if is_dataclass(tp) and isinstance(value, dict):
-        hints = get_type_hints(tp)
+        return _filler(rest[0]) if len(rest) == 1 else None
+    if get_origin(tp) is list:
+        item = _filler(get_args(tp)[0])
+        return None if item is None else lambda v: [item(x) for x in v] if isinstance(v, list) else v
+    if not is_dataclass(tp):
+        return None
+    hints = get_type_hints(tp)
+    parts = [(f.name, _filler(hints[f.name]), _nullable(hints[f.name])) for f in fields(tp)]
+    if not any(fill is not None or nullable for _, fill, nullable in parts):
+        return None
+
+    def fill(value: Any) -> Any:
+        if not isinstance(value, dict):
+            return value
         out = dict(value)
-        for f in fields(tp):
-            if f.name in out:
-                out[f.name] = _filled(hints[f.name], out[f.name])
-            elif _nullable(hints[f.name]):
-                out[f.name] = None
+        for name, part, nullable in parts:
+            if name in out:
+                if part is not None:
+                    out[name] = part(out[name])
+            elif nullable:
+                out[name] = None
         return out
-    return value
+
+    return fill
