@@ -28,6 +28,20 @@ def one_stdout(**options: object) -> bool:
     return bool(named)
 
 
+def distinct_files(outputs: dict[str, Path | str | None]) -> None:
+    """That no two ``outputs`` (what writes → its file; ``None`` and ``-`` left out) are one file: the
+    second would overwrite the first without a word. An ``InputError`` naming both."""
+    seen: dict[Path, str] = {}
+    for what, path in outputs.items():
+        if path is None or str(path) == STDOUT:
+            continue
+        key = Path(os.path.abspath(path))
+        if key in seen:
+            raise InputError(f"{seen[key]} and {what} would both write {str(path)!r}; give each its own file",
+                             field=what.split("'")[0])
+        seen[key] = what
+
+
 def table_target(path: Path | None, what: str) -> Path | IO[str] | None:
     """Where a table option (``--csv``, ``--queries-csv``) writes: ``path`` checked, or stdout for ``-``."""
     if path is None or str(path) != STDOUT:

@@ -142,3 +142,10 @@ def test_two_tables_cannot_share_stdout(tmp_path):
     result = runner.invoke(app, ["export", str(SESSIONS / "paper-coffee.mcap"), "--csv", "-", "--queries-csv", "-"])
     assert result.exit_code == 2 and "not --csv and --queries-csv" in result.output
     assert not Path("-").exists()
+
+
+def test_the_two_tables_cannot_share_a_file(tmp_path):
+    same = str(tmp_path / "t.csv")
+    result = runner.invoke(app, ["export", str(SESSIONS / "paper-coffee.mcap"), "--csv", same, "--queries-csv", same])
+    assert result.exit_code == 2 and "--csv and --queries-csv would both write" in result.output
+    assert not (tmp_path / "t.csv").exists()

@@ -85,3 +85,14 @@ def test_a_plot_format_matplotlib_cannot_write_is_refused_before_any_trial(tmp_p
         assert result.output.startswith("altl: error: --plot: ") and "png" in result.output, result.output
         assert "|V|" not in result.output and "serve-coffee" not in result.output  # no trial ran, no Table II
     assert not list(tmp_path.iterdir())
+
+
+@pytest.mark.parametrize(("args", "says"), [
+    (["--plot", "runs.png", "--csv", "runs.csv"], "--csv and --plot's data would both write"),
+    (["--json", "a.json", "--queries-csv", "a.json"], "--json and --queries-csv would both write 'a.json'"),
+])
+def test_two_outputs_naming_one_file_are_refused_before_any_trial(tmp_path, monkeypatch, args, says):
+    monkeypatch.chdir(tmp_path)
+    result = runner.invoke(app, ["evaluate", "coffee", *args])
+    assert result.exit_code == 2 and says in result.output, result.output  # the plot's data overwrote the table
+    assert not list(tmp_path.iterdir())

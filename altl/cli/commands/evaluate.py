@@ -21,7 +21,7 @@ from altl.cli.arguments import (
     teacher_error_option,
 )
 from altl.cli.output import err, fail, out
-from altl.cli.writable import STDOUT, one_stdout, table_target, writable_file, writable_folder
+from altl.cli.writable import STDOUT, distinct_files, one_stdout, table_target, writable_file, writable_folder
 from altl.core.limits import MAX_DEMOS, MAX_SEED
 from altl.errors import AltlError, InputError
 
@@ -131,6 +131,7 @@ def _evaluate(tasks: list[str] | None, trials: int, seed: int, scene: str | None
               sets: list[str] | None, teacher_error: str | None = None, tables: Tables | None = None,
               teacher: str = "oracle") -> None:
     from altl.cli.render import summary_table, table_two
+    from altl.evaluation.plots import csv_path
     from altl.evaluation.runner import make_specs
     from altl.evaluation.summary import report
     from altl.files.taskfile import bundled_task_paths, load_task, resolve_task
@@ -159,6 +160,8 @@ def _evaluate(tasks: list[str] | None, trials: int, seed: int, scene: str | None
         errors = list[float | None](parse_teacher_errors(teacher_error))
     tables = tables or Tables()
     piped = one_stdout(json=json_file, csv=tables.runs, queries_csv=tables.queries)
+    distinct_files({"--json": json_file, "--csv": tables.runs, "--queries-csv": tables.queries, "--plot": plot,
+                    "--plot's data": None if plot is None else csv_path(plot)})
     if json_file not in (None, STDOUT):
         writable_file(Path(json_file), "--json")
     if plot is not None:

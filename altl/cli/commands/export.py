@@ -10,7 +10,7 @@ import typer
 
 from altl.cli.arguments import QueriesCsvOption, file_option
 from altl.cli.output import err, fail, say
-from altl.cli.writable import one_stdout, table_target
+from altl.cli.writable import distinct_files, one_stdout, table_target
 from altl.errors import AltlError, InputError
 
 
@@ -43,6 +43,7 @@ def _export(paths: list[Path], csv_file: Path | None, queries_csv: Path | None) 
     if csv_file is None and queries_csv is None:
         raise InputError("nothing to write: give --csv FILE and/or --queries-csv FILE", field="--csv")
     one_stdout(csv=csv_file, queries_csv=queries_csv)
+    distinct_files({"--csv": csv_file, "--queries-csv": queries_csv})
     runs_csv, questions_csv = table_target(csv_file, "--csv"), table_target(queries_csv, "--queries-csv")
     messages = err()
     read: list[SessionRun] = []
