@@ -7,6 +7,7 @@ from typing import Annotated, Any
 
 import typer
 
+from altl.core.limits import MAX_SEED
 from altl.errors import InputError
 
 
@@ -50,6 +51,11 @@ def teacher_error_option(more: str) -> Any:
 def parse_teacher_errors(text: str) -> list[float]:
     """``--teacher-error``: one or more error rates ε in [0, 0.5)."""
     return parse_probabilities(text, "--teacher-error", below=0.5, closed=False)
+
+
+def seed_option(help: str) -> Any:
+    """``--seed``, from 0 to what a session file holds."""
+    return typer.Option(min=0, max=MAX_SEED, help=help)
 
 
 def parse_sets(items: list[str] | None) -> dict[str, Any]:

@@ -31,6 +31,11 @@ def say(console: Console, style: str, text: str) -> None:
     console.print(f"[{style}]{escape(text)}[/]" if style else escape(text), highlight=False, soft_wrap=True)
 
 
+def counted(n: int, noun: str) -> str:
+    """``1 message``, ``2 messages``."""
+    return f"{n} {noun}{'' if n == 1 else 's'}"
+
+
 def error_line(error: AltlError | str) -> str:
     """The one line an error is printed as (markup already escaped)."""
     return f"[bold red]altl: error:[/] {escape(str(error))}"

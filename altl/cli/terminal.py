@@ -25,7 +25,10 @@ from altl.teachers import Answer, Demonstration, No, Question, Quit, TableSnapsh
 if TYPE_CHECKING:
     from altl.world.table import Placement, Table
 
-def step_help(example_id: int, example: str) -> str:
+HELP = "y = yes, n = no, ? = explain, u = undo the last answer, q = quit (the session is saved)"
+
+
+def step_help(example_id: int | None, example: str) -> str:
     """What a demonstration step may be, with an object of the task's own scene as the example."""
     return (
         "A step names the object you put down for this action: its scene id (the number on its tile, "
@@ -33,7 +36,6 @@ def step_help(example_id: int, example: str) -> str:
         f"it X cm right of the assembly spot (negative: left; at most 100), e.g. '{example_id} @ 1.5'. Enter "
         "takes the offered object in brackets; u takes the last step back; q ends the session (it is saved)."
     )
-HELP = "y = yes, n = no, ? = explain, u = undo the last answer, q = quit (the session is saved)"
 
 
 class _Ended(Exception):  # noqa: N818 - a signal inside this module, turned into ``Quit`` at its edge
@@ -221,11 +223,9 @@ class TerminalTeacher:
                 self.console.print(escape(f"  {e.message}. Try e.g. '{oid}', '{example}' or '{example} @ 1.5'."),
                                    style="yellow", highlight=False)
 
-    def _example(self) -> tuple[int, str]:
-        """A parked object's id and description, to show how a step is written in this domain."""
-        obj = self.scene[0] if self.scene else self.task.domain.make_object(
-            {a: vs[0] for a, vs in self.task.domain.attributes})
-        return (obj.id if obj.id is not None else 1), self.task.domain.describe(obj)
+    def _example(self) -> tuple[int | None, str]:
+        """The first parked object's id and description, to show how a step is written in this domain."""
+        return self.scene[0].id, self.task.domain.describe(self.scene[0])
 
 
 def parse_step(task: Task, by_id: dict[int | None, SceneObject], line: str) -> tuple[SceneObject, float]:

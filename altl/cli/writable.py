@@ -10,6 +10,7 @@ from __future__ import annotations
 import os
 import sys
 import tempfile
+from collections.abc import Collection
 from pathlib import Path
 from typing import IO
 
@@ -18,28 +19,29 @@ from altl.errors import InputError
 STDOUT = "-"  # as a file name: standard output
 
 
-def one_stdout(**options: object) -> bool:
-    """Whether one of ``options`` (option name → the file given, ``_`` for ``-``) is ``-``; more than one
-    would mix their contents on stdout, an ``InputError``."""
-    named = ["--" + name.replace("_", "-") for name, value in options.items()
-             if value is not None and str(value) == STDOUT]
-    if len(named) > 1:
-        raise InputError(f"only one output can be '-' (stdout), not {' and '.join(named)}", field=named[1])
-    return bool(named)
-
-
-def distinct_files(outputs: dict[str, Path | str | None]) -> None:
-    """That no two ``outputs`` (what writes → its file; ``None`` and ``-`` left out) are one file: the
-    second would overwrite the first without a word. An ``InputError`` naming both."""
+def check_outputs(outputs: dict[str, Path | str | None], pipes: Collection[str] = ()) -> bool:
+    """That the files ``outputs`` name (option → its file; ``None``: not asked for) can be written as
+    asked: at most one of the options ``pipes`` is ``-`` (more would mix on stdout), and no two name one
+    file (the second would overwrite the first without a word). Whether one writes to stdout; else an
+    ``InputError`` naming both options."""
+    piped = [what for what in pipes if str(outputs.get(what)) == STDOUT]
+    if len(piped) > 1:
+        raise InputError(f"only one output can be '-' (stdout), not {' and '.join(piped)}", field=piped[1])
     seen: dict[Path, str] = {}
     for what, path in outputs.items():
-        if path is None or str(path) == STDOUT:
+        if path is None or what in piped:
             continue
         key = Path(os.path.abspath(path))
         if key in seen:
             raise InputError(f"{seen[key]} and {what} would both write {str(path)!r}; give each its own file",
                              field=what.split("'")[0])
         seen[key] = what
+    return bool(piped)
+
+
+def shown_target(path: Path | str) -> str:
+    """``path`` as a message names it: ``stdout`` for ``-``."""
+    return "stdout" if str(path) == STDOUT else str(path)
 
 
 def table_target(path: Path | None, what: str) -> Path | IO[str] | None:

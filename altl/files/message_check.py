@@ -53,7 +53,8 @@ def parse_message(topic: str, data: bytes) -> dict[str, Any]:
         try:
             # The session's task is read by the task model itself, whose validators rebuild nested
             # parts in Python (where strict mode would refuse a JSON array for a tuple).
-            filled = json.dumps(_filled(TOPICS[topic], parsed))
+            fill = _filler(TOPICS[topic])
+            filled = json.dumps(parsed if fill is None else fill(parsed))
             _adapter(topic).validate_json(filled, strict=topic != "/altl/session")
         except ValidationError as e:
             first = e.errors(include_url=False)[0]
@@ -67,20 +68,15 @@ def _nullable(tp: Any) -> bool:
     return get_origin(tp) in (Union, UnionType) and type(None) in get_args(tp)
 
 
-def _filled(tp: Any, value: Any) -> Any:
-    """``value`` with every field of ``tp`` that may be ``None`` and is left out set to ``None``: the
-    writer leaves such fields out, and the dataclasses declare some of them without a default."""
-    fill = _filler(tp)
-    return value if fill is None else fill(value)
-
-
 Fill = Callable[[Any], Any]
 
 
 @cache
 def _filler(tp: Any) -> Fill | None:
-    """What fills a value of type ``tp``, worked out once per type; ``None`` when nothing in it can be
-    left out (a list of numbers, say), so that such values are not walked at all."""
+    """What gives a value of type ``tp`` back every field that may be ``None`` and is left out (the writer
+    leaves such fields out, and the dataclasses declare some of them without a default), worked out once
+    per type; ``None`` when nothing in it can be left out (a list of numbers, say), so that such values
+    are not walked at all."""
     if _nullable(tp):
         rest = [a for a in get_args(tp) if a is not type(None)]
         return _filler(rest[0]) if len(rest) == 1 else None

@@ -17,12 +17,20 @@ from altl.cli.arguments import (
     parse_noise,
     parse_sets,
     parse_teacher_errors,
+    seed_option,
     split_list,
     teacher_error_option,
 )
 from altl.cli.output import err, fail, out
-from altl.cli.writable import STDOUT, distinct_files, one_stdout, table_target, writable_file, writable_folder
-from altl.core.limits import MAX_DEMOS, MAX_SEED
+from altl.cli.writable import (
+    STDOUT,
+    check_outputs,
+    shown_target,
+    table_target,
+    writable_file,
+    writable_folder,
+)
+from altl.core.limits import MAX_DEMOS
 from altl.errors import AltlError, InputError
 
 
@@ -33,9 +41,7 @@ def evaluate(
                        show_default=False),
     ] = None,
     trials: Annotated[int, typer.Option(min=1, help="Simulated sessions per task and strategy.")] = 1,
-    seed: Annotated[
-        int, typer.Option(min=0, max=MAX_SEED, help="Seed of every random choice; same seed, same runs.")
-    ] = 0,
+    seed: Annotated[int, seed_option("Seed of every random choice; same seed, same runs.")] = 0,
     scene: Annotated[
         str | None,
         typer.Option(help="A scene named in the task file, or 'random' (a new scene per trial). "
@@ -159,9 +165,9 @@ def _evaluate(tasks: list[str] | None, trials: int, seed: int, scene: str | None
     if teacher_error is not None:
         errors = list[float | None](parse_teacher_errors(teacher_error))
     tables = tables or Tables()
-    piped = one_stdout(json=json_file, csv=tables.runs, queries_csv=tables.queries)
-    distinct_files({"--json": json_file, "--csv": tables.runs, "--queries-csv": tables.queries, "--plot": plot,
-                    "--plot's data": None if plot is None else csv_path(plot)})
+    piped = check_outputs({"--json": json_file, "--csv": tables.runs, "--queries-csv": tables.queries, "--plot": plot,
+                           "--plot's data": None if plot is None else csv_path(plot)},
+                          pipes=("--json", "--csv", "--queries-csv"))
     if json_file not in (None, STDOUT):
         writable_file(Path(json_file), "--json")
     if plot is not None:
@@ -205,8 +211,7 @@ def _evaluate(tasks: list[str] | None, trials: int, seed: int, scene: str | None
         write_run_tables(runs, runs_csv, queries_csv)
         for what, path in (("runs", tables.runs), ("questions", tables.queries)):
             if path is not None:
-                where = "stdout" if str(path) == STDOUT else path
-                messages.print(f"wrote the {what} table to {where}", highlight=False, markup=False)
+                messages.print(f"wrote the {what} table to {shown_target(path)}", highlight=False, markup=False)
     if stop is not None:
         raise stop
     if plot is not None:

@@ -2,15 +2,14 @@
 
 from __future__ import annotations
 
-import sys
 from pathlib import Path
 from typing import Annotated
 
 import typer
 
 from altl.cli.arguments import QueriesCsvOption, file_option
-from altl.cli.output import err, fail, say
-from altl.cli.writable import distinct_files, one_stdout, table_target
+from altl.cli.output import counted, err, fail, say
+from altl.cli.writable import check_outputs, shown_target, table_target
 from altl.errors import AltlError, InputError
 
 
@@ -42,8 +41,7 @@ def _export(paths: list[Path], csv_file: Path | None, queries_csv: Path | None) 
 
     if csv_file is None and queries_csv is None:
         raise InputError("nothing to write: give --csv FILE and/or --queries-csv FILE", field="--csv")
-    one_stdout(csv=csv_file, queries_csv=queries_csv)
-    distinct_files({"--csv": csv_file, "--queries-csv": queries_csv})
+    check_outputs({"--csv": csv_file, "--queries-csv": queries_csv}, pipes=("--csv", "--queries-csv"))
     runs_csv, questions_csv = table_target(csv_file, "--csv"), table_target(queries_csv, "--queries-csv")
     messages = err()
     read: list[SessionRun] = []
@@ -59,9 +57,9 @@ def _export(paths: list[Path], csv_file: Path | None, queries_csv: Path | None) 
             say(messages, "yellow", f"{path}: read only in part: {session.note}")
         read.append(session)
     write_run_tables([s.run for s in read], runs_csv, questions_csv, [s.times for s in read])
-    n = f"{len(read)} session{'' if len(read) == 1 else 's'}"
+    n = counted(len(read), "session")
     if csv_file is not None:
-        say(messages, "", f"wrote {n} to {'stdout' if runs_csv is sys.stdout else csv_file}")
+        say(messages, "", f"wrote {n} to {shown_target(csv_file)}")
     if queries_csv is not None:
-        say(messages, "", f"wrote the questions of {n} to {'stdout' if questions_csv is sys.stdout else queries_csv}")
+        say(messages, "", f"wrote the questions of {n} to {shown_target(queries_csv)}")
     return failed

@@ -7,8 +7,8 @@ from typing import Annotated
 
 import typer
 
+from altl.cli.arguments import seed_option
 from altl.cli.output import err, error_line, fail, out
-from altl.core.limits import MAX_SEED
 from altl.errors import AltlError
 
 
@@ -52,7 +52,7 @@ def validate(
 def show(
     task: Annotated[str | None, typer.Argument(help="Task file or bundled task name (default: sandwich).")] = None,
     scene: Annotated[str | None, typer.Option(help="Scene to put on the table ('random' draws one).")] = None,
-    seed: Annotated[int, typer.Option(min=0, max=MAX_SEED, help="Seed for a random scene.")] = 0,
+    seed: Annotated[int, seed_option("Seed for a random scene.")] = 0,
 ) -> None:
     """Draw a task's scene and its goal stack in the terminal."""
     try:

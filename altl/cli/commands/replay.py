@@ -9,7 +9,7 @@ from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 
-from altl.cli.output import err, fail, out, say
+from altl.cli.output import counted, err, fail, out, say
 from altl.errors import AltlError
 
 if TYPE_CHECKING:
@@ -56,8 +56,7 @@ def _replay(path: Path, json_out: bool, step: bool) -> None:
     for note in report.notes:
         say(messages, "yellow", f"note: {note}")
     check(report)
-    n = report.compared
-    say(messages, "green", f"replay matches the record ({n} message{'' if n == 1 else 's'} compared)")
+    say(messages, "green", f"replay matches the record ({counted(report.compared, 'message')} compared)")
 
 
 def answer_notes(record: SessionRecord, run: dict[str, Any]) -> list[str]:
@@ -104,4 +103,4 @@ def recover(
     except AltlError as e:
         fail(e)
     say(err(), "", f"{broken}: {note}")
-    say(out(), "", f"wrote {n} message{'' if n == 1 else 's'} to {fixed}")
+    say(out(), "", f"wrote {counted(n, 'message')} to {fixed}")

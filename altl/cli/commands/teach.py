@@ -10,9 +10,16 @@ from typing import TYPE_CHECKING, Annotated
 
 import typer
 
-from altl.cli.arguments import SetOption, file_option, parse_sets, parse_teacher_errors, teacher_error_option
+from altl.cli.arguments import (
+    SetOption,
+    file_option,
+    parse_sets,
+    parse_teacher_errors,
+    seed_option,
+    teacher_error_option,
+)
 from altl.cli.output import err, fail, out, say
-from altl.core.limits import MAX_DEMOS, MAX_SEED
+from altl.core.limits import MAX_DEMOS
 from altl.errors import AltlError, InputError
 
 if TYPE_CHECKING:
@@ -35,9 +42,7 @@ def teach(
     demos: Annotated[
         int, typer.Option(min=0, max=MAX_DEMOS, help="Demonstrations you give before the robot asks.")
     ] = 1,
-    seed: Annotated[
-        int, typer.Option(min=0, max=MAX_SEED, help="Seed of the robot's random choices (tie-breaks, query points).")
-    ] = 0,
+    seed: Annotated[int, seed_option("Seed of the robot's random choices (tie-breaks, query points).")] = 0,
     out_file: Annotated[
         Path | None, file_option("--out", "Session file to write (default: sessions/<time>-<task>.mcap); "
                                  "never overwritten.")
