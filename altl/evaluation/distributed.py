@@ -7,6 +7,7 @@ SIGTERM stop the batch as they do with local workers, keeping the runs that fini
 
 from __future__ import annotations
 
+import contextlib
 from collections.abc import Callable, Sequence
 from typing import Any
 
@@ -50,4 +51,7 @@ def run_on_dask(
             run = runs[k] = fut.result()
             advance(run)
     finally:
-        client.close()  # releases the futures: the scheduler forgets the trials not yet run
+        # Closing releases the futures, so the scheduler forgets the trials not yet run. It can fail
+        # when the batch is being stopped; it must not hide the stop (or a lost trial) behind its error.
+        with contextlib.suppress(Exception):
+            client.close()

@@ -241,7 +241,7 @@ def test_a_signal_on_dask_keeps_the_finished_runs_and_cancels_the_rest(tmp_path,
             time.sleep(0.1)
         os.killpg(process.pid, sig) if sig == signal.SIGINT else process.send_signal(sig)
         line = error_line(process)
-        assert process.returncode == code and said in line and "of 5000 runs finished and are kept" in line
+        assert process.returncode == code and said in line and "of 5000 runs finished and are kept" in line, line
         doc = json.loads(out.read_text())
         assert doc["partial"] is True and 0 < len(doc["runs"]) < 5000
         assert f"{len(doc['runs'])} of 5000 runs finished" in line
