@@ -73,8 +73,8 @@ def table_two(run: dict[str, Any], *, title: str | None = None, width: int = 200
         if q is not None and q["kind"] == "demo":
             demos += 1
             conf = f"<Demo, conf. {e['confidence']:.4f}>" if compact else f"<Demo, confidence {e['confidence']:.4f}>"
-            add(f"Demo {demos}*" if compact else f"Demo {demos} (asked)", str(e["V"]), "Task", "", conf, "Yes",
-                "n/a", "")
+            add(f"Demo {demos}*" if compact else f"Demo {demos} (asked)", str(e["V"]), "Task", "", conf,
+                _yes_no(e["answer"]), "n/a", "")
             continue
         al += 1
         gain = "" if e["info_gain"] is None else f"{e['info_gain']:.{4 if compact else 6}f}"

@@ -52,7 +52,7 @@ def answer_times(answers: Iterable[Mapping[str, Any]]) -> dict[AnswerKey, float]
     """
     times: dict[AnswerKey, float] = {}
     for a in answers:
-        if a.get("kind") == "undo" or a.get("seconds") is None:
+        if a.get("kind") in ("undo", "quit") or a.get("seconds") is None:
             continue
         times[(int(a["iteration"]), str(a["kind"]), a.get("action"))] = float(a["seconds"])
     return times

@@ -88,6 +88,7 @@ class AnswerMsg(Record):
     repeated: bool | None = None  # given again by the loop after an undo took back a later answer
     took_back: str | None = None  # an undo: the answer it took back, in words
     seconds: float | None = None  # from the question shown to the answer given; None: not timed
+    reason: str | None = None  # a quit: why the teacher ended the session
 
 
 class LocationStateMsg(Record):

@@ -243,6 +243,14 @@ class Undone(IterationEvent):
     took_back: str | None = None
 
 
+class TeacherQuit(IterationEvent):
+    """The teacher ended the session (``q``, the end of scripted input, a simulated teacher that cannot
+    go on); ``reason`` in the teacher's words."""
+
+    teacher: str
+    reason: str
+
+
 class SessionStopped(IterationEvent):
     """The session ended: converged, no-query, max-iterations or ``teacher: <why>``."""
 
@@ -252,5 +260,5 @@ class SessionStopped(IterationEvent):
 Event = (
     SessionStarted | IterationStarted | DemonstrationAsked | DemonstrationStarted | DemonstrationGiven
     | ExecutionStarted | ObjectPlaced | CriteriaAsked | LocationAsked | AnswerGiven | ContradictionFound
-    | ModelUpdated | Undone | SessionStopped
+    | ModelUpdated | Undone | TeacherQuit | SessionStopped
 )

@@ -99,16 +99,21 @@ class Session(Answering):
         for _ in range(self.config.demos):
             quit_ = self._initial_demonstration()
             if quit_ is not None:
-                return f"teacher: {quit_.reason}" if quit_.reason else "teacher"
+                return self._quit(quit_)
         while self.state.iteration < self.options.max_iterations:
             flow = self._iterate()
             if isinstance(flow, Quit):
-                return f"teacher: {flow.reason}" if flow.reason else "teacher"
+                return self._quit(flow)
             if isinstance(flow, Undo):
                 self._undo()
             elif isinstance(flow, _Stop):
                 return self._why_stopped()
         return "max-iterations"
+
+    def _quit(self, quit_: Quit) -> str:
+        if quit_.said:
+            self._emit(ev.TeacherQuit(self.state.iteration, self.teacher.kind, quit_.reason))
+        return f"teacher: {quit_.reason}" if quit_.reason else "teacher"
 
     def _why_stopped(self) -> str:
         learner = self.learner

@@ -89,7 +89,9 @@ def config_from_record(record: SessionRecord) -> tuple[SessionConfig, Task]:
 def teacher_from_record(record: SessionRecord, task: Task) -> ReplayTeacher:
     """A teacher that gives the recorded answers and demonstrations, as the recorded teacher."""
     # Answers the loop gave again itself (after an undo) are not the teacher's: the rerun gives them too.
-    answers = [(a["kind"], bool(a["answer"])) for a in record.by_topic("/altl/answer") if not a.get("repeated")]
+    recorded = [a for a in record.by_topic("/altl/answer") if not a.get("repeated")]
+    answers = [(a["kind"], bool(a["answer"])) for a in recorded]
+    quit_reason = str(recorded[-1].get("reason") or "") if recorded and recorded[-1]["kind"] == "quit" else ""
     demos = []
     for k, d in enumerate(record.by_topic("/altl/demonstration"), start=1):
         try:
@@ -98,7 +100,7 @@ def teacher_from_record(record: SessionRecord, task: Task) -> ReplayTeacher:
             raise SessionFileError(f"{record.path}: /altl/demonstration {k} is malformed: {_short(str(e), 300)}") \
                 from None
         demos.append(RecordedDemo(steps))
-    return ReplayTeacher(answers, demos, kind=str(record.session.get("teacher", "replay")))
+    return ReplayTeacher(answers, demos, kind=str(record.session.get("teacher", "replay")), quit_reason=quit_reason)
 
 
 def _point(values: list[float]) -> tuple[float, float]:

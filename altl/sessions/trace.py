@@ -17,6 +17,7 @@ from altl.sessions.events import (
     ContradictionFound,
     CriteriaAsked,
     DemonstrationAsked,
+    DemonstrationGiven,
     DemonstrationStarted,
     Event,
     ExecutionStarted,
@@ -95,10 +96,12 @@ class Trace:
             return out
         if isinstance(event, DemonstrationStarted) and not event.requested:
             return evolve(self, version_space=(*self.version_space, event.V))
-        if isinstance(event, DemonstrationAsked):
-            row = TraceEntry(event.iteration, event.V, None, None, query_dict("demo"), True, None, None,
+        if isinstance(event, DemonstrationAsked):  # answered (counted) once the demonstration is given
+            row = TraceEntry(event.iteration, event.V, None, None, query_dict("demo"), None, None, None,
                              event.confidence, task_confidence=self.task_confidence)
-            return evolve(self, rows=(*self.rows, row), counts=self._count("demo"))
+            return evolve(self, rows=(*self.rows, row))
+        if isinstance(event, DemonstrationGiven) and event.requested and self.rows:
+            return evolve(self, rows=(*self.rows[:-1], evolve(self.rows[-1], answer=True)), counts=self._count("demo"))
         if isinstance(event, ExecutionStarted):
             return evolve(self, executions=event.execution)
         if isinstance(event, ModelUpdated):

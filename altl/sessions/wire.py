@@ -35,6 +35,7 @@ from altl.sessions.events import (
     ModelUpdated,
     ObjectPlaced,
     SessionStarted,
+    TeacherQuit,
     Undone,
 )
 
@@ -127,6 +128,9 @@ class EventRecorder:
             return [("/altl/answer",
                      AnswerMsg(event.iteration, event.kind, event.action, event.answer, event.teacher, settled,
                                repeated=True if event.repeated else None, seconds=event.seconds))]
+        if isinstance(event, TeacherQuit):
+            return [("/altl/answer", AnswerMsg(event.iteration, "quit", None, True, event.teacher,
+                                               reason=event.reason))]
         if isinstance(event, Undone):
             return [("/altl/answer", AnswerMsg(event.iteration, "undo", None, True, event.teacher,
                                                took_back=event.took_back))]

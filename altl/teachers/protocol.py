@@ -129,9 +129,14 @@ class Undo:
 
 @dataclass(frozen=True)
 class Quit:
-    """End the session here (it is saved). ``reason`` says why, e.g. ``quit`` or ``end of input``."""
+    """End the session here (it is saved). ``reason`` says why, e.g. ``quit`` or ``end of input``.
+
+    ``said``: the teacher ended it, and the session file records that as an answer; a replay whose
+    record runs out ends without having been told to (``said=False``), so nothing is recorded.
+    """
 
     reason: str = ""
+    said: bool = True
 
 
 Reply = Yes | No

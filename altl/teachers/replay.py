@@ -25,16 +25,19 @@ class ReplayTeacher:
     """The answers and demonstrations of a recorded session, in order.
 
     Args:
-        answers: every recorded ``(kind, answer)``, in order; kind ``undo`` is a taken-back answer.
+        answers: every recorded ``(kind, answer)``, in order; kind ``undo`` is a taken-back answer,
+            kind ``quit`` the teacher ending the session (the last answer of a record).
         demos: every recorded demonstration, in order.
         kind: who answered in the record (``terminal``, ``oracle``…): a replay answers as they did.
+        quit_reason: why the recorded teacher quit, when the record ends with a ``quit``.
     """
 
     def __init__(self, answers: Sequence[tuple[str, bool]], demos: Sequence[RecordedDemo],
-                 kind: str = "replay") -> None:
+                 kind: str = "replay", quit_reason: str = "") -> None:
         self._answers = list(answers)
         self._demos = list(demos)
         self.kind = kind
+        self.quit_reason = quit_reason
         self.answered = 0
         self.demonstrated = 0
 
@@ -43,10 +46,14 @@ class ReplayTeacher:
         return self.answered >= len(self._answers)
 
     def _end(self, what: str) -> Quit:
-        return Quit(f"the record ends before {what}")
+        """The recorded teacher's quit when it comes next, else the end of the record."""
+        if self.answered < len(self._answers) and self._answers[self.answered][0] == "quit":
+            self.answered += 1
+            return Quit(self.quit_reason)
+        return Quit(f"the record ends before {what}", said=False)
 
     def _next(self, kind_asked: str, text: str) -> Answer:
-        if self.answered >= len(self._answers):
+        if self.answered >= len(self._answers) or self._answers[self.answered][0] == "quit":
             return self._end(f"answer {self.answered + 1}")
         kind, answer = self._answers[self.answered]
         if kind == "undo":

@@ -60,7 +60,30 @@ def test_end_of_input_saves_the_session(tmp_path):
     result, out = _teach(tmp_path, DEMOS + "n\n")
     assert result.exit_code == 0, result.output
     assert "end of input" in result.output
-    assert read_session(out).complete
+    record = read_session(out)
+    assert record.complete
+    last = record.by_topic("/altl/answer")[-1]
+    assert last["kind"] == "quit" and "end of input" in last["reason"]
+
+
+def test_a_quit_is_recorded_and_replays_as_the_teachers(tmp_path):
+    result, out = _teach(tmp_path, DEMOS + "q\n")
+    assert result.exit_code == 0, result.output
+    replayed = runner.invoke(app, ["replay", str(out)])
+    assert replayed.exit_code == 0, replayed.output
+    assert "the teacher ended the session (quit)" in replayed.output
+    assert _replay_json(out)["stopped_by"] == "teacher: quit"
+
+
+def test_quitting_instead_of_a_demonstration_asked_for_counts_no_demonstration(tmp_path):
+    result, out = _teach(tmp_path, "\n\nq\n", "--demos", "0")  # the first demonstration left unfinished
+    assert result.exit_code == 0, result.output
+    assert "after 0 questions answered" in result.output
+    run = _replay_json(out)
+    assert run["queries"]["demo"] == 0 and run["trace"][0]["query"]["kind"] == "demo"
+    assert run["trace"][0]["answer"] is None and run["stopped_by"] == "teacher: quit"
+    table = runner.invoke(app, ["replay", str(out)], env={"COLUMNS": "100"}).output
+    assert "Demo 1 (asked)" in table and "Yes" not in table  # asked, never answered
 
 
 def test_invalid_input_reprompts_and_records_nothing_of_it(tmp_path):
@@ -71,7 +94,7 @@ def test_invalid_input_reprompts_and_records_nothing_of_it(tmp_path):
     assert "Please answer y or n" in result.output
     record = read_session(out)
     answers = record.by_topic("/altl/answer")
-    assert len(answers) == 1 and answers[0]["answer"] is True  # "maybe" left no trace
+    assert [(a["kind"], a["answer"]) for a in answers] == [("label", True), ("quit", True)]  # "maybe" left no trace
     assert len(record.by_topic("/altl/demonstration")) == 2
     assert runner.invoke(app, ["replay", str(out)]).exit_code == 0
 
@@ -92,7 +115,7 @@ def test_undo_takes_back_exactly_the_last_answer_says_which_and_replays(tmp_path
     where = next(q for q in record.by_topic("/altl/query") if q["kind"] == "location")
     assert undo["took_back"] == f"'yes' to {where['text']}"
     assert f"took back: 'yes' to {where['text']}" in " ".join(result.output.split())
-    given = [(a["kind"], a["answer"]) for a in answers if a["kind"] != "undo" and not a.get("repeated")]
+    given = [(a["kind"], a["answer"]) for a in answers if a["kind"] not in ("undo", "quit") and not a.get("repeated")]
     repeated = [(a["kind"], a["answer"]) for a in answers if a.get("repeated")]
     assert [g[1] for g in given] == [True, True, False] and given[1][0] == given[2][0] == "location"
     assert repeated == [given[0]]  # the first answer, given again by the robot, not asked again

@@ -67,6 +67,8 @@ def answer_notes(record: SessionRecord, run: dict[str, Any]) -> list[str]:
     for a in record.by_topic("/altl/answer"):
         if a["kind"] == "undo":
             notes.append(f"iteration {a['iteration']}: the teacher took the last answer back (undo)")
+        elif a["kind"] == "quit":
+            notes.append(f"iteration {a['iteration']}: the teacher ended the session ({a.get('reason') or 'quit'})")
         elif a["kind"] == "contradiction":
             action = a.get("action")
             what = labels[action] if action is not None and 0 <= action < len(labels) else "an action"
