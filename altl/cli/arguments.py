@@ -65,11 +65,14 @@ def parse_sets(items: list[str] | None) -> dict[str, Any]:
 
     out: dict[str, Any] = {}
     for item in items or []:
-        if "=" not in item:
-            raise InputError(f"expected NAME=VALUE, got {item!r}", field="--set")
         name, _, raw = item.partition("=")
+        if not _ or not name.strip():
+            raise InputError(f"expected NAME=VALUE, got {item!r}", field="--set")
         out[name.strip()] = plain_value(raw, f"--set {name.strip()}")
-    Options().with_overrides(out)  # validate now: one clear message before any work
+    try:
+        Options().with_overrides(out)  # validate now: one clear message before any work
+    except InputError as e:  # named as the user wrote it, not as a task file's options
+        raise InputError(e.message, field=f"--set {(e.field or '').removeprefix('options.')}") from None
     return out
 
 

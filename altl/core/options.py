@@ -3,13 +3,16 @@
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import Annotated, Any, Literal
+from typing import TYPE_CHECKING, Annotated, Any, Literal
 
 from pydantic import Field, Strict, TypeAdapter, ValidationError
 from pydantic.dataclasses import dataclass
 
 from altl.core.validation import Count, Number, Positive, field_name, known, problem, within
 from altl.errors import InputError
+
+if TYPE_CHECKING:
+    from altl.core.domain import Task
 
 Fraction = Annotated[Number, within(0, 1)]
 Std = Annotated[Number, within(0, 100, above=True)]
@@ -73,6 +76,20 @@ def recorded_options(values: Mapping[str, object]) -> Options:
     return Options().with_overrides({**{k: v for k, v in LEGACY_VALUES.items() if k not in values}, **values})
 
 
-def task_options(task: Any, overrides: Mapping[str, object] | None = None) -> Options:
+def task_options(task: Task, overrides: Mapping[str, object] | None = None) -> Options:
     """The defaults, then the task file's ``options:``, then ``overrides`` (the command line)."""
-    return Options().with_overrides(task.options).with_overrides(overrides or {})
+    options = Options().with_overrides(task.options).with_overrides(overrides or {})
+    require_learnable(task, options)
+    return options
+
+
+def require_learnable(task: Task, options: Options) -> None:
+    """``InputError`` when an action's criteria are empty and ``options`` do not admit the empty
+    conjunction: the learner could never learn that action (a task file is checked as it loads, so
+    this is an override turning ``allow_empty`` off)."""
+    if not options.allow_empty:
+        for i, action in enumerate(task.actions):
+            if not action.criteria.as_mapping(task.domain):
+                raise InputError("empty criteria accept any object, which the learner can learn only with "
+                                 "allow_empty true; the options given turn it off", field=f"actions[{i}].criteria",
+                                 where=str(task.source) if task.source else None)

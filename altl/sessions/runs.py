@@ -6,7 +6,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from altl.core.domain import SceneObject, Task
-from altl.core.options import Options
+from altl.core.options import Options, require_learnable
 from altl.errors import InputError
 from altl.learning.learner import Learner
 from altl.learning.recovery import RECOVERY_RULES
@@ -34,6 +34,7 @@ class SessionConfig:
             raise InputError(f"unknown rule {self.recovery!r} ({', '.join(RECOVERY_RULES)})", field="--recovery")
         if not self.scene:
             raise InputError(f"scene {self.scene_name!r} has no objects", field="--scene")
+        require_learnable(self.task, self.options)
 
 
 @dataclass(frozen=True)

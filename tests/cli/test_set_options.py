@@ -31,13 +31,14 @@ def test_random_scenes_default_to_one_object_per_action(tmp_path):
 @pytest.mark.parametrize(
     ("setting", "message"),
     [
-        ("confidence_threshold=1.5", "options.confidence_threshold: must be between 0 and 1, got 1.5"),
-        ("scene_objects=-1", "options.scene_objects: must be at least 0, got -1"),
-        ("max_iterations=0", "options.max_iterations: must be at least 1, got 0"),
-        ("accept_radius=0", "options.accept_radius: must be positive, got 0"),
-        ("allow_empty=yes", "options.allow_empty: expected true or false, got 'yes'"),
-        ("location_prior_std=[1]", "options.location_prior_std: expected a list of two numbers [x, z], got 1 items"),
-        ("confidence=0.5", "options.confidence: unknown option (expected confidence_threshold, "),
+        ("confidence_threshold=1.5", "--set confidence_threshold: must be between 0 and 1, got 1.5"),
+        ("scene_objects=-1", "--set scene_objects: must be at least 0, got -1"),
+        ("max_iterations=0", "--set max_iterations: must be at least 1, got 0"),
+        ("accept_radius=0", "--set accept_radius: must be positive, got 0"),
+        ("allow_empty=yes", "--set allow_empty: expected true or false, got 'yes'"),
+        ("location_prior_std=[1]", "--set location_prior_std: expected a list of two numbers [x, z], got 1 items"),
+        ("confidence=0.5", "--set confidence: unknown option (expected confidence_threshold, "),
+        ("=0.5", "--set: expected NAME=VALUE, got '=0.5'"),
     ],
 )
 def test_a_bad_set_value_is_one_line_stating_what_is_allowed(setting, message):
@@ -46,3 +47,22 @@ def test_a_bad_set_value_is_one_line_stating_what_is_allowed(setting, message):
     lines = [line for line in result.output.splitlines() if line.strip()]
     assert len(lines) == 1 and message in lines[0], result.output
     assert "Traceback" not in result.output
+
+
+def test_turning_allow_empty_off_for_a_task_with_empty_criteria_is_refused(tmp_path):
+    domain = tmp_path / "one.yaml"
+    domain.write_text("name: one\nattributes: {size: [small, large]}\n"
+                      "tiles: {by: size, small: {width: 8, thickness: 3}, large: {width: 12, thickness: 4}}\n"
+                      "table: {surface: 21}\n")
+    task = tmp_path / "task.yaml"
+    task.write_text("name: any-top\ndomain: one.yaml\noptions: {allow_empty: true}\nactions:\n"
+                    "  - {label: bottom, criteria: {size: large}, expectations: {mean: [0, 23], std: [5, 2]}}\n"
+                    "  - {label: top, criteria: {}, expectations: {mean: [0, 27], std: [5, 2]}}\n")
+    assert runner.invoke(app, ["evaluate", str(task), "--trials", "1"]).exit_code == 0
+    for command in (["evaluate", str(task), "--trials", "1"], ["teach", str(task), "--out", str(tmp_path / "s.mcap")]):
+        result = runner.invoke(app, [*command, "--set", "allow_empty=false"], input="")
+        assert result.exit_code == 2, result.output
+        assert result.output.strip() == (f"altl: error: {task.resolve()}: actions[1].criteria: empty criteria accept "
+                                         "any object, which the learner can learn only with allow_empty true; the "
+                                         "options given turn it off")
+    assert not (tmp_path / "s.mcap").exists()

@@ -71,7 +71,7 @@ def test_a_huge_set_value_is_one_line_exit_2():
     result = CliRunner().invoke(app, ["evaluate", "sandwich", "--set", "scene_objects=" + "9" * 400])
     assert result.exit_code == 2
     assert [line for line in result.output.splitlines() if line.strip()] == [
-        "altl: error: options.scene_objects: must be at most 10000, got " + "9" * 79 + "…"]
+        "altl: error: --set scene_objects: must be at most 10000, got " + "9" * 79 + "…"]
 
 
 def test_a_tile_1e308_cm_thick_is_refused_at_its_line(tmp_path):
