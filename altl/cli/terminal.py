@@ -18,7 +18,7 @@ from rich.console import Console
 from rich.markup import escape
 
 from altl.cli.render import draw_table
-from altl.core.domain import SceneObject, Task
+from altl.core.domain import DemoStep, SceneObject, Task
 from altl.errors import InputError
 from altl.teachers import Answer, Demonstration, No, Question, Quit, TableSnapshot, Undo, Yes, reply
 
@@ -172,8 +172,7 @@ class TerminalTeacher:
         snapshots: list[TableSnapshot] = []
         while len(placements) < len(self.task.actions):
             i = len(placements)
-            default = self._default_step(defaults[i]) if defaults is not None else None
-            step = self._read_step(i, self.task.actions[i].label, default)
+            step = self._read_step(i, self.task.actions[i].label, defaults[i] if defaults is not None else None)
             if step is None:  # take the last step back: rebuild the table without it
                 if not placements:
                     self.console.print("  Nothing to take back in this demonstration yet.", style="yellow")
@@ -194,16 +193,15 @@ class TerminalTeacher:
         self._demo_tiles = table.tiles()
         return Demonstration(table, tuple(placements), tuple(snapshots))
 
-    def _default_step(self, step: Any) -> str:
-        """The task file's step as the line that would give it (``description @ x``)."""
-        text = self.task.domain.describe(step.obj)
-        return text + (f" @ {step.at[0]:g}" if step.at is not None else "")
-
-    def _read_step(self, i: int, label: str, default: str | None) -> tuple[SceneObject, float] | None:
-        """One step's object and x offset, or ``None`` when the person takes the last step back."""
-        parked = {tuple(o.codes) for o in self.scene}
-        new = default is not None and tuple(parse_step(self.task, self.by_id, default)[0].codes) not in parked
-        hint = f" [dim]\\[{escape(default)}{' (new)' if new else ''}][/]" if default else ""
+    def _read_step(self, i: int, label: str, default: DemoStep | None) -> tuple[SceneObject, float] | None:
+        """One step's object and x offset, or ``None`` when the person takes the last step back.
+        ``default``: the task file's step, which Enter takes as it is (its words may not parse alone:
+        a value two attributes share)."""
+        hint = ""
+        if default is not None:
+            new = tuple(default.obj.codes) not in {tuple(o.codes) for o in self.scene}
+            text = self.task.domain.describe(default.obj) + (f" @ {default.at[0]:g}" if default.at else "")
+            hint = f" [dim]\\[{escape(text)}{' (new)' if new else ''}][/]"
         while True:
             line = self._ask(f"  {i + 1}/{len(self.task.actions)} {escape(label)}{hint}: ")
             word = line.lower()
@@ -214,8 +212,8 @@ class TerminalTeacher:
             if word in ("?", "h", "help"):
                 self.console.print(escape(step_help(*self._example())), style="cyan", highlight=False)
                 continue
-            if not line and default:
-                line = default
+            if not line and default is not None:
+                return default.obj, default.at[0] if default.at else 0.0
             try:
                 return parse_step(self.task, self.by_id, line)
             except InputError as e:
@@ -229,31 +227,52 @@ class TerminalTeacher:
 
 
 def parse_step(task: Task, by_id: dict[int | None, SceneObject], line: str) -> tuple[SceneObject, float]:
-    """``3``, ``large green rectangle`` or ``large green rectangle @ 1.5`` → (object, x in cm).
+    """``3``, ``large green rectangle`` or ``large green rectangle @ 1.5`` → (object, x in cm). The
+    offset follows the last ``@``; a line that is an object as a whole (a value ``a@b``) has none.
 
     Raises:
         InputError: no object, an ``@`` without a finite number of cm within 100 cm of the
             assembly spot, an id not on the table, or a description the domain does not know.
     """
-    text, sign, at = line.partition("@")
-    text = text.strip()
+    text, sign, at = line.rpartition("@")
+    if not sign:
+        return _step_object(task, by_id, line.strip()), 0.0
+    try:
+        x = _offset(at)
+    except InputError as bad_offset:
+        try:
+            return _step_object(task, by_id, line.strip()), 0.0
+        except InputError:
+            raise bad_offset from None
+    try:
+        return _step_object(task, by_id, text.strip()), x
+    except InputError:
+        if "@" in text:
+            raise InputError("one '@ X' at most, after the object") from None
+        raise
+
+
+def _offset(text: str) -> float:
+    """The x offset in cm written after ``@``: finite, within 100 cm of the assembly spot."""
+    if not text.strip():
+        raise InputError("'@' needs the x offset in cm after it (e.g. '@ 1.5')")
+    try:
+        x = float(text)
+    except ValueError:
+        raise InputError(f"{text.strip()!r} is not a number of cm") from None
+    if math.isnan(x):
+        raise InputError(f"{text.strip()!r} is not a number of cm")
+    if abs(x) > 100:
+        raise InputError(f"{x:g} cm is off the assembly spot (at most 100 cm either side)")
+    return x
+
+
+def _step_object(task: Task, by_id: dict[int | None, SceneObject], text: str) -> SceneObject:
     if not text:
         raise InputError("no object given")
-    x = 0.0
-    if sign:
-        if not at.strip():
-            raise InputError("'@' needs the x offset in cm after it (e.g. '@ 1.5')")
-        try:
-            x = float(at)
-        except ValueError:
-            raise InputError(f"{at.strip()!r} is not a number of cm") from None
-        if math.isnan(x):
-            raise InputError(f"{at.strip()!r} is not a number of cm")
-        if abs(x) > 100:
-            raise InputError(f"{x:g} cm is off the assembly spot (at most 100 cm either side)")
     if text.isascii() and text.isdigit():  # str.isdigit also takes '³', which int() refuses
         obj = by_id.get(int(text))
         if obj is None:
             raise InputError(f"there is no object {text} on the table (ids: {', '.join(map(str, by_id))})")
-        return obj, x
-    return task.domain.parse_object(text), x
+        return obj
+    return task.domain.parse_object(text)

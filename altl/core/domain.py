@@ -116,17 +116,33 @@ class Domain:
         return SceneObject(codes=codes, id=id)
 
     def parse_object(self, text: str, id: int | None = None) -> SceneObject:
-        """Read ``"small blue rectangle"``: every attribute's value once, in any order."""
-        found: dict[str, str] = {}
-        for word in text.split():
-            owners = [a for a, values in self.attributes if word in values]
-            if not owners:
+        """Read ``"small blue rectangle"``: every attribute's value once, in any order. A value that
+        several attributes share is read as the one the other words leave it (``red dark``: ``dark``
+        is only a shade, so ``red`` is the colour); it is ambiguous only when no reading is forced."""
+        words = text.split()
+        owners = [[a for a, values in self.attributes if word in values] for word in words]
+        for word, its in zip(words, owners, strict=True):
+            if not its:
                 raise InputError(f"{word!r} is not a value of any attribute")
-            if len(owners) > 1:
-                raise InputError(f"{word!r} is ambiguous: a value of {' and '.join(owners)}")
-            if owners[0] in found:
-                raise InputError(f"{owners[0]} given twice ({found[owners[0]]}, {word})")
-            found[owners[0]] = word
+        found: dict[str, str] = {}
+        pending = list(range(len(words)))
+        while pending:
+            for k in pending:
+                free = [a for a in owners[k] if a not in found]
+                same = [j for j in pending if words[j] == words[k]]
+                if not free or len(same) > len(free) == len(owners[k]) == 1:
+                    a = owners[k][-1]
+                    raise InputError(f"{a} given twice ({found.get(a, words[k])}, {words[k]})")
+                if len(same) > len(free):
+                    raise InputError(f"{words[k]!r} given {len(same)} times, but only {' and '.join(free)} can take it")
+                if len(free) == len(same):  # these words fill exactly the attributes left to them
+                    found.update(zip(free, [words[k]] * len(same), strict=True))
+                    pending = [j for j in pending if j not in same]
+                    break
+            else:
+                word = words[pending[0]]
+                left = [a for a in owners[pending[0]] if a not in found]
+                raise InputError(f"{word!r} is ambiguous: a value of {' and '.join(left)}")
         return self.make_object(found, id=id)
 
     def object_values(self, obj: SceneObject) -> dict[str, str]:

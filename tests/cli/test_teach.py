@@ -264,3 +264,22 @@ def test_replay_piped_at_80_columns_shows_every_location_answer():
     cells = [c for c in shown.stdout.split("│") if c.strip().startswith(("yes (", "no ("))]
     assert len(cells) == len(located) == 7
     assert [c.strip().startswith("yes") for c in cells] == [a["answer"] for a in located]
+
+
+def test_a_task_file_step_whose_words_alone_are_ambiguous_is_offered_and_taken(tmp_path):
+    # "red" is a colour and a shade: the demonstration's object "red dark" is offered and Enter takes it
+    (tmp_path / "d.yaml").write_text("name: shades\nattributes: {colour: [red, blue], shade: [red, dark]}\n"
+                                     "tiles: {by: colour, red: {width: 8, thickness: 3}, blue: "
+                                     "{width: 8, thickness: 3}}\ntable: {surface: 21}\n")
+    (tmp_path / "t.yaml").write_text(
+        "name: one-red\ndomain: d.yaml\nactions:\n  - {label: one, criteria: {colour: red}, expectations: "
+        "{mean: [0.0, 22.5], std: [5.0, 2.0]}}\ndemonstrations:\n  - [{colour: red, shade: dark}]\n"
+        "scenes:\n  s: [{id: 1, colour: red, shade: red}, {id: 2, object: blue dark}]\n")
+    out = tmp_path / "s.mcap"
+    result = runner.invoke(app, ["teach", str(tmp_path / "t.yaml"), "--out", str(out)], input="\nq\n",
+                           env={"COLUMNS": "100"})
+    assert result.exit_code == 0, result.output
+    assert "Teaching one-red — 1 action," in result.output and "[red dark (new)]" in result.output
+    steps = read_session(out).by_topic("/altl/demonstration")[0]["steps"]
+    assert steps[0]["object"]["values"] == {"colour": "red", "shade": "dark"}
+    assert runner.invoke(app, ["replay", str(out)]).exit_code == 0

@@ -75,7 +75,7 @@ def test_spaces_around_the_parts_do_not_matter(sandwich, by_id):
     ("9", "there is no object 9 on the table (ids: 1, 2, 3, 4)"),
     ("0", "there is no object 0 on the table (ids: 1, 2, 3, 4)"),
     ("3 @ abc", "'abc' is not a number of cm"),
-    ("3 @ 1 @ 2", "'1 @ 2' is not a number of cm"),
+    ("3 @ 1 @ 2", "one '@ X' at most, after the object"),
     ("3 @ 100.5", "100.5 cm is off the assembly spot (at most 100 cm either side)"),
     ("3 @ -250", "-250 cm is off the assembly spot (at most 100 cm either side)"),
     ("3 @ inf", "inf cm is off the assembly spot (at most 100 cm either side)"),
@@ -206,3 +206,19 @@ def test_a_question_over_the_robot_s_execution_says_so(sandwich):
     table.place(sandwich.scenes["paper"][3], (0.0, 21.0))  # the robot executes: 4 first
     teacher.answer(question)
     assert "the robot's execution, bottom first: 4 large green rectangle" in " ".join(out.getvalue().split())
+
+
+def test_an_at_sign_inside_a_value_is_part_of_the_description(tmp_path):
+    from altl.files.taskfile import load_task
+
+    (tmp_path / "d.yaml").write_text("name: marks\nattributes: {size: [small, large], mark: [a@b, plain]}\n"
+                                     "tiles: {by: size, small: {width: 8, thickness: 3}, large: "
+                                     "{width: 12, thickness: 4}}\ntable: {surface: 21}\n")
+    (tmp_path / "t.yaml").write_text("name: marked\ndomain: d.yaml\nactions:\n  - {label: base, criteria: "
+                                     "{mark: a@b}, expectations: {mean: [0, 22.5], std: [5, 2]}}\n")
+    task = load_task(tmp_path / "t.yaml")
+    for line, x in (("large a@b", 0.0), ("large a@b @ 1.5", 1.5), ("a@b large@-2", -2.0)):
+        obj, got = parse_step(task, {}, line)
+        assert task.domain.object_values(obj) == {"size": "large", "mark": "a@b"} and got == x
+    with pytest.raises(InputError, match="'x' is not a number of cm"):
+        parse_step(task, {}, "large plain @ x")

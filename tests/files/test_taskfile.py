@@ -541,7 +541,7 @@ def test_unsatisfiable_scene_names_scene_and_action(tmp_path):
     )
 
 
-def test_ambiguous_object_string(tmp_path):
+def test_a_shared_value_in_an_object_string_is_read_as_the_attribute_left(tmp_path):
     (tmp_path / "domains").mkdir()
     (tmp_path / "domains" / "fruit.yaml").write_text(
         textwrap.dedent("""\
@@ -561,7 +561,10 @@ def test_ambiguous_object_string(tmp_path):
         """)
     path = tmp_path / "task.yaml"
     path.write_text(text)
-    _fails(path, 6, "demonstrations[0][0]", "'orange' is ambiguous")
+    task = load_task(path)  # lime is only a kind, so this orange is the colour
+    assert task.domain.object_values(task.demonstrations[0][0].obj) == {"color": "orange", "kind": "lime"}
+    path.write_text(text.replace("[orange lime]", "[orange]"))
+    _fails(path, 6, "demonstrations[0][0]", "'orange' is ambiguous: a value of color and kind")
 
 
 # -- domain files ------------------------------------------------------------------------------------------

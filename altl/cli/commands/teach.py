@@ -18,7 +18,7 @@ from altl.cli.arguments import (
     seed_option,
     teacher_error_option,
 )
-from altl.cli.output import err, fail, out, say
+from altl.cli.output import counted, err, fail, out, say
 from altl.core.limits import MAX_DEMOS
 from altl.errors import AltlError, InputError
 
@@ -108,8 +108,8 @@ def _teach(task_name: str | None, scene: str | None, demos: int, seed: int, out_
         raise InputError("must not be empty", field="--teacher-id")
     teacher = TerminalTeacher(task, objects, console, echo=not interactive,
                               teacher_id=teacher_id.strip() if teacher_id else None)
-    console.print(escape(f"Teaching {task.name} — {len(task.actions)} actions, bottom of the stack first: "
-                         + ", ".join(a.label for a in task.actions)), style="bold", highlight=False)
+    console.print(escape(f"Teaching {task.name} — {counted(len(task.actions), 'action')}, bottom of the stack "
+                         "first: " + ", ".join(a.label for a in task.actions)), style="bold", highlight=False)
     console.print(draw_table(task.domain, [], Table(task.domain, objects).parked))
     console.print(HELP, style="dim", highlight=False)
     if options.solvable_scenes:
