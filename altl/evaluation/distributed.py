@@ -11,7 +11,7 @@ import contextlib
 from collections.abc import Callable, Sequence
 from typing import Any
 
-from altl.errors import AltlError
+from altl.errors import AltlError, InputError
 from altl.evaluation.pool import stopped
 
 
@@ -48,7 +48,11 @@ def run_on_dask(
             if fut.status == "error" and isinstance(fut.exception(), KilledWorker):
                 raise stopped(f"the Dask workers running {describe(specs[k])} died, and the scheduler gave up "
                               "on it", runs, 1)
-            run = runs[k] = fut.result()
+            try:
+                run = runs[k] = fut.result()
+            except InputError as e:  # the worker's own files: say where it was read
+                raise InputError(f"{e.message} (read on a Dask worker, which needs the task files at the same "
+                                 "absolute paths)", where=e.where, field=e.field) from None
             advance(run)
     finally:
         # Closing releases the futures, so the scheduler forgets the trials not yet run. It can fail

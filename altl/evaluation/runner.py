@@ -7,7 +7,7 @@ can run in any process (``--workers``) or on a cluster and still give the same r
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -135,6 +135,25 @@ class Progress:
     advance: Callable[[dict[str, Any]], None] = field(default=lambda run: None)
 
 
+def _for_workers(spec: TrialSpec) -> TrialSpec:
+    """``spec`` with absolute paths: a Dask worker reads and writes from its own working directory."""
+    record = str(Path(spec.record_dir).absolute()) if spec.record_dir else None
+    return replace(spec, task_path=str(Path(spec.task_path).absolute()), record_dir=record)
+
+
+def _as_given(specs: Sequence[TrialSpec], advance: Callable[[dict[str, Any]], None]
+              ) -> Callable[[dict[str, Any]], None]:
+    """``advance``, after naming a worker's run's files as the command line did (``_for_workers``)."""
+    given = {str(Path(s.task_path).absolute()): s.task_path for s in specs}
+
+    def named(run: dict[str, Any]) -> None:
+        run["task_file"] = given.get(run["task_file"], run["task_file"])
+        if run.get("session_file") and specs[0].record_dir:  # one --record folder for the batch
+            run["session_file"] = str(Path(specs[0].record_dir) / Path(run["session_file"]).name)
+        advance(run)
+    return named
+
+
 def _describe_spec(spec: TrialSpec) -> str:
     return f"{Path(spec.task_path).stem} {spec.strategy} noise {spec.noise:g} trial {spec.trial}"
 
@@ -153,7 +172,8 @@ def run_trials(specs: Sequence[TrialSpec], workers: int = 1, progress: Progress 
         if dask_address:
             from altl.evaluation.distributed import run_on_dask
 
-            run_on_dask(run_trial, specs, dask_address, runs, progress.advance, _describe_spec)
+            run_on_dask(run_trial, [_for_workers(s) for s in specs], dask_address, runs,
+                        _as_given(specs, progress.advance), _describe_spec)
         elif workers <= 1:
             for k, spec in enumerate(specs):
                 run = runs[k] = run_trial(spec)

@@ -5,7 +5,10 @@ from __future__ import annotations
 import json
 import os
 import re
+import shutil
 import signal
+import subprocess
+import sys
 
 import pytest
 from typer.testing import CliRunner
@@ -13,6 +16,7 @@ from typer.testing import CliRunner
 from altl.cli.app import app
 from altl.evaluation.runner import Progress, TrialsStopped, make_specs, run_trials
 from altl.evaluation.summary import summarize
+from altl.files.taskfile import bundled_tasks_dir
 
 runner = CliRunner()
 
@@ -118,3 +122,29 @@ def test_record_dir_writes_one_session_per_run(tmp_path):
     assert len(list(tmp_path.glob("*.mcap"))) == 3
     again = runner.invoke(app, ["evaluate", "coffee", "--trials", "3", "--record", str(tmp_path)])
     assert again.exit_code == 2 and "exists" in again.output
+
+
+def test_a_dask_worker_in_another_folder_reads_and_writes_the_paths_given_here(tmp_path, monkeypatch):
+    distributed = pytest.importorskip("dask.distributed")
+    here, elsewhere = tmp_path / "here", tmp_path / "elsewhere"
+    shutil.copytree(bundled_tasks_dir(), here / "tasks")
+    elsewhere.mkdir()
+    monkeypatch.chdir(here)
+    specs = make_specs(["tasks/coffee.yaml"], ["paper"], [0.0], trials=2, seed=3, scene="random", demos=1,
+                       record_dir="rec")
+    with distributed.LocalCluster(n_workers=0, dashboard_address=None) as c:
+        worker = subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_worker", c.scheduler_address,
+                                   "--nthreads", "1", "--no-dashboard"], cwd=elsewhere,
+                                  stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        try:
+            with distributed.Client(c.scheduler_address) as client:
+                client.wait_for_workers(1, timeout=60)
+            runs = run_trials(specs, dask_address=c.scheduler_address)
+        finally:
+            worker.terminate()
+            worker.wait(timeout=60)
+    assert [r["task_file"] for r in runs] == ["tasks/coffee.yaml"] * 2
+    assert [r["session_file"] for r in runs] == [f"rec/serve-coffee-paper-n0-s3-t000{t}.mcap" for t in (0, 1)]
+    assert all((here / r["session_file"]).is_file() for r in runs) and not (elsewhere / "rec").exists()
+    local = run_trials(make_specs(["tasks/coffee.yaml"], ["paper"], [0.0], trials=2, seed=3, scene="random", demos=1))
+    assert [{k: v for k, v in r.items() if k != "session_file"} for r in _strip(runs)] == _strip(local)
