@@ -19,11 +19,12 @@ from altl.errors import InputError
 STDOUT = "-"  # as a file name: standard output
 
 
-def check_outputs(outputs: dict[str, Path | str | None], pipes: Collection[str] = ()) -> bool:
+def check_outputs(outputs: dict[str, Path | str | None], pipes: Collection[str] = (),
+                  inputs: Collection[Path | str] = ()) -> bool:
     """That the files ``outputs`` name (option → its file; ``None``: not asked for) can be written as
-    asked: at most one of the options ``pipes`` is ``-`` (more would mix on stdout), and no two name one
-    file (the second would overwrite the first without a word). Whether one writes to stdout; else an
-    ``InputError`` naming both options."""
+    asked: at most one of the options ``pipes`` is ``-`` (more would mix on stdout), no two name one
+    file (the second would overwrite the first without a word), and none is one of the command's
+    ``inputs``. Whether one writes to stdout; else an ``InputError`` naming the option."""
     piped = [what for what in pipes if str(outputs.get(what)) == STDOUT]
     if len(piped) > 1:
         raise InputError(f"only one output can be '-' (stdout), not {' and '.join(piped)}", field=piped[1])
@@ -36,6 +37,10 @@ def check_outputs(outputs: dict[str, Path | str | None], pipes: Collection[str] 
             raise InputError(f"{seen[key]} and {what} would both write {str(path)!r}; give each its own file",
                              field=what.split("'")[0])
         seen[key] = what
+        for given in inputs:
+            if key.exists() and os.path.samefile(key, given):
+                raise InputError(f"{str(path)!r} is one of the files this command reads; give the output its own "
+                                 "file", field=what.split("'")[0])
     return bool(piped)
 
 
@@ -72,7 +77,21 @@ def writable_file(path: Path, what: str) -> Path:
     _probe(path.parent if str(path.parent) else Path("."), what)
     if path.exists() and not os.access(path, os.W_OK):
         raise InputError(f"cannot write {str(path)!r}: permission denied", field=what)
+    if _is_session_file(path):
+        raise InputError(f"{str(path)!r} is a session file, and altl never overwrites one; give another name",
+                         field=what)
     return path
+
+
+def _is_session_file(path: Path) -> bool:
+    """Whether ``path`` is an existing file that starts as an MCAP session file does."""
+    from altl.files.sessionfile import MAGIC
+
+    try:
+        with path.open("rb") as f:
+            return path.is_file() and f.read(len(MAGIC)) == MAGIC
+    except OSError:
+        return False
 
 
 def writable_folder(path: Path, what: str) -> Path:

@@ -41,6 +41,7 @@ def summarize(runs: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
         groups.setdefault(key, []).append(r)
     out = []
     for (task, strategy, noise, eps, recovery), rs in groups.items():
+        capacity = channel_capacity(noise)
         n = len(rs)
         quality = [r["location_quality"] for r in rs if r.get("location_quality")]
         out.append(
@@ -60,8 +61,8 @@ def summarize(runs: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
                 "executions": _stats(r["executions"] for r in rs),
                 "bound_bits": _stats(r["bound_bits"] for r in rs),
                 # No learner needs fewer answers on average than the bits it needs over what one
-                # noisy answer can carry.
-                "noisy_bound": _stats(None if r["bound_bits"] is None else r["bound_bits"] / channel_capacity(noise)
+                # noisy answer can carry. At noise 0.5 an answer carries nothing: no number of them is enough.
+                "noisy_bound": _stats(None if r["bound_bits"] is None or capacity == 0 else r["bound_bits"] / capacity
                                       for r in rs),
                 "efficiency": _stats(r["efficiency"] for r in rs),
                 "min_answers": _stats(r.get("min_answers") for r in rs),

@@ -148,3 +148,13 @@ def test_a_dask_worker_in_another_folder_reads_and_writes_the_paths_given_here(t
     assert all((here / r["session_file"]).is_file() for r in runs) and not (elsewhere / "rec").exists()
     local = run_trials(make_specs(["tasks/coffee.yaml"], ["paper"], [0.0], trials=2, seed=3, scene="random", demos=1))
     assert [{k: v for k, v in r.items() if k != "session_file"} for r in _strip(runs)] == _strip(local)
+
+
+def test_noise_one_half_runs_and_states_no_noisy_bound(tmp_path):
+    # At noise 0.5 an answer carries no information: no number of answers bounds the learning.
+    out = tmp_path / "runs.json"
+    result = runner.invoke(app, ["evaluate", "sandwich", "--trials", "2", "--noise", "0.5", "--json", str(out)])
+    assert result.exit_code == 0, result.output
+    summary = json.loads(out.read_text())["summary"][0]
+    assert summary["noise"] == 0.5 and summary["noisy_bound"]["mean"] is None
+    assert summary["bound_bits"]["mean"] > 0

@@ -167,7 +167,7 @@ def _evaluate(tasks: list[str] | None, trials: int, seed: int, scene: str | None
     tables = tables or Tables()
     piped = check_outputs({"--json": json_file, "--csv": tables.runs, "--queries-csv": tables.queries, "--plot": plot,
                            "--plot's data": None if plot is None else csv_path(plot)},
-                          pipes=("--json", "--csv", "--queries-csv"))
+                          pipes=("--json", "--csv", "--queries-csv"), inputs=paths)
     if json_file not in (None, STDOUT):
         writable_file(Path(json_file), "--json")
     if plot is not None:

@@ -41,7 +41,7 @@ def _export(paths: list[Path], csv_file: Path | None, queries_csv: Path | None) 
 
     if csv_file is None and queries_csv is None:
         raise InputError("nothing to write: give --csv FILE and/or --queries-csv FILE", field="--csv")
-    check_outputs({"--csv": csv_file, "--queries-csv": queries_csv}, pipes=("--csv", "--queries-csv"))
+    check_outputs({"--csv": csv_file, "--queries-csv": queries_csv}, pipes=("--csv", "--queries-csv"), inputs=paths)
     runs_csv, questions_csv = table_target(csv_file, "--csv"), table_target(queries_csv, "--queries-csv")
     messages = err()
     read: list[SessionRun] = []
