@@ -45,10 +45,10 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from _common import World, machine, make_world, median, print_machine, print_table, select, time_calls, write_json  # noqa: E402,E501
 
+from altl.core.limits import MAX_ATTRIBUTES  # noqa: E402
 from altl.core.options import Options  # noqa: E402
 from altl.learning.learner import Learner  # noqa: E402
 from altl.learning.strategies import get_strategy  # noqa: E402
-from altl.learning.version_space import MAX_ATTRIBUTES  # noqa: E402
 
 ANCHORS = {"small": (8, 12, 8), "large": (16, 32, 16)}
 SWEEPS = {

@@ -129,8 +129,16 @@ for _f in (evaluate, validate, show, teach, replay, recover, export):
 
 def main() -> None:
     """The console-script entry point: a bug prints one line (the traceback with --debug), exit 1."""
+    if sys.stdout is None:  # started with stdout closed (>&-): results would vanish, or crash on the first print
+        err().print(error_line("standard output is closed; results are written there (reopen it, or redirect it "
+                               "to a file)"), highlight=False, soft_wrap=True)
+        sys.exit(2)
     try:
         app()
+    except OSError as e:  # the system refused a write (a full disk, a closed pipe): no bug, and nothing to debug
+        where = f"{e.filename}: " if e.filename else ""
+        err().print(error_line(f"{where}cannot write: {e.strerror or e}"), highlight=False, soft_wrap=True)
+        sys.exit(1)
     except Exception as e:  # not an input error: those are handled by each command
         if os.environ.get(DEBUG_ENV) or "--debug" in sys.argv:
             traceback.print_exc()

@@ -18,12 +18,12 @@ from altl.errors import AltlError
 
 def out() -> Console:
     """The console for results (stdout); made when needed, so that test runners capture it."""
-    return Console()
+    return Console(emoji=False)  # ":x:" in a name or a file name is those three characters
 
 
 def err() -> Console:
     """The console for progress and messages (stderr)."""
-    return Console(stderr=True)
+    return Console(stderr=True, emoji=False)
 
 
 def say(console: Console, style: str, text: str) -> None:

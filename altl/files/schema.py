@@ -14,6 +14,7 @@ from typing import Annotated, Any
 from pydantic import AfterValidator, BaseModel, BeforeValidator, Field, Strict, model_validator
 
 from altl.core.domain import Action, Criteria, DemoStep, Domain, Expectation, SceneObject, Task, Tile
+from altl.core.limits import MAX_ATTRIBUTES
 from altl.core.options import parse_options
 from altl.core.validation import Loc, Number, brief, fail, known, shown, within
 from altl.errors import InputError
@@ -40,7 +41,9 @@ def _among(value: str, allowed: Iterable[str], loc: Loc, what: str, key: bool = 
 _RESERVED = ("id", "object", "at")  # keys an object or a step has besides its attributes
 # A number where text is meant is text: an attribute value may be ``2`` or ``1.5``.
 Text = Annotated[str, BeforeValidator(lambda v: str(v) if type(v) in (int, float) else v), Strict(),
-                 _rule(str.strip, "must not be empty")]
+                 _rule(str.strip, "must not be empty"),  # a control character would reach the terminal raw
+                 _rule(lambda s: not re.search(r"[\x00-\x1f\x7f-\x9f]", s), "must not hold a control character "
+                       "(a newline, a tab, an escape), got {}")]
 Word = Annotated[Text, _rule(lambda s: not re.search(r"\s", s), "must be one word, got {}")]
 Colour = Annotated[str | None, _rule(lambda s: isinstance(s, str) and re.fullmatch(r"#[0-9a-fA-F]{6}", s),
                                      'expected a colour like "#d62728" in quotes (an unquoted # starts a YAML '
@@ -80,7 +83,9 @@ class DomainDoc(Doc):
     attributes: Annotated[dict[Annotated[Word, _rule(lambda a: a not in _RESERVED, "'id', 'object' and 'at' are "
                                                      "reserved keys of objects, not attribute names")],
                                Annotated[list[Word], _rule(len, "an attribute needs at least one value")]],
-                          _rule(len, "a domain needs at least one attribute")]
+                          _rule(len, "a domain needs at least one attribute"),
+                          _rule(lambda a: len(a) <= MAX_ATTRIBUTES, f"at most {MAX_ATTRIBUTES} attributes are "
+                                "supported (the learner holds a hypothesis as one bit per attribute)")]
     tiles: TilesDoc
     table: TableDoc
     colors: dict[str, Colour] = {}
@@ -127,7 +132,7 @@ class TaskBody(Doc):
     domain: Any
     actions: Annotated[list[ActionDoc], _rule(len, "a task needs at least one action")]
     demonstrations: list[list[Annotated[StepDoc, BeforeValidator(_step)]]] = []
-    scenes: dict[Annotated[str, _rule(lambda n: n != "random", "'random' is reserved: --scene random draws a fresh "
+    scenes: dict[Annotated[Text, _rule(lambda n: n != "random", "'random' is reserved: --scene random draws a fresh "
                                       "scene")], Annotated[list[SceneObjectDoc], _rule(len, "a scene needs at least "
                                                                                         "one object")]] = {}
     options: Annotated[dict[str, Any], AfterValidator(lambda o: parse_options(o) and o)] = {}  # kept as written

@@ -25,13 +25,13 @@ from typing import Any, TypeVar
 import numpy as np
 
 from altl.core.domain import Criteria, SceneObject
+from altl.core.limits import MAX_ATTRIBUTES
 from altl.errors import AltlError, ContradictionError
 from altl.learning.mask_sums import disjoint_sums, feature_sums, match_patterns, normalise, soft_update, subset_sums
 from altl.learning.priors import CriteriaPrior
 
 T = TypeVar("T")
 
-MAX_ATTRIBUTES = 24  # 2**24 masks is 64 MiB as uint32: far beyond any task we know of
 ZETA_MAX_ATTRIBUTES = 20  # the subset-sum table has 2^m entries (4 MiB at 20 attributes)
 
 

@@ -80,3 +80,12 @@ def test_recorded_sessions_are_named_without_the_markup(task, tmp_path):
     _ok(["evaluate", str(task), "--trials", "2", "--record", str(tmp_path / "runs")])
     names = sorted(p.name for p in (tmp_path / "runs").iterdir())
     assert names == ["red-odd-task-paper-n0-s0-t0000.mcap", "red-odd-task-paper-n0-s0-t0001.mcap"]
+
+
+def test_emoji_codes_are_printed_as_written(tmp_path):
+    missing = tmp_path / ":smile:.mcap"
+    result = runner.invoke(app, ["replay", str(missing)])
+    assert result.exit_code == 2 and ":smile:.mcap" in result.output
+    assert "\N{SMILING FACE WITH OPEN MOUTH AND SMILING EYES}" not in result.output
+    result = runner.invoke(app, ["evaluate", "sandwich", "--scene", ":thumbs_up:"])
+    assert result.exit_code == 2 and "no scene ':thumbs_up:'" in result.output

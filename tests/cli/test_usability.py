@@ -123,3 +123,16 @@ def test_help_names_every_recovery_rule_the_extras_and_no_bool_metavar():
         assert "<bool>" not in runner.invoke(app, [command, "--help"], env={"COLUMNS": "200"}).stdout
     root = runner.invoke(app, ["--help"], env={"COLUMNS": "200"}).stdout
     assert "--install-completion" in root and "<bool>" not in root
+
+
+def test_a_full_disk_or_a_closed_stdout_is_one_line_not_an_internal_error():
+    import subprocess
+    import sys
+
+    full = subprocess.run([sys.executable, "-m", "altl", "evaluate", "sandwich", "--trials", "1", "--csv", "/dev/full"],
+                          capture_output=True, text=True, timeout=120)
+    assert full.returncode == 1 and full.stderr.strip() == "altl: error: cannot write: No space left on device"
+    closed = subprocess.run([sys.executable, "-m", "altl", "evaluate", "sandwich", "--trials", "1"],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, timeout=120,
+                            preexec_fn=lambda: os.close(1))
+    assert closed.returncode == 2 and "standard output is closed" in closed.stderr and "internal" not in closed.stderr

@@ -143,3 +143,23 @@ def test_a_sample_of_the_fuzzer_gives_only_short_input_errors(tmp_path):
     spec.loader.exec_module(fuzz)
     counts, _slowest = fuzz.run(200, seed=1, folder=tmp_path)  # raises on anything but a short InputError
     assert sum(counts.values()) == 200 and counts["task: input error"] > 0 and counts["domain: input error"] > 0
+
+
+@pytest.mark.parametrize("name", ['"a\\x1b[2Jb"', '"two\\nlines"', '"tab\\there"', '"nul\\x00"'])
+def test_a_control_character_in_a_name_is_refused_at_its_line(tmp_path, name):
+    text = SANDWICH.replace("name: make-sandwich", f"name: {name}")
+    error = _error(load_task, _task(tmp_path, text))
+    assert error.field == "name" and error.message.startswith("must not hold a control character")
+    assert "\x1b" not in str(error) and "\x00" not in str(error)
+
+
+def test_more_attributes_than_the_learner_holds_are_refused_as_the_domain_loads(tmp_path):
+    attributes = "".join(f"  a{i}: [x{i}, y{i}]\n" for i in range(25))
+    path = tmp_path / "wide.yaml"
+    path.write_text(f"name: wide\nattributes:\n{attributes}tiles: {{by: a0, x0: {{width: 8, thickness: 3}}, "
+                    "y0: {width: 8, thickness: 3}}\ntable: {surface: 21}\n")
+    error = _error(load_domain, path)
+    assert error.field == "attributes" and error.message.startswith("at most 24 attributes are supported")
+    assert error.where == f"{path}:3:3"
+    path.write_text(path.read_text().replace("  a24: [x24, y24]\n", ""))
+    assert len(load_domain(path).names) == 24
