@@ -16,6 +16,8 @@ runner = CliRunner()
 @pytest.mark.parametrize(("args", "says"), [
     (["evaluate", "--trials", "abc"], "--trials: input should be a valid integer"),
     (["evaluate", "--trials", "0"], "--trials:"),
+    (["evaluate", "--trials", "9" * 23], "--trials: input should be less than or equal to 100000"),  # planned at once
+    (["evaluate", "--workers", "1000"], "--workers: input should be less than or equal to 256"),
     (["evaluate", "--sed", "1"], "no such option: --sed (Possible options: --scene, --seed, --set)"),
     (["teach", "--scene"], "option '--scene' requires an argument; see 'altl teach --help'"),
     (["replay"], "missing argument 'SESSION.mcap'; see 'altl replay --help'"),

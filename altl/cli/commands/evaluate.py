@@ -30,7 +30,7 @@ from altl.cli.writable import (
     writable_file,
     writable_folder,
 )
-from altl.core.limits import MAX_DEMOS
+from altl.core.limits import MAX_DEMOS, MAX_TRIALS, MAX_WORKERS
 from altl.errors import AltlError, InputError
 
 
@@ -40,7 +40,7 @@ def evaluate(
         typer.Argument(help="Task files or bundled task names; default: every bundled task.",
                        show_default=False),
     ] = None,
-    trials: Annotated[int, typer.Option(min=1, help="Simulated sessions per task and strategy.")] = 1,
+    trials: Annotated[int, typer.Option(min=1, max=MAX_TRIALS, help="Simulated sessions per task and strategy.")] = 1,
     seed: Annotated[int, seed_option("Seed of every random choice; same seed, same runs.")] = 0,
     scene: Annotated[
         str | None,
@@ -65,7 +65,7 @@ def evaluate(
                           "(comma-separated to compare; see docs/evaluate.md).")
     ] = "rebuild",
     demos: Annotated[int, typer.Option(min=0, max=MAX_DEMOS, help="Demonstrations before active learning starts.")] = 1,
-    workers: Annotated[int, typer.Option(min=1, help="Worker processes.")] = 1,
+    workers: Annotated[int, typer.Option(min=1, max=MAX_WORKERS, help="Worker processes.")] = 1,
     dask: Annotated[
         str | None, typer.Option(help="Run the trials on the Dask cluster at this address "
                                  "(needs the extra altl\\[dask]).")
