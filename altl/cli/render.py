@@ -63,7 +63,8 @@ def table_two(run: dict[str, Any], *, title: str | None = None, width: int = 200
         t.add_row(iteration, v, *([] if compact else [action]), label, query, answer, gain, placed)
 
     vs = run["version_space"]
-    n_initial = run.get("demos", len(vs) - len(run["trace"]))
+    # the demonstrations asked for before active learning (fewer were begun when the teacher quit)
+    n_initial = min(run.get("demos", len(vs) - len(run["trace"])), len(vs))
     for k in range(n_initial):
         add(f"Demo {k + 1}", str(vs[k]), "", "", "", "", "", "")
     al = 0

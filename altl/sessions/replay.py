@@ -95,6 +95,8 @@ def teacher_from_record(record: SessionRecord, task: Task) -> ReplayTeacher:
     demos = []
     for k, d in enumerate(record.by_topic("/altl/demonstration"), start=1):
         try:
+            if len(d["steps"]) != len(task.actions):
+                raise ValueError(f"it has {len(d['steps'])} steps, the task has {len(task.actions)} actions")
             steps = tuple((_object(task, st["object"]), _point(st["commanded"])) for st in d["steps"])
         except (AltlError, KeyError, TypeError, ValueError) as e:
             raise SessionFileError(f"{record.path}: /altl/demonstration {k} is malformed: {_short(str(e), 300)}") \

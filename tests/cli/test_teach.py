@@ -283,3 +283,11 @@ def test_a_task_file_step_whose_words_alone_are_ambiguous_is_offered_and_taken(t
     steps = read_session(out).by_topic("/altl/demonstration")[0]["steps"]
     assert steps[0]["object"]["values"] == {"colour": "red", "shade": "dark"}
     assert runner.invoke(app, ["replay", str(out)]).exit_code == 0
+
+
+def test_quitting_before_the_demonstrations_asked_for_are_given_replays_with_a_table(tmp_path):
+    result, out = _teach(tmp_path, "q\n", "--demos", "3")
+    assert result.exit_code == 0, result.output
+    replayed = runner.invoke(app, ["replay", str(out)], env={"COLUMNS": "100"})
+    assert replayed.exit_code == 0, replayed.output
+    assert "Demo 1" in replayed.output and "Demo 2" not in replayed.output
