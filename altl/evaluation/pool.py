@@ -41,7 +41,11 @@ class TrialsStopped(AltlError):
 
 
 class _Terminated(BaseException):
-    """SIGTERM, raised in the main thread so that the same clean-up as for Ctrl-C runs."""
+    """SIGTERM or SIGHUP, raised in the main thread so that the same clean-up as for Ctrl-C runs."""
+
+    def __init__(self, signum: int) -> None:
+        super().__init__(signum)
+        self.signum = signum
 
 
 def stopped(why: str, runs: Sequence[Run | None], exit_code: int) -> TrialsStopped:
@@ -52,27 +56,28 @@ def stopped(why: str, runs: Sequence[Run | None], exit_code: int) -> TrialsStopp
 
 @contextlib.contextmanager
 def stops_on_signals(runs: Sequence[Run | None]) -> Iterator[None]:
-    """Turn Ctrl-C and SIGTERM inside the block into ``TrialsStopped`` with the finished ``runs``.
+    """Turn Ctrl-C, SIGTERM and SIGHUP inside the block into ``TrialsStopped`` with the finished ``runs``.
 
-    SIGTERM is caught only in the main thread (Python delivers signals there); the previous handler
-    is put back afterwards.
+    SIGTERM and SIGHUP are caught only in the main thread (Python delivers signals there); the previous handlers
+    are put back afterwards.
     """
-    previous = None
+    previous = {}
     if threading.current_thread() is threading.main_thread():
 
         def raise_terminated(signum: int, frame: object) -> None:
-            raise _Terminated
+            raise _Terminated(signum)
 
-        previous = signal.signal(signal.SIGTERM, raise_terminated)
+        previous = {s: signal.signal(s, raise_terminated) for s in (signal.SIGTERM, signal.SIGHUP)}
     try:
         yield
     except KeyboardInterrupt:
         raise stopped("interrupted (Ctrl-C)", runs, 130) from None
-    except _Terminated:
-        raise stopped("terminated (SIGTERM)", runs, 143) from None
+    except _Terminated as e:
+        why = "terminated (SIGTERM)" if e.signum == signal.SIGTERM else "hung up (SIGHUP)"
+        raise stopped(why, runs, 128 + e.signum) from None
     finally:
-        if previous is not None:
-            signal.signal(signal.SIGTERM, previous)
+        for s, handler in previous.items():
+            signal.signal(s, handler)
 
 
 def _worker_start() -> None:

@@ -6,6 +6,7 @@ worker that died but was not reaped by this container's init shows as a zombie, 
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import resource
@@ -115,13 +116,15 @@ def test_ctrl_c_keeps_and_writes_the_runs_finished_so_far(tmp_path):
     assert [r["trial"] for r in doc["runs"]] == list(range(len(doc["runs"])))
 
 
-def test_sigterm_takes_the_workers_with_it():
+@pytest.mark.parametrize(("sig", "code", "said"), [(signal.SIGTERM, 143, "terminated (SIGTERM)"),
+                                                    (signal.SIGHUP, 129, "hung up (SIGHUP)")])
+def test_sigterm_or_sighup_takes_the_workers_with_it(sig, code, said):
     process = start(*EVALUATE, "--workers", "2")
     kids = wait_for_workers(process, 2)
-    process.send_signal(signal.SIGTERM)
+    process.send_signal(sig)
     line = error_line(process)
-    assert process.returncode == 143
-    assert "terminated (SIGTERM)" in line
+    assert process.returncode == code
+    assert said in line
     time.sleep(0.5)
     assert not [k for k in kids if running(k)]
 
@@ -192,7 +195,8 @@ def test_recover_on_a_full_disk_leaves_no_target_and_a_retry_works(tmp_path):
 
 
 @pytest.mark.parametrize(("sig", "code", "said"), [(signal.SIGINT, 130, "interrupted"),
-                                                    (signal.SIGTERM, 143, "terminated (SIGTERM)")])
+                                                    (signal.SIGTERM, 143, "terminated (SIGTERM)"),
+                                                    (signal.SIGHUP, 129, "hung up (SIGHUP)")])
 def test_teach_stopped_by_a_signal_finishes_the_file_with_every_answer(tmp_path, sig, code, said):
     from altl.files.sessionfile import read_session
 
@@ -205,6 +209,10 @@ def test_teach_stopped_by_a_signal_finishes_the_file_with_every_answer(tmp_path,
         time.sleep(0.2)
     assert len([t for t, _ in _messages(out) if t == "/altl/answer"]) == 2
     os.killpg(process.pid, sig) if sig == signal.SIGINT else process.send_signal(sig)
+    for _ in range(3):  # impatient repeats while the file is being finished change nothing
+        time.sleep(0.01)
+        with contextlib.suppress(ProcessLookupError):
+            process.send_signal(sig)
     _, err = process.communicate(timeout=30)
     assert process.returncode == code, err
     assert f"{said}; the session so far is saved in {out}" in err and "Traceback" not in err

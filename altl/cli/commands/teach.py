@@ -27,11 +27,23 @@ if TYPE_CHECKING:
 
 
 class _Terminated(BaseException):
-    """SIGTERM during a session: raised so that the file is finished as on Ctrl-C."""
+    """SIGTERM or SIGHUP (the terminal closed) during a session: raised so that the file is finished as
+    on Ctrl-C."""
+
+    def __init__(self, signum: int) -> None:
+        super().__init__(signum)
+        self.signum = signum
 
 
-def _raise_terminated(signum: int, frame: object) -> None:
-    raise _Terminated
+_STOPS = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)
+
+
+def _stop(signum: int, frame: object) -> None:
+    for s in _STOPS:  # the first stop is the one: a second Ctrl-C must not cut the file's finishing short
+        signal.signal(s, signal.SIG_IGN)
+    if signum == signal.SIGINT:
+        raise KeyboardInterrupt
+    raise _Terminated(signum)
 
 
 def teach(
@@ -116,7 +128,7 @@ def _teach(task_name: str | None, scene: str | None, demos: int, seed: int, out_
         say(console, "", "solvable_scenes is on: the robot assumes every step can use some object on this "
             "table; if none can, it reports a contradiction.")
     say(console, "dim", f"recording to {path}")
-    previous = signal.signal(signal.SIGTERM, _raise_terminated)
+    previous, stopped = {s: signal.signal(s, _stop) for s in _STOPS}, False
     try:
         with recorded_session(path) as emit:
             record = EventRecorder(emit)
@@ -131,13 +143,19 @@ def _teach(task_name: str | None, scene: str | None, demos: int, seed: int, out_
             teacher.table_source = lambda: session.table
             result = session.run()
     except KeyboardInterrupt:
+        stopped = True
         say(err(), "", f"interrupted; the session so far is saved in {path}")
         raise typer.Exit(code=130) from None
-    except _Terminated:
-        say(err(), "", f"terminated (SIGTERM); the session so far is saved in {path}")
-        raise typer.Exit(code=143) from None
+    except _Terminated as e:
+        stopped = True
+        name = signal.Signals(e.signum).name
+        say(err(), "", f"{'terminated' if name == 'SIGTERM' else 'hung up'} ({name}); the session so far is saved "
+            f"in {path}")
+        raise typer.Exit(code=128 + e.signum) from None
     finally:
-        signal.signal(signal.SIGTERM, previous)
+        if not stopped:  # after a stop they stay ignored: a repeat must not kill the exit
+            for s, handler in previous.items():
+                signal.signal(s, handler)
     console.print(learned_table(result))
     for line in summary_lines(result, session.iteration):
         console.print(escape(line), highlight=False)  # wrapped at words, unlike say()
