@@ -69,9 +69,12 @@ def config_from_record(record: SessionRecord) -> tuple[SessionConfig, Task]:
     try:
         for name, high in (("seed", MAX_SEED), ("trial", MAX_SEED), ("demos", MAX_DEMOS), ("noise", 1)):
             _in_range(s, name, 0, high)
-        for name, known in (("strategy", strategy_names()), ("recovery", RECOVERY_RULES)):  # plug-ins too
-            if s[name] not in known:
-                raise ValueError(f"{name}: unknown {name} {s[name][:40]!r} (known: {', '.join(known)})")
+        if s["strategy"] not in strategy_names():  # plug-ins too
+            raise SessionFileError(f"{record.path}: the session was made with the strategy {s['strategy'][:40]!r}, "
+                                   f"which is not installed here (known: {', '.join(strategy_names())}); install "
+                                   "the plug-in that provides it to replay this file")
+        if s["recovery"] not in RECOVERY_RULES:
+            raise ValueError(f"recovery: unknown recovery {s['recovery'][:40]!r} (known: {', '.join(RECOVERY_RULES)})")
         task = task_from_dict(s["task"])
         scene = tuple(_object(task, o) for o in s["scene"])
         options = recorded_options(s["options"])
@@ -80,6 +83,8 @@ def config_from_record(record: SessionRecord) -> tuple[SessionConfig, Task]:
             seed=int(s["seed"]), trial=int(s["trial"]), demos=int(s["demos"]), noise=float(s["noise"]),
             recovery=s.get("recovery", "rebuild"),
         )
+    except SessionFileError:
+        raise
     except (AltlError, KeyError, TypeError, ValueError, OverflowError) as e:
         raise SessionFileError(f"{record.path}: the /altl/session message is malformed: {_short(str(e), 300)}") \
             from None

@@ -149,3 +149,32 @@ def test_the_two_tables_cannot_share_a_file(tmp_path):
     result = runner.invoke(app, ["export", str(SESSIONS / "paper-coffee.mcap"), "--csv", same, "--queries-csv", same])
     assert result.exit_code == 2 and "--csv and --queries-csv would both write" in result.output
     assert not (tmp_path / "t.csv").exists()
+
+
+def test_a_session_made_with_a_strategy_not_installed_is_left_out_naming_it_and_the_file_once(tmp_path):
+    from altl.core.options import task_options
+    from altl.core.rngs import make_rngs
+    from altl.files.recording import recorded_session
+    from altl.files.taskfile import load_task, resolve_task
+    from altl.learning.strategies import STRATEGIES, get_strategy, register_strategy
+    from altl.sessions.loop import Session
+    from altl.sessions.replay import replay
+    from altl.sessions.runs import SessionConfig
+    from altl.sessions.wire import EventRecorder
+    from altl.teachers import OracleTeacher
+
+    sandwich = load_task(resolve_task("sandwich"))
+    register_strategy("mine", type(get_strategy("paper")))
+    path = tmp_path / "mine.mcap"
+    try:
+        config = SessionConfig(sandwich, "paper", sandwich.scenes["paper"], task_options(sandwich), strategy="mine")
+        rngs = make_rngs(0)
+        with recorded_session(path) as emit:
+            Session(config, OracleTeacher(sandwich, config.options, rngs.teacher), rngs, EventRecorder(emit)).run()
+        assert replay(path).ok  # where the strategy is known, the file replays
+    finally:
+        STRATEGIES.pop("mine", None)
+    result = runner.invoke(app, ["export", str(path), "--csv", str(tmp_path / "out.csv")])
+    assert result.exit_code == 1
+    assert result.output.count(str(path)) == 1
+    assert "made with the strategy 'mine', which is not installed here" in result.output

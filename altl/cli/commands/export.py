@@ -51,7 +51,7 @@ def _export(paths: list[Path], csv_file: Path | None, queries_csv: Path | None) 
             session = read_session_run(path)
         except AltlError as e:
             failed += 1
-            say(messages, "red", f"{path}: left out: {e}")
+            say(messages, "red", f"{path}: left out: {str(e).removeprefix(f'{path}: ')}")  # named once
             continue
         if not session.complete:
             say(messages, "yellow", f"{path}: read only in part: {session.note}")
