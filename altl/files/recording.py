@@ -163,8 +163,8 @@ def recorded_session(path: str | Path) -> Iterator[Emit]:
 
 def file_stem(name: str) -> str:
     """``name`` (a task's, which may be any text) as part of a file name on any system: each run of
-    characters but ASCII letters, digits, ``.``, ``_`` and ``-`` becomes one ``-``."""
-    return re.sub(r"[^A-Za-z0-9._-]+", "-", name).strip("-.") or "session"
+    characters but letters (of any script: ``三明治``, ``ödd``), digits, ``.``, ``_`` and ``-`` becomes one ``-``."""
+    return re.sub(r"[^\w.-]+", "-", name).strip("-.") or "session"
 
 
 def default_session_path(task_name: str, directory: str | Path = "sessions", *,

@@ -7,6 +7,10 @@ import sys
 from pathlib import Path
 
 import pytest
+from typer.testing import CliRunner
+
+from altl.cli.app import app
+from altl.files.taskfile import bundled_tasks_dir
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -35,3 +39,27 @@ def test_a_record_folder_given_as_a_file_is_one_line(tmp_path):
     result = evaluate("--record", str(target))
     assert result.returncode == 2
     assert len(result.stderr.strip().splitlines()) == 1 and "is a file; give a folder" in result.stderr
+
+
+def _named(tmp_path: Path, file: str, name: str) -> Path:
+    text = (bundled_tasks_dir() / "sandwich.yaml").read_text().replace("name: make-sandwich", f"name: {name}")
+    path = tmp_path / file
+    blocks = bundled_tasks_dir() / "domains" / "blocks.yaml"
+    path.write_text(text.replace("domain: domains/blocks.yaml", f"domain: {blocks}"))
+    return path
+
+
+def test_a_task_name_in_any_script_keeps_its_letters_in_the_session_names(tmp_path):
+    task = _named(tmp_path, "t.yaml", '"三明治 ödd/2"')
+    result = CliRunner().invoke(app, ["evaluate", str(task), "--record", str(tmp_path / "rec")])
+    assert result.exit_code == 0, result.output
+    assert [p.name for p in (tmp_path / "rec").iterdir()] == ["三明治-ödd-2-paper-n0-s0-t0000.mcap"]
+
+
+def test_two_tasks_whose_session_names_clash_are_refused_before_any_trial(tmp_path):
+    one, two = _named(tmp_path, "one.yaml", '"odd: 2"'), _named(tmp_path, "two.yaml", '"odd/2"')
+    result = CliRunner().invoke(app, ["evaluate", str(one), str(two), "--record", str(tmp_path / "rec")])
+    assert result.exit_code == 2
+    assert result.output.strip() == (f"altl: error: --record: {one} and {two} both name their sessions 'odd-2', so "
+                                     "their files would clash; give the tasks different names")
+    assert not list((tmp_path / "rec").glob("*.mcap"))

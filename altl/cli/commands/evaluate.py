@@ -140,6 +140,7 @@ def _evaluate(tasks: list[str] | None, trials: int, seed: int, scene: str | None
     from altl.evaluation.plots import csv_path
     from altl.evaluation.runner import make_specs
     from altl.evaluation.summary import report
+    from altl.files.recording import file_stem
     from altl.files.taskfile import bundled_task_paths, load_task, resolve_task
     from altl.learning.recovery import RECOVERY_RULES
     from altl.learning.strategies import get_strategy
@@ -148,10 +149,15 @@ def _evaluate(tasks: list[str] | None, trials: int, seed: int, scene: str | None
 
     paths = [resolve_task(t) for t in tasks] if tasks else bundled_task_paths()
     overrides = parse_sets(sets)
+    stems: dict[str, Path] = {}
     for p in paths:
         _check_runnable(p, load_task(p), overrides)
         if scene is not None:
             check_scene(load_task(p), scene)
+        stem = file_stem(load_task(p).name)
+        if record is not None and stems.setdefault(stem, p) != p:
+            raise InputError(f"{stems[stem]} and {p} both name their sessions {stem!r}, so their files would "
+                             "clash; give the tasks different names", field="--record")
     strategies = split_list(strategy, "--strategy")
     for s in strategies:
         get_strategy(s)
