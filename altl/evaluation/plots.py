@@ -59,14 +59,21 @@ def mean_interval(values: np.ndarray) -> tuple[float, float]:
 
 def _plain_log_ticks(ax: Any) -> None:
     """Log-scale ticks written as plain numbers (30, not 3×10^1)."""
-    from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
+    from matplotlib.ticker import FixedLocator, FuncFormatter, LogLocator, NullFormatter
 
-    ax.yaxis.set_major_locator(LogLocator(base=10, subs=(1.0, 2.0, 5.0)))
+    low, high = ax.get_ylim()
+    if low > 0 and high / low < 5:  # a narrow range (2 to 4 hypotheses): the whole numbers in it
+        step = max(1, int(high - low) // 8 + 1)
+        ax.yaxis.set_major_locator(FixedLocator(list(range(int(np.ceil(low)), int(high) + 1, step))))
+    else:
+        ax.yaxis.set_major_locator(LogLocator(base=10, subs=(1.0, 2.0, 5.0)))
     ax.yaxis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
     ax.yaxis.set_minor_formatter(NullFormatter())
 
 
 def _answers_panel(ax: Any, runs: Sequence[dict[str, Any]], task: str, rows: list[tuple]) -> None:
+    from matplotlib.ticker import MaxNLocator
+
     first = min((r["noise"], r.get("teacher_error", 0.0)) for r in runs if r["task"] == task)
     by_strategy: dict[str, list] = defaultdict(list)
     demos: dict[str, list[int]] = defaultdict(list)
@@ -110,11 +117,13 @@ def _answers_panel(ax: Any, runs: Sequence[dict[str, Any]], task: str, rows: lis
     _plain_log_ticks(ax)
     noise_note = f" (noise {first[0]:g})" if first[0] else ""
     ax.set_title(f"{task}: hypotheses left{noise_note}")
-    ax.set_xlabel("criteria answers (label + feature)\nline: mean, bars: its 95 % interval; "
+    ax.xaxis.set_major_locator(MaxNLocator(integer=True))  # answers are whole numbers
+    # in lines that fit the panel's width: side by side, one long line ran into the next panel's
+    ax.set_xlabel("criteria answers (label + feature)\nline: mean, bars: its 95 % interval\n"
                   "hatched band: 10–90 % of runs; dotted: mean min_answers")
     ax.set_ylabel("|V| (sum over actions)")
     ax.grid(alpha=0.3, which="major")
-    ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.28), ncol=1, frameon=False)
+    ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.33), ncol=1, frameon=False)
 
 
 def _correct_panel(ax: Any, runs: Sequence[dict[str, Any]], rows: list[tuple]) -> None:
@@ -148,7 +157,7 @@ def _correct_panel(ax: Any, runs: Sequence[dict[str, Any]], rows: list[tuple]) -
     ax.set_ylabel("share of runs correct")
     ax.set_ylim(-0.02, 1.02)
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.28), ncol=1, frameon=False)
+    ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.33), ncol=1, frameon=False)
 
 
 def csv_path(path: Path) -> Path:

@@ -252,7 +252,7 @@ class TeacherQuit(IterationEvent):
 
 
 class SessionStopped(IterationEvent):
-    """The session ended: converged, no-query, max-iterations or ``teacher: <why>``."""
+    """The session ended: converged, confident, no-query, demo-budget, max-iterations or ``teacher: <why>``."""
 
     reason: str
 

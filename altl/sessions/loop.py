@@ -119,7 +119,9 @@ class Session(Answering):
         learner = self.learner
         if learner.converged:
             return "converged"  # one hypothesis per action: what the paper's learner stops at
-        return "confident" if learner.done else "no-query"
+        if learner.done:
+            return "confident"
+        return "no-query" if self.strategy.asks else "demo-budget"  # passive: passive_max_demos were given
 
     def _iterate(self) -> Flow:
         """One iteration, to its end or to what ended it."""

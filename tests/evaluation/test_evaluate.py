@@ -158,3 +158,12 @@ def test_noise_one_half_runs_and_states_no_noisy_bound(tmp_path):
     summary = json.loads(out.read_text())["summary"][0]
     assert summary["noise"] == 0.5 and summary["noisy_bound"]["mean"] is None
     assert summary["bound_bits"]["mean"] > 0
+
+
+def test_passive_learning_that_uses_up_its_demonstrations_says_so(tmp_path):
+    out = tmp_path / "runs.json"
+    result = runner.invoke(app, ["evaluate", "sandwich", "--strategy", "passive", "--set", "passive_max_demos=2",
+                                 "--json", str(out)])
+    assert result.exit_code == 0, result.output
+    run = json.loads(out.read_text())["runs"][0]
+    assert run["queries"]["demo"] == 2 and not run["converged"] and run["stopped_by"] == "demo-budget"

@@ -192,7 +192,7 @@ def test_noisy_teacher_never_crashes_and_contradictions_are_recorded(sandwich, c
     for task, name, seeds in ((sandwich, "sandwich", range(4, 20)), (coffee, "coffee", range(10))):
         for seed in seeds:
             result, msgs = run_session(spec(name, scene="random", seed=seed, noise=0.3), task)
-            assert result.stopped_by in ("converged", "no-query", "max-iterations")
+            assert result.stopped_by in ("converged", "no-query", "demo-budget", "max-iterations")
             updates = of(msgs, "/altl/update")
             assert all(u.size_after >= 1 for u in updates)
             flagged = [u for u in updates if u.contradiction is not None]
