@@ -51,15 +51,15 @@ class TerminalTeacher:
 
     Each yes/no answer carries ``seconds``: the time from the question shown (the table drawn, the
     question printed) to the answer read, help asked on the way included. ``clock`` gives the time
-    in seconds (``time.monotonic`` unless a test passes its own); ``teacher_id`` names the person
-    in a study and is recorded in the session.
+    in seconds (``time.monotonic`` unless a test passes its own; ``None``: answers read from a script,
+    which are not timed); ``teacher_id`` names the person in a study and is recorded in the session.
     """
 
     kind = "terminal"
 
     def __init__(self, task: Task, scene: tuple[SceneObject, ...], console: Console,
                  read: Callable[[], str] | None = None, echo: bool = False, teacher_id: str | None = None,
-                 clock: Callable[[], float] = time.monotonic) -> None:
+                 clock: Callable[[], float] | None = time.monotonic) -> None:
         self.task = task
         self.teacher_id = teacher_id
         self.clock = clock
@@ -90,14 +90,18 @@ class TerminalTeacher:
 
     def _yes_no(self, prompt: str, explain: str, allow_undo: bool = True, shown: float | None = None) -> Answer:
         """The person's answer; a yes/no timed from ``shown`` (default: now, the prompt)."""
-        start = self.clock() if shown is None else shown
+        start = self._now() if shown is None else shown
         try:
             answer = self._read_yes_no(prompt, explain, allow_undo)
         except _Ended as e:
             return Quit(e.reason)
-        if isinstance(answer, (Yes, No)):
-            return reply(answer.value, round(self.clock() - start, 3))
+        end = self._now()
+        if isinstance(answer, (Yes, No)) and start is not None and end is not None:
+            return reply(answer.value, round(end - start, 3))
         return answer
+
+    def _now(self) -> float | None:
+        return None if self.clock is None else self.clock()
 
     def _read_yes_no(self, prompt: str, explain: str, allow_undo: bool) -> Answer:
         while True:
@@ -122,7 +126,7 @@ class TerminalTeacher:
                                       caption=caption or self._whose))
 
     def answer(self, question: Question) -> Answer:
-        shown = self.clock()  # the question is shown from here: the table first, then its words
+        shown = self._now()  # the question is shown from here: the table first, then its words
         table = self.table_source() if self.table_source else self.table
         if table is not None:
             placed = question.kind == "location"
@@ -137,7 +141,7 @@ class TerminalTeacher:
         return self._yes_no(f"[bold]{escape(question.text)}[/]", question.explain, shown=shown)
 
     def confirm_contradiction(self, message: str) -> Answer:
-        shown = self.clock()
+        shown = self._now()
         self.console.print(f"[bold yellow]A contradiction:[/] {escape(self._name_action(message))}.", highlight=False)
         explain = ("y keeps the new answer or demonstration: the robot rebuilds what it knows of this action "
                    "from the demonstrations and drops the older answers that conflict. n takes it back.")

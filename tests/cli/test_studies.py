@@ -50,14 +50,43 @@ def _teach(tmp_path: Path, answers: str, *args: str) -> Path:
     return out
 
 
-def test_teach_records_the_teacher_id_and_every_answers_time_and_still_replays(tmp_path):
-    out = _teach(tmp_path, DEMOS + "y\n" * 40, "--teacher-id", "P07")
+def _teach_at_a_terminal(tmp_path: Path, lines: list[str], *args: str) -> Path:
+    """``altl teach`` with its stdin a real terminal (a pseudo-terminal), answered line by line."""
+    import os
+    import pty
+    import time
+
+    out = tmp_path / "s.mcap"
+    main, child = pty.openpty()
+    process = subprocess.Popen([sys.executable, "-m", "altl", "teach", *args, "--out", str(out)], stdin=child,
+                               stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                               env={**os.environ, "COLUMNS": "100"})
+    os.close(child)
+    try:
+        for line in lines:
+            time.sleep(0.3)  # as a person: each line after the prompt is up
+            os.write(main, line.encode() + b"\n")
+        process.wait(timeout=120)
+    finally:
+        process.kill()
+        os.close(main)
+    return out
+
+
+def test_teach_at_a_terminal_records_the_teacher_id_and_every_answers_time_and_still_replays(tmp_path):
+    out = _teach_at_a_terminal(tmp_path, [""] * 8 + ["y", "y", "q"], "--teacher-id", "P07")
     record = read_session(out)
     assert record.session["teacher_id"] == "P07" and record.session["teacher"] == "terminal"
-    answers = [a for a in record.by_topic("/altl/answer") if a["kind"] != "undo"]
-    assert answers and all(a["seconds"] >= 0 for a in answers)
+    answers = [a for a in record.by_topic("/altl/answer") if a["kind"] in ("label", "feature", "location")]
+    assert len(answers) == 2 and all(a["seconds"] > 0 for a in answers)
     result = runner.invoke(app, ["replay", str(out)])
     assert result.exit_code == 0, result.output  # the person's clock is not compared
+
+
+def test_answers_read_from_a_script_are_not_timed(tmp_path):
+    out = _teach(tmp_path, DEMOS + "y\n" * 40, "--teacher-id", "P07")
+    answers = [a for a in read_session(out).by_topic("/altl/answer") if a["kind"] != "quit"]
+    assert answers and all(a.get("seconds") is None for a in answers)
 
 
 def test_an_empty_teacher_id_is_refused(tmp_path):
@@ -67,7 +96,7 @@ def test_an_empty_teacher_id_is_refused(tmp_path):
 
 
 def test_export_gives_one_row_per_session_with_teacher_id_and_response_times(tmp_path):
-    studied = _teach(tmp_path, DEMOS + "y\n" * 40, "--teacher-id", "P07")
+    studied = _teach_at_a_terminal(tmp_path, [""] * 8 + ["y", "y", "q"], "--teacher-id", "P07")
     old = SESSIONS / "paper-sandwich.mcap"  # recorded before teacher ids and response times existed
     result = runner.invoke(app, ["export", str(studied), str(old), "--csv", str(tmp_path / "s.csv"),
                                  "--queries-csv", str(tmp_path / "q.csv")])
@@ -77,7 +106,7 @@ def test_export_gives_one_row_per_session_with_teacher_id_and_response_times(tmp
     mine, paper = sessions.iloc[0], sessions.iloc[1]
     assert mine["teacher_id"] == "P07" and mine["teacher"] == "terminal"
     record = read_session(studied)
-    timed = [a["seconds"] for a in record.by_topic("/altl/answer") if a["kind"] != "undo"]
+    timed = [a["seconds"] for a in record.by_topic("/altl/answer") if a.get("seconds") is not None]
     assert mine["answers_timed"] == len(timed) and mine["response_seconds_mean"] >= 0
     assert pd.isna(paper["teacher_id"]) and pd.isna(paper["response_seconds_mean"]) and paper["answers_timed"] == 0
     assert (paper["answers_label"], paper["answers_feature"], paper["converged"]) == (3, 4, True)  # its replay --json

@@ -5,6 +5,7 @@ from __future__ import annotations
 import os
 import signal
 import sys
+import time
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated
 
@@ -118,7 +119,8 @@ def _teach(task_name: str | None, scene: str | None, demos: int, seed: int, out_
     interactive = sys.stdin.isatty()
     if teacher_id is not None and not teacher_id.strip():
         raise InputError("must not be empty", field="--teacher-id")
-    teacher = TerminalTeacher(task, objects, console, echo=not interactive,
+    teacher = TerminalTeacher(task, objects, console, echo=not interactive,  # a script's answers take no time
+                              clock=time.monotonic if interactive else None,
                               teacher_id=teacher_id.strip() if teacher_id else None)
     console.print(escape(f"Teaching {task.name} — {counted(len(task.actions), 'action')}, bottom of the stack "
                          "first: " + ", ".join(a.label for a in task.actions)), style="bold", highlight=False)
