@@ -55,7 +55,15 @@ def parse_teacher_errors(text: str) -> list[float]:
 
 def seed_option(help: str) -> Any:
     """``--seed``, from 0 to what a session file holds."""
-    return typer.Option(min=0, max=MAX_SEED, help=help)
+    # The range in words, checked by a callback: as the digits an int range shows, 2^63 - 1 splits
+    # across the lines of an 80-column help.
+    return typer.Option(metavar="S", callback=_seed_in_range, help=f"{help} From 0 to 2^63-1.")
+
+
+def _seed_in_range(value: int) -> int:
+    if not 0 <= value <= MAX_SEED:
+        raise typer.BadParameter(f"must be from 0 to 2^63-1, got {value}")
+    return value
 
 
 def parse_sets(items: list[str] | None) -> dict[str, Any]:

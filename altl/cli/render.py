@@ -84,7 +84,8 @@ def table_two(run: dict[str, Any], *, title: str | None = None, width: int = 200
         loc = e.get("location")
         loc_text = ""
         if loc:
-            x, z = loc["settled"]
+            digits = 0 if short_place else 1
+            x, z = (round(v, digits) + 0.0 for v in loc["settled"])  # + 0.0: never "-0"
             loc_text = (f"{_yes_no(loc['answer']).lower()} ({x:.0f},{z:.0f})" if short_place
                         else f"({x:.1f}, {z:.1f}) {_yes_no(loc['answer'])}")
         action = "" if e["action"] is None else f"Action {e['action'] + 1}"

@@ -19,6 +19,7 @@ def question_text(task: Task, kind: str, action: int, obj: SceneObject | None = 
     if kind == "label":
         return f"Can I use object {obj.id} ({task.domain.describe(obj)}) for {label}?"
     x, z = point if point is not None else (float("nan"), float("nan"))
+    x, z = round(x, 1) + 0.0, round(z, 1) + 0.0  # + 0.0: what rounds to zero is 0.0, never -0.0
     return f"Can object {obj.id} ({task.domain.describe(obj)}) go here for {label}? x = {x:.1f} cm, z = {z:.1f} cm"
 
 

@@ -291,3 +291,9 @@ def test_quitting_before_the_demonstrations_asked_for_are_given_replays_with_a_t
     replayed = runner.invoke(app, ["replay", str(out)], env={"COLUMNS": "100"})
     assert replayed.exit_code == 0, replayed.output
     assert "Demo 1" in replayed.output and "Demo 2" not in replayed.output
+
+
+def test_a_percentage_keeps_the_decimal_that_tells_it_from_its_neighbour():
+    from altl.cli.commands.teach import _percent
+
+    assert (_percent(0.965), _percent(0.97), _percent(0.5), _percent(0.9712)) == ("96.5%", "97%", "50%", "97.1%")

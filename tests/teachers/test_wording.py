@@ -158,3 +158,8 @@ def test_a_sandwich_session_asks_in_these_words(sandwich):
                for q in locations)
     assert locations[0].explain.startswith("The robot placed object 2 where it settled at x = ")
     assert all(q.explain for q in teacher.questions)  # every question can be explained with '?'
+
+
+def test_a_point_that_rounds_to_zero_is_said_without_a_minus(sandwich):
+    text = question_text(sandwich, "location", BREAD_TOP, obj=_paper(sandwich, 4), point=(-0.04, 32.94))
+    assert text.endswith("x = 0.0 cm, z = 32.9 cm")

@@ -51,8 +51,9 @@ def _replay(path: Path, json_out: bool, step: bool) -> None:
         _walk(run)
     else:  # --step without a terminal to step in: the whole table at once
         console = out()
-        console.print(table_two(run, title=f"{path} — {run['task']}, scene {run['scene']}, seed {run['seed']}",
-                                width=console.width, notes=answer_notes(report.record, run)))
+        title = (f"{path} — {run['task']}, {run['strategy']}, scene {run['scene']}, seed {run['seed']}, "
+                 f"trial {run['trial']}")
+        console.print(table_two(run, title=title, width=console.width, notes=answer_notes(report.record, run)))
     for note in report.notes:
         say(messages, "yellow", f"note: {note}")
     check(report)

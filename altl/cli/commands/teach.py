@@ -57,8 +57,8 @@ def teach(
     ] = 1,
     seed: Annotated[int, seed_option("Seed of the robot's random choices (tie-breaks, query points).")] = 0,
     out_file: Annotated[
-        Path | None, file_option("--out", "Session file to write (default: sessions/<time>-<task>.mcap); "
-                                 "never overwritten.")
+        Path | None, file_option("--out", "Session file to write, never overwritten. Default: a new file in "
+                                 "sessions/, named by the time and the task.")
     ] = None,
     teacher_error: Annotated[
         str | None, teacher_error_option("One value, the rate the robot thinks you err at. Default: "
@@ -161,7 +161,13 @@ def _teach(task_name: str | None, scene: str | None, demos: int, seed: int, out_
     console.print(learned_table(result))
     for line in summary_lines(result, session.iteration):
         console.print(escape(line), highlight=False)  # wrapped at words, unlike say()
-    say(console, "", f"Saved to {path}  (replay it: altl replay {path})")
+    say(console, "", f"Saved to {path}")
+    say(console, "", f"Replay it: altl replay {path}")  # a line of its own: a long path wraps, not the command
+
+
+def _percent(p: float) -> str:
+    """``p`` as a percentage, with a decimal when whole percents would hide it (96.5 %, not 96 % or 97 %)."""
+    return f"{p:.0%}" if round(p * 100, 1) == round(p * 100) else f"{p:.1%}"
 
 
 def summary_lines(result: SessionResult, iteration: int) -> list[str]:
@@ -183,15 +189,15 @@ def summary_lines(result: SessionResult, iteration: int) -> list[str]:
     rejected = [a.label for i, a in enumerate(task.actions) if shown.get(i) and not any(shown[i])]
     options = result.config.options
     if not open_criteria and result.stopped_by == "confident":
-        lines.append(f"It is {result.confidence:.0%} sure which objects every action takes "
-                     f"(it stops at {options.stop_confidence:.0%}).")
+        lines.append(f"It is {_percent(result.confidence)} sure which objects every action takes "
+                     f"(it stops at {_percent(options.stop_confidence)}).")
     elif not open_criteria:
         lines.append("It knows which objects every action takes.")
     else:
         lines.append(f"It is not yet sure which objects these take: {', '.join(open_criteria)}.")
     if options.teacher_error > 0 and result.confidence < options.stop_confidence:
-        lines.append(f"It stopped ({result.stopped_by}) only {result.confidence:.0%} sure of what it learned, "
-                     f"below the {options.stop_confidence:.0%} it aims for.")
+        lines.append(f"It stopped ({result.stopped_by}) only {_percent(result.confidence)} sure of what it learned, "
+                     f"below the {_percent(options.stop_confidence)} it aims for.")
     if rejected:
         lines.append(f"Every place it tried for {', '.join(rejected)} was rejected: there it knows only "
                      "the places of your demonstrations.")
