@@ -59,6 +59,7 @@ class _Salvage:
     metadata: list[Metadata]
     complete: bool
     problem: str  # "" when complete
+    read_to_end: bool = False  # damaged, but read to its footer: records were passed over, not cut off
 
 
 def _salvage(data: bytes, name: str) -> _Salvage:
@@ -66,43 +67,86 @@ def _salvage(data: bytes, name: str) -> _Salvage:
         raise SessionFileError(f"{name}: the file is empty (0 bytes); it is not a session file")
     if not data.startswith(MAGIC):
         raise SessionFileError(f"{name}: not an MCAP file (it does not start with the MCAP magic bytes)")
-    stream = io.BytesIO(data)
     schemas: dict[int, Schema] = {}
     channels: dict[int, Channel] = {}
     messages: list[Message] = []
     metadata: list[Metadata] = []
-    end = len(MAGIC)  # offset just past the last complete record
-    try:
-        # A record longer than the whole file is cut off or corrupt: don't allocate for it. The
-        # reader stops by itself after the footer and the closing magic.
-        for record in StreamReader(stream, validate_crcs=True, record_size_limit=len(data)).records:
-            if isinstance(record, Schema):
-                schemas.setdefault(record.id, record)  # the summary section repeats them
-            elif isinstance(record, Channel):
-                if record.schema_id and record.schema_id not in schemas:
-                    raise McapError(f"channel {record.id} names unknown schema {record.schema_id}")
-                channels.setdefault(record.id, record)
-            elif isinstance(record, Message):
-                if record.channel_id not in channels:
-                    raise McapError(f"message on unknown channel {record.channel_id}")
-                messages.append(record)
-            elif isinstance(record, Metadata):
-                metadata.append(record)
-            end = stream.tell()
-    except _UNREADABLE as e:
-        if isinstance(e, RecordLengthLimitExceeded):  # its length runs past the end of the file
-            problem = (f"it was cut off in the middle of a record at byte {end}: the record is longer than "
-                       f"the {len(data) - end:,} bytes left in the file (written by a process that did not "
-                       "finish, or cut short)")
-        elif stream.tell() < len(data):
-            problem = f"the record at byte {end} is corrupt ({type(e).__name__}: {e})"
-        elif end == len(data):
-            problem = "it stops between two records, without the MCAP footer (written by a process that did not finish)"
-        else:
-            problem = (f"it was cut off in the middle of a record at byte {end} "
-                       "(written by a process that did not finish)")
-        return _Salvage(schemas, channels, messages, metadata, False, problem)
-    return _Salvage(schemas, channels, messages, metadata, True, "")
+    skipped: list[str] = []  # corrupt records passed over, with the complete records after them kept
+    lost: list[str] = []  # intact records that cannot be used (their channel or schema is missing)
+    end = base = len(MAGIC)  # offset just past the last complete record; where this stretch of reading began
+    while True:
+        stream = io.BytesIO(data[base:])
+        try:
+            # A record longer than the whole file is cut off or corrupt: don't allocate for it. The
+            # reader stops by itself after the footer and the closing magic.
+            reader = StreamReader(stream, skip_magic=True, validate_crcs=True, record_size_limit=len(data))
+            for record in reader.records:
+                if isinstance(record, Schema):
+                    schemas.setdefault(record.id, record)  # the summary section repeats them
+                elif isinstance(record, Channel):
+                    if record.schema_id and record.schema_id not in schemas:
+                        lost.append(f"channel {record.id} names unknown schema {record.schema_id}")
+                    else:
+                        channels.setdefault(record.id, record)
+                elif isinstance(record, Message):
+                    if record.channel_id in channels:
+                        messages.append(record)
+                    else:  # its channel record was lost or damaged
+                        lost.append(f"a message on unknown channel {record.channel_id}")
+                elif isinstance(record, Metadata):
+                    metadata.append(record)
+                end = base + stream.tell()
+        except _UNREADABLE as e:
+            after = _next_record(data, end)
+            if after is None or isinstance(e, RecordLengthLimitExceeded) or len(skipped) >= MAX_SKIPPED:
+                return _Salvage(schemas, channels, messages, metadata, False,
+                                _cut_off(data, end, base + stream.tell(), e, skipped, lost))
+            # A damaged record whose length is intact: pass over it, so that one flipped bit costs one
+            # message and not the rest of the session.
+            skipped.append(f"byte {end} ({type(e).__name__}: {e})")
+            end = base = after
+            continue
+        if skipped or lost:
+            return _Salvage(schemas, channels, messages, metadata, False, _damage(skipped, lost), read_to_end=True)
+        return _Salvage(schemas, channels, messages, metadata, True, "")
+
+
+def _damage(skipped: list[str], lost: list[str]) -> str:
+    """The damage a file was read past, briefly (the first of each kind)."""
+    parts = []
+    if skipped:
+        parts.append(f"{len(skipped)} corrupt record{'s' if len(skipped) > 1 else ''} passed over (the first at "
+                     f"{skipped[0][:160]})")
+    if lost:
+        parts.append(f"{len(lost)} record{'s' if len(lost) > 1 else ''} left out as unusable ({lost[0]})")
+    return "; ".join(parts) + "; the records around the damage are kept"
+
+
+MAX_SKIPPED = 100  # corrupt records passed over before the rest of a file is given up
+
+
+def _next_record(data: bytes, at: int) -> int | None:
+    """Where the record after the one at ``at`` starts, by its length field (opcode, then 8 bytes of
+    length); ``None`` when that would not leave room for the closing magic."""
+    if at + 9 > len(data):
+        return None
+    after = at + 9 + int.from_bytes(data[at + 1:at + 9], "little")
+    return after if after + len(MAGIC) <= len(data) else None
+
+
+def _cut_off(data: bytes, end: int, reached: int, e: BaseException, skipped: list[str], lost: list[str]) -> str:
+    """How a file whose reading stopped after byte ``end`` ends, in words."""
+    if isinstance(e, RecordLengthLimitExceeded):  # its length runs past the end of the file
+        problem = (f"it was cut off in the middle of a record at byte {end}: the record is longer than "
+                   f"the {len(data) - end:,} bytes left in the file (written by a process that did not "
+                   "finish, or cut short)")
+    elif reached < len(data):
+        problem = f"the record at byte {end} is corrupt ({type(e).__name__}: {e})"
+    elif end == len(data):
+        problem = "it stops between two records, without the MCAP footer (written by a process that did not finish)"
+    else:
+        problem = f"it was cut off in the middle of a record at byte {end} (written by a process that did not finish)"
+    return problem + (f"; before it, {_damage(skipped, lost)}" if skipped or lost else "")
 
 
 @dataclass(frozen=True)
@@ -176,7 +220,10 @@ def read_session(source: str | Path | BinaryIO) -> SessionRecord:
         except MalformedMessage as e:
             raise SessionFileError(f"{name}: message {k} ({channel.topic}) is malformed: {e}") from None
     n, s = len(messages), "" if len(messages) == 1 else "s"
-    note = f"the file ends after {n} message{s}; {problem}" if problem else f"the file is complete: {n} message{s}"
+    if found.read_to_end:
+        note = f"the file is read to its end, {n} message{s} in all, but it is damaged: {problem}"
+    else:
+        note = f"the file ends after {n} message{s}; {problem}" if problem else f"the file is complete: {n} message{s}"
     if not any(topic == "/altl/session" for topic, _ in messages):
         raise SessionFileError(f"{name}: holds no /altl/session message, so it is not a readable session ({note})")
     return SessionRecord(name, messages, found.complete and not problem, note)

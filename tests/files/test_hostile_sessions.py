@@ -207,3 +207,29 @@ def test_an_unreadable_file_is_one_line_not_a_usage_box(tmp_path, monkeypatch):
         assert result.exit_code == 2
         assert result.output.strip() == f"altl: error: {locked}: cannot read the file (Permission denied)"
     assert not (tmp_path / "fixed.mcap").exists()
+
+
+def _chunk_ends(data: bytes) -> list[int]:
+    """The offset of the last byte of each chunk record (opcode 0x06) of an MCAP file."""
+    at, ends = 8, []
+    while at + 9 <= len(data) - 8:
+        length = int.from_bytes(data[at + 1:at + 9], "little")
+        if data[at] == 0x06:
+            ends.append(at + 9 + length - 1)
+        at += 9 + length
+    return ends
+
+
+def test_one_damaged_chunk_costs_one_message_not_the_rest_of_the_session(tmp_path):
+    data = bytearray(SANDWICH.read_bytes())
+    whole = read_session(SANDWICH)
+    middle = _chunk_ends(bytes(data))[len(_chunk_ends(bytes(data))) // 2]
+    data[middle] ^= 0x10  # one flipped bit inside a message's chunk
+    damaged = tmp_path / "damaged.mcap"
+    damaged.write_bytes(bytes(data))
+    record = read_session(damaged)
+    assert len(record.messages) == len(whole.messages) - 1 and not record.complete
+    assert record.end_note.startswith(f"the file is read to its end, {len(whole.messages) - 1} messages in all, but "
+                                      f"it is damaged: 1 corrupt record passed over (the first at byte")
+    assert recover(damaged, tmp_path / "fixed.mcap") == len(whole.messages) - 1
+    assert read_session(tmp_path / "fixed.mcap").complete
