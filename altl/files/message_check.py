@@ -7,6 +7,7 @@ before it compares the message with the dataclass.
 from __future__ import annotations
 
 import json
+import math
 from collections.abc import Callable
 from dataclasses import fields, is_dataclass
 from functools import cache
@@ -61,6 +62,9 @@ def parse_message(topic: str, data: bytes) -> dict[str, Any]:
             where = ".".join(str(part) for part in first["loc"]) or "the message"
             got = "" if first["type"] == "missing" else f", got {_shown(first.get('input'))}"
             raise MalformedMessage(f"{where}: {first['msg']}{got}") from None
+        seconds = parsed.get("seconds") if topic == "/altl/answer" else None
+        if seconds is not None and not 0 <= seconds < math.inf:  # NaN fails both
+            raise MalformedMessage(f"seconds: expected a finite time of at least 0 s, got {_shown(seconds)}")
     return parsed
 
 

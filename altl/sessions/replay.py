@@ -58,6 +58,9 @@ def _object(task: Task, msg: dict[str, Any]) -> SceneObject:
 
 
 def _in_range(s: dict[str, Any], name: str, low: float, high: float) -> None:
+    whole = name != "noise"  # the recorder writes the others as JSON integers: 1.0, true and "1" are none
+    if isinstance(s[name], bool) or not isinstance(s[name], int if whole else (int, float)):
+        raise ValueError(f"{name}: expected {'a whole number' if whole else 'a number'}, got {_short(s[name])}")
     if not low <= s[name] <= high:
         raise ValueError(f"{name}: {s[name]!r} is outside [{low:g}, {high:g}]")
 
