@@ -16,6 +16,14 @@ def is_path(path: Path, kind: str) -> bool:
         return False
 
 
+def exists(path: Path) -> bool:
+    """Whether anything is at ``path`` (a name the system refuses, as too long, is nothing)."""
+    try:
+        return path.exists()
+    except (OSError, ValueError):
+        return False
+
+
 def bundled_tasks_dir() -> Path:
     """The bundled ``tasks/`` folder: the repository's in a source checkout, else ``altl/_tasks``."""
     package = Path(__file__).resolve().parent.parent  # altl/
@@ -36,9 +44,11 @@ def resolve_task(name_or_path: str | None) -> Path:
     folder = bundled_tasks_dir()
     if name_or_path is None:
         return folder / "sandwich.yaml"
+    if not name_or_path:
+        raise InputError("no task given: name a task file or a bundled task", field="TASK")
     path = Path(name_or_path)
-    if is_path(path, "file"):
-        return path
+    if is_path(path, "file") or exists(path) and not is_path(path, "dir"):
+        return path  # a FIFO or a device too: reading it says what it is
     if is_path(path, "dir"):
         raise InputError("is a folder, not a task file", where=name_or_path)
     stem = name_or_path.removesuffix(".yaml")

@@ -163,3 +163,23 @@ def test_more_attributes_than_the_learner_holds_are_refused_as_the_domain_loads(
     assert error.where == f"{path}:3:3"
     path.write_text(path.read_text().replace("  a24: [x24, y24]\n", ""))
     assert len(load_domain(path).names) == 24
+
+
+def test_a_domain_that_is_a_folder_or_a_fifo_says_what_it_is(tmp_path):
+    (tmp_path / "folder").mkdir()
+    os.mkfifo(tmp_path / "pipe.yaml")
+    for given, said in (("folder", "cannot read the file: a folder"), ("pipe.yaml", "cannot read the file: a FIFO"),
+                        ("missing.yaml", "domain file not found")):
+        path = tmp_path / "task.yaml"
+        path.write_text(SANDWICH.replace("domain: domains/blocks.yaml", f"domain: {given}"))
+        assert said in str(_error(load_task, path))
+
+
+@pytest.mark.parametrize(("given", "said"), [("''", "TASK: no task given"), ("FIFO", "cannot read the file: a FIFO")])
+def test_a_task_argument_that_is_no_file_says_what_it_is(tmp_path, given, said):
+    fifo = tmp_path / "task.yaml"
+    os.mkfifo(fifo)
+    arg = "" if given == "''" else str(fifo)
+    for command in ("show", "evaluate", "validate"):
+        result = CliRunner().invoke(app, [command, arg])
+        assert result.exit_code == 2 and said in result.output, (command, result.output)
