@@ -12,10 +12,13 @@ from altl.errors import InputError
 
 
 def split_list(text: str, what: str) -> list[str]:
-    """``a,b,c`` → ``["a", "b", "c"]``; an ``InputError`` naming ``what`` when nothing is given."""
-    items = [s.strip() for s in text.split(",") if s.strip()]
-    if not items:
+    """``a,b,c`` → ``["a", "b", "c"]``; an ``InputError`` naming ``what`` when nothing, or an empty item
+    (``0,,0.1``: a slip of the keyboard, not a value), is given."""
+    items = [s.strip() for s in text.split(",")]
+    if not any(items):
         raise InputError(f"{what} needs at least one value", field=what)
+    if not all(items):
+        raise InputError(f"an empty item in {text!r} (values are separated by single commas)", field=what)
     return items
 
 

@@ -16,6 +16,7 @@ if TYPE_CHECKING:
 
 Fraction = Annotated[Number, within(0, 1)]
 Std = Annotated[Number, within(0, 100, above=True)]
+Radius = Annotated[Number, within(0, 100, above=True)]  # in standard deviations: past 100 the maths overflows
 # What a session file that does not record an option was made with: the behaviour of the altl
 # version before the option existed (an option not listed here had its default's behaviour).
 LEGACY_VALUES: dict[str, object] = {"location_query": "ray", "rest_rule": "every-step", "demo_rule": "any",
@@ -31,8 +32,8 @@ class Options:
     confidence_threshold: Fraction = 0.7
     max_demo_queries: Count = 1
     update_threshold: Fraction = 1.0
-    distance_threshold: Positive = 3.0
-    accept_radius: Positive = 2.0
+    distance_threshold: Radius = 3.0
+    accept_radius: Radius = 2.0
     allow_empty: Annotated[bool, Strict()] = False
     location_prior_std: tuple[Std, Std] = (1.0, 0.5)
     scene_objects: Count = 0

@@ -103,6 +103,10 @@ class ActionDoc(Doc):
     expectations: ExpectationDoc
 
 
+def _no_point(value: object) -> None:
+    raise ValueError("only a demonstration step has 'at': a scene's objects are parked by altl")
+
+
 class ObjectDoc(BaseModel, extra="allow"):
     """An object: every attribute as a key, or ``object`` with the string form ("small red circle")."""
 
@@ -116,6 +120,7 @@ class StepDoc(ObjectDoc):
 
 class SceneObjectDoc(ObjectDoc):
     id: Annotated[int, Strict(), Field(gt=0)]
+    at: Annotated[None, BeforeValidator(_no_point)] = None
 
 
 def _step(value: object) -> object:
@@ -157,7 +162,8 @@ def build_domain(doc: DomainDoc) -> Domain:
         _check(any(value in vs for vs in doc.attributes.values()), ("colors", value), "not a value of any attribute",
                key=True)
     for i, attr in enumerate(doc.phrase):
-        _among(attr, [a for a in names if a not in doc.phrase[:i]], ("phrase", i), "an attribute not named before")
+        _check(attr not in doc.phrase[:i], ("phrase", i), f"{brief(repr(attr))} is named twice")
+        _among(attr, names, ("phrase", i), "an attribute")
     left = [a for a in names if a not in doc.phrase]
     _check(not doc.phrase or not left, ("phrase",), f"must name every attribute once; it lacks {', '.join(left)}")
     return Domain(doc.name, tuple((a, tuple(vs)) for a, vs in doc.attributes.items()), by,

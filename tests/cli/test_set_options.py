@@ -34,7 +34,7 @@ def test_random_scenes_default_to_one_object_per_action(tmp_path):
         ("confidence_threshold=1.5", "--set confidence_threshold: must be between 0 and 1, got 1.5"),
         ("scene_objects=-1", "--set scene_objects: must be at least 0, got -1"),
         ("max_iterations=0", "--set max_iterations: must be at least 1, got 0"),
-        ("accept_radius=0", "--set accept_radius: must be positive, got 0"),
+        ("accept_radius=0", "--set accept_radius: must be above 0 and at most 100, got 0.0"),
         ("allow_empty=yes", "--set allow_empty: expected true or false, got 'yes'"),
         ("location_prior_std=[1]", "--set location_prior_std: expected a list of two numbers [x, z], got 1 items"),
         ("confidence=0.5", "--set confidence: unknown option (expected confidence_threshold, "),

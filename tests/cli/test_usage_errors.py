@@ -18,6 +18,8 @@ runner = CliRunner()
     (["evaluate", "--trials", "0"], "--trials:"),
     (["evaluate", "--trials", "9" * 23], "--trials: input should be less than or equal to 100000"),  # planned at once
     (["evaluate", "--workers", "1000"], "--workers: input should be less than or equal to 256"),
+    (["evaluate", "--noise", "0,,0.1"], "--noise: an empty item in '0,,0.1'"),
+    (["evaluate", "--dask", ""], "--dask: needs the scheduler's address"),
     (["evaluate", "--seed", "-1"], "--seed: must be from 0 to 2^63-1, got -1; see 'altl evaluate --help'"),
     (["teach", "--seed", str(2**63)], f"--seed: must be from 0 to 2^63-1, got {2**63}"),
     (["evaluate", "--sed", "1"], "no such option: --sed (Possible options: --scene, --seed, --set)"),

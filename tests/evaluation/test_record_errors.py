@@ -27,9 +27,9 @@ def test_a_session_file_that_appears_after_the_check_is_one_line(tmp_path, worke
     taken = record / "serve-coffee-paper-n0-s0-t0001.mcap"  # the second trial's name, made by someone else
     taken.write_bytes(b"not ours")
     result = evaluate("--record", str(record), "--workers", workers)
-    assert result.returncode == 2
+    assert result.returncode == 2, result.stderr
     assert result.stderr.strip().splitlines() == [
-        f"altl: error: {taken}: already exists; altl never overwrites a session file"]
+        f"altl: error: {taken}: already exists; altl never overwrites a session file"], result.stderr
     assert taken.read_bytes() == b"not ours"
 
 

@@ -183,3 +183,17 @@ def test_a_task_argument_that_is_no_file_says_what_it_is(tmp_path, given, said):
     for command in ("show", "evaluate", "validate"):
         result = CliRunner().invoke(app, [command, arg])
         assert result.exit_code == 2 and said in result.output, (command, result.output)
+
+
+def test_a_scene_object_with_a_point_is_told_where_at_belongs(tmp_path):
+    parked = "    - {id: 9, size: small, color: red, shape: circle, at: [0, 1]}\n"
+    text = SANDWICH.replace("    - {id: 1,", parked + "    - {id: 1,", 1)
+    error = _error(load_task, _task(tmp_path, text))
+    assert error.field == "scenes.paper[0].at" and error.message.startswith("only a demonstration step has 'at'")
+
+
+def test_an_attribute_named_twice_in_the_phrase_says_so(tmp_path):
+    path = tmp_path / "d.yaml"
+    path.write_text(BLOCKS.replace("phrase: [size, color, shape]", "phrase: [size, color, shape, shape]"))
+    error = _error(load_domain, path)
+    assert (error.field, error.message) == ("phrase[3]", "'shape' is named twice")

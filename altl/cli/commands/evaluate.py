@@ -113,6 +113,8 @@ def _check_extras(plot: Path | None, dask_address: str | None) -> None:
 
         check_plot_file(plot)
     if dask_address is not None:
+        if not dask_address.strip():
+            raise InputError("needs the scheduler's address, e.g. tcp://127.0.0.1:8786", field="--dask")
         try:
             import dask.distributed  # noqa: F401
         except ImportError:
