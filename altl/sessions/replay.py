@@ -138,12 +138,13 @@ def _compared_fields(topic: str, payload: dict[str, Any]) -> dict[str, Any]:
     return {k: v for k, v in payload.items() if k not in skip}
 
 
-def _describe(topic: str, payload: dict[str, Any] | None) -> str:
+def _describe(topic: str, payload: dict[str, Any] | None, first: list[str] | None = None) -> str:
+    """``payload`` briefly: the fields ``first`` (where it differs), then those that say what it is."""
     if payload is None:
         return "nothing"
     keys = ("iteration", "kind", "action", "label", "object", "feature", "value", "answer", "size_before",
             "size_after", "V", "info_gain", "n_best")
-    brief = {k: payload[k] for k in keys if k in payload}
+    brief = {k: payload.get(k) for k in [*(first or []), *(k for k in keys if k in payload and k not in (first or []))]}
     if "object" in brief and isinstance(brief["object"], dict):
         brief["object"] = brief["object"].get("text")
     # a recorded value can be anything (a 5,000-character label): the line stays readable
@@ -195,8 +196,12 @@ def _first_difference(recorded: Stream, produced: Stream, partial: bool = False)
         if mine is None and partial:
             return None
         if mine is None or not _same(topic, payload, mine):
-            return (f"message {k + 1} differs: recorded {_describe(topic, payload)}, "
-                    f"replayed {_describe(*mine) if mine else 'nothing'}")
+            if mine is None or mine[0] != topic:
+                return (f"message {k + 1} differs: recorded {_describe(topic, payload)}, "
+                        f"replayed {_describe(*mine) if mine else 'nothing'}")
+            fields = [f for f in payload if f not in WORDING and mine[1].get(f) != payload[f]]
+            return (f"message {k + 1} ({topic}) differs in {', '.join(fields)}: recorded "
+                    f"{_describe(topic, payload, fields)}, replayed {_describe(topic, mine[1], fields)}")
     return None
 
 

@@ -157,3 +157,20 @@ def test_real_sessions_open_with_the_plain_reader_and_validate_against_their_sch
     assert ("/altl/table", "foxglove.SceneUpdate") in topics
     assert {t for t, _ in topics} >= {"/altl/session", "/altl/demonstration", "/altl/query", "/altl/answer",
                                       "/altl/update", "/altl/iteration"}
+
+
+def test_a_difference_names_the_field_that_differs(recorded, tmp_path):
+    changed = {"done": False}
+
+    def settle_elsewhere(topic, msg):
+        if topic == "/altl/answer" and msg.get("settled") and not changed["done"]:
+            changed["done"] = True
+            msg = dict(msg, settled=[msg["settled"][0] + 5.0, msg["settled"][1]])
+        return msg
+
+    bad = tmp_path / "moved.mcap"
+    _rewrite(recorded[0], bad, settle_elsewhere)
+    result = runner.invoke(app, ["replay", str(bad)])
+    assert result.exit_code == 1
+    line = " ".join(result.output.split())
+    assert "(/altl/answer) differs in settled: recorded /altl/answer {'settled': [" in line, line
