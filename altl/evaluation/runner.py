@@ -17,7 +17,7 @@ from altl.core.rngs import Rngs, make_rngs
 from altl.evaluation.pool import TrialsStopped, run_in_pool, stops_on_signals
 from altl.sessions.loop import Session
 from altl.sessions.runjson import run_json
-from altl.sessions.runs import SessionConfig
+from altl.sessions.runs import SessionConfig, SessionResult
 from altl.sessions.wire import EventRecorder
 from altl.teachers import NoisyTeacher, Teacher
 from altl.teachers.registry import make_teacher
@@ -88,12 +88,23 @@ def run_trial(spec: TrialSpec) -> dict[str, Any]:
         rule = "" if spec.recovery == "rebuild" else f"-r{spec.recovery}"  # rules compared side by side
         stem = file_stem(f"{task.name}-{spec.strategy}{who}")
         name = f"{stem}-n{spec.noise:g}{eps}{rule}-s{spec.seed}-t{spec.trial:04d}.mcap"
-        with recorded_session(Path(spec.record_dir) / name) as emit:
-            result = Session(config, teacher, rngs, EventRecorder(emit)).run()
-        run = run_json(result, task_path=spec.task_path)
-        run["session_file"] = str(Path(spec.record_dir) / name)
-    else:
-        run = run_json(Session(config, teacher, rngs).run(), task_path=spec.task_path)
+        path, created = Path(spec.record_dir) / name, False
+        try:
+            with recorded_session(path) as emit:
+                created = True
+                result = Session(config, teacher, rngs, EventRecorder(emit)).run()
+            return _finished(result, spec, str(path))
+        except BaseException:  # Ctrl-C too: a trial that is not kept leaves no file of its own behind
+            if created:
+                path.unlink(missing_ok=True)
+            raise
+    return _finished(Session(config, teacher, rngs).run(), spec)
+
+
+def _finished(result: SessionResult, spec: TrialSpec, session_file: str | None = None) -> dict[str, Any]:
+    run = run_json(result, task_path=spec.task_path)
+    if session_file is not None:
+        run["session_file"] = session_file
     run["teacher"] = spec.teacher
     return run
 

@@ -9,6 +9,7 @@ Reading, salvaging and recovering such files is ``altl.files.sessionfile``.
 
 from __future__ import annotations
 
+import contextlib
 import json
 import re
 import time
@@ -71,9 +72,10 @@ class Recorder:
         self._channels: dict[str, int] = {}
         try:
             self._guard(self._start)
-        except SessionFileError:
+        except BaseException:  # a full disk, or Ctrl-C while the header is written: no session in it
+            self._closed = True
             if self._owns_stream:
-                self._stream.close()
+                _remove(self._stream, Path(self.name))
             raise
 
     def _start(self) -> None:
@@ -108,6 +110,19 @@ class Recorder:
 
         self._guard(write)
         self._last_ns, self._count = log_ns, self._count + 1
+
+    @property
+    def messages(self) -> int:
+        """How many messages were written."""
+        return self._count
+
+    def abandon(self) -> None:
+        """Close and remove a file of our own that no message was written to: it holds no session."""
+        if self._owns_stream and self._count == 0 and not self._closed:
+            self._closed = True
+            _remove(self._stream, Path(self.name))
+        else:
+            self.close(quiet=True)
 
     def close(self, *, quiet: bool = False) -> None:
         """Finish the file (summary, footer, magic); calling it again does nothing.
@@ -153,12 +168,22 @@ def recorded_session(path: str | Path) -> Iterator[Emit]:
     try:
         yield recorder.emit
     except SessionFileError:
-        recorder.close(quiet=True)  # writing failed: that first failure is the one to report
+        recorder.abandon()  # writing failed: that first failure is the one to report
         raise
     except BaseException:
-        recorder.close()
+        if recorder.messages == 0:
+            recorder.abandon()  # stopped before the session began: no file is left that holds none
+        else:
+            recorder.close()
         raise
     recorder.close()
+
+
+def _remove(stream: IO[bytes], path: Path) -> None:
+    with contextlib.suppress(OSError):
+        stream.close()
+    with contextlib.suppress(OSError):
+        path.unlink()
 
 
 def file_stem(name: str) -> str:

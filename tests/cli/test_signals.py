@@ -102,6 +102,21 @@ def test_ctrl_c_with_workers_stops_at_once_and_leaves_no_worker(tmp_path):
         assert json.loads((tmp_path / "runs.json").read_text())["partial"] is True
 
 
+def test_ctrl_c_leaves_a_session_file_for_every_kept_run_and_for_no_other(tmp_path):
+    from altl.files.sessionfile import read_session
+
+    out, record = tmp_path / "runs.json", tmp_path / "rec"
+    process = start(*EVALUATE, "--json", str(out), "--record", str(record))
+    end = time.monotonic() + 60
+    while time.monotonic() < end and len(list(record.glob("*.mcap"))) < 3:
+        time.sleep(0.05)
+    os.killpg(process.pid, signal.SIGINT)
+    error_line(process)
+    kept = json.loads(out.read_text())["runs"]
+    assert sorted(p.name for p in record.glob("*.mcap")) == sorted(Path(r["session_file"]).name for r in kept)
+    assert all(read_session(p).complete for p in record.glob("*.mcap"))
+
+
 def test_ctrl_c_keeps_and_writes_the_runs_finished_so_far(tmp_path):
     out = tmp_path / "runs.json"
     process = start(*EVALUATE, "--json", str(out))
