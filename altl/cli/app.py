@@ -21,7 +21,7 @@ from altl.cli.commands.export import export
 from altl.cli.commands.files import show, validate
 from altl.cli.commands.replay import recover, replay
 from altl.cli.commands.teach import teach
-from altl.cli.output import err, error_line
+from altl.cli.output import BROKEN_PIPE, err, error_line
 from altl.core.version import __version__
 
 # Click's exceptions, wherever this Typer takes Click from (recent Typers carry their own copy).
@@ -135,6 +135,14 @@ def main() -> None:
         sys.exit(2)
     try:
         app()
+    except SystemExit as e:
+        # A reader that stopped reading (| head): Click swallows the broken pipe, wraps stdout so
+        # that nothing more is written, and exits 1, the code of a failed run. End quietly with the
+        # shell's code for SIGPIPE instead, as a Unix tool ends (our consoles do the same). SIGPIPE
+        # itself stays ignored: its default would also end altl when a worker dies with a pipe open.
+        if e.code == 1 and type(sys.stdout).__name__ == "PacifyFlushWrapper":
+            sys.exit(BROKEN_PIPE)
+        raise
     except OSError as e:  # the system refused a write (a full disk, a closed pipe): no bug, and nothing to debug
         where = f"{e.filename}: " if e.filename else ""
         err().print(error_line(f"{where}cannot write: {e.strerror or e}"), highlight=False, soft_wrap=True)

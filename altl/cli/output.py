@@ -6,6 +6,8 @@ read as rich markup: ``[/]`` in a task label must neither crash nor vanish.
 
 from __future__ import annotations
 
+import os
+import sys
 from typing import Any, NoReturn
 
 import typer
@@ -15,15 +17,26 @@ from rich.table import Table
 
 from altl.errors import AltlError
 
+BROKEN_PIPE = 128 + 13  # the shell's code for a process ended by SIGPIPE
+
+
+class _Console(Console):
+    def on_broken_pipe(self) -> None:
+        """A reader that stopped reading (``| head``): end quietly, as a Unix tool ends (rich's own
+        way exits 1, the code of a failed run)."""
+        self.quiet = True
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        raise SystemExit(BROKEN_PIPE)
+
 
 def out() -> Console:
     """The console for results (stdout); made when needed, so that test runners capture it."""
-    return Console(emoji=False)  # ":x:" in a name or a file name is those three characters
+    return _Console(emoji=False)  # ":x:" in a name or a file name is those three characters
 
 
 def err() -> Console:
     """The console for progress and messages (stderr)."""
-    return Console(stderr=True, emoji=False)
+    return _Console(stderr=True, emoji=False)
 
 
 def say(console: Console, style: str, text: str) -> None:

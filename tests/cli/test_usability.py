@@ -136,3 +136,17 @@ def test_a_full_disk_or_a_closed_stdout_is_one_line_not_an_internal_error():
                             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, timeout=120,
                             preexec_fn=lambda: os.close(1))
     assert closed.returncode == 2 and "standard output is closed" in closed.stderr and "internal" not in closed.stderr
+
+
+def test_a_reader_that_stops_reading_ends_altl_quietly_with_the_code_of_sigpipe():
+    import signal
+    import subprocess
+    import sys
+
+    process = subprocess.Popen([sys.executable, "-m", "altl", "evaluate", "sandwich", "--trials", "300", "--csv", "-"],
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    assert process.stdout is not None and process.stderr is not None
+    process.stdout.read(10)
+    process.stdout.close()  # as `| head -c 10` does
+    err = process.stderr.read().decode()
+    assert process.wait(timeout=120) == 128 + signal.SIGPIPE and err == ""
