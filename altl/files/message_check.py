@@ -60,7 +60,8 @@ def parse_message(topic: str, data: bytes) -> dict[str, Any]:
         except ValidationError as e:
             first = e.errors(include_url=False)[0]
             where = ".".join(str(part) for part in first["loc"]) or "the message"
-            got = "" if first["type"] == "missing" else f", got {_shown(first.get('input'))}"
+            said_got = first["type"] == "missing" or "got" in first["msg"]  # altl's own checks say it already
+            got = "" if said_got else f", got {_shown(first.get('input'))}"
             raise MalformedMessage(f"{where}: {first['msg']}{got}") from None
         seconds = parsed.get("seconds") if topic == "/altl/answer" else None
         if seconds is not None and not 0 <= seconds < math.inf:  # NaN fails both

@@ -239,3 +239,9 @@ def test_one_damaged_chunk_costs_one_message_not_the_rest_of_the_session(tmp_pat
                                       f"it is damaged: 1 corrupt record passed over (the first at byte")
     assert recover(damaged, tmp_path / "fixed.mcap") == len(whole.messages) - 1
     assert read_session(tmp_path / "fixed.mcap").complete
+
+
+def test_a_recorded_value_out_of_range_says_got_once(tmp_path):
+    path = with_edit(tmp_path, "/altl/session", lambda m: m["task"]["domain"]["tiles"]["small"].update(thickness=0))
+    line = one_error_line(altl("replay", str(path)))
+    assert "tiles.small.thickness" in line and line.count("got") == 1, line
