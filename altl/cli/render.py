@@ -240,6 +240,7 @@ def learned_table(result: Any) -> LiteralTable:
             what = " | ".join(h.describe(task.domain) for h in space.hypotheses(limit=4)) or "(no example yet)"
             if space.size > 4:
                 what += " | …"
-        mean = f"({loc.mean[0]:.1f}, {loc.mean[1]:.1f})" if loc.n else "–"
+        x, z = (round(float(v), 1) + 0.0 for v in loc.mean) if loc.n else (0.0, 0.0)  # + 0.0: never "-0.0"
+        mean = f"({x:.1f}, {z:.1f})" if loc.n else "–"
         t.add_row(str(i + 1), action.label, what, f"{sure[i]:.0%}" if crit is not None else "–", str(space.size), mean)
     return t
