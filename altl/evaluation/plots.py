@@ -168,6 +168,21 @@ def csv_path(path: Path) -> Path:
 def plot_runs(runs: Sequence[dict[str, Any]], path: Path) -> Path:
     """Write the figure for ``runs`` to ``path`` and its data beside it; return the CSV's path."""
     plt = load_pyplot()
+    fig, rows = runs_figure(runs)
+    fig.savefig(path, dpi=120, bbox_inches="tight")
+    plt.close(fig)
+    data = csv_path(path)
+    with open(data, "w", newline="") as f:
+        writer = csv.writer(f)
+        writer.writerow(CSV_COLUMNS)
+        writer.writerows(rows)
+    return data
+
+
+def runs_figure(runs: Sequence[dict[str, Any]]) -> tuple[Any, list[tuple]]:
+    """The figure for ``runs`` (a panel per task, and one across noise levels when there are
+    several), laid out, with the rows of the data behind it (``CSV_COLUMNS``)."""
+    plt = load_pyplot()
     tasks = sorted({r["task"] for r in runs})
     conditions = {(r["noise"], r.get("teacher_error", 0.0), r["recovery"]) for r in runs}
     several = len({c[:2] for c in conditions}) > 1
@@ -180,14 +195,7 @@ def plot_runs(runs: Sequence[dict[str, Any]], path: Path) -> Path:
     if several:
         _correct_panel(ax=axes[0][-1], runs=runs, rows=rows)
     fig.tight_layout()
-    fig.savefig(path, dpi=120, bbox_inches="tight")
-    plt.close(fig)
-    data = csv_path(path)
-    with open(data, "w", newline="") as f:
-        writer = csv.writer(f)
-        writer.writerow(CSV_COLUMNS)
-        writer.writerows(rows)
-    return data
+    return fig, rows
 
 
 def check_plot_file(path: Path) -> None:

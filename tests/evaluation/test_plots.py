@@ -46,3 +46,21 @@ def test_plot_writes_the_figure_and_the_numbers_behind_it(tmp_path, suffix):
     assert float(least["x"]) == pytest.approx(sum(run["min_answers"] for run in clean_runs) / 4)
     assert float(least["y"]) == pytest.approx(sum(run["queries"]["label"] + run["queries"]["feature"]
                                                   for run in clean_runs) / 4)
+
+
+def test_panels_of_several_tasks_keep_their_captions_apart():
+    from altl.evaluation.plots import load_pyplot, runs_figure
+
+    specs = make_specs([str(TASKS / name) for name in ("coffee.yaml", "sandwich.yaml")], ["paper", "random"],
+                       [0.0, 0.1], trials=2, seed=3, scene="random", demos=1)
+    fig, _ = runs_figure(run_trials(specs))
+    try:
+        renderer = fig.canvas.get_renderer()
+        boxes = [ax.xaxis.label.get_window_extent(renderer) for ax in fig.axes]
+        assert len(boxes) == 3  # two tasks and the panel across noise levels
+        for left, right in zip(boxes, boxes[1:], strict=False):
+            assert left.x1 < right.x0, (left, right)  # side by side, and not running into each other
+        ticks = [t for t in fig.axes[0].get_xticks() if t >= 0]
+        assert all(float(t).is_integer() for t in ticks)  # answers are whole numbers
+    finally:
+        load_pyplot().close(fig)
