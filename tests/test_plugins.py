@@ -70,6 +70,7 @@ def test_an_installed_teacher_is_chosen_with_teacher(site, tmp_path):
                    "t.csv", cwd=tmp_path)
     assert result.returncode == 0, result.stderr
     assert {r["teacher"] for r in _rows(tmp_path / "t.csv")} == {"example-hesitant"}
+    assert "summary (means over runs; teacher example-hesitant)" in " ".join(result.stdout.split())
 
 
 def test_unknown_names_list_the_plug_ins(site, tmp_path):

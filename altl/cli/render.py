@@ -131,7 +131,9 @@ def summary_table(summary: Sequence[dict[str, Any]], width: int = 200) -> Group:
 
     noisy = any(s["noise"] > 0 or s.get("teacher_error", 0.0) > 0 for s in summary)
     sure = any(s.get("confidence", {}).get("mean") is not None for s in summary)
-    head = LiteralTable(title="altl evaluate — summary (means over runs)", title_justify="left",
+    teachers = sorted({s.get("teacher", "oracle") for s in summary} - {"oracle"})  # a plug-in's, when not ours
+    title = "altl evaluate — summary (means over runs" + (f"; teacher {', '.join(teachers)})" if teachers else ")")
+    head = LiteralTable(title=title, title_justify="left",
                      box=box.SIMPLE_HEAD, pad_edge=False, padding=(0, 1, 0, 1), collapse_padding=True)
     columns = ["#", "task", "strategy"] + (["noise"] if noisy else []) + ["runs", "correct", "answers"]
     for col in columns:

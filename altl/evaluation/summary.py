@@ -48,6 +48,7 @@ def summarize(runs: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
             {
                 "task": task,
                 "strategy": strategy,
+                "teacher": ", ".join(sorted({str(r.get("teacher", "oracle")) for r in rs})),  # the simulated one
                 "noise": noise,
                 "teacher_error": eps,
                 "recovery": recovery,
