@@ -85,11 +85,14 @@ def writable_file(path: Path, what: str) -> Path:
 
 def _is_session_file(path: Path) -> bool:
     """Whether ``path`` is an existing file that starts as an MCAP session file does."""
+    from altl.files.bundled import is_path
     from altl.files.sessionfile import MAGIC
 
+    if not is_path(path, "file"):  # a FIFO is a fine output, and opening it to read would wait for a writer
+        return False
     try:
         with path.open("rb") as f:
-            return path.is_file() and f.read(len(MAGIC)) == MAGIC
+            return f.read(len(MAGIC)) == MAGIC
     except OSError:
         return False
 

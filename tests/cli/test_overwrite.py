@@ -55,3 +55,21 @@ def test_an_existing_table_is_still_replaced(tmp_path):
     out.write_text("old\n")
     assert runner.invoke(app, ["evaluate", "sandwich", "--trials", "1", "--csv", str(out)]).exit_code == 0
     assert out.read_text().startswith("task,")
+
+
+def test_a_fifo_is_still_an_output_the_tables_can_go_to(tmp_path):
+    import os
+    import subprocess
+    import sys
+    import threading
+
+    fifo = tmp_path / "runs.csv"
+    os.mkfifo(fifo)
+    got: list[bytes] = []
+    reader = threading.Thread(target=lambda: got.append(fifo.read_bytes()), daemon=True)
+    reader.start()
+    result = subprocess.run([sys.executable, "-m", "altl", "evaluate", "sandwich", "--trials", "2", "--csv", str(fifo)],
+                            capture_output=True, text=True, timeout=120)
+    reader.join(timeout=30)
+    assert result.returncode == 0, result.stderr
+    assert got and got[0].startswith(b"task,") and got[0].count(b"\n") == 3  # the header and two runs
