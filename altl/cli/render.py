@@ -26,6 +26,11 @@ def _query_text(q: dict[str, Any] | None, compact: bool = False) -> str:
     return f"<Feature, {obj}{q['feature']}: {q['value']}>"
 
 
+def _point(xz: Sequence[float], digits: int, sep: str = ", ") -> str:
+    """``x, z`` in cm to ``digits`` decimals; what rounds to zero is ``0``, never ``-0``."""
+    return sep.join(f"{round(float(v), digits) + 0.0:.{digits}f}" for v in xz)
+
+
 def _yes_no(answer: bool | None) -> str:
     return "" if answer is None else ("Yes" if answer else "No")
 
@@ -84,10 +89,8 @@ def table_two(run: dict[str, Any], *, title: str | None = None, width: int = 200
         loc = e.get("location")
         loc_text = ""
         if loc:
-            digits = 0 if short_place else 1
-            x, z = (round(v, digits) + 0.0 for v in loc["settled"])  # + 0.0: never "-0"
-            loc_text = (f"{_yes_no(loc['answer']).lower()} ({x:.0f},{z:.0f})" if short_place
-                        else f"({x:.1f}, {z:.1f}) {_yes_no(loc['answer'])}")
+            loc_text = (f"{_yes_no(loc['answer']).lower()} ({_point(loc['settled'], 0, ',')})" if short_place
+                        else f"({_point(loc['settled'], 1)}) {_yes_no(loc['answer'])}")
         action = "" if e["action"] is None else f"Action {e['action'] + 1}"
         add(f"AL {al}", str(e["V"]), action, e["label"] or "", _query_text(q, compact), _yes_no(e["answer"]),
             gain, loc_text)
@@ -242,7 +245,6 @@ def learned_table(result: Any) -> LiteralTable:
             what = " | ".join(h.describe(task.domain) for h in space.hypotheses(limit=4)) or "(no example yet)"
             if space.size > 4:
                 what += " | …"
-        x, z = (round(float(v), 1) + 0.0 for v in loc.mean) if loc.n else (0.0, 0.0)  # + 0.0: never "-0.0"
-        mean = f"({x:.1f}, {z:.1f})" if loc.n else "–"
+        mean = f"({_point(loc.mean, 1)})" if loc.n else "–"
         t.add_row(str(i + 1), action.label, what, f"{sure[i]:.0%}" if crit is not None else "–", str(space.size), mean)
     return t

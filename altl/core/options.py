@@ -15,8 +15,8 @@ if TYPE_CHECKING:
     from altl.core.domain import Task
 
 Fraction = Annotated[Number, within(0, 1)]
+# cm, or (the radii) standard deviations: past 100 the maths overflows or the table is left
 Std = Annotated[Number, within(0, 100, above=True)]
-Radius = Annotated[Number, within(0, 100, above=True)]  # in standard deviations: past 100 the maths overflows
 # What a session file that does not record an option was made with: the behaviour of the altl
 # version before the option existed (an option not listed here had its default's behaviour).
 LEGACY_VALUES: dict[str, object] = {"location_query": "ray", "rest_rule": "every-step", "demo_rule": "any",
@@ -32,8 +32,8 @@ class Options:
     confidence_threshold: Fraction = 0.7
     max_demo_queries: Count = 1
     update_threshold: Fraction = 1.0
-    distance_threshold: Radius = 3.0
-    accept_radius: Radius = 2.0
+    distance_threshold: Std = 3.0
+    accept_radius: Std = 2.0
     allow_empty: Annotated[bool, Strict()] = False
     location_prior_std: tuple[Std, Std] = (1.0, 0.5)
     scene_objects: Count = 0
@@ -79,15 +79,13 @@ def recorded_options(values: Mapping[str, object]) -> Options:
 
 def task_options(task: Task, overrides: Mapping[str, object] | None = None) -> Options:
     """The defaults, then the task file's ``options:``, then ``overrides`` (the command line)."""
-    options = Options().with_overrides(task.options).with_overrides(overrides or {})
-    require_learnable(task, options)
-    return options
+    return Options().with_overrides(task.options).with_overrides(overrides or {})
 
 
 def require_learnable(task: Task, options: Options) -> None:
     """``InputError`` when an action's criteria are empty and ``options`` do not admit the empty
     conjunction: the learner could never learn that action (a task file is checked as it loads, so
-    this is an override turning ``allow_empty`` off)."""
+    this is an override turning ``allow_empty`` off). ``SessionConfig`` checks it of every session."""
     if not options.allow_empty:
         for i, action in enumerate(task.actions):
             if not action.criteria.as_mapping(task.domain):

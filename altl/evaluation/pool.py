@@ -19,6 +19,7 @@ from concurrent.futures.process import BrokenProcessPool
 from multiprocessing import get_context
 from typing import Any, TypeVar
 
+from altl.core.stops import STOPPING, Stopped, raise_stopped
 from altl.errors import AltlError
 
 Run = dict[str, Any]
@@ -40,14 +41,6 @@ class TrialsStopped(AltlError):
         super().__init__(message)
 
 
-class _Terminated(BaseException):
-    """SIGTERM or SIGHUP, raised in the main thread so that the same clean-up as for Ctrl-C runs."""
-
-    def __init__(self, signum: int) -> None:
-        super().__init__(signum)
-        self.signum = signum
-
-
 def stopped(why: str, runs: Sequence[Run | None], exit_code: int) -> TrialsStopped:
     """``TrialsStopped`` keeping the finished ``runs`` (``None`` marks an unfinished one)."""
     kept = [r for r in runs if r is not None]
@@ -58,23 +51,18 @@ def stopped(why: str, runs: Sequence[Run | None], exit_code: int) -> TrialsStopp
 def stops_on_signals(runs: Sequence[Run | None]) -> Iterator[None]:
     """Turn Ctrl-C, SIGTERM and SIGHUP inside the block into ``TrialsStopped`` with the finished ``runs``.
 
-    SIGTERM and SIGHUP are caught only in the main thread (Python delivers signals there); the previous handlers
-    are put back afterwards.
+    SIGTERM and SIGHUP are caught only in the main thread (Python delivers signals there); the previous
+    handlers are put back afterwards.
     """
     previous = {}
     if threading.current_thread() is threading.main_thread():
-
-        def raise_terminated(signum: int, frame: object) -> None:
-            raise _Terminated(signum)
-
-        previous = {s: signal.signal(s, raise_terminated) for s in (signal.SIGTERM, signal.SIGHUP)}
+        previous = {s: signal.signal(s, raise_stopped) for s in STOPPING}
     try:
         yield
     except KeyboardInterrupt:
         raise stopped("interrupted (Ctrl-C)", runs, 130) from None
-    except _Terminated as e:
-        why = "terminated (SIGTERM)" if e.signum == signal.SIGTERM else "hung up (SIGHUP)"
-        raise stopped(why, runs, 128 + e.signum) from None
+    except Stopped as e:
+        raise stopped(e.why, runs, e.exit_code) from None
     finally:
         for s, handler in previous.items():
             signal.signal(s, handler)

@@ -9,17 +9,10 @@ from altl.errors import InputError
 
 
 def is_path(path: Path, kind: str) -> bool:
+    """Whether ``path`` is a ``file``, a ``dir``, or (``any``) anything at all."""
     # Path.is_file raises on some OS errors (a name too long); to a user that is "not there".
     try:
-        return path.is_file() if kind == "file" else path.is_dir()
-    except (OSError, ValueError):
-        return False
-
-
-def exists(path: Path) -> bool:
-    """Whether anything is at ``path`` (a name the system refuses, as too long, is nothing)."""
-    try:
-        return path.exists()
+        return {"file": path.is_file, "dir": path.is_dir, "any": path.exists}[kind]()
     except (OSError, ValueError):
         return False
 
@@ -47,7 +40,7 @@ def resolve_task(name_or_path: str | None) -> Path:
     if not name_or_path:
         raise InputError("no task given: name a task file or a bundled task", field="TASK")
     path = Path(name_or_path)
-    if is_path(path, "file") or exists(path) and not is_path(path, "dir"):
+    if is_path(path, "any") and not is_path(path, "dir"):
         return path  # a FIFO or a device too: reading it says what it is
     if is_path(path, "dir"):
         raise InputError("is a folder, not a task file", where=name_or_path)

@@ -75,7 +75,7 @@ class Recorder:
         except BaseException:  # a full disk, or Ctrl-C while the header is written: no session in it
             self._closed = True
             if self._owns_stream:
-                _remove(self._stream, Path(self.name))
+                discard(self._stream, Path(self.name))
             raise
 
     def _start(self) -> None:
@@ -120,7 +120,7 @@ class Recorder:
         """Close and remove a file of our own that no message was written to: it holds no session."""
         if self._owns_stream and self._count == 0 and not self._closed:
             self._closed = True
-            _remove(self._stream, Path(self.name))
+            discard(self._stream, Path(self.name))
         else:
             self.close(quiet=True)
 
@@ -179,7 +179,9 @@ def recorded_session(path: str | Path) -> Iterator[Emit]:
     recorder.close()
 
 
-def _remove(stream: IO[bytes], path: Path) -> None:
+def discard(stream: IO[bytes], path: Path) -> None:
+    """Close and remove a half-written file that this process created (errors of both ignored: the
+    error being raised is the one to report)."""
     with contextlib.suppress(OSError):
         stream.close()
     with contextlib.suppress(OSError):

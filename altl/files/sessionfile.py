@@ -11,7 +11,6 @@ Only regular files are read (a FIFO would block, ``/dev/zero`` never ends), and 
 
 from __future__ import annotations
 
-import contextlib
 import io
 import json
 import struct
@@ -29,7 +28,7 @@ from zstandard import ZstdError
 from altl.core.version import __version__
 from altl.errors import SessionFileError
 from altl.files.message_check import MalformedMessage, parse_message
-from altl.files.recording import open_new, os_error, writer_for
+from altl.files.recording import discard, open_new, os_error, writer_for
 from altl.files.regular import NotRegular, TooLarge, read_regular
 
 # A session of the paper's length is ~10 KiB and a long taught session well under 1 MiB; a file
@@ -259,14 +258,5 @@ def recover(broken: str | Path, fixed: str | Path) -> int:
         raise os_error(fixed, "write the recovered file", e) from None
     finally:
         if not done:
-            _discard(stream, Path(fixed))
+            discard(stream, Path(fixed))
     return len(found.messages)
-
-
-def _discard(stream: BinaryIO, path: Path) -> None:
-    """Close and remove a half-written file that this process created (errors of both ignored: the
-    error being raised is the one to report)."""
-    with contextlib.suppress(OSError):
-        stream.close()
-    with contextlib.suppress(OSError):
-        path.unlink()

@@ -14,7 +14,7 @@ from pydantic import ValidationError
 
 from altl.core.domain import Domain, Task
 from altl.core.validation import Problem, fail, problem, shown
-from altl.files.bundled import bundled_task_paths, bundled_tasks_dir, exists, is_path, resolve_task
+from altl.files.bundled import bundled_task_paths, bundled_tasks_dir, is_path, resolve_task
 from altl.files.schema import DomainDoc, TaskDoc, build_domain, build_task
 from altl.files.yamlnodes import YamlDoc, read_yaml
 
@@ -74,7 +74,7 @@ def _task(doc: YamlDoc) -> Task:
     def build() -> Task:
         task = TaskDoc.model_validate(doc.data)
         domain_path = doc.path.parent / task.domain
-        if not is_path(domain_path, "file") and not exists(domain_path):  # a folder or a FIFO: reading says so
+        if not is_path(domain_path, "any"):  # a folder or a FIFO is read, and says what it is
             raise fail(("domain",), f"domain file not found: {domain_path}")
         try:
             source = doc.path.resolve()

@@ -124,11 +124,13 @@ def _check_extras(plot: Path | None, dask_address: str | None) -> None:
 def _check_runnable(path: Path, task: Any, overrides: dict[str, Any]) -> None:
     """A task that loads but cannot run (a tile off the table, a scene too wide, expectations no
     stack settles in) is an input error at its line, found before the first trial."""
-    from altl.core.options import task_options
+    from altl.core.options import require_learnable, task_options
     from altl.files.sourcemarks import locate_in
     from altl.world.checks import runnable_problems
 
-    problems = runnable_problems(task, task_options(task, overrides).accept_radius)
+    options = task_options(task, overrides)
+    require_learnable(task, options)  # as each trial's config would, before the first
+    problems = runnable_problems(task, options.accept_radius)
     if problems:
         raise locate_in(path, problems[0])
 

@@ -14,10 +14,10 @@ from altl.errors import AltlError
 
 def _path(name: str) -> Path:
     """A file as given, or a bundled task name (``sandwich``) when no such file exists."""
-    from altl.files.bundled import exists
+    from altl.files.bundled import is_path
     from altl.files.taskfile import resolve_task
 
-    return Path(name) if name and exists(Path(name)) else resolve_task(name)
+    return Path(name) if name and is_path(Path(name), "any") else resolve_task(name)
 
 
 def validate(

@@ -21,22 +21,14 @@ from altl.cli.arguments import (
 )
 from altl.cli.output import counted, err, fail, out, say
 from altl.core.limits import MAX_DEMOS
+from altl.core.stops import STOPPING, Stopped, raise_stopped
 from altl.errors import AltlError, InputError
 
 if TYPE_CHECKING:
     from altl.sessions.runs import SessionResult
 
 
-class _Terminated(BaseException):
-    """SIGTERM or SIGHUP (the terminal closed) during a session: raised so that the file is finished as
-    on Ctrl-C."""
-
-    def __init__(self, signum: int) -> None:
-        super().__init__(signum)
-        self.signum = signum
-
-
-_STOPS = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)
+_STOPS = (signal.SIGINT, *STOPPING)
 
 
 def _stop(signum: int, frame: object) -> None:
@@ -44,7 +36,7 @@ def _stop(signum: int, frame: object) -> None:
         signal.signal(s, signal.SIG_IGN)
     if signum == signal.SIGINT:
         raise KeyboardInterrupt
-    raise _Terminated(signum)
+    raise_stopped(signum, frame)
 
 
 def teach(
@@ -148,12 +140,10 @@ def _teach(task_name: str | None, scene: str | None, demos: int, seed: int, out_
         stopped = True
         say(err(), "", f"interrupted; the session so far is saved in {path}")
         raise typer.Exit(code=130) from None
-    except _Terminated as e:
+    except Stopped as e:
         stopped = True
-        name = signal.Signals(e.signum).name
-        say(err(), "", f"{'terminated' if name == 'SIGTERM' else 'hung up'} ({name}); the session so far is saved "
-            f"in {path}")
-        raise typer.Exit(code=128 + e.signum) from None
+        say(err(), "", f"{e.why}; the session so far is saved in {path}")
+        raise typer.Exit(code=e.exit_code) from None
     finally:
         if not stopped:  # after a stop they stay ignored: a repeat must not kill the exit
             for s, handler in previous.items():
@@ -175,7 +165,7 @@ def summary_lines(result: SessionResult, iteration: int) -> list[str]:
     which actions' criteria and locations are known and which are not."""
     task, learner = result.config.task, result.learner
     n = result.queries["total"]
-    asked = f"{n} question{'' if n == 1 else 's'} answered"
+    asked = f"{counted(n, 'question')} answered"
     if result.stopped_by.startswith("teacher"):
         why = result.stopped_by.partition(": ")[2] or "stopped"
         lines = [f"Session ended by the teacher ({why}) at iteration {iteration}, after {asked}."]
