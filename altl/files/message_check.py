@@ -7,7 +7,6 @@ before it compares the message with the dataclass.
 from __future__ import annotations
 
 import json
-import math
 from collections.abc import Callable
 from dataclasses import fields, is_dataclass
 from functools import cache
@@ -63,9 +62,6 @@ def parse_message(topic: str, data: bytes) -> dict[str, Any]:
             said_got = first["type"] == "missing" or "got" in first["msg"]  # altl's own checks say it already
             got = "" if said_got else f", got {_shown(first.get('input'))}"
             raise MalformedMessage(f"{where}: {first['msg']}{got}") from None
-        seconds = parsed.get("seconds") if topic == "/altl/answer" else None
-        if seconds is not None and not 0 <= seconds < math.inf:  # NaN fails both
-            raise MalformedMessage(f"seconds: expected a finite time of at least 0 s, got {_shown(seconds)}")
     return parsed
 
 

@@ -7,8 +7,12 @@ against them (``parse_message``), and replay compares them.
 
 from __future__ import annotations
 
+import math
 from dataclasses import asdict, field
 from typing import Annotated, Any
+
+from pydantic import AfterValidator
+from pydantic_core import PydanticCustomError
 
 from altl.core.records import Record
 from altl.files.taskdata import SessionTaskSchema
@@ -76,6 +80,15 @@ class QueryMsg(Record):
     again: str | None = None  # why a question is asked a second time (a doubtful earlier answer)
 
 
+def _a_time(value: float) -> float:
+    if not 0 <= value < math.inf:  # NaN fails both
+        raise PydanticCustomError("time", "expected a finite time of at least 0 s, got {got}", {"got": repr(value)})
+    return value
+
+
+Seconds = Annotated[float, AfterValidator(_a_time)]  # checked as a session file is read
+
+
 class AnswerMsg(Record):
     """``/altl/answer``: the teacher's answer to the latest query of ``kind`` in ``iteration``."""
 
@@ -87,7 +100,7 @@ class AnswerMsg(Record):
     settled: list[float] | None = None
     repeated: bool | None = None  # given again by the loop after an undo took back a later answer
     took_back: str | None = None  # an undo: the answer it took back, in words
-    seconds: float | None = None  # from the question shown to the answer given; None: not timed
+    seconds: Seconds | None = None  # from the question shown to the answer given; None: not timed
     reason: str | None = None  # a quit: why the teacher ended the session
 
 
