@@ -127,20 +127,32 @@ for _f in (evaluate, validate, show, teach, replay, recover, export):
     _command(_f)
 
 
+def _file_id(file: int | str) -> tuple[int, int] | None:
+    """The device and inode of an open file descriptor or a path, or ``None`` if there is none."""
+    try:
+        found = os.fstat(file) if isinstance(file, int) else os.stat(file)
+    except OSError:
+        return None
+    return found.st_dev, found.st_ino
+
+
 def main() -> None:
     """The console-script entry point: a bug prints one line (the traceback with --debug), exit 1."""
     if sys.stdout is None:  # started with stdout closed (>&-): results would vanish, or crash on the first print
         err().print(error_line("standard output is closed; results are written there (reopen it, or redirect it "
                                "to a file)"), highlight=False, soft_wrap=True)
         sys.exit(2)
+    stdout = _file_id(1)
     try:
         app()
     except SystemExit as e:
         # A reader that stopped reading (| head): Click swallows the broken pipe, wraps stdout so
-        # that nothing more is written, and exits 1, the code of a failed run. End quietly with the
-        # shell's code for SIGPIPE instead, as a Unix tool ends (our consoles do the same). SIGPIPE
-        # itself stays ignored: its default would also end altl when a worker dies with a pipe open.
-        if e.code == 1 and type(sys.stdout).__name__ == "PacifyFlushWrapper":
+        # that nothing more is written, and exits 1, the code of a failed run; the console that
+        # prints the help points stdout at /dev/null, and exits 1 too. End quietly with the shell's
+        # code for SIGPIPE instead, as a Unix tool ends (our consoles do the same). SIGPIPE itself
+        # stays ignored: its default would also end altl when a worker dies with a pipe open.
+        silenced = _file_id(1) != stdout and _file_id(1) == _file_id(os.devnull)
+        if e.code == 1 and (type(sys.stdout).__name__ == "PacifyFlushWrapper" or silenced):
             sys.exit(BROKEN_PIPE)
         raise
     except OSError as e:  # the system refused a write (a full disk, a closed pipe): no bug, and nothing to debug

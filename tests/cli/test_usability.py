@@ -150,3 +150,21 @@ def test_a_reader_that_stops_reading_ends_altl_quietly_with_the_code_of_sigpipe(
     process.stdout.close()  # as `| head -c 10` does
     err = process.stderr.read().decode()
     assert process.wait(timeout=120) == 128 + signal.SIGPIPE and err == ""
+
+
+@pytest.mark.parametrize("args", [["--help"], ["evaluate", "--help"]])
+def test_help_read_by_a_reader_that_stops_ends_with_the_code_of_sigpipe(args):
+    import signal
+    import subprocess
+    import sys
+
+    read, write = os.pipe()
+    os.close(read)  # a reader gone before the first byte, as `| head -0` (the help is short enough to fit a pipe)
+    try:
+        process = subprocess.run([sys.executable, "-m", "altl", *args], stdout=write, stderr=subprocess.PIPE,
+                                 text=True, timeout=60)
+    finally:
+        os.close(write)
+    assert process.returncode == 128 + signal.SIGPIPE and process.stderr == ""
+    whole = subprocess.run([sys.executable, "-m", "altl", *args], capture_output=True, text=True, timeout=60)
+    assert whole.returncode == 0 and "Usage" in whole.stdout  # read to its end, help is a success
