@@ -190,11 +190,11 @@ def render_check(report: Any) -> LiteralTable | Text:
         return head
     t = LiteralTable(title=head, title_justify="left")
     for col in ("action", "object", "expected (x, z)", "settled (x, z)", "distance (std)"):
-        t.add_column(col)
+        t.add_column(col, no_wrap="x, z" in col)  # a point is read whole: the names wrap instead
     for s in report.stack:
         style = "yellow" if s.distance > 1.0 else ""
-        t.add_row(s.label, s.object_text, f"({s.expected[0]:.2f}, {s.expected[1]:.2f})",
-                  f"({s.settled[0]:.2f}, {s.settled[1]:.2f})", f"{s.distance:.2f}", style=style)
+        t.add_row(s.label, s.object_text, f"({_point(s.expected, 2)})", f"({_point(s.settled, 2)})",
+                  f"{s.distance:.2f}", style=style)
     if report.warnings:
         t.set_caption("\n".join(f"warning: {w}" for w in report.warnings), justify="left", style="yellow")
     return t

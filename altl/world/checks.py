@@ -129,7 +129,7 @@ def runnable_problems(task: Task, accept_radius: float) -> list[Problem]:
 
 def _domain_facts(domain: Domain, allow_empty: bool = False) -> list[str]:
     attrs = ", ".join(f"{a} ({len(v)})" for a, v in domain.attributes)
-    return [f"attributes: {attrs}", f"hypotheses per action: {domain.hypothesis_count(allow_empty)}"]
+    return [f"attributes: {attrs}", f"hypotheses per action: {domain.hypothesis_count(allow_empty):,}"]
 
 
 def check_loaded(path: Path, loaded: Domain | Task, accept_radius: float | None = None) -> CheckReport:

@@ -361,3 +361,20 @@ def test_the_learned_table_names_each_action_and_its_criteria(width):
         ("3", "meat", "color: red, shape: circle", "100%", "1"),
         ("4", "bread (top)", "shape: rectangle", "100%", "1"),
     ]
+
+
+# -- altl validate's report ----------------------------------------------------------------------------
+
+def test_the_validate_report_at_80_columns_keeps_each_point_whole_and_never_shows_minus_zero():
+    from typer.testing import CliRunner
+
+    from altl.cli import app
+
+    result = CliRunner().invoke(app, ["validate", "sandwich", "lunch"], env={"COLUMNS": "80"})
+    assert result.exit_code == 0, result.output
+    assert _fits(result.output, 80)
+    points = re.findall(r"\((-?\d+\.\d\d), (-?\d+\.\d\d)\)", result.output)  # only a point on one line matches
+    assert len(points) == 2 * 8  # expected and settled, for the four actions of each task
+    assert not any(v.startswith("-0.00") for point in points for v in point)
+    # lunch: 5·3·5·5·4·3⁷ − 1 conjunctions over its 12 attributes (k values: k + 1 choices each), grouped to be read
+    assert "hypotheses per action: 3,280,499" in result.output
