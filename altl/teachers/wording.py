@@ -19,8 +19,12 @@ def question_text(task: Task, kind: str, action: int, obj: SceneObject | None = 
     if kind == "label":
         return f"Can I use object {obj.id} ({task.domain.describe(obj)}) for {label}?"
     x, z = point if point is not None else (float("nan"), float("nan"))
-    x, z = round(x, 1) + 0.0, round(z, 1) + 0.0  # + 0.0: what rounds to zero is 0.0, never -0.0
-    return f"Can object {obj.id} ({task.domain.describe(obj)}) go here for {label}? x = {x:.1f} cm, z = {z:.1f} cm"
+    return f"Can object {obj.id} ({task.domain.describe(obj)}) go here for {label}? x = {_cm(x)}, z = {_cm(z)}"
+
+
+def _cm(value: float) -> str:
+    """``value`` in cm to a millimetre; what rounds to zero is ``0.0 cm``, never ``-0.0 cm``."""
+    return f"{round(value, 1) + 0.0:.1f} cm"
 
 
 def explain_criteria(task: Task, space: VersionSpace, kind: str, action: int, obj: SceneObject,
@@ -51,6 +55,6 @@ def _agree(n: int, one: str, many: str) -> str:
 
 def explain_location(label: str, obj: SceneObject, settled: tuple[float, float], deviation: float) -> str:
     """What "Can it go here?" asks about."""
-    return (f"The robot placed object {obj.id} where it settled at x = {settled[0]:.1f} cm, "
-            f"z = {settled[1]:.1f} cm (it aimed {deviation:.0%} of the way to the edge of what "
+    return (f"The robot placed object {obj.id} where it settled at x = {_cm(settled[0])}, "
+            f"z = {_cm(settled[1])} (it aimed {deviation:.0%} of the way to the edge of what "
             f"it would consider). Say y if {label} may end up there, n if not.")

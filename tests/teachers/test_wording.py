@@ -163,3 +163,8 @@ def test_a_sandwich_session_asks_in_these_words(sandwich):
 def test_a_point_that_rounds_to_zero_is_said_without_a_minus(sandwich):
     text = question_text(sandwich, "location", BREAD_TOP, obj=_paper(sandwich, 4), point=(-0.04, 32.94))
     assert text.endswith("x = 0.0 cm, z = 32.9 cm")
+
+
+def test_the_location_explanation_says_a_point_that_rounds_to_zero_without_a_minus(sandwich):
+    text = explain_location("meat", _paper(sandwich, 2), (-0.04, 29.3978449), 0.5)
+    assert "settled at x = 0.0 cm, z = 29.4 cm" in text
