@@ -77,7 +77,7 @@ def run_json(result: SessionResult, task_path: str | None = None) -> dict[str, A
         ],
         "seed": c.seed,
         "trial": c.trial,
-        "demos": c.demos,
+        "demos": result.demos,
         "converged": result.converged,
         "correct": result.correct,
         "confidence": result.confidence,

@@ -82,6 +82,7 @@ class SessionResult:
     learner: Learner
     trace: list[TraceEntry]
     version_space: list[int]
+    demos: int  # demonstrations given before active learning
     queries: dict[str, int]
     executions: int
     bound_bits: float

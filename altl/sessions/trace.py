@@ -57,7 +57,10 @@ class Trace:
     Attributes:
         rows: the Table II rows: a demonstration query, a criteria query with its location
             question, or the final row where the learner stopped.
-        version_space: |V| before each first demonstration and at the start of each iteration.
+        version_space: |V| before each demonstration given before active learning, and at the start
+            of each iteration.
+        demos: how many demonstrations were given before active learning (fewer than asked for
+            when the teacher quit).
         counts: answers by kind (``demo`` counts demonstration queries).
         executions: how many times the robot executed the task.
         contradictions: every contradiction found (and not taken back), in order.
@@ -68,6 +71,8 @@ class Trace:
     counts: tuple[tuple[str, int], ...] = (("demo", 0), ("label", 0), ("feature", 0), ("location", 0))
     executions: int = 0
     contradictions: tuple[str, ...] = ()
+    demos: int = 0
+    begun: int | None = None  # |V| as the demonstration being given began
     V: int = 0
     confidence: float = 0.0
     task_confidence: float = 0.0
@@ -95,7 +100,10 @@ class Trace:
                 out = evolve(out, rows=(*out.rows, row))
             return out
         if isinstance(event, DemonstrationStarted) and not event.requested:
-            return evolve(self, version_space=(*self.version_space, event.V))
+            return evolve(self, begun=event.V)
+        if isinstance(event, DemonstrationGiven) and not event.requested and self.begun is not None:
+            # Only a demonstration given has its row: one begun and quit was never seen by the learner.
+            return evolve(self, version_space=(*self.version_space, self.begun), demos=self.demos + 1, begun=None)
         if isinstance(event, DemonstrationAsked):  # answered (counted) once the demonstration is given
             row = TraceEntry(event.iteration, event.V, None, None, query_dict("demo"), None, None, None,
                              event.confidence, task_confidence=self.task_confidence)
@@ -156,6 +164,7 @@ class Trace:
             learner=learner,
             trace=list(self.rows),
             version_space=list(self.version_space),
+            demos=self.demos,
             queries={**queries, "total": sum(queries.values())},
             executions=self.executions,
             bound_bits=demonstrated_bits(learner) if not learner.needs_demonstration else float("nan"),

@@ -10,6 +10,7 @@ import sys
 import time
 from pathlib import Path
 
+import pytest
 from typer.testing import CliRunner
 
 from altl.cli.app import app
@@ -290,7 +291,20 @@ def test_quitting_before_the_demonstrations_asked_for_are_given_replays_with_a_t
     assert result.exit_code == 0, result.output
     replayed = runner.invoke(app, ["replay", str(out)], env={"COLUMNS": "100"})
     assert replayed.exit_code == 0, replayed.output
+    assert "Demo 1" not in replayed.output and "the teacher ended the session (quit)" in replayed.output
+
+
+@pytest.mark.parametrize("typed", ["\n\n\n\nq\n", "\n\n\n\n\n\nq\n", "\n\n\n\n\n"])
+def test_only_the_demonstrations_given_have_rows_and_count(tmp_path, typed):
+    # One demonstration whole, then the teacher quits (or input ends) during the second: no row for it.
+    result, out = _teach(tmp_path, typed, "--demos", "2")
+    assert result.exit_code == 0, result.output
+    replayed = runner.invoke(app, ["replay", str(out)], env={"COLUMNS": "100"})
+    assert replayed.exit_code == 0, replayed.output
     assert "Demo 1" in replayed.output and "Demo 2" not in replayed.output
+    run = _replay_json(out)
+    assert run["demos"] == 1 and len(run["version_space"]) == 1
+    assert len(read_session(out).by_topic("/altl/demonstration")) == 1
 
 
 def test_a_percentage_keeps_the_decimal_that_tells_it_from_its_neighbour():
