@@ -49,6 +49,14 @@ def counted(n: int, noun: str) -> str:
     return f"{n} {noun}{'' if n == 1 else 's'}"
 
 
+def percent(p: float) -> str:
+    """``p`` as a percentage, with a decimal when whole percents would hide it (96.5 %, not 96 % or
+    97 %); short of certainty it never reads 100 % (99.96 % is "> 99.9%")."""
+    if p < 1 and round(p * 100, 1) >= 100:
+        return "> 99.9%"
+    return f"{p:.0%}" if round(p * 100, 1) == round(p * 100) else f"{p:.1%}"
+
+
 def error_line(error: AltlError | str) -> str:
     """The one line an error is printed as (markup already escaped)."""
     return f"[bold red]altl: error:[/] {escape(str(error))}"

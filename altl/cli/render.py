@@ -9,7 +9,7 @@ from rich.console import Group
 from rich.text import Text
 
 from altl.cli.drawing import draw_table
-from altl.cli.output import LiteralTable
+from altl.cli.output import LiteralTable, percent
 
 __all__ = ["draw_table", "learned_table", "render_check", "render_show", "summary_table", "table_two"]
 
@@ -33,6 +33,27 @@ def _point(xz: Sequence[float], digits: int, sep: str = ", ") -> str:
 
 def _yes_no(answer: bool | None) -> str:
     return "" if answer is None else ("Yes" if answer else "No")
+
+
+def initial_demos(run: dict[str, Any]) -> int:
+    """How many demonstrations were given before active learning (a run without ``demos``: the |V| entries
+    that no trace row accounts for)."""
+    vs = run["version_space"]
+    return min(run.get("demos", len(vs) - len(run["trace"])), len(vs))
+
+
+def row_labels(run: dict[str, Any]) -> list[str]:
+    """The name of each trace row in Table II: ``Demo k`` for a demonstration the robot asked for
+    (numbered after those given first), ``AL n`` for a question and for the row where it stopped."""
+    names, demos, al = [], initial_demos(run), 0
+    for e in run["trace"]:
+        if e["query"] is not None and e["query"]["kind"] == "demo":
+            demos += 1
+            names.append(f"Demo {demos}")
+        else:
+            al += 1
+            names.append(f"AL {al}")
+    return names
 
 
 def table_two(run: dict[str, Any], *, title: str | None = None, width: int = 200,
@@ -68,21 +89,16 @@ def table_two(run: dict[str, Any], *, title: str | None = None, width: int = 200
         t.add_row(iteration, v, *([] if compact else [action]), label, query, answer, gain, placed)
 
     vs = run["version_space"]
-    # the demonstrations asked for before active learning (fewer were begun when the teacher quit)
-    n_initial = min(run.get("demos", len(vs) - len(run["trace"])), len(vs))
+    n_initial, labels = initial_demos(run), row_labels(run)
     for k in range(n_initial):
         add(f"Demo {k + 1}", str(vs[k]), "", "", "", "", "", "")
-    al = 0
-    demos = n_initial
-    for e in run["trace"]:
+    for e, name in zip(run["trace"], labels, strict=True):
         q = e["query"]
         if q is not None and q["kind"] == "demo":
-            demos += 1
             conf = f"<Demo, conf. {e['confidence']:.4f}>" if compact else f"<Demo, confidence {e['confidence']:.4f}>"
-            add(f"Demo {demos}*" if compact else f"Demo {demos} (asked)", str(e["V"]), "Task", "", conf,
+            add(f"{name}*" if compact else f"{name} (asked)", str(e["V"]), "Task", "", conf,
                 _yes_no(e["answer"]), "n/a", "")
             continue
-        al += 1
         gain = "" if e["info_gain"] is None else f"{e['info_gain']:.{4 if compact else 6}f}"
         if e.get("n_best") and e["n_best"] > 1:
             gain += f" ({e['n_best']})"
@@ -92,10 +108,10 @@ def table_two(run: dict[str, Any], *, title: str | None = None, width: int = 200
             loc_text = (f"{_yes_no(loc['answer']).lower()} ({_point(loc['settled'], 0, ',')})" if short_place
                         else f"({_point(loc['settled'], 1)}) {_yes_no(loc['answer'])}")
         action = "" if e["action"] is None else f"Action {e['action'] + 1}"
-        add(f"AL {al}", str(e["V"]), action, e["label"] or "", _query_text(q, compact), _yes_no(e["answer"]),
+        add(name, str(e["V"]), action, e["label"] or "", _query_text(q, compact), _yes_no(e["answer"]),
             gain, loc_text)
     caption = list(notes)
-    if compact and demos > n_initial:
+    if compact and any(e["query"] is not None and e["query"]["kind"] == "demo" for e in run["trace"]):
         caption.insert(0, "* asked for by the robot (a demonstration query)")
     if caption:
         t.set_caption("\n".join(caption), justify="left")
@@ -246,5 +262,5 @@ def learned_table(result: Any) -> LiteralTable:
             if space.size > 4:
                 what += " | …"
         mean = f"({_point(loc.mean, 1)})" if loc.n else "–"
-        t.add_row(str(i + 1), action.label, what, f"{sure[i]:.0%}" if crit is not None else "–", str(space.size), mean)
+        t.add_row(str(i + 1), action.label, what, percent(sure[i]) if crit is not None else "–", str(space.size), mean)
     return t

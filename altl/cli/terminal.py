@@ -21,6 +21,7 @@ from altl.cli.render import draw_table
 from altl.core.domain import DemoStep, SceneObject, Task
 from altl.errors import InputError
 from altl.teachers import Answer, Demonstration, No, Question, Quit, TableSnapshot, Undo, Yes, reply
+from altl.world.physics import TABLE_HALF_WIDTH_CM
 
 if TYPE_CHECKING:
     from altl.world.table import Placement, Table
@@ -257,7 +258,7 @@ def parse_step(task: Task, by_id: dict[int | None, SceneObject], line: str) -> t
 
 
 def _offset(text: str) -> float:
-    """The x offset in cm written after ``@``: finite, within 100 cm of the assembly spot."""
+    """The x offset in cm written after ``@``: finite, and on the table."""
     if not text.strip():
         raise InputError("'@' needs the x offset in cm after it (e.g. '@ 1.5')")
     try:
@@ -266,8 +267,9 @@ def _offset(text: str) -> float:
         raise InputError(f"{text.strip()!r} is not a number of cm") from None
     if math.isnan(x):
         raise InputError(f"{text.strip()!r} is not a number of cm")
-    if abs(x) > 100:
-        raise InputError(f"{x:g} cm is off the assembly spot (at most 100 cm either side)")
+    if abs(x) > TABLE_HALF_WIDTH_CM:
+        raise InputError(f"{x:g} cm is off the table (at most {TABLE_HALF_WIDTH_CM:g} cm either side of the "
+                         "assembly spot)")
     return x
 
 

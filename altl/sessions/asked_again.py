@@ -13,7 +13,10 @@ from altl.core.domain import SceneObject
 from altl.learning.learner import Learner
 from altl.learning.strategies import Choice
 
-AGAINST_BELIEF = 0.5  # a doubtful answer is one the learner thought less likely than this, before it
+# An answer went against what the learner believed when it had held the other answer at least twice
+# as likely. The most informative questions are close calls, so an answer that had, say, a 47 %
+# chance is only one side of a coin the learner could not call: it is not said to go against anything.
+AGAINST_BELIEF = 1 / 3
 
 
 @dataclass(frozen=True)

@@ -205,7 +205,9 @@ def _first_difference(recorded: Stream, produced: Stream, partial: bool = False)
     return None
 
 
-WORDING = ("text",)  # how a question is put in words is not what the learner did: not compared
+# How a question is put in words, and the line said before one asked again, are not what the
+# learner did: not compared (which question came, and whether it came again, is).
+WORDING = ("text", "again")
 
 
 def _same(topic: str, payload: dict[str, Any], produced: tuple[str, dict[str, Any]]) -> bool:

@@ -250,8 +250,9 @@ def test_replay_piped_at_80_columns_shows_placements_undos_and_contradictions(tm
     assert shown.exit_code == 0, shown.output
     text = " ".join(shown.stdout.split())
     assert "Placed" in shown.stdout
-    assert "iteration 1: a contradiction for bread (bottom), kept (the robot rebuilt that action)" in text
-    assert "iteration 2: the teacher took the last answer back (undo)" in text
+    # each note names the table row of its iteration: the demonstration asked for, then the first question
+    assert "Demo 2: a contradiction for bread (bottom), kept (the robot rebuilt that action)" in text
+    assert "AL 1: the teacher took the last answer back (undo)" in text
     assert ("contradiction kept: action 1: this demonstration's small red circle conflicts with the earlier "
             "demonstration") in text
 
@@ -308,6 +309,54 @@ def test_only_the_demonstrations_given_have_rows_and_count(tmp_path, typed):
 
 
 def test_a_percentage_keeps_the_decimal_that_tells_it_from_its_neighbour():
-    from altl.cli.commands.teach import _percent
+    from altl.cli.output import percent
 
-    assert (_percent(0.965), _percent(0.97), _percent(0.5), _percent(0.9712)) == ("96.5%", "97%", "50%", "97.1%")
+    assert (percent(0.965), percent(0.97), percent(0.5), percent(0.9712)) == ("96.5%", "97%", "50%", "97.1%")
+    # short of certainty it never reads 100 %
+    assert (percent(0.996), percent(0.9996), percent(1.0)) == ("99.6%", "> 99.9%", "100%")
+
+
+# The sandwich's ground truth, written out here: each action's criteria as (attribute, value) pairs.
+_SANDWICH = {"bread (bottom)": {("shape", "rectangle")}, "cheese": {("color", "yellow"), ("size", "small")},
+             "meat": {("color", "red"), ("shape", "circle")}, "bread (top)": {("shape", "rectangle")}}
+
+
+def _truthful(question: str) -> str:
+    """What a person who knows the sandwich answers ("y" to any place: every place asked is near)."""
+    import re
+
+    feature = re.search(r"Does the (\w+) \((\w+)\) matter for (.+?)\? \[", question)
+    if feature:
+        return "y" if (feature[1], feature[2]) in _SANDWICH[feature[3]] else "n"
+    label = re.search(r"Can I use object \d+ \((.+?)\) for (.+?)\? \[", question)
+    if label:
+        size, color, shape = label[1].split()
+        values = {("size", size), ("color", color), ("shape", shape)}
+        return "y" if _SANDWICH[label[2]] <= values else "n"
+    return "y"
+
+
+def test_the_summary_says_whether_what_was_learned_is_the_task_files(tmp_path):
+    # A person who answers every question truthfully, reading each question as it comes (stdin a pipe).
+    process = subprocess.Popen([sys.executable, "-m", "altl", "teach", "--out", str(tmp_path / "t.mcap")],
+                               stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True,
+                               bufsize=1,
+                               env={**os.environ, "COLUMNS": "400"}, cwd=tmp_path)
+    assert process.stdin is not None and process.stdout is not None
+    process.stdin.write("\n" * 8)  # the task file's two demonstrations, step by step
+    process.stdin.flush()
+    said = ""
+    while chunk := os.read(process.stdout.fileno(), 65536).decode():  # a prompt ends without a newline
+        said += chunk
+        if said.rstrip().endswith("[y/n/?/u/q]"):
+            process.stdin.write(_truthful(said.rstrip().rpartition("\n")[2]) + "\n")
+            process.stdin.flush()
+    assert process.wait(timeout=60) == 0
+    text = " ".join(said.split())
+    assert "These are the task file's criteria for every action." in text and "says otherwise" not in text
+    # "no" to "Does the shape (circle) matter for meat?": it learns meat by its colour alone, and says so
+    wrong, out = _teach(tmp_path, "\n" * 8 + "y\nn\nu\ny\nn\ny\nn\ny\nn\ny\ny\n")
+    assert wrong.exit_code == 0, wrong.output
+    text = " ".join(wrong.output.split())
+    assert "The task file says otherwise for meat: color: red, shape: circle (learned: color: red)." in text
+    assert _replay_json(out)["correct"] is False

@@ -76,9 +76,9 @@ def test_spaces_around_the_parts_do_not_matter(sandwich, by_id):
     ("0", "there is no object 0 on the table (ids: 1, 2, 3, 4)"),
     ("3 @ abc", "'abc' is not a number of cm"),
     ("3 @ 1 @ 2", "one '@ X' at most, after the object"),
-    ("3 @ 100.5", "100.5 cm is off the assembly spot (at most 100 cm either side)"),
-    ("3 @ -250", "-250 cm is off the assembly spot (at most 100 cm either side)"),
-    ("3 @ inf", "inf cm is off the assembly spot (at most 100 cm either side)"),
+    ("3 @ 500.5", "500.5 cm is off the table (at most 500 cm either side of the assembly spot)"),
+    ("3 @ -750", "-750 cm is off the table (at most 500 cm either side of the assembly spot)"),
+    ("3 @ inf", "inf cm is off the table (at most 500 cm either side of the assembly spot)"),
     ("purple circle", "'purple' is not a value of any attribute"),
     ("large rectangle", "object lacks color"),
     ("large small red circle", "size given twice (large, small)"),
@@ -88,6 +88,12 @@ def test_invalid_steps_say_what_is_wrong(sandwich, by_id, line, message):
     with pytest.raises(InputError) as caught:
         parse_step(sandwich, by_id, line)
     assert caught.value.message == message
+
+
+def test_a_step_can_go_wherever_a_task_file_may_expect_it_on_the_table(sandwich, by_id):
+    # a task's expectation may lie 300 cm off the spot (side by side, not stacked): a person can put it there
+    obj, x = parse_step(sandwich, by_id, "3 @ 300")
+    assert obj is by_id[3] and x == 300.0
 
 
 def test_nan_is_not_an_offset(sandwich, by_id):

@@ -61,19 +61,29 @@ def _replay(path: Path, json_out: bool, step: bool) -> None:
 
 
 def answer_notes(record: SessionRecord, run: dict[str, Any]) -> list[str]:
-    """The undos and contradictions of a session, one line each with its iteration (Table II has no
-    row for them: an undone answer is gone, and a contradiction is not a query)."""
+    """The undos and contradictions of a session, one line each with the table row of its iteration
+    (Table II has no row for them: an undone answer is gone, and a contradiction is not a query)."""
+    from altl.cli.render import row_labels
+
     labels = [a["label"] for a in record.session["task"]["actions"]]
+    rows = list(zip((e["iteration"] for e in run["trace"]), row_labels(run), strict=True))
+
+    def at(iteration: int) -> str:
+        """The row of ``iteration``; an iteration left without one is named by the row before it."""
+        same = [name for i, name in rows if i == iteration]
+        before = [name for i, name in rows if i < iteration]
+        return same[0] if same else f"after {before[-1]}" if before else "before the first question"
+
     notes = []
     for a in record.by_topic("/altl/answer"):
         if a["kind"] == "undo":
-            notes.append(f"iteration {a['iteration']}: the teacher took the last answer back (undo)")
+            notes.append(f"{at(a['iteration'])}: the teacher took the last answer back (undo)")
         elif a["kind"] == "quit":
-            notes.append(f"iteration {a['iteration']}: the teacher ended the session ({a.get('reason') or 'quit'})")
+            notes.append(f"{at(a['iteration'])}: the teacher ended the session ({a.get('reason') or 'quit'})")
         elif a["kind"] == "contradiction":
             action = a.get("action")
             what = labels[action] if action is not None and 0 <= action < len(labels) else "an action"
-            notes.append(f"iteration {a['iteration']}: a contradiction for {what}, "
+            notes.append(f"{at(a['iteration'])}: a contradiction for {what}, "
                          f"{'kept (the robot rebuilt that action)' if a['answer'] else 'taken back'}")
     notes += [f"contradiction kept: {c}" for c in run.get("contradictions", [])]
     return notes

@@ -19,7 +19,7 @@ from altl.cli.arguments import (
     seed_option,
     teacher_error_option,
 )
-from altl.cli.output import counted, err, fail, out, say
+from altl.cli.output import counted, err, fail, out, percent, say
 from altl.core.limits import MAX_DEMOS
 from altl.core.stops import STOPPING, Stopped, raise_stopped
 from altl.errors import AltlError, InputError
@@ -149,18 +149,13 @@ def _teach(task_name: str | None, scene: str | None, demos: int, seed: int, out_
             for s, handler in previous.items():
                 signal.signal(s, handler)
     console.print(learned_table(result))
-    for line in summary_lines(result, session.iteration):
+    for line in summary_lines(result):
         console.print(escape(line), highlight=False)  # wrapped at words, unlike say()
     say(console, "", f"Saved to {path}")
     say(console, "", f"Replay it: altl replay {path}")  # a line of its own: a long path wraps, not the command
 
 
-def _percent(p: float) -> str:
-    """``p`` as a percentage, with a decimal when whole percents would hide it (96.5 %, not 96 % or 97 %)."""
-    return f"{p:.0%}" if round(p * 100, 1) == round(p * 100) else f"{p:.1%}"
-
-
-def summary_lines(result: SessionResult, iteration: int) -> list[str]:
+def summary_lines(result: SessionResult) -> list[str]:
     """What the session ended with, in plain words: how it stopped, how many questions were asked,
     which actions' criteria and locations are known and which are not."""
     task, learner = result.config.task, result.learner
@@ -168,9 +163,9 @@ def summary_lines(result: SessionResult, iteration: int) -> list[str]:
     asked = f"{counted(n, 'question')} answered"
     if result.stopped_by.startswith("teacher"):
         why = result.stopped_by.partition(": ")[2] or "stopped"
-        lines = [f"Session ended by the teacher ({why}) at iteration {iteration}, after {asked}."]
+        lines = [f"Session ended by the teacher ({why}), after {asked}."]
     else:
-        lines = [f"The robot stopped asking at iteration {iteration}, after {asked}."]
+        lines = [f"The robot stopped asking after {asked}."]
     open_criteria = [a.label for i, a in enumerate(task.actions) if learner.learned_criteria(i) is None]
     shown: dict[int, list[bool]] = {}  # per action, the answers to "can it go here?"
     for e in result.trace:
@@ -179,15 +174,23 @@ def summary_lines(result: SessionResult, iteration: int) -> list[str]:
     rejected = [a.label for i, a in enumerate(task.actions) if shown.get(i) and not any(shown[i])]
     options = result.config.options
     if not open_criteria and result.stopped_by == "confident":
-        lines.append(f"It is {_percent(result.confidence)} sure which objects every action takes "
-                     f"(it stops at {_percent(options.stop_confidence)}).")
+        lines.append(f"It is {percent(result.confidence)} sure which objects every action takes "
+                     f"(it stops at {percent(options.stop_confidence)}).")
     elif not open_criteria:
-        lines.append("It knows which objects every action takes.")
+        lines.append("It is sure which objects every action takes.")
     else:
         lines.append(f"It is not yet sure which objects these take: {', '.join(open_criteria)}.")
+    differ = [(a, learned) for i, a in enumerate(task.actions)
+              if (learned := learner.learned_criteria(i)) is not None and learned != a.criteria]
+    if differ:  # the task file's criteria are what the simulated teacher answers by: a person may mean others
+        lines.append("The task file says otherwise for " + "; ".join(
+            f"{a.label}: {a.criteria.describe(task.domain)} (learned: {learned.describe(task.domain)})"
+            for a, learned in differ) + ". An answer may have been wrong; u takes answers back while teaching.")
+    elif not open_criteria:
+        lines.append("These are the task file's criteria for every action.")
     if options.teacher_error > 0 and result.confidence < options.stop_confidence:
-        lines.append(f"It stopped ({result.stopped_by}) only {_percent(result.confidence)} sure of what it learned, "
-                     f"below the {_percent(options.stop_confidence)} it aims for.")
+        lines.append(f"It stopped ({result.stopped_by}) only {percent(result.confidence)} sure of what it learned, "
+                     f"below the {percent(options.stop_confidence)} it aims for.")
     if rejected:
         lines.append(f"Every place it tried for {', '.join(rejected)} was rejected: there it knows only "
                      "the places of your demonstrations.")
