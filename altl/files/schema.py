@@ -18,6 +18,7 @@ from altl.core.limits import MAX_ATTRIBUTES
 from altl.core.options import parse_options
 from altl.core.validation import Loc, Number, brief, fail, known, shown, within
 from altl.errors import InputError
+from altl.files.yamlnodes import WrittenFloat, WrittenInt
 
 
 def _rule(test: Callable[[Any], object], message: str) -> AfterValidator:
@@ -39,8 +40,9 @@ def _among(value: str, allowed: Iterable[str], loc: Loc, what: str, key: bool = 
 
 
 _RESERVED = ("id", "object", "at")  # keys an object or a step has besides its attributes
-# A number where text is meant is text: an attribute value may be ``2`` or ``1.5``.
-Text = Annotated[str, BeforeValidator(lambda v: str(v) if type(v) in (int, float) else v), Strict(),
+# A number where text is meant is text, as it was written: an attribute value may be ``2``, ``1.50`` or ``1e3``.
+Text = Annotated[str, BeforeValidator(lambda v: v.text if isinstance(v, WrittenInt | WrittenFloat) else
+                                      str(v) if type(v) in (int, float) else v), Strict(),
                  _rule(str.strip, "must not be empty"),  # a control character would reach the terminal raw
                  _rule(lambda s: not re.search(r"[\x00-\x1f\x7f-\x9f]", s), "must not hold a control character "
                        "(a newline, a tab, an escape), got {}")]

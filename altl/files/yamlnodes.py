@@ -45,6 +45,30 @@ class StrictLoader(yaml.SafeLoader):
         return node
 
 
+class WrittenInt(int):
+    """A whole number that keeps how it was written: where text is meant, ``+1`` stays "+1"."""
+
+    text = ""
+
+
+class WrittenFloat(float):
+    """A number that keeps how it was written: where text is meant, ``1e3`` stays "1e3", not "1000.0"."""
+
+    text = ""
+
+
+def _written(kind: type[WrittenInt] | type[WrittenFloat]) -> Any:
+    base = yaml.SafeLoader.construct_yaml_int if kind is WrittenInt else yaml.SafeLoader.construct_yaml_float
+
+    def construct(loader: StrictLoader, node: ScalarNode) -> WrittenInt | WrittenFloat:
+        number = kind(base(loader, node))
+        number.text = node.value
+        return number
+    return construct
+
+
+StrictLoader.add_constructor(_T + "int", _written(WrittenInt))
+StrictLoader.add_constructor(_T + "float", _written(WrittenFloat))
 for _tag, _regexp in (("bool", r"true|True|TRUE|false|False|FALSE"), ("int", r"[-+]?(?:0|[1-9][0-9]{0,3999})"),
                       ("float", r"[-+]?(?:(?:\.[0-9]+|[0-9]+\.[0-9]*)(?:[eE][-+]?[0-9]+)?|[0-9]+[eE][-+]?[0-9]+)"
                                 r"|[-+]?\.(?:inf|Inf|INF)|\.(?:nan|NaN|NAN)"), ("null", r"~|null|Null|NULL|")):

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import re
 import shutil
 import tempfile
@@ -13,7 +14,9 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from altl.core.domain import Domain, Task
+from altl.core.options import task_options
 from altl.errors import InputError
+from altl.files.taskdata import task_from_dict, task_to_dict
 from altl.files.taskfile import (
     bundled_task_paths,
     bundled_tasks_dir,
@@ -215,6 +218,40 @@ def test_yaml_1_1_booleans_stay_strings(tmp_path):
     assert task.actions[0].criteria.as_mapping(task.domain) == {"answer": "no", "switch": "off"}
     assert task.domain.object_values(task.scenes["s"][0])["when"] == "1:30"
     assert task.options == {"allow_empty": True}
+
+
+def test_numbers_where_text_is_meant_stay_as_written(tmp_path):
+    (tmp_path / "d.yaml").write_text(textwrap.dedent("""\
+        name: ratios
+        attributes:
+          ratio: [0.5, 1e3, 1.50, +1, 1, 1.0, .inf, 1000.0]
+          size: [small, large]
+        tiles: {by: size, small: {width: 8, thickness: 3}, large: {width: 12, thickness: 4}}
+        table: {surface: 21}
+        """))
+    (tmp_path / "t.yaml").write_text(textwrap.dedent("""\
+        name: ratio
+        domain: d.yaml
+        actions:
+          - label: base
+            criteria: {ratio: 1e3}
+            expectations: {mean: [0, 22.96], std: [5, 2]}
+        demonstrations: [[large 1e3], [{ratio: 1e3, size: small}]]
+        scenes:
+          s: [{id: 1, ratio: 1.50, size: small}, {id: 2, ratio: 1e3, size: large}]
+        options: {confidence_threshold: 7e-1}
+        """))
+    task = load_task(tmp_path / "t.yaml")
+    # each value is the word written: 1e3 is not 1000.0, 1.50 not 1.5, +1 not 1, and 1 not 1.0
+    assert task.domain.values("ratio") == ("0.5", "1e3", "1.50", "+1", "1", "1.0", ".inf", "1000.0")
+    assert task.actions[0].criteria.as_mapping(task.domain) == {"ratio": "1e3"}
+    described = [task.domain.describe(step.obj) for demo in task.demonstrations for step in demo]
+    assert described == ["1e3 large", "1e3 small"]
+    assert task.domain.object_values(task.scenes["s"][0])["ratio"] == "1.50"
+    assert task_options(task).confidence_threshold == 0.7  # where a number is meant it is the number
+    # and the session file keeps the words: a replay reads the same task
+    assert task_from_dict(json.loads(json.dumps(task_to_dict(task)))).domain.values("ratio") == task.domain.values(
+        "ratio")
 
 
 def test_options_are_validated_and_kept_raw(tmp_path):
