@@ -12,20 +12,33 @@ from altl.errors import InputError
 
 
 def split_list(text: str, what: str) -> list[str]:
-    """``a,b,c`` → ``["a", "b", "c"]``; an ``InputError`` naming ``what`` when nothing, or an empty item
-    (``0,,0.1``: a slip of the keyboard, not a value), is given."""
+    """``a,b,c`` → ``["a", "b", "c"]``; an ``InputError`` naming ``what`` when nothing, an empty item
+    (``0,,0.1``: a slip of the keyboard, not a value) or one value twice is given."""
     items = [s.strip() for s in text.split(",")]
     if not any(items):
-        raise InputError(f"{what} needs at least one value", field=what)
+        raise InputError("needs at least one value", field=what)
     if not all(items):
         raise InputError(f"an empty item in {text!r} (values are separated by single commas)", field=what)
+    refuse_repeats(items, items, what)
     return items
+
+
+def refuse_repeats(values: list[Any], given: list[str], what: str) -> None:
+    """An ``InputError`` naming ``what`` and the value when two of ``values`` are equal (``given``: how
+    each was written): a value listed twice would run its runs twice, with the same seeds and trials."""
+    seen: dict[Any, str] = {}
+    for value, text in zip(values, given, strict=True):
+        if value in seen:
+            also = "" if seen[value] == text else f" (as {seen[value]} and {text})"
+            raise InputError(f"{seen[value]} is given twice{also}", field=what)
+        seen[value] = text
 
 
 def parse_probabilities(text: str, what: str, *, below: float = 1.0, closed: bool = True) -> list[float]:
     """Comma-separated probabilities in ``[0, below]`` (``[0, below)`` when not ``closed``)."""
     out = []
-    for item in split_list(text, what):
+    items = split_list(text, what)
+    for item in items:
         try:
             p = float(item)
         except ValueError:
@@ -35,6 +48,7 @@ def parse_probabilities(text: str, what: str, *, below: float = 1.0, closed: boo
             bound = "]" if closed else ")"
             raise InputError(f"{p} is not a probability in [0, {below:g}{bound}", field=what)
         out.append(p)
+    refuse_repeats(out, items, what)  # 0.1 and 0.10 are one noise level
     return out
 
 

@@ -96,3 +96,33 @@ def test_two_outputs_naming_one_file_are_refused_before_any_trial(tmp_path, monk
     result = runner.invoke(app, ["evaluate", "coffee", *args])
     assert result.exit_code == 2 and says in result.output, result.output  # the plot's data overwrote the table
     assert not list(tmp_path.iterdir())
+
+
+SANDWICH = str(TASKS / "sandwich.yaml")
+
+
+@pytest.mark.parametrize(("args", "line"), [
+    (["--strategy", "paper,paper"], "--strategy: paper is given twice"),
+    (["--strategy", "paper,random,paper"], "--strategy: paper is given twice"),
+    (["--recovery", "none,none"], "--recovery: none is given twice"),
+    (["--noise", "0.1,0.1"], "--noise: 0.1 is given twice"),
+    (["--noise", "0.1,0.10"], "--noise: 0.1 is given twice (as 0.1 and 0.10)"),
+    (["--teacher-error", "0.1,0.1"], "--teacher-error: 0.1 is given twice"),
+    (["sandwich"], f"TASK: {SANDWICH} is given twice"),
+    ([SANDWICH], f"TASK: {SANDWICH} is given twice (as sandwich and {SANDWICH})"),
+    (["--strategy", ""], "--strategy: needs at least one value"),
+])
+def test_a_value_given_twice_is_refused_before_any_run(tmp_path, args, line):
+    out = tmp_path / "runs.json"
+    result = runner.invoke(app, ["evaluate", "sandwich", *args, "--json", str(out)])
+    assert result.exit_code == 2, result.output
+    assert result.output.strip() == f"altl: error: {line}"
+    assert not out.exists()
+
+
+def test_a_task_file_named_through_a_link_is_the_same_task(tmp_path):
+    link = tmp_path / "same.yaml"
+    link.symlink_to(SANDWICH)
+    result = runner.invoke(app, ["evaluate", SANDWICH, str(link)])
+    assert result.exit_code == 2
+    assert result.output.strip() == f"altl: error: TASK: {link} is given twice (as {SANDWICH} and {link})"

@@ -135,6 +135,18 @@ def _check_runnable(path: Path, task: Any, overrides: dict[str, Any]) -> None:
         raise locate_in(path, problems[0])
 
 
+def _refuse_repeated_tasks(given: list[str], paths: list[Path]) -> None:
+    """Two arguments naming one task file (``sandwich tasks/sandwich.yaml``, or a link to it) would run
+    its runs twice, with the same seeds and trials: refused, naming the file."""
+    seen: dict[Path, str] = {}
+    for text, path in zip(given, paths, strict=True):
+        real = path.resolve()
+        if real in seen:
+            also = "" if seen[real] == text else f" (as {seen[real]} and {text})"
+            raise InputError(f"{path} is given twice{also}", field="TASK")
+        seen[real] = text
+
+
 def _evaluate(tasks: list[str] | None, trials: int, seed: int, scene: str | None, strategy: str,
               noise: str, recovery: str, demos: int, workers: int, dask: str | None,
               json_file: str | None, record: Path | None, plot: Path | None,
@@ -152,6 +164,8 @@ def _evaluate(tasks: list[str] | None, trials: int, seed: int, scene: str | None
     from altl.world.scenes import check_scene
 
     paths = [resolve_task(t) for t in tasks] if tasks else bundled_task_paths()
+    if tasks:
+        _refuse_repeated_tasks(tasks, paths)
     overrides = parse_sets(sets)
     stems: dict[str, Path] = {}
     for p in paths:
