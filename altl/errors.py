@@ -52,3 +52,14 @@ class ReplayDivergence(AltlError):
     """Replaying a session produced a query or update different from the recorded one."""
 
     exit_code = 1
+
+
+class SessionFileExists(SessionFileError):
+    """A session file altl was to create exists already (altl never overwrites one); ``path`` names it."""
+
+    def __init__(self, path: str) -> None:
+        self.path = path
+        super().__init__(f"{path}: already exists; altl never overwrites a session file")
+
+    def __reduce__(self) -> tuple[type, tuple[str]]:  # from a worker process: rebuilt from its path
+        return type(self), (self.path,)

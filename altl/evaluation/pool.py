@@ -14,7 +14,7 @@ import os
 import signal
 import threading
 from collections.abc import Callable, Iterator, Sequence
-from concurrent.futures import ProcessPoolExecutor, as_completed
+from concurrent.futures import Future, ProcessPoolExecutor, as_completed
 from concurrent.futures.process import BrokenProcessPool
 from multiprocessing import get_context
 from typing import Any, TypeVar
@@ -41,10 +41,10 @@ class TrialsStopped(AltlError):
         super().__init__(message)
 
 
-def stopped(why: str, runs: Sequence[Run | None], exit_code: int) -> TrialsStopped:
+def stopped(why: str, runs: Sequence[Run | None], exit_code: int, sep: str = ": ") -> TrialsStopped:
     """``TrialsStopped`` keeping the finished ``runs`` (``None`` marks an unfinished one)."""
     kept = [r for r in runs if r is not None]
-    return TrialsStopped(f"{why}: {len(kept)} of {len(runs)} runs finished and are kept", kept, exit_code)
+    return TrialsStopped(f"{why}{sep}{len(kept)} of {len(runs)} runs finished and are kept", kept, exit_code)
 
 
 @contextlib.contextmanager
@@ -80,15 +80,16 @@ def _worker_start() -> None:
 
 
 def run_in_pool(function: Callable[[Spec], Run], specs: Sequence[Spec], workers: int, runs: list[Run | None],
-                advance: Callable[[Run], None], describe: Callable[[Spec], str]) -> None:
+                advance: Callable[[Run], None], describe: Callable[[Spec], str], started: list[bool]) -> None:
     """Fill ``runs[k]`` with ``function(specs[k])`` in ``workers`` spawned processes, calling
-    ``advance(run)`` as each finishes; however the call ends, no worker outlives it.
+    ``advance(run)`` as each finishes; however the call ends, no worker outlives it, and ``started[k]``
+    then says whether ``specs[k]`` may have begun (it was not dropped from the queue unstarted).
 
     Raises:
         TrialsStopped: a worker process died (``describe(spec)`` names the runs lost).
     """
     pool = ProcessPoolExecutor(max_workers=workers, mp_context=get_context("spawn"), initializer=_worker_start)
-    finished = False
+    finished, futures = False, dict[Future[Run], int]()
     try:
         futures = {pool.submit(function, s): k for k, s in enumerate(specs)}
         for future in as_completed(futures):
@@ -106,6 +107,8 @@ def run_in_pool(function: Callable[[Spec], Run], specs: Sequence[Spec], workers:
             pool.shutdown(wait=True)
         else:
             _end_now(pool)
+        for future, k in futures.items():
+            started[k] = not future.cancelled()
 
 
 def _end_now(pool: ProcessPoolExecutor) -> None:

@@ -9,12 +9,14 @@ from __future__ import annotations
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field, replace
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 from altl.core.domain import Task
 from altl.core.options import task_options
 from altl.core.rngs import Rngs, make_rngs
-from altl.evaluation.pool import TrialsStopped, run_in_pool, stops_on_signals
+from altl.errors import AltlError, SessionFileExists
+from altl.evaluation.pool import TrialsStopped, run_in_pool, stopped, stops_on_signals
+from altl.evaluation.session_files import check_free, remove_unkept
 from altl.sessions.loop import Session
 from altl.sessions.runjson import run_json
 from altl.sessions.runs import SessionConfig, SessionResult
@@ -22,9 +24,6 @@ from altl.sessions.wire import EventRecorder
 from altl.teachers import NoisyTeacher, Teacher
 from altl.teachers.registry import make_teacher
 from altl.world.scenes import default_scene, scene_objects
-
-if TYPE_CHECKING:
-    pass
 
 
 @dataclass(frozen=True)
@@ -81,13 +80,10 @@ def run_trial(spec: TrialSpec) -> dict[str, Any]:
     if spec.noise > 0:
         teacher = NoisyTeacher(teacher, spec.noise, rngs.teacher)  # the teacher's generator: same draws
     if spec.record_dir:
-        from altl.files.recording import file_stem, recorded_session
+        from altl.evaluation.session_files import session_name
+        from altl.files.recording import recorded_session
 
-        eps = "" if spec.teacher_error is None else f"-e{spec.teacher_error:g}"
-        who = "" if spec.teacher == "oracle" else f"-{spec.teacher}"
-        rule = "" if spec.recovery == "rebuild" else f"-r{spec.recovery}"  # rules compared side by side
-        stem = file_stem(f"{task.name}-{spec.strategy}{who}")
-        name = f"{stem}-n{spec.noise:g}{eps}{rule}-s{spec.seed}-t{spec.trial:04d}.mcap"
+        name = session_name(spec, task.name)
         path, created = Path(spec.record_dir) / name, False
         try:
             with recorded_session(path) as emit:
@@ -169,29 +165,61 @@ def _describe_spec(spec: TrialSpec) -> str:
     return f"{Path(spec.task_path).stem} {spec.strategy} noise {spec.noise:g} trial {spec.trial}"
 
 
+def planned_files(specs: Sequence[TrialSpec]) -> list[Path | None]:
+    """The session file each spec records to (``None``: not recorded), as the trial will name it."""
+    from altl.evaluation.session_files import session_name
+
+    return [Path(s.record_dir) / session_name(s, _task(s.task_path).name) if s.record_dir else None for s in specs]
+
+
 def run_trials(specs: Sequence[TrialSpec], workers: int = 1, progress: Progress | None = None,
                dask_address: str | None = None) -> list[dict[str, Any]]:
     """Run every spec; the runs come back in spec order whatever the workers.
 
-    Ctrl-C and SIGTERM stop at once (workers are ended, queued trials dropped, on a Dask cluster
-    released) and a worker process that dies stops the rest: each raises ``TrialsStopped`` carrying
-    the runs that finished.
+    Every session file the specs record to is named first, and the batch is refused before any
+    trial when one of them exists (``SessionFileExists``). Ctrl-C and SIGTERM stop at once (workers
+    are ended, queued trials dropped, on a Dask cluster released), a worker process that dies stops
+    the rest, and so does an error in a trial (a session file made by someone else since the check,
+    a full disk): each raises ``TrialsStopped`` carrying the runs that finished, and the session
+    files of the trials not kept are removed.
     """
     progress = progress or Progress()
+    files = planned_files(specs)
+    check_free(files)
     runs: list[dict[str, Any] | None] = [None] * len(specs)
-    with stops_on_signals(runs):
-        if dask_address:
-            from altl.evaluation.distributed import run_on_dask
-
-            run_on_dask(run_trial, [_for_workers(s) for s in specs], dask_address, runs,
-                        _as_given(specs, progress.advance), _describe_spec)
-        elif workers <= 1:
-            for k, spec in enumerate(specs):
-                run = runs[k] = run_trial(spec)
-                progress.advance(run)
-        else:
-            run_in_pool(run_trial, specs, workers, runs, progress.advance, _describe_spec)
+    started = [False] * len(specs)  # whether a trial may have begun (and made its file)
+    foreign: set[str] = set()
+    try:
+        with stops_on_signals(runs):
+            try:
+                _run_all(specs, workers, progress, dask_address, runs, started)
+            except TrialsStopped:
+                raise
+            except AltlError as e:  # a trial's own error: the finished runs are kept, as on Ctrl-C
+                if isinstance(e, SessionFileExists):
+                    foreign.add(e.path)
+                raise stopped(str(e), runs, e.exit_code, sep="; ") from None
+    except TrialsStopped:
+        remove_unkept(files, runs, started, foreign)
+        raise
     return [r for r in runs if r is not None]
 
 
-__all__ = ["Progress", "TrialSpec", "TrialsStopped", "build_config", "make_specs", "run_trial", "run_trials"]
+def _run_all(specs: Sequence[TrialSpec], workers: int, progress: Progress, dask_address: str | None,
+             runs: list[dict[str, Any] | None], started: list[bool]) -> None:
+    if dask_address:
+        from altl.evaluation.distributed import run_on_dask
+
+        run_on_dask(run_trial, [_for_workers(s) for s in specs], dask_address, runs,
+                    _as_given(specs, progress.advance), _describe_spec, started)
+    elif workers <= 1:
+        for k, spec in enumerate(specs):
+            started[k] = True
+            run = runs[k] = run_trial(spec)
+            progress.advance(run)
+    else:
+        run_in_pool(run_trial, specs, workers, runs, progress.advance, _describe_spec, started)
+
+
+__all__ = ["Progress", "TrialSpec", "TrialsStopped", "build_config", "make_specs", "planned_files", "run_trial",
+           "run_trials"]

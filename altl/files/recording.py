@@ -22,7 +22,7 @@ from typing import IO, Any, BinaryIO
 from mcap.writer import CompressionType, Writer
 
 from altl.core.version import __version__
-from altl.errors import SessionFileError
+from altl.errors import SessionFileError, SessionFileExists
 from altl.files.foxglove import stamped
 from altl.files.message_schema import schema_for
 from altl.files.messages import SCHEMA_NAMES, TOPICS, SceneUpdateMsg, to_json
@@ -38,7 +38,7 @@ def open_new(path: Path) -> BinaryIO:
     try:
         return open(path, "xb")  # noqa: SIM115 - the caller owns and closes it
     except FileExistsError:
-        raise SessionFileError(f"{path}: already exists; altl never overwrites a session file") from None
+        raise SessionFileExists(str(path)) from None
     except OSError as e:
         raise os_error(path, "create the file", e) from None
 

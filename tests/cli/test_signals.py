@@ -102,16 +102,18 @@ def test_ctrl_c_with_workers_stops_at_once_and_leaves_no_worker(tmp_path):
         assert json.loads((tmp_path / "runs.json").read_text())["partial"] is True
 
 
-def test_ctrl_c_leaves_a_session_file_for_every_kept_run_and_for_no_other(tmp_path):
+@pytest.mark.parametrize(("workers", "sig"), [("1", signal.SIGINT), ("2", signal.SIGINT), ("2", signal.SIGTERM)])
+def test_a_stop_leaves_a_session_file_for_every_kept_run_and_for_no_other(tmp_path, workers, sig):
     from altl.files.sessionfile import read_session
 
     out, record = tmp_path / "runs.json", tmp_path / "rec"
-    process = start(*EVALUATE, "--json", str(out), "--record", str(record))
+    process = start(*EVALUATE, "--json", str(out), "--record", str(record), "--workers", workers)
     end = time.monotonic() + 60
     while time.monotonic() < end and len(list(record.glob("*.mcap"))) < 3:
         time.sleep(0.05)
-    os.killpg(process.pid, signal.SIGINT)
+    os.killpg(process.pid, sig) if sig == signal.SIGINT else process.send_signal(sig)
     error_line(process)
+    assert process.returncode == 128 + sig
     kept = json.loads(out.read_text())["runs"]
     assert sorted(p.name for p in record.glob("*.mcap")) == sorted(Path(r["session_file"]).name for r in kept)
     assert all(read_session(p).complete for p in record.glob("*.mcap"))
@@ -255,10 +257,13 @@ def _scheduler_tasks(client, state: str | None = None) -> int:  # noqa: ANN001 -
                                                    (signal.SIGTERM, 143, "terminated (SIGTERM)")])
 def test_a_signal_on_dask_keeps_the_finished_runs_and_cancels_the_rest(tmp_path, sig, code, said):
     distributed = pytest.importorskip("dask.distributed")
-    out = tmp_path / "runs.json"
+    from altl.files.sessionfile import read_session
+
+    out, record = tmp_path / "runs.json", tmp_path / "rec"
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as c, \
             distributed.Client(c) as client:
-        process = start("evaluate", "sandwich", "--trials", "5000", "--dask", c.scheduler_address, "--json", str(out))
+        process = start("evaluate", "sandwich", "--trials", "5000", "--dask", c.scheduler_address, "--json", str(out),
+                        "--record", str(record))
         end = time.monotonic() + 60
         while _scheduler_tasks(client, "memory") < 20 and time.monotonic() < end:  # trials have finished
             time.sleep(0.1)
@@ -272,3 +277,8 @@ def test_a_signal_on_dask_keeps_the_finished_runs_and_cancels_the_rest(tmp_path,
         while _scheduler_tasks(client) and time.monotonic() < end:  # the queued trials are forgotten
             time.sleep(0.1)
         assert _scheduler_tasks(client) == 0
+        # The trials the workers were running when the signal came have finished by now: each is kept
+        # with its file, or its file is gone.
+        files = sorted(p.name for p in record.glob("*.mcap"))
+        assert files == sorted(Path(r["session_file"]).name for r in doc["runs"])
+        assert all(read_session(record / name).complete for name in files)

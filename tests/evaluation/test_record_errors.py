@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import json
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -20,17 +22,83 @@ def evaluate(*args: str) -> subprocess.CompletedProcess[str]:
                           capture_output=True, text=True, timeout=120, stdin=subprocess.DEVNULL)
 
 
-@pytest.mark.parametrize("workers", ["1", "2"])
-def test_a_session_file_that_appears_after_the_check_is_one_line(tmp_path, workers):
+# Run in each altl process (the main one and every worker): just before the batch creates the first
+# trial's session file, the trial file TAKEN names is made, as another program would. The batch has
+# checked every name by then; the last trial starts after the first (two workers take the first two
+# trials), so it meets the file, and so does the first trial when TAKEN is its own.
+APPEARS = """
+import os
+import sys
+from pathlib import Path
+
+made = []
+
+def _hook(event, args):
+    if event == "open" and isinstance(args[0], str) and args[0].endswith("-t0000.mcap") and "x" in str(args[1]):
+        if made:
+            return
+        made.append(args[0])
+        taken = Path(args[0]).with_name(Path(args[0]).name.replace("-t0000", os.environ["TAKEN"]))
+        try:
+            with open(taken, "xb") as f:
+                f.write(b"not ours")
+        except FileExistsError:
+            pass
+
+sys.addaudithook(_hook)
+"""
+
+
+def test_a_session_file_that_exists_is_refused_before_any_trial(tmp_path):
     record = tmp_path / "rec"
     record.mkdir()
-    taken = record / "serve-coffee-paper-n0-s0-t0001.mcap"  # the second trial's name, made by someone else
+    taken = record / "serve-coffee-paper-n0-s0-t0002.mcap"  # the last trial's name, made by someone else
     taken.write_bytes(b"not ours")
-    result = evaluate("--record", str(record), "--workers", workers)
+    out = tmp_path / "runs.json"
+    result = evaluate("--record", str(record), "--json", str(out), "--csv", str(tmp_path / "runs.csv"))
     assert result.returncode == 2, result.stderr
     assert result.stderr.strip().splitlines() == [
         f"altl: error: {taken}: already exists; altl never overwrites a session file"], result.stderr
+    assert [p.name for p in record.iterdir()] == [taken.name]  # no trial ran: the first two are not there
     assert taken.read_bytes() == b"not ours"
+    assert not out.exists() and not (tmp_path / "runs.csv").exists()
+
+
+def test_a_link_pointing_nowhere_is_a_session_file_that_exists(tmp_path):
+    record = tmp_path / "rec"
+    record.mkdir()
+    taken = record / "serve-coffee-paper-n0-s0-t0002.mcap"
+    taken.symlink_to(tmp_path / "nowhere")
+    result = evaluate("--record", str(record))
+    assert result.returncode == 2
+    assert result.stderr.strip() == f"altl: error: {taken}: already exists; altl never overwrites a session file"
+    assert [p.name for p in record.iterdir()] == [taken.name]
+
+
+@pytest.mark.parametrize("workers", ["1", "2"])
+def test_a_session_file_that_appears_after_the_check_keeps_the_finished_runs(tmp_path, workers):
+    from altl.files.sessionfile import read_session
+
+    (tmp_path / "sitecustomize.py").write_text(APPEARS)
+    record, out = tmp_path / "rec", tmp_path / "runs.json"
+    taken = record / "serve-coffee-paper-n0-s0-t0002.mcap"
+    result = subprocess.run(
+        [sys.executable, "-m", "altl", "evaluate", "coffee", "--trials", "3", "--record", str(record),
+         "--workers", workers, "--json", str(out)], cwd=ROOT, capture_output=True, text=True, timeout=120,
+        stdin=subprocess.DEVNULL, env={**os.environ, "PYTHONPATH": str(tmp_path), "TAKEN": "-t0002"})
+    assert result.returncode == 2, result.stderr
+    doc = json.loads(out.read_text())
+    kept = doc["runs"]
+    # one worker ran the first two trials before the last; of two, the other may still run the second
+    assert doc["partial"] is True and [r["trial"] for r in kept] in ([[0, 1]] if workers == "1" else [[0], [1], [0, 1]])
+    assert result.stderr.strip().splitlines()[-1] == (
+        f"altl: error: {taken}: already exists; altl never overwrites a session file; "
+        f"{len(kept)} of 3 runs finished and are kept"), result.stderr
+    assert f"wrote {len(kept)} finished runs (partial) to {out}" in " ".join(result.stderr.split())
+    assert taken.read_bytes() == b"not ours"  # someone else's: neither overwritten nor removed
+    ours = sorted(p.name for p in record.iterdir() if p != taken)
+    assert ours == sorted(Path(r["session_file"]).name for r in kept)
+    assert all(read_session(record / name).complete for name in ours)
 
 
 def test_a_record_folder_given_as_a_file_is_one_line(tmp_path):
@@ -63,3 +131,21 @@ def test_two_tasks_whose_session_names_clash_are_refused_before_any_trial(tmp_pa
     assert result.output.strip() == (f"altl: error: --record: {one} and {two} both name their sessions 'odd-2', so "
                                      "their files would clash; give the tasks different names")
     assert not list((tmp_path / "rec").glob("*.mcap"))
+
+
+def test_a_batch_stopped_before_any_run_finished_writes_the_partial_document_with_no_runs(tmp_path):
+    (tmp_path / "sitecustomize.py").write_text(APPEARS)
+    record, out = tmp_path / "rec", tmp_path / "runs.json"
+    taken = record / "serve-coffee-paper-n0-s0-t0000.mcap"
+    result = subprocess.run(
+        [sys.executable, "-m", "altl", "evaluate", "coffee", "--trials", "3", "--record", str(record),
+         "--json", str(out), "--csv", str(tmp_path / "runs.csv")], cwd=ROOT, capture_output=True, text=True,
+        timeout=120, stdin=subprocess.DEVNULL, env={**os.environ, "PYTHONPATH": str(tmp_path), "TAKEN": "-t0000"})
+    assert result.returncode == 2, result.stderr
+    assert result.stderr.strip().splitlines()[-1] == (
+        f"altl: error: {taken}: already exists; altl never overwrites a session file; 0 of 3 runs finished and "
+        "are kept")
+    doc = json.loads(out.read_text())
+    assert doc["partial"] is True and doc["runs"] == [] and doc["summary"] == []
+    assert (tmp_path / "runs.csv").read_text().count("\n") == 1  # the header alone
+    assert [p.name for p in record.iterdir()] == [taken.name] and taken.read_bytes() == b"not ours"

@@ -215,8 +215,8 @@ def _evaluate(tasks: list[str] | None, trials: int, seed: int, scene: str | None
     doc = report(runs)
     if stop is not None:
         doc["partial"] = True
-    messages, nothing = err(), stop is not None and not runs  # nothing finished: nothing to show or write
-    if json_file == STDOUT and not nothing:
+    messages, nothing = err(), stop is not None and not runs  # nothing finished: no table to show
+    if json_file == STDOUT:  # stopped before any run finished too: the partial document, with no runs
         sys.stdout.write(json.dumps(doc, indent=1) + "\n")
     elif not piped and not nothing:  # a table on stdout is written below, alone
         console = out()
@@ -225,7 +225,7 @@ def _evaluate(tasks: list[str] | None, trials: int, seed: int, scene: str | None
                 console.print(table_two(run, width=console.width))
         else:
             console.print(summary_table(doc["summary"], width=console.width))
-    if json_file not in (None, STDOUT) and not nothing:
+    if json_file not in (None, STDOUT):
         Path(json_file).write_text(json.dumps(doc, indent=1) + "\n")
         kind = "finished runs (partial)" if stop else "runs"
         messages.print(f"wrote {len(runs)} {kind} to {json_file}", highlight=False, markup=False)
