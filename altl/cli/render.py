@@ -130,7 +130,8 @@ def _mean(stats: dict[str, Any], digits: int = 1) -> str:
 
 def _condition(s: dict[str, Any]) -> str:
     """Noise, recovery rule and assumed teacher error of a summary row, in few characters."""
-    text = f"{s['noise']:g}" + (f" {s['recovery']}" if s["noise"] > 0 else "")
+    # without noise the default rule is left unsaid (nothing contradicts the oracle), any other is named
+    text = f"{s['noise']:g}" + (f" {s['recovery']}" if s["noise"] > 0 or s["recovery"] != "rebuild" else "")
     eps = s.get("teacher_error", 0.0)
     return text + (f" ε{eps:g}" if eps else "")
 

@@ -75,16 +75,20 @@ def _answers_panel(ax: Any, runs: Sequence[dict[str, Any]], task: str, rows: lis
     from matplotlib.ticker import MaxNLocator
 
     first = min((r["noise"], r.get("teacher_error", 0.0)) for r in runs if r["task"] == task)
-    by_strategy: dict[str, list] = defaultdict(list)
-    demos: dict[str, list[int]] = defaultdict(list)
-    fewest: dict[str, list[tuple[int, int]]] = defaultdict(list)  # (min_answers, answers) of each run
+    # one curve per (strategy, recovery rule): the rules' runs at one condition are not pooled
+    by_strategy: dict[tuple[str, str], list] = defaultdict(list)
+    demos: dict[tuple[str, str], list[int]] = defaultdict(list)
+    fewest: dict[tuple[str, str], list[tuple[int, int]]] = defaultdict(list)  # (min_answers, answers) of each run
     for r in runs:
         if r["task"] == task and (r["noise"], r.get("teacher_error", 0.0)) == first:
-            by_strategy[r["strategy"]].append(_curve(r))
-            demos[r["strategy"]].append(r["demos"] + r["queries"]["demo"])
+            key = (r["strategy"], r["recovery"])
+            by_strategy[key].append(_curve(r))
+            demos[key].append(r["demos"] + r["queries"]["demo"])
             if r.get("min_answers"):
-                fewest[r["strategy"]].append((r["min_answers"], r["queries"]["label"] + r["queries"]["feature"]))
-    for k, (strategy, curves) in enumerate(sorted(by_strategy.items())):
+                fewest[key].append((r["min_answers"], r["queries"]["label"] + r["queries"]["feature"]))
+    rules = {recovery for _, recovery in by_strategy}
+    for k, ((strategy, recovery), curves) in enumerate(sorted(by_strategy.items())):
+        named = f"{strategy}, {recovery}" if len(rules) > 1 else strategy
         top = int(max((a.max() for a, _ in curves if a.size), default=0))
         grid = np.arange(top + 1)
         # |V| after k answers: the size at the last iteration that started with ≤ k answers given.
@@ -92,9 +96,9 @@ def _answers_panel(ax: Any, runs: Sequence[dict[str, Any]], task: str, rows: lis
                        for a, v in curves])
         mean = np.nanmean(ys, axis=0)
         lo, hi = np.nanpercentile(ys, 10, axis=0), np.nanpercentile(ys, 90, axis=0)
-        label = f"{strategy} (n={len(curves)})"
+        label = f"{named} (n={len(curves)})"
         if top == 0:
-            label += f": no questions, {np.mean(demos[strategy]):.0f} demonstrations"
+            label += f": no questions, {np.mean(demos[(strategy, recovery)]):.0f} demonstrations"
         line = ax.step(grid, mean, where="post", label=label, marker="o" if top == 0 else None)[0]
         # Bands of several strategies overlap: each gets its own hatch and edge so they stay apart.
         ax.fill_between(grid, lo, hi, step="post", facecolor="none", edgecolor=line.get_color(),
@@ -106,12 +110,12 @@ def _answers_panel(ax: Any, runs: Sequence[dict[str, Any]], task: str, rows: lis
         at = np.minimum(grid + 0.5, top) if top else grid
         ax.errorbar(at, mean, yerr=yerr, fmt="none", ecolor=line.get_color(), capsize=2, linewidth=0.8)
         for x, m, a, b, (c0, c1) in zip(grid, mean, lo, hi, ci, strict=True):
-            rows.append(("hypotheses", task, strategy, "", first[0], first[1], x, m, a, b, len(curves), c0, c1))
-        if fewest[strategy]:
-            least, answers = np.array(fewest[strategy], dtype=float).T
+            rows.append(("hypotheses", task, strategy, recovery, first[0], first[1], x, m, a, b, len(curves), c0, c1))
+        if fewest[(strategy, recovery)]:
+            least, answers = np.array(fewest[(strategy, recovery)], dtype=float).T
             ax.axvline(least.mean(), color=line.get_color(), linestyle=":", linewidth=1.2)
             ratio = answers / least
-            rows.append(("min_answers", task, strategy, "", first[0], first[1], least.mean(), answers.mean(),
+            rows.append(("min_answers", task, strategy, recovery, first[0], first[1], least.mean(), answers.mean(),
                          np.percentile(ratio, 10), np.percentile(ratio, 90), len(least), "", ""))
     ax.set_yscale("log")
     _plain_log_ticks(ax)
@@ -127,18 +131,18 @@ def _answers_panel(ax: Any, runs: Sequence[dict[str, Any]], task: str, rows: lis
 
 
 def _correct_panel(ax: Any, runs: Sequence[dict[str, Any]], rows: list[tuple]) -> None:
-    # Runs without noise are made once, under the first recovery rule: they belong to every line.
+    # Every recovery rule ran at every noise level, without noise too: each line holds its own runs.
     groups: dict[tuple, dict[float, list[bool]]] = defaultdict(lambda: defaultdict(list))
     for r in runs:
-        key = (r["task"], r["strategy"], r["recovery"] if r["noise"] > 0 else None, r.get("teacher_error", 0.0))
+        key = (r["task"], r["strategy"], r["recovery"], r.get("teacher_error", 0.0))
         groups[key][r["noise"]].append(bool(r["correct"]))
     tasks = sorted({k[0] for k in groups})
-    lines = sorted({k for k in groups if k[2] is not None}) or sorted(groups)
+    lines = sorted(groups)
     styles = ["-", "--", ":", "-."]
     noises = sorted({r["noise"] for r in runs})
     dodge = 0.006 * ((noises[-1] - noises[0]) or 1.0)  # side by side, so the bars do not hide each other
     for k, (task, strategy, recovery, eps) in enumerate(lines):
-        by_noise = {**groups.get((task, strategy, None, eps), {}), **groups.get((task, strategy, recovery, eps), {})}
+        by_noise = groups[(task, strategy, recovery, eps)]
         xs = sorted(by_noise)
         ns = [len(by_noise[x]) for x in xs]
         ys = [sum(by_noise[x]) / n for x, n in zip(xs, ns, strict=True)]
@@ -146,12 +150,12 @@ def _correct_panel(ax: Any, runs: Sequence[dict[str, Any]], rows: list[tuple]) -
         err = np.array([[y - lo for y, (lo, _) in zip(ys, bounds, strict=True)],
                         [hi - y for y, (_, hi) in zip(ys, bounds, strict=True)]]).clip(min=0.0)
         n_text = f"n={ns[0]}" if len(set(ns)) == 1 else f"n={min(ns)}–{max(ns)}"
-        label = f"{task}, {strategy}, {recovery or 'no noise'}, assumed error {eps:g} ({n_text})"
+        label = f"{task}, {strategy}, {recovery}, assumed error {eps:g} ({n_text})"
         shift = (k - (len(lines) - 1) / 2) * dodge
         ax.errorbar([x + shift for x in xs], ys, yerr=err, marker="o", capsize=3,
                     linestyle=styles[tasks.index(task) % 4], label=label)
         for x, y, (lo, hi), n in zip(xs, ys, bounds, ns, strict=True):
-            rows.append(("correct", task, strategy, recovery or "", x, eps, x, y, lo, hi, n, lo, hi))
+            rows.append(("correct", task, strategy, recovery, x, eps, x, y, lo, hi, n, lo, hi))
     ax.set_title("learned criteria correct vs. answer noise")
     ax.set_xlabel("probability a yes/no answer is flipped\nbars: 95 % Wilson intervals")
     ax.set_ylabel("share of runs correct")

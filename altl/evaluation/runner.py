@@ -122,7 +122,9 @@ def make_specs(
 ) -> list[TrialSpec]:
     """Every (task, strategy, noise, assumed teacher error, recovery, trial): the same trial number
     sees the same scene and teacher draws whatever the strategy, so strategies are compared on
-    equal terms. Without noise only the first recovery rule runs (there is nothing to recover)."""
+    equal terms. Every recovery rule runs at every noise level: without noise ``none`` and ``rebuild``
+    meet no contradiction from the oracle (they give the same runs), but ``verify`` still asks its
+    checking demonstration, and a plug-in teacher may err without ``--noise``."""
     ov = tuple(sorted((overrides or {}).items()))
     return [
         TrialSpec(p, s, n, scene, seed, t, demos, ov, r, record_dir, e, teacher)
@@ -130,7 +132,7 @@ def make_specs(
         for s in strategies
         for n in noises
         for e in teacher_errors
-        for r in (recoveries if n > 0 else recoveries[:1])
+        for r in recoveries
         for t in range(trials)
     ]
 

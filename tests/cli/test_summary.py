@@ -19,7 +19,7 @@ def test_summary_headline_columns_are_whole_at_80_columns():
     for column in ("task", "strategy", "noise", "runs", "correct", "answers"):
         assert f" {column}" in header
     rows = [line for line in lines if "serve-coffee" in line or "make-sandwich" in line]
-    assert len(rows) == 2 * 3  # (noise 0) + (0.1 none) + (0.1 verify), per task
+    assert len(rows) == 2 * 4  # (0 none) + (0 verify) + (0.1 none) + (0.1 verify), per task
     assert not any("…" in line for line in rows)
     assert any("0.1 verify" in line and "%" in line for line in rows)
     details = lines[lines.index(next(line for line in lines if line.startswith("details"))) :]

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import csv
 import json
 import os
 import re
@@ -167,3 +168,25 @@ def test_passive_learning_that_uses_up_its_demonstrations_says_so(tmp_path):
     assert result.exit_code == 0, result.output
     run = json.loads(out.read_text())["runs"][0]
     assert run["queries"]["demo"] == 2 and not run["converged"] and run["stopped_by"] == "demo-budget"
+
+
+def test_without_noise_every_recovery_rule_runs_and_the_plot_shows_each(tmp_path):
+    # verify asks a checking demonstration even when no answer is wrong: it is not the same as none
+    png = tmp_path / "rules.png"
+    result = runner.invoke(app, ["evaluate", "coffee", "--scene", "random", "--trials", "4", "--noise", "0,0.2",
+                                 "--recovery", "none,verify", "--json", "-", "--plot", str(png)])
+    assert result.exit_code == 0, result.output
+    doc = json.loads(result.stdout)
+    rows = {(s["noise"], s["recovery"]): s for s in doc["summary"]}
+    assert sorted(rows) == [(0.0, "none"), (0.0, "verify"), (0.2, "none"), (0.2, "verify")]
+    assert all(s["runs"] == 4 for s in rows.values())
+    demos = {rule: [r["queries"]["demo"] for r in doc["runs"] if r["noise"] == 0 and r["recovery"] == rule]
+             for rule in ("none", "verify")}
+    assert all(v >= n + 1 for v, n in zip(demos["verify"], demos["none"], strict=True))  # the check it asks
+    with open(png.with_suffix(".csv"), newline="") as f:
+        plotted = list(csv.DictReader(f))
+    correct = {(r["recovery"], float(r["noise"])): int(r["n"]) for r in plotted if r["panel"] == "correct"}
+    assert correct == {("none", 0.0): 4, ("none", 0.2): 4, ("verify", 0.0): 4, ("verify", 0.2): 4}
+    curves = {r["recovery"] for r in plotted if r["panel"] == "hypotheses"}
+    assert curves == {"none", "verify"}  # one curve per rule at noise 0, not both rules' runs pooled
+    assert {int(r["n"]) for r in plotted if r["panel"] == "hypotheses"} == {4}
