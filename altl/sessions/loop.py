@@ -27,6 +27,7 @@ from altl.sessions.questions import criteria_question, location_question
 from altl.sessions.runs import SessionConfig, SessionResult
 from altl.sessions.state import Given, LoopState
 from altl.teachers import FeatureQuestion, Quit, TableSnapshot, Teacher, Undo
+from altl.world.edges import onto_table
 
 Listener = Callable[[ev.Event], None]
 
@@ -272,8 +273,10 @@ class Session(Answering):
         return None
 
     def _place(self, obj: SceneObject, point: tuple[float, ...]) -> Any:
+        """Put ``obj`` at ``point``; a point whose tile would overhang the table's end is moved in to the
+        edge (the robot places on the table, whatever its location model says)."""
         t = time.perf_counter()
-        placement = self.table.place(obj, (point[0], point[1]))
+        placement = self.table.place(obj, (onto_table(self.table, obj, float(point[0])), point[1]))
         self.physics_s += time.perf_counter() - t
         self._emit(ev.ObjectPlaced(self.state.iteration, placement, TableSnapshot.of(self.table)))
         return placement

@@ -19,6 +19,7 @@ from altl.teachers.protocol import (
     Yes,
     reply,
 )
+from altl.world.edges import on_table
 
 if TYPE_CHECKING:
     from altl.world.table import Placement, Table
@@ -33,7 +34,8 @@ class OracleTeacher:
 
     Demonstrations: the task file's demonstrations first, in order, then for each action an object
     drawn from the domain that meets the action's criteria. Each is released at a point drawn from
-    E_i, kept only when it actually settles inside the accepted region (Mahalanobis ≤ r_accept).
+    E_i, kept only when it actually settles inside the accepted region (Mahalanobis ≤ r_accept); a
+    point whose tile would lie off the table is a draw that failed, as one that settles outside it.
     When a whole attempt fails, the next tries the same objects again (option ``demo_objects: keep``,
     so that every earlier run is reproduced) or draws new ones (``redraw``: a stack that the objects'
     thicknesses make too tall never fits, however often it is tried).
@@ -110,6 +112,8 @@ class OracleTeacher:
             e = action.expectation
             for _ in range(MAX_STEP_TRIES):
                 x, z = (float(v) for v in self.rng.normal(e.mean, e.std))
+                if not on_table(table, obj, x):  # a draw past the table's edge: another is drawn
+                    continue
                 if self.options.demo_rule == "stable" and not self._may_stay(table, obj, x, e):
                     continue
                 placement = table.place(obj, (x, z))

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import shutil
 from pathlib import Path
 
@@ -126,3 +127,23 @@ def test_a_task_file_named_through_a_link_is_the_same_task(tmp_path):
     result = runner.invoke(app, ["evaluate", SANDWICH, str(link)])
     assert result.exit_code == 2
     assert result.output.strip() == f"altl: error: TASK: {link} is given twice (as {SANDWICH} and {link})"
+
+
+def test_a_task_whose_region_reaches_the_table_edge_runs_every_trial(tmp_path):
+    # The simulated teacher draws points off the table from this expectation (x up to 500 + tile):
+    # each such draw is one that failed, as one settling outside the region; the robot places at the edge.
+    task = tmp_path / "edge.yaml"
+    task.write_text(f"""name: edge
+domain: {TASKS / "domains" / "blocks.yaml"}
+actions:
+  - label: base
+    criteria: {{shape: rectangle}}
+    expectations: {{mean: [480.0, 22.5], std: [12.0, 1.0]}}
+""")
+    out = tmp_path / "x.json"
+    result = runner.invoke(app, ["evaluate", str(task), "--trials", "10", "--scene", "random", "--json", str(out)])
+    assert result.exit_code == 0, result.output
+    runs = json.loads(out.read_text())["runs"]
+    assert len(runs) == 10 and all(r["converged"] for r in runs)
+    points = [e["location"]["point"] for r in runs for e in r["trace"] if e.get("location")]
+    assert points and all(-500 <= x <= 500 for x, _ in points)
