@@ -40,3 +40,15 @@ def test_a_teacher_error_of_one_half_is_refused_in_one_line():
     result = CliRunner().invoke(app, ["evaluate", "--teacher-error", "0.5"])
     assert result.exit_code == 2
     assert "--teacher-error: 0.5 is not a probability in [0, 0.5)" in result.stderr
+
+
+def test_runs_that_stop_sure_enough_are_not_warned_about_but_runs_stopped_unsure_are():
+    runner = CliRunner()
+    sure = runner.invoke(app, ["evaluate", "coffee", "--scene", "random", "--trials", "3", "--teacher-error", "0.1"])
+    assert sure.exit_code == 0, sure.output
+    assert "did not converge" not in sure.output  # every run stopped 'confident', as designed
+    # the same learner cut off after one iteration: unsure, and said so
+    cut = runner.invoke(app, ["evaluate", "coffee", "--scene", "random", "--trials", "3", "--teacher-error", "0.1",
+                              "--set", "max_iterations=1"])
+    assert cut.exit_code == 0, cut.output
+    assert "3 of 3 runs did not converge" in cut.output

@@ -243,8 +243,10 @@ def _evaluate(tasks: list[str] | None, trials: int, seed: int, scene: str | None
 
         data = plot_runs(runs, plot)
         messages.print(f"wrote {plot} and the data behind it, {data}", highlight=False, markup=False)
-    if not all(r["converged"] for r in runs) and all(p == 0 for p in noises):
-        failed = sum(not r["converged"] for r in runs)
+    # A learner that allows for errors stops when it is sure enough ("confident"), by design, with
+    # hypotheses left: only the runs that stopped otherwise, unsure, are worth a warning.
+    failed = sum(not r["converged"] and r["stopped_by"] != "confident" for r in runs)
+    if failed and all(p == 0 for p in noises):
         messages.print(f"[yellow]{failed} of {len(runs)} runs did not converge[/]")
     gave_up = [r for r in runs if r["stopped_by"].startswith("teacher")]
     if gave_up:  # reported and written with the rest; the batch is not lost for them
