@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -123,6 +124,15 @@ def test_help_names_every_recovery_rule_the_extras_and_no_bool_metavar():
         assert "<bool>" not in runner.invoke(app, [command, "--help"], env={"COLUMNS": "200"}).stdout
     root = runner.invoke(app, ["--help"], env={"COLUMNS": "200"}).stdout
     assert "--install-completion" in root and "<bool>" not in root
+
+
+@pytest.mark.parametrize("command", ["evaluate", "teach"])  # the commands with number ranges
+def test_help_at_80_columns_leaves_the_descriptions_half_the_width(command):
+    # a long type column ("<int range> [0<=x<=10000]") squeezed every description into 28 columns
+    text = CliRunner().invoke(app, [command, "--help"], env={"COLUMNS": "80"}).stdout
+    rows = re.finditer(r"^│ (--\S+)\s{2,}(\S.*?)\s{2,}([^\s│])", text, flags=re.M)  # option, type, description
+    starts = [row.start(3) - row.start(0) for row in rows]
+    assert starts and max(starts) <= 45, text
 
 
 def test_a_full_disk_or_a_closed_stdout_is_one_line_not_an_internal_error():

@@ -40,7 +40,9 @@ def evaluate(
         typer.Argument(help="Task files or bundled task names; default: every bundled task.",
                        show_default=False),
     ] = None,
-    trials: Annotated[int, typer.Option(min=1, max=MAX_TRIALS, help="Simulated sessions per task and strategy.")] = 1,
+    trials: Annotated[
+        int, typer.Option(min=1, max=MAX_TRIALS, metavar="N", help="Simulated sessions per task and strategy.")
+    ] = 1,
     seed: Annotated[int, seed_option("Seed of every random choice; same seed, same runs.")] = 0,
     scene: Annotated[
         str | None,
@@ -64,8 +66,10 @@ def evaluate(
         str, typer.Option(help="What the learner does on a contradiction: rebuild, verify or none "
                           "(comma-separated to compare; see docs/evaluate.md).")
     ] = "rebuild",
-    demos: Annotated[int, typer.Option(min=0, max=MAX_DEMOS, help="Demonstrations before active learning starts.")] = 1,
-    workers: Annotated[int, typer.Option(min=1, max=MAX_WORKERS, help="Worker processes.")] = 1,
+    demos: Annotated[
+        int, typer.Option(min=0, max=MAX_DEMOS, metavar="N", help="Demonstrations before active learning starts.")
+    ] = 1,
+    workers: Annotated[int, typer.Option(min=1, max=MAX_WORKERS, metavar="N", help="Worker processes.")] = 1,
     dask: Annotated[
         str | None, typer.Option(help="Run the trials on the Dask cluster at this address "
                                  "(needs the extra altl\\[dask]).")
@@ -77,8 +81,9 @@ def evaluate(
         Path | None, file_option(None, "Record every run as an MCAP session in DIR.", metavar="DIR")
     ] = None,
     plot: Annotated[
-        Path | None, file_option(None, "Plot |V| against answers (and correctness against noise) as PNG, SVG or "
-                                 "PDF by the file name, with the data beside it as CSV; needs the extra altl\\[plot].")
+        Path | None, file_option(None, "Plot |V| against answers (and correctness against noise) as PNG, SVG, "
+                                 "PDF (any format matplotlib writes) by the file name, with the data beside "
+                                 "it as CSV; needs the extra altl\\[plot].")
     ] = None,
     csv_file: Annotated[
         Path | None, file_option("--csv", "Write one row per run as CSV to FILE ('-' for stdout; columns: "

@@ -45,7 +45,7 @@ def teach(
         str | None, typer.Option(help="A scene named in the task file, or 'random'. Default: the first scene.")
     ] = None,
     demos: Annotated[
-        int, typer.Option(min=0, max=MAX_DEMOS, help="Demonstrations you give before the robot asks.")
+        int, typer.Option(min=0, max=MAX_DEMOS, metavar="N", help="Demonstrations you give before the robot asks.")
     ] = 1,
     seed: Annotated[int, seed_option("Seed of the robot's random choices (tie-breaks, query points).")] = 0,
     out_file: Annotated[
