@@ -80,13 +80,37 @@ def settle_task(task: Task) -> list[SettledAction]:
     return out
 
 
-def runnable_problems(task: Task, accept_radius: float) -> list[Problem]:
+def _with_tiles(domain: Domain, values: tuple[str, ...], n: int) -> tuple[SceneObject, ...]:
+    """``n`` objects whose tile geometries are those of ``values`` in turn (other attributes: their first value)."""
+    first = {a: vs[0] for a, vs in domain.attributes}
+    return tuple(domain.make_object(first | {domain.tile_by: values[k % len(values)]}).with_id(k + 1)
+                 for k in range(n))
+
+
+def _at(point: tuple[float, float]) -> str:
+    """``(x, z)`` to 0.01 cm, never ``-0.00``."""
+    return f"({round(point[0], 2) + 0.0:.2f}, {round(point[1], 2) + 0.0:.2f})"
+
+
+def _fits(domain: Domain, objects: tuple[SceneObject, ...]) -> bool:
+    from altl.world.table import Table
+
+    try:
+        Table(domain, objects)
+    except InputError:
+        return False
+    return True
+
+
+def runnable_problems(task: Task, accept_radius: float, scene_objects: int = 0) -> list[Problem]:
     """What stops ``task`` from running although it loaded, each at the field to change.
 
     Args:
         task: a loaded task.
         accept_radius: the ``accept_radius`` option in force: how many std (Mahalanobis) from an
             expectation's mean a settled tile may be for the simulated teacher to accept it.
+        scene_objects: the ``scene_objects`` option in force: a random scene that cannot be parked
+            even of the narrowest tiles is a problem.
     """
     from altl.world.table import Table
 
@@ -96,6 +120,11 @@ def runnable_problems(task: Task, accept_radius: float) -> list[Problem]:
             Table(task.domain, objects)
         except InputError as e:
             problems.append(Problem(("scenes", name), f"scene {name!r}: {e.message}"))
+    d = task.domain
+    if scene_objects > task.n_actions and not _fits(d, _with_tiles(d, d.values(d.tile_by), scene_objects)):
+        problems.append(Problem(("options", "scene_objects"), f"a random scene of {scene_objects} objects does not "
+                                f"fit on the table: a typical draw, every {d.tile_by} in equal shares, is too wide to "
+                                "park beside the stack"))
     empty = Table(task.domain, ())
     left, right = empty.extent_cm
     for i, (action, obj) in enumerate(zip(task.actions, canonical_objects(task), strict=True)):
@@ -105,11 +134,11 @@ def runnable_problems(task: Task, accept_radius: float) -> list[Problem]:
             problems.append(Problem(("actions", i, "expectations", "mean"),
                                     f"{action.label}: x = {x:g} cm puts the {task.domain.describe(obj)} off the "
                                     f"table, which spans {left:g} to {right:g} cm"))
-    for d, demo in enumerate(task.demonstrations):
+    for n, demo in enumerate(task.demonstrations):
         for k, step in enumerate(demo):
             half = task.domain.tile(step.obj).width_cm / 2
             if step.at is not None and (step.at[0] - half < left or step.at[0] + half > right):
-                problems.append(Problem(("demonstrations", d, k),
+                problems.append(Problem(("demonstrations", n, k),
                                         f"x = {step.at[0]:g} cm puts the {task.domain.describe(step.obj)} off "
                                         f"the table, which spans {left:g} to {right:g} cm"))
     if problems:
@@ -120,7 +149,7 @@ def runnable_problems(task: Task, accept_radius: float) -> list[Problem]:
         # often the teacher tries (a z std of 1e-300 made it try for minutes).
         if s.distance > accept_radius:
             problems.append(Problem(("actions", i, "expectations"),
-                                    f"{s.label}: the stack settles at ({s.settled[0]:.2f}, {s.settled[1]:.2f}) cm, "
+                                    f"{s.label}: the stack settles at {_at(s.settled)} cm, "
                                     f"{s.distance:.3g} std from the expected ({s.expected[0]:g}, {s.expected[1]:g}) "
                                     f"(std {s.std[0]:g}, {s.std[1]:g}); the simulated teacher accepts at most "
                                     f"{accept_radius:g} std (accept_radius), so it could never demonstrate this task"))
@@ -148,7 +177,7 @@ def check_loaded(path: Path, loaded: Domain | Task, accept_radius: float | None 
                         f"scenes: {', '.join(task.scenes) or 'none (random)'}")
     if accept_radius is None:
         accept_radius = options.accept_radius
-    report.problems = runnable_problems(task, accept_radius)
+    report.problems = runnable_problems(task, accept_radius, options.scene_objects)
     if report.problems:
         return report
     report.stack = settle_task(task)
@@ -157,6 +186,38 @@ def check_loaded(path: Path, loaded: Domain | Task, accept_radius: float | None 
             report.warnings.append(
                 f"{s.label}: expectation mean ({s.expected[0]:g}, {s.expected[1]:g}) is "
                 f"{s.distance:.1f} std from where the canonical stack settles "
-                f"({s.settled[0]:.2f}, {s.settled[1]:.2f})"
+                f"{_at(s.settled)}"
             )
+    report.warnings += _other_geometries(task, accept_radius)
+    d, n = task.domain, max(options.scene_objects, task.n_actions)
+    widest = max(d.tiles, key=lambda v: d.tiles[v].width_cm)
+    if not _fits(d, _with_tiles(d, (widest,), n)):
+        report.warnings.append(f"a random scene of {n} objects may not fit on the table when it draws many "
+                               f"{d.tile_by} {widest} tiles (a trial that draws one stops with an error)")
     return report
+
+
+def _other_geometries(task: Task, accept_radius: float) -> list[str]:
+    """Per action, the tile geometries its criteria allow that would settle outside its accepted region in
+    the canonical stack: the simulated teacher never accepts such an object there, and tries others."""
+    from altl.world.table import Table
+
+    d, canonical, found = task.domain, canonical_objects(task), []
+    for i, action in enumerate(task.actions):
+        if d.tile_by in action.criteria.as_mapping(d):
+            continue  # the criteria fix the geometry: the canonical stack has tested it
+        tried = d.object_values(canonical[i])[d.tile_by]
+        for value in (v for v in d.values(d.tile_by) if v != tried):
+            table, e = Table(d, ()), action.expectation
+            objs = [*canonical[:i], d.make_object(d.object_values(canonical[i]) | {d.tile_by: value})]
+            try:
+                settled = [table.place(obj, task.actions[k].expectation.mean).settled for k, obj in enumerate(objs)]
+            except InputError:
+                continue  # off the table: runnable_problems's part
+            dx, dz = ((settled[-1][j] - e.mean[j]) / e.std[j] for j in range(2))
+            if (dx * dx + dz * dz) ** 0.5 > accept_radius:
+                found.append(f"{action.label}: an object of {d.tile_by} {value} meets its criteria but settles "
+                             f"at {_at(settled[-1])}, outside what the simulated teacher "
+                             "accepts; it demonstrates with other objects (a scene with only such objects cannot "
+                             "be demonstrated)")
+    return found

@@ -43,6 +43,10 @@ CASES = {
         BOTTOM_SCENE, BOTTOM_SCENE + "".join(f"    - {{id: {k}, size: large, color: red, shape: circle}}\n"
                                              for k in range(5, 90)),
         "{id: 1, size: small", "scenes.paper: scene 'paper': a scene of 89 objects does not fit on the table"),
+    # 90 tiles, half of them 12 cm wide, cannot be parked on the 1,000 cm table (90 small ones could)
+    "a random scene too wide for the table": (
+        "# options: {confidence_threshold: 0.7}", "options: {scene_objects: 90}", "scene_objects: 90",
+        "options.scene_objects: a random scene of 90 objects does not fit on the table"),
 }
 
 
@@ -71,6 +75,28 @@ def test_a_wider_accept_radius_on_the_command_line_is_the_one_checked(tmp_path):
     path = _task(tmp_path, CHEESE, "expectations: {mean: [0.0, 26.93], std: [5.0, 0.1]}")  # 5 std off
     assert runner.invoke(app, ["evaluate", str(path), "--set", "accept_radius=2"]).exit_code == 2
     assert runner.invoke(app, ["evaluate", str(path), "--set", "accept_radius=6"]).exit_code == 0
+
+
+def test_a_random_scene_too_wide_from_the_command_line_names_the_set():
+    result = runner.invoke(app, ["evaluate", "sandwich", "--scene", "random", "--set", "scene_objects=200"])
+    assert result.exit_code == 2, result.output
+    assert result.output.strip().splitlines() == [
+        "altl: error: --set scene_objects: a random scene of 200 objects does not fit on the table: a typical draw, "
+        "every size in equal shares, is too wide to park beside the stack"]
+    taught = runner.invoke(app, ["teach", "sandwich", "--scene", "random", "--set", "scene_objects=200"], input="")
+    assert taught.exit_code == 2 and "Teaching" not in taught.output  # refused before the banner
+
+
+def test_validate_warns_of_an_object_the_criteria_allow_that_settles_outside_its_region(tmp_path):
+    # meat (red circle, either size): its demonstrated small circle settles on its mean; a large one,
+    # 1 cm thicker, would settle 0.5 cm higher: 2.5 std of 0.2, past accept_radius 2
+    path = _task(tmp_path, "expectations: {mean: [0.0, 29.40], std: [5.0, 2.0]}",
+                 "expectations: {mean: [0.0, 29.40], std: [5.0, 0.2]}")
+    result = runner.invoke(app, ["validate", str(path)], env={"COLUMNS": "200"})
+    assert result.exit_code == 0, result.output
+    assert "warning: meat: an object of size large meets its criteria but settles at (0.00, 29.90)" in result.output
+    plain = runner.invoke(app, ["validate", "sandwich"], env={"COLUMNS": "200"})
+    assert "warning" not in plain.output  # with std 2 either size is accepted
 
 
 def test_the_bundled_tasks_still_validate():

@@ -135,9 +135,12 @@ def _check_runnable(path: Path, task: Any, overrides: dict[str, Any]) -> None:
 
     options = task_options(task, overrides)
     require_learnable(task, options)  # as each trial's config would, before the first
-    problems = runnable_problems(task, options.accept_radius)
+    problems = runnable_problems(task, options.accept_radius, options.scene_objects)
     if problems:
-        raise locate_in(path, problems[0])
+        found = problems[0]
+        if found.loc[:1] == ("options",) and found.loc[1:2] and found.loc[1] in overrides:  # the value of a --set
+            raise InputError(found.message, field=f"--set {found.loc[1]}")
+        raise locate_in(path, found)
 
 
 def _refuse_repeated_tasks(given: list[str], paths: list[Path]) -> None:
