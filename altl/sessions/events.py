@@ -39,7 +39,8 @@ class SessionStarted(Record):
     """The session begins: its whole config, and who teaches.
 
     Attributes:
-        teacher: the kind of teacher (``oracle``, ``terminal``…).
+        teacher: who teaches: the teacher's ``kind`` (``oracle``, ``terminal``…; a teacher chosen by name,
+            a plug-in's, is that name).
         teacher_id: who the teacher is in a study (``altl teach --teacher-id``), or ``None``.
     """
 

@@ -8,7 +8,8 @@ A separate package adds a teacher by declaring an entry point in the ``altl.teac
 The object named is called as ``factory(task, options, rng)`` — the task with its ground truth,
 the session's options and the teacher's own generator (every random draw of the teacher comes from
 it, so the same seed gives the same runs) — and must give a ``Teacher``. ``--noise`` wraps it in
-``NoisyTeacher`` like the oracle. A plug-in named like a built-in teacher is ignored.
+``NoisyTeacher`` like the oracle. A plug-in (or a ``register_teacher`` one) runs as ``PluginTeacher``,
+recorded by its name. A plug-in named like a built-in teacher is ignored.
 """
 
 from __future__ import annotations
@@ -23,12 +24,14 @@ from altl.core.options import Options
 from altl.core.plugins import loaded_factory
 from altl.errors import InputError
 from altl.teachers.oracle import OracleTeacher
+from altl.teachers.plugin import plugin_teacher
 from altl.teachers.protocol import Teacher
 
 ENTRY_POINT_GROUP = "altl.teachers"
 TeacherFactory = Callable[[Task, Options, np.random.Generator], Teacher]
 
 TEACHERS: dict[str, TeacherFactory] = {"oracle": OracleTeacher}
+BUILT_IN = frozenset(TEACHERS)  # run as they are; any other is recorded by its name (PluginTeacher)
 
 
 def plugin_teachers() -> dict[str, Callable[[], TeacherFactory]]:
@@ -60,8 +63,16 @@ def teacher_factory(name: str) -> TeacherFactory:
 
 
 def make_teacher(name: str, task: Task, options: Options, rng: np.random.Generator) -> Teacher:
-    """The teacher called ``name`` for one session of ``task`` drawing from ``rng``."""
-    return teacher_factory(name)(task, options, rng)
+    """The teacher called ``name`` for one session of ``task`` drawing from ``rng``; one that is not
+    built in is a ``PluginTeacher`` called ``name``.
+
+    Raises:
+        InputError: see ``teacher_factory``.
+    """
+    factory = teacher_factory(name)
+    if name in BUILT_IN:
+        return factory(task, options, rng)
+    return plugin_teacher(name, factory, task, options, rng)
 
 
 def register_teacher(name: str, factory: TeacherFactory) -> None:

@@ -41,6 +41,9 @@ def _replay(path: Path, json_out: bool, step: bool) -> None:
 
     report = run_replay(path)
     run = run_json(report.result)
+    # who taught, as the file records it (and as altl export and evaluate --json name it)
+    run["teacher"] = report.record.session.get("teacher")
+    run["teacher_id"] = report.record.session.get("teacher_id")
     run["session_file"] = str(path)
     messages = err()
     if json_out:

@@ -1,0 +1,74 @@
+"""Plug-ins as their authors get them wrong, installed from ``tests/plugins`` as real packages and run
+through the real CLI: who taught is the name the user chose, everywhere it is recorded."""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from typer.testing import CliRunner
+
+from altl.cli.app import app
+from altl.files.sessionfile import read_session
+
+PLUGINS = Path(__file__).resolve().parent / "plugins"
+SESSIONS = Path(__file__).resolve().parent.parent / "sessions"
+
+
+def _install(package: str, target: Path) -> Path:
+    """The plug-in package ``tests/plugins/<package>`` installed (built with hatchling, offline) into ``target``."""
+    subprocess.run([sys.executable, "-m", "pip", "install", "-q", "--no-deps", "--no-build-isolation",
+                    "--no-index", "--target", str(target), str(PLUGINS / package)], check=True,
+                   capture_output=True, timeout=300)
+    return target
+
+
+@pytest.fixture(scope="module")
+def misbehaving(tmp_path_factory) -> Path:
+    return _install("altl_misbehaving", tmp_path_factory.mktemp("misbehaving"))
+
+
+def _altl(site: Path | None, *args: str, cwd: Path) -> subprocess.CompletedProcess[str]:
+    env = dict(os.environ, COLUMNS="200")
+    env.pop("ALTL_DEBUG", None)
+    if site is not None:
+        env["PYTHONPATH"] = os.pathsep.join(p for p in (str(site), env.get("PYTHONPATH")) if p)
+    return subprocess.run([sys.executable, "-m", "altl", *args], cwd=cwd, env=env, capture_output=True,
+                          text=True, timeout=300)
+
+
+# -- 1. who taught: the name chosen on the command line, in every record -----------------------------
+@pytest.mark.parametrize("name", ["no-kind", "other-kind"])  # inherits the oracle's kind / sets another
+def test_a_plug_in_teacher_is_recorded_by_the_name_it_was_chosen_by(misbehaving, tmp_path, name):
+    result = _altl(misbehaving, "evaluate", "sandwich", "--teacher", name, "--record", "rec", "--json", "k.json",
+                   cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    assert [r["teacher"] for r in json.loads((tmp_path / "k.json").read_text())["runs"]] == [name]
+    [path] = (tmp_path / "rec").glob("*.mcap")
+    record = read_session(path)
+    assert record.session["teacher"] == name
+    assert {a["teacher"] for a in record.by_topic("/altl/answer")} == {name}
+    exported = _altl(misbehaving, "export", str(path), "--csv", "-", cwd=tmp_path)
+    assert exported.returncode == 0, exported.stderr
+    assert [row["teacher"] for row in csv.DictReader(io.StringIO(exported.stdout))] == [name]
+    replayed = _altl(misbehaving, "replay", str(path), "--json", cwd=tmp_path)
+    assert replayed.returncode == 0, replayed.stderr
+    assert json.loads(replayed.stdout)["teacher"] == name
+
+
+def test_replay_json_says_who_taught_as_the_file_records_it(tmp_path):
+    runner = CliRunner()
+    run = json.loads(runner.invoke(app, ["replay", str(SESSIONS / "paper-sandwich.mcap"), "--json"]).stdout)
+    assert (run["teacher"], run["teacher_id"]) == ("oracle", None)  # a file altl 0.1 recorded: as it says
+    out = tmp_path / "person.mcap"
+    taught = runner.invoke(app, ["teach", "sandwich", "--scene", "paper", "--teacher-id", "P07", "--out", str(out)],
+                           input="\n" * 8 + "q\n", env={"COLUMNS": "100"})
+    assert taught.exit_code == 0, taught.output
+    run = json.loads(runner.invoke(app, ["replay", str(out), "--json"]).stdout)
+    assert (run["teacher"], run["teacher_id"]) == ("terminal", "P07")
