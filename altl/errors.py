@@ -48,6 +48,30 @@ class ContradictionError(AltlError):
         super().__init__(message)
 
 
+class PluginError(AltlError):
+    """A plug-in (an installed strategy or teacher) misbehaved while altl ran it: it raised, returned
+    something it must not, or cannot be made. The message names the plug-in; ``raised``: the plug-in
+    raised an exception, which is this one's ``__cause__`` (its traceback is the plug-in author's to
+    read). Exit 1: the user's input is not what is wrong, the plug-in is.
+    """
+
+    exit_code = 1
+
+    def __init__(self, message: str, *, raised: bool = False) -> None:
+        self.message = message
+        self.raised = raised
+        self.where: str | None = None
+        super().__init__(message)
+
+    def within(self, where: str) -> PluginError:
+        """This error, saying where it happened (``make-sandwich, trial 0``), if it does not yet."""
+        if self.where is None:
+            self.where = where
+            self.message = f"{self.message} ({where})"
+            self.args = (self.message,)
+        return self
+
+
 class ReplayDivergence(AltlError):
     """Replaying a session produced a query or update different from the recorded one."""
 

@@ -1,5 +1,6 @@
 """Plug-ins as their authors get them wrong, installed from ``tests/plugins`` as real packages and run
-through the real CLI: who taught is the name the user chose, everywhere it is recorded."""
+through the real CLI: who taught is the name the user chose, everywhere it is recorded; a plug-in's
+mistake is one line naming the plug-in (and the trial), exit 1."""
 
 from __future__ import annotations
 
@@ -43,6 +44,13 @@ def _altl(site: Path | None, *args: str, cwd: Path) -> subprocess.CompletedProce
                           text=True, timeout=300)
 
 
+def _error_line(result: subprocess.CompletedProcess[str]) -> str:
+    lines = [line for line in result.stderr.splitlines() if line.strip()]
+    assert len(lines) == 1 and lines[0].startswith("altl: error: "), result.stderr
+    assert "Traceback" not in result.stderr and "internal error" not in result.stderr
+    return lines[0]
+
+
 # -- 1. who taught: the name chosen on the command line, in every record -----------------------------
 @pytest.mark.parametrize("name", ["no-kind", "other-kind"])  # inherits the oracle's kind / sets another
 def test_a_plug_in_teacher_is_recorded_by_the_name_it_was_chosen_by(misbehaving, tmp_path, name):
@@ -72,3 +80,45 @@ def test_replay_json_says_who_taught_as_the_file_records_it(tmp_path):
     assert taught.exit_code == 0, taught.output
     run = json.loads(runner.invoke(app, ["replay", str(out), "--json"]).stdout)
     assert (run["teacher"], run["teacher_id"]) == ("terminal", "P07")
+
+
+# -- 2. a plug-in's mistake is the plug-in's, named as such ---------------------------------------
+@pytest.mark.parametrize(("args", "expected"), [
+    (["--teacher", "raiser"], "plug-in teacher 'raiser' raised ValueError in answer(): teacher boom "
+                              "(make-sandwich, trial 0)"),
+    (["--teacher", "says-yes-text"], "plug-in teacher 'says-yes-text' returned 'yes' from answer(), not "
+                                     "Yes/No/Undo/Quit (make-sandwich, trial 0)"),
+    (["--teacher", "says-none"], "plug-in teacher 'says-none' returned None from answer(), not Yes/No/Undo/Quit"),
+    (["--teacher", "says-true"], "plug-in teacher 'says-true' returned True from answer(), not Yes/No/Undo/Quit"),
+    (["--teacher", "no-demo"], "plug-in teacher 'no-demo' returned None from demonstrate(), not a Demonstration "
+                               "or Quit (make-sandwich, trial 0)"),
+    (["--teacher", "no-args"], "plug-in teacher 'no-args' could not be made: NoArgs(task, options, rng) raised "
+                               "TypeError"),
+    (["--strategy", "not-choices"], "plug-in strategy 'not-choices' returned 'not a choice' from choose(), not "
+                                    "a Choice"),
+    (["--strategy", "raiser"], "plug-in strategy 'raiser' raised RuntimeError in choose(): strategy boom "
+                               "(make-sandwich, trial 0)"),
+    (["--strategy", "needs-args"], "plug-in strategy 'needs-args' could not be made: NeedsArgs() raised TypeError"),
+])
+def test_a_plug_in_mistake_is_one_line_naming_the_plug_in(misbehaving, tmp_path, args, expected):
+    result = _altl(misbehaving, "evaluate", "sandwich", "--seed", "3", *args, cwd=tmp_path)
+    assert result.returncode == 1
+    assert expected in _error_line(result)
+
+
+def test_in_workers_too(misbehaving, tmp_path):
+    result = _altl(misbehaving, "evaluate", "sandwich", "--teacher", "says-true", "--trials", "3", "--workers", "2",
+                   cwd=tmp_path)
+    assert result.returncode == 1
+    line = _error_line(result)
+    assert "plug-in teacher 'says-true' returned True from answer()" in line and "--debug" not in line
+
+
+def test_debug_shows_the_traceback_of_what_the_plug_in_raised(misbehaving, tmp_path):
+    plain = _altl(misbehaving, "evaluate", "sandwich", "--teacher", "raiser", cwd=tmp_path)
+    assert "run again with --debug after 'altl' for the plug-in's traceback" in _error_line(plain)
+    debug = _altl(misbehaving, "--debug", "evaluate", "sandwich", "--teacher", "raiser", cwd=tmp_path)
+    assert debug.returncode == 1
+    assert "Traceback" in debug.stderr and "altl_misbehaving" in debug.stderr  # the plug-in's own frame
+    assert "ValueError: teacher boom" in debug.stderr
+    assert debug.stderr.strip().splitlines()[-1].startswith("altl: error: plug-in teacher 'raiser' raised ValueError")

@@ -21,7 +21,7 @@ from altl.cli.commands.export import export
 from altl.cli.commands.files import show, validate
 from altl.cli.commands.replay import recover, replay
 from altl.cli.commands.teach import teach
-from altl.cli.output import BROKEN_PIPE, err, error_line
+from altl.cli.output import BROKEN_PIPE, DEBUG_ENV, debugging, err, error_line
 from altl.core.version import __version__
 
 # Click's exceptions, wherever this Typer takes Click from (recent Typers carry their own copy).
@@ -79,9 +79,6 @@ app = typer.Typer(
     no_args_is_help=True,
     pretty_exceptions_enable=False,
 )
-
-DEBUG_ENV = "ALTL_DEBUG"
-
 
 def _flag_type(self: TyperOption, ctx: Any) -> str | None:
     """A flag takes no value, so its help shows no type (Typer writes ``<bool>`` for every flag,
@@ -160,7 +157,7 @@ def main() -> None:
         err().print(error_line(f"{where}cannot write: {e.strerror or e}"), highlight=False, soft_wrap=True)
         sys.exit(1)
     except Exception as e:  # not an input error: those are handled by each command
-        if os.environ.get(DEBUG_ENV) or "--debug" in sys.argv:
+        if debugging():
             traceback.print_exc()
         else:
             err().print(error_line(f"internal error ({type(e).__name__}: {e}); run again with "

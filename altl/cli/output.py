@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import os
 import sys
+import traceback
 from typing import Any, NoReturn
 
 import typer
@@ -15,9 +16,10 @@ from rich.console import Console
 from rich.markup import escape
 from rich.table import Table
 
-from altl.errors import AltlError
+from altl.errors import AltlError, PluginError
 
 BROKEN_PIPE = 128 + 13  # the shell's code for a process ended by SIGPIPE
+DEBUG_ENV = "ALTL_DEBUG"  # set by ``altl --debug``
 
 
 class _Console(Console):
@@ -62,9 +64,22 @@ def error_line(error: AltlError | str) -> str:
     return f"[bold red]altl: error:[/] {escape(str(error))}"
 
 
+def debugging() -> bool:
+    """Whether ``altl --debug`` asked for tracebacks."""
+    return bool(os.environ.get(DEBUG_ENV)) or "--debug" in sys.argv
+
+
 def fail(error: AltlError) -> NoReturn:
-    """Print one clear line for ``error`` on stderr and exit with its code."""
-    err().print(error_line(error), highlight=False, soft_wrap=True)
+    """Print one clear line for ``error`` on stderr and exit with its code. An exception a plug-in
+    raised (a ``PluginError``'s cause) is the plug-in author's to debug: ``--debug`` prints its
+    traceback first, and without it the line says so."""
+    line = error_line(error)
+    if isinstance(error, PluginError) and error.raised:
+        if debugging():
+            traceback.print_exception(error, file=sys.stderr)
+        else:
+            line += escape("; run again with --debug after 'altl' for the plug-in's traceback")
+    err().print(line, highlight=False, soft_wrap=True)
     raise typer.Exit(code=error.exit_code)
 
 

@@ -15,7 +15,7 @@ from typing import Any
 from altl.core.domain import SceneObject
 from altl.core.evolve import evolve
 from altl.core.rngs import Rngs
-from altl.errors import AltlError
+from altl.errors import AltlError, PluginError
 from altl.learning.learner import Evidence, Learner, Update
 from altl.learning.recovery import get_policy
 from altl.learning.strategies import Choice, get_strategy
@@ -88,10 +88,17 @@ class Session(Answering):
 
     # -- the loop --------------------------------------------------------------------------------
     def run(self) -> SessionResult:
-        """Demonstrations, then iterations until no query is worth asking (or the teacher stops)."""
+        """Demonstrations, then iterations until no query is worth asking (or the teacher stops).
+
+        Raises:
+            PluginError: a plug-in teacher or strategy misbehaved; it says in which task and trial.
+        """
         t0 = time.perf_counter()
         self._emit(ev.SessionStarted(self.config, self.teacher.kind, getattr(self.teacher, "teacher_id", None)))
-        stopped_by = self._run()
+        try:
+            stopped_by = self._run()
+        except PluginError as e:
+            raise e.within(f"{self.task.name}, trial {self.config.trial}") from e.__cause__
         self._emit(ev.SessionStopped(self.state.iteration, stopped_by))
         return self.state.trace.result(self.config, self.learner, stopped_by, time.perf_counter() - t0,
                                        self.physics_s)

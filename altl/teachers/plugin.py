@@ -1,12 +1,14 @@
-"""A plug-in's teacher as a session sees it: named as the user chose it.
+"""A plug-in's teacher as a session sees it: named as the user chose it, its replies checked.
 
 ``altl evaluate --teacher NAME`` runs a plug-in's teacher through ``PluginTeacher``: the session
-records ``NAME`` as the teacher (the class's own ``kind``, if it has one, is not used), as the run
-JSON and CSV do. The built-in oracle is not wrapped.
+records ``NAME`` as the teacher (the class's own ``kind``, if it has one, is not used), and every call
+into the plug-in is checked where it returns, so that a mistake of the plug-in is a ``PluginError``
+naming it and the call, not a failure somewhere in the loop. The built-in oracle is not wrapped.
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from typing import TYPE_CHECKING, Any
 
@@ -14,33 +16,94 @@ import numpy as np
 
 from altl.core.domain import Task
 from altl.core.options import Options
-from altl.teachers.protocol import Answer, Demonstration, Question, Quit, Teacher
+from altl.core.plugins import raised, returned, shown
+from altl.errors import PluginError
+from altl.teachers.protocol import Answer, Demonstration, No, Question, Quit, Teacher, Undo, Yes
 
 if TYPE_CHECKING:
     from altl.world.table import Table
 
+ANSWERS = "Yes/No/Undo/Quit"
+METHODS = ("answer", "demonstrate", "confirm_contradiction")
+
 
 class PluginTeacher:
-    """``teacher``, the plug-in teacher called ``name``."""
+    """``teacher``, the plug-in teacher called ``name``, for sessions of a task of ``actions`` actions."""
 
-    def __init__(self, name: str, teacher: Any) -> None:
+    def __init__(self, name: str, teacher: Any, actions: int) -> None:
         self.kind = name
         self.teacher = teacher
+        self.actions = actions
 
     def answer(self, question: Question) -> Answer:
-        answer: Answer = self.teacher.answer(question)
-        return answer
+        return self._answer("answer()", self.teacher.answer, question)
 
     def confirm_contradiction(self, message: str) -> Answer:
-        answer: Answer = self.teacher.confirm_contradiction(message)
-        return answer
+        return self._answer("confirm_contradiction()", self.teacher.confirm_contradiction, message)
 
     def demonstrate(self, table: Table, index: int) -> Demonstration | Quit:
-        shown: Demonstration | Quit = self.teacher.demonstrate(table, index)
-        return shown
+        from altl.world.table import Table
+
+        shown_ = self._call("demonstrate()", self.teacher.demonstrate, table, index)
+        if isinstance(shown_, Quit):
+            return self._quit(shown_, "demonstrate()")
+        if not isinstance(shown_, Demonstration):
+            raise returned("teacher", self.kind, "demonstrate()", shown_, "a Demonstration or Quit")
+        if not isinstance(shown_.table, Table):
+            raise self._bad_demo(f"its table is {shown(shown_.table)}, not a Table")
+        steps = (len(shown_.placements), len(shown_.snapshots))
+        if steps != (self.actions, self.actions):
+            raise self._bad_demo(f"it has {steps[0]} placements and {steps[1]} snapshots, the task has "
+                                 f"{self.actions} actions")
+        return shown_
+
+    def _bad_demo(self, what: str) -> PluginError:
+        return PluginError(f"plug-in teacher {self.kind!r} returned a Demonstration from demonstrate() that "
+                           f"cannot be used: {what}")
+
+    def _call(self, call: str, method: Callable[..., Any], *args: Any) -> Any:
+        try:
+            return method(*args)
+        except Exception as e:  # whatever the plug-in raises is its mistake, named as such
+            raise raised("teacher", self.kind, call, e) from e
+
+    def _answer(self, call: str, method: Callable[..., Any], *args: Any) -> Answer:
+        answer = self._call(call, method, *args)
+        if isinstance(answer, (Yes, No)):
+            s = answer.seconds
+            if s is not None and (isinstance(s, bool) or not isinstance(s, (int, float)) or not math.isfinite(s)
+                                  or s < 0):
+                raise PluginError(f"plug-in teacher {self.kind!r} returned {shown(answer)} from {call}: seconds "
+                                  "must be None or a finite time of at least 0")
+            return answer
+        if isinstance(answer, Quit):
+            return self._quit(answer, call)
+        if isinstance(answer, Undo):
+            return answer
+        raise returned("teacher", self.kind, call, answer, ANSWERS)
+
+    def _quit(self, quit_: Quit, call: str) -> Quit:
+        if not isinstance(quit_.reason, str) or not isinstance(quit_.said, bool):
+            raise PluginError(f"plug-in teacher {self.kind!r} returned {shown(quit_)} from {call}: a Quit's "
+                              "reason is a string and said is True or False")
+        return quit_
 
 
 def plugin_teacher(name: str, factory: Callable[..., Any], task: Task, options: Options,
                    rng: np.random.Generator) -> Teacher:
-    """The plug-in teacher ``factory(task, options, rng)``, as ``PluginTeacher``."""
-    return PluginTeacher(name, factory(task, options, rng))
+    """The plug-in teacher ``factory(task, options, rng)``, as ``PluginTeacher``.
+
+    Raises:
+        PluginError: the factory raised, or gave something without the teacher's methods.
+    """
+    try:
+        teacher = factory(task, options, rng)
+    except Exception as e:
+        what = getattr(factory, "__qualname__", shown(factory))
+        raise PluginError(f"plug-in teacher {name!r} could not be made: {what}(task, options, rng) raised "
+                          f"{type(e).__name__}: {str(e)[:300]}", raised=True) from e
+    missing = [m for m in METHODS if not callable(getattr(teacher, m, None))]
+    if missing:
+        raise PluginError(f"plug-in teacher {name!r} gave {shown(teacher)}, which has no "
+                          f"{', '.join(f'{m}()' for m in missing)} (see docs/api.md)")
+    return PluginTeacher(name, teacher, len(task.actions))

@@ -8,8 +8,8 @@ A separate package adds a teacher by declaring an entry point in the ``altl.teac
 The object named is called as ``factory(task, options, rng)`` — the task with its ground truth,
 the session's options and the teacher's own generator (every random draw of the teacher comes from
 it, so the same seed gives the same runs) — and must give a ``Teacher``. ``--noise`` wraps it in
-``NoisyTeacher`` like the oracle. A plug-in (or a ``register_teacher`` one) runs as ``PluginTeacher``,
-recorded by its name. A plug-in named like a built-in teacher is ignored.
+``NoisyTeacher`` like the oracle. A plug-in (or a ``register_teacher`` one) runs as ``PluginTeacher``:
+recorded by its name, its replies checked. A plug-in named like a built-in teacher is ignored.
 """
 
 from __future__ import annotations
@@ -31,7 +31,7 @@ ENTRY_POINT_GROUP = "altl.teachers"
 TeacherFactory = Callable[[Task, Options, np.random.Generator], Teacher]
 
 TEACHERS: dict[str, TeacherFactory] = {"oracle": OracleTeacher}
-BUILT_IN = frozenset(TEACHERS)  # run as they are; any other is recorded by its name (PluginTeacher)
+BUILT_IN = frozenset(TEACHERS)  # run as they are; any other is checked (PluginTeacher)
 
 
 def plugin_teachers() -> dict[str, Callable[[], TeacherFactory]]:
@@ -68,6 +68,7 @@ def make_teacher(name: str, task: Task, options: Options, rng: np.random.Generat
 
     Raises:
         InputError: see ``teacher_factory``.
+        PluginError: a plug-in's factory raised or gave no teacher.
     """
     factory = teacher_factory(name)
     if name in BUILT_IN:

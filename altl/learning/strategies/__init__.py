@@ -7,7 +7,8 @@ A separate package adds a strategy by declaring an entry point in the ``altl.str
 
 The object named is called with no arguments and must give a ``Strategy`` (its ``name`` is the
 entry point's name). A plug-in runs with the same generators and is recorded like a built-in
-strategy; a plug-in with a built-in strategy's name is ignored (the built-in one wins).
+strategy, as ``PluginStrategy`` (what it returns is checked); a plug-in with a built-in strategy's
+name is ignored (the built-in one wins).
 """
 
 from __future__ import annotations
@@ -22,6 +23,7 @@ from altl.learning.strategies.one_kind import FeatureOnlyStrategy, LabelOnlyStra
 from altl.learning.strategies.paper import PaperStrategy
 from altl.learning.strategies.passive import PassiveStrategy
 from altl.learning.strategies.per_action import PerActionStrategy
+from altl.learning.strategies.plugin import plugin_strategy
 from altl.learning.strategies.uniform import RandomStrategy
 
 ENTRY_POINT_GROUP = "altl.strategies"
@@ -37,6 +39,7 @@ STRATEGIES: dict[str, Callable[[], Strategy]] = {
         PassiveStrategy,
     )
 }
+BUILT_IN = frozenset(STRATEGIES)  # run as they are; any other is checked (PluginStrategy)
 
 
 def plugin_strategies() -> dict[str, Callable[[], Strategy]]:
@@ -50,11 +53,7 @@ def plugin_strategies() -> dict[str, Callable[[], Strategy]]:
 
 def _loader(name: str, load: Callable[[], object]) -> Callable[[], Strategy]:
     def make() -> Strategy:
-        strategy = loaded_factory("strategy", name, load, "--strategy")()
-        if not callable(getattr(strategy, "choose", None)):
-            raise InputError(f"the plug-in strategy {name!r} gave {strategy!r}, which has no choose()",
-                             field="--strategy")
-        return strategy
+        return plugin_strategy(name, loaded_factory("strategy", name, load, "--strategy"))
 
     return make
 
@@ -78,9 +77,12 @@ def strategy_names() -> list[str]:
 
 
 def get_strategy(name: str) -> Strategy:
-    """The strategy called ``name``; an ``InputError`` listing the known ones otherwise."""
-    if name in STRATEGIES:
+    """The strategy called ``name``; an ``InputError`` listing the known ones otherwise, a
+    ``PluginError`` when a plug-in's cannot be made."""
+    if name in BUILT_IN:
         return STRATEGIES[name]()
+    if name in STRATEGIES:  # register_strategy's
+        return plugin_strategy(name, STRATEGIES[name])
     plugins = plugin_strategies()
     if name in plugins:
         return plugins[name]()
