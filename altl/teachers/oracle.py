@@ -27,6 +27,17 @@ if TYPE_CHECKING:
 MAX_STEP_TRIES = 40  # draws from E_i for one step before the demonstration is started again
 MAX_DEMO_ATTEMPTS = 25  # whole demonstrations tried before the oracle gives up (it quits the session)
 X_DRIFT_CM = 0.05  # how far from its release x a tile landing flat may settle (measured: < 0.01 cm)
+GAVE_UP = "could not demonstrate the task with "  # how the oracle's reason for quitting starts
+
+
+def gave_up_advice(stopped_by: str) -> str:
+    """What to try when a run stopped (its ``stopped_by``) because the oracle's demonstration did not
+    settle (``OracleTeacher.demonstrate``, also in a plug-in that inherits it); empty for any other
+    reason a teacher quit, to which it does not apply."""
+    if not stopped_by.removeprefix("teacher: ").startswith(GAVE_UP):
+        return ""
+    return ("altl validate checks where the stack settles; --set demo_objects=redraw lets the teacher try other "
+            "objects")
 
 
 class OracleTeacher:
@@ -86,7 +97,7 @@ class OracleTeacher:
             if done is not None:
                 return done
         names = ", ".join(self.task.domain.describe(obj) for obj, _ in objects)
-        return Quit(f"could not demonstrate the task with {names}: in {MAX_DEMO_ATTEMPTS} attempts no stack "
+        return Quit(f"{GAVE_UP}{names}: in {MAX_DEMO_ATTEMPTS} attempts no stack "
                     "settled with every tile inside its accepted region")
 
     def _try_demonstration(

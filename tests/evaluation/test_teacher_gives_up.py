@@ -61,5 +61,7 @@ def test_a_run_whose_demonstration_cannot_settle_stops_alone_and_the_batch_is_ke
     line = result.output.strip().splitlines()[-1]
     assert line.startswith(f"altl: error: {len(stopped)} of 6 runs stopped because the simulated teacher did; "
                            f"the first, covered-tray paper trial {stopped[0]['trial']}: could not demonstrate")
+    assert line.endswith("(altl validate checks where the stack settles; --set demo_objects=redraw lets the teacher "
+                         "try other objects)")  # the oracle's own failure: the advice is for it
     replayed = runner.invoke(app, ["replay", stopped[0]["session_file"]])
     assert replayed.exit_code == 0 and "replay matches the record" in replayed.output, replayed.output

@@ -258,12 +258,13 @@ def _evaluate(tasks: list[str] | None, trials: int, seed: int, scene: str | None
         messages.print(f"[yellow]{failed} of {len(runs)} runs did not converge[/]")
     gave_up = [r for r in runs if r["stopped_by"].startswith("teacher")]
     if gave_up:  # reported and written with the rest; the batch is not lost for them
+        from altl.teachers.oracle import gave_up_advice
+
         first = gave_up[0]
+        advice = gave_up_advice(first["stopped_by"])
         raise AltlError(f"{len(gave_up)} of {len(runs)} runs stopped because the simulated teacher did; the first, "
                         f"{first['task']} {first['strategy']} trial {first['trial']}: "
-                        f"{first['stopped_by'].removeprefix('teacher: ')}"
-                        " (altl validate checks where the stack settles; --set demo_objects=redraw lets the teacher "
-                        "try other objects)")
+                        f"{first['stopped_by'].removeprefix('teacher: ')}" + (f" ({advice})" if advice else ""))
 
 
 def _run(specs: list[Any], workers: int, dask: str | None) -> list[dict[str, Any]]:
