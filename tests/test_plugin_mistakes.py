@@ -1,6 +1,7 @@
 """Plug-ins as their authors get them wrong, installed from ``tests/plugins`` as real packages and run
 through the real CLI: who taught is the name the user chose, everywhere it is recorded; a plug-in's
-mistake is one line naming the plug-in (and the trial), exit 1."""
+mistake is one line naming the plug-in (and the trial), exit 1; a plug-in named like a built-in one
+is not used, and a warning says so."""
 
 from __future__ import annotations
 
@@ -33,6 +34,11 @@ def _install(package: str, target: Path) -> Path:
 @pytest.fixture(scope="module")
 def misbehaving(tmp_path_factory) -> Path:
     return _install("altl_misbehaving", tmp_path_factory.mktemp("misbehaving"))
+
+
+@pytest.fixture(scope="module")
+def shadowing(tmp_path_factory) -> Path:
+    return _install("altl_shadowing", tmp_path_factory.mktemp("shadowing"))
 
 
 def _altl(site: Path | None, *args: str, cwd: Path) -> subprocess.CompletedProcess[str]:
@@ -131,3 +137,20 @@ def test_a_plug_in_teacher_that_quits_gets_no_advice_about_demonstrations(misbeh
     line = result.stderr.strip().splitlines()[-1]  # after "2 of 2 runs did not converge"
     assert line.endswith("2 of 2 runs stopped because the simulated teacher did; the first, make-sandwich paper "
                          "trial 0: bored"), line
+
+
+# -- 4. a plug-in named like a built-in one --------------------------------------------------------
+def test_a_plug_in_named_like_a_built_in_is_not_used_and_a_warning_says_so(shadowing, tmp_path):
+    result = _altl(shadowing, "evaluate", "sandwich", "--strategy", "paper", "--teacher", "oracle", "--csv", "r.csv",
+                   cwd=tmp_path)
+    assert result.returncode == 0, result.stderr  # the built-ins ran: the plug-ins raise when used
+    warnings = [line for line in result.stderr.splitlines() if line.startswith("altl: warning:")]
+    assert warnings == [
+        "altl: warning: the plug-in strategy 'paper' of altl-shadowing-plugins 0.2.0 is not used: altl's built-in "
+        "strategy 'paper' has that name and wins (rename the entry point)",
+        "altl: warning: the plug-in teacher 'oracle' of altl-shadowing-plugins 0.2.0 is not used: altl's built-in "
+        "teacher 'oracle' has that name and wins (rename the entry point)",
+    ]
+    replayed = _altl(shadowing, "replay", str(SESSIONS / "paper-sandwich.mcap"), cwd=tmp_path)
+    assert replayed.returncode == 0 and "strategy 'paper' of altl-shadowing-plugins" in replayed.stderr
+    assert "altl: warning" not in _altl(shadowing, "validate", "sandwich", cwd=tmp_path).stderr  # no names used

@@ -22,6 +22,7 @@ from altl.cli.commands.files import show, validate
 from altl.cli.commands.replay import recover, replay
 from altl.cli.commands.teach import teach
 from altl.cli.output import BROKEN_PIPE, DEBUG_ENV, debugging, err, error_line
+from altl.cli.plugins import warn_shadowed_plugins
 from altl.core.version import __version__
 
 # Click's exceptions, wherever this Typer takes Click from (recent Typers carry their own copy).
@@ -98,6 +99,7 @@ def _version(value: bool) -> None:
 
 @app.callback()
 def _root(
+    ctx: typer.Context,
     version: Annotated[
         bool, typer.Option("--version", metavar="", callback=_version, is_eager=True, help="Print the version.")
     ] = False,
@@ -108,6 +110,7 @@ def _root(
     """altl — active task learning."""
     if debug:
         os.environ[DEBUG_ENV] = "1"
+    warn_shadowed_plugins(ctx.invoked_subcommand)
 
 
 def _paragraphs(doc: str | None) -> str:

@@ -1,12 +1,66 @@
-"""Plug-ins: loading what an installed package declares under one of altl's entry-point groups, and
-the words for a plug-in that misbehaves."""
+"""Plug-ins: what installed packages declare under one of altl's entry-point groups, loading it, and
+the words for a plug-in that misbehaves.
+
+A plug-in is used by its entry point's name. A name altl's own strategies or teachers have is
+reserved: the built-in one is always used (so ``paper`` and ``oracle`` mean the same everywhere, and a
+session recorded with them replays the same), and ``shadowed`` says which plug-ins are so left out,
+for the command line to warn about. Of two plug-ins with one name, the first found is used.
+"""
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Collection
+from dataclasses import dataclass
+from importlib.metadata import entry_points
 from typing import Any
 
 from altl.errors import InputError, PluginError
+
+
+@dataclass(frozen=True)
+class Plugin:
+    """One entry point: its ``name``, the ``distribution`` (package and version) that declares it, and
+    ``load``, which imports what it names."""
+
+    name: str
+    distribution: str
+    load: Callable[[], Any]
+
+
+def installed(group: str) -> list[Plugin]:
+    """Every entry point of ``group``, in the order the installed packages are found."""
+    found = []
+    for ep in entry_points(group=group):
+        dist = getattr(ep, "dist", None)
+        who = f"{dist.name} {dist.version}" if dist is not None else "an unknown package"
+        found.append(Plugin(ep.name, who, ep.load))
+    return found
+
+
+def usable(group: str, builtins: Collection[str]) -> dict[str, Plugin]:
+    """The plug-ins of ``group`` that are used, by name: none named like a built-in, the first of a name."""
+    out: dict[str, Plugin] = {}
+    for plugin in installed(group):
+        if plugin.name not in builtins and plugin.name not in out:
+            out[plugin.name] = plugin
+    return out
+
+
+def shadowed(kind: str, group: str, builtins: Collection[str]) -> list[str]:
+    """One sentence for each plug-in of ``group`` that is never used (``kind``: strategy, teacher),
+    saying which package declares it and what is used instead."""
+    first: dict[str, Plugin] = {}
+    lines = []
+    for plugin in installed(group):
+        if plugin.name in builtins:
+            lines.append(f"the plug-in {kind} {plugin.name!r} of {plugin.distribution} is not used: altl's "
+                         f"built-in {kind} {plugin.name!r} has that name and wins (rename the entry point)")
+        elif plugin.name in first:
+            lines.append(f"the plug-in {kind} {plugin.name!r} of {plugin.distribution} is not used: the one of "
+                         f"{first[plugin.name].distribution} has that name and is used")
+        else:
+            first[plugin.name] = plugin
+    return lines
 
 
 def loaded_factory(kind: str, name: str, load: Callable[[], object], field: str) -> Callable[..., Any]:

@@ -9,19 +9,19 @@ The object named is called as ``factory(task, options, rng)`` — the task with 
 the session's options and the teacher's own generator (every random draw of the teacher comes from
 it, so the same seed gives the same runs) — and must give a ``Teacher``. ``--noise`` wraps it in
 ``NoisyTeacher`` like the oracle. A plug-in (or a ``register_teacher`` one) runs as ``PluginTeacher``:
-recorded by its name, its replies checked. A plug-in named like a built-in teacher is ignored.
+recorded by its name, its replies checked. A plug-in named like a built-in teacher is not used (the
+built-in wins; ``shadowed_teachers`` says so, and the command line warns).
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
-from importlib.metadata import entry_points
 
 import numpy as np
 
 from altl.core.domain import Task
 from altl.core.options import Options
-from altl.core.plugins import loaded_factory
+from altl.core.plugins import loaded_factory, shadowed, usable
 from altl.errors import InputError
 from altl.teachers.oracle import OracleTeacher
 from altl.teachers.plugin import plugin_teacher
@@ -36,11 +36,13 @@ BUILT_IN = frozenset(TEACHERS)  # run as they are; any other is checked (PluginT
 
 def plugin_teachers() -> dict[str, Callable[[], TeacherFactory]]:
     """The teachers installed packages add, by entry-point name: each a loader of its factory."""
-    found: dict[str, Callable[[], TeacherFactory]] = {}
-    for ep in entry_points(group=ENTRY_POINT_GROUP):
-        if ep.name not in TEACHERS and ep.name not in found:
-            found[ep.name] = ep.load
-    return found
+    return {name: plugin.load for name, plugin in usable(ENTRY_POINT_GROUP, TEACHERS).items()}
+
+
+def shadowed_teachers() -> list[str]:
+    """A sentence for each installed plug-in teacher that is not used (named like a built-in one, or
+    like an earlier plug-in), naming its package."""
+    return shadowed("teacher", ENTRY_POINT_GROUP, TEACHERS)
 
 
 def teacher_names() -> list[str]:

@@ -8,15 +8,14 @@ A separate package adds a strategy by declaring an entry point in the ``altl.str
 The object named is called with no arguments and must give a ``Strategy`` (its ``name`` is the
 entry point's name). A plug-in runs with the same generators and is recorded like a built-in
 strategy, as ``PluginStrategy`` (what it returns is checked); a plug-in with a built-in strategy's
-name is ignored (the built-in one wins).
+name is not used (the built-in one wins; ``shadowed_strategies`` says so, and the command line warns).
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
-from importlib.metadata import entry_points
 
-from altl.core.plugins import loaded_factory
+from altl.core.plugins import loaded_factory, shadowed, usable
 from altl.errors import InputError
 from altl.learning.strategies.base import Choice, Strategy, pick_best
 from altl.learning.strategies.one_kind import FeatureOnlyStrategy, LabelOnlyStrategy
@@ -44,11 +43,13 @@ BUILT_IN = frozenset(STRATEGIES)  # run as they are; any other is checked (Plugi
 
 def plugin_strategies() -> dict[str, Callable[[], Strategy]]:
     """The strategies installed packages add, by entry-point name (not loaded until used)."""
-    found: dict[str, Callable[[], Strategy]] = {}
-    for ep in entry_points(group=ENTRY_POINT_GROUP):
-        if ep.name not in STRATEGIES and ep.name not in found:
-            found[ep.name] = _loader(ep.name, ep.load)
-    return found
+    return {name: _loader(name, plugin.load) for name, plugin in usable(ENTRY_POINT_GROUP, STRATEGIES).items()}
+
+
+def shadowed_strategies() -> list[str]:
+    """A sentence for each installed plug-in strategy that is not used (named like a built-in one, or
+    like an earlier plug-in), naming its package."""
+    return shadowed("strategy", ENTRY_POINT_GROUP, STRATEGIES)
 
 
 def _loader(name: str, load: Callable[[], object]) -> Callable[[], Strategy]:
@@ -90,4 +91,4 @@ def get_strategy(name: str) -> Strategy:
 
 
 __all__ = ["ENTRY_POINT_GROUP", "STRATEGIES", "Choice", "Strategy", "get_strategy", "plugin_strategies",
-           "pick_best", "register_strategy", "strategy_names"]
+           "pick_best", "register_strategy", "shadowed_strategies", "strategy_names"]
