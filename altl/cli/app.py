@@ -104,7 +104,8 @@ def _root(
         bool, typer.Option("--version", metavar="", callback=_version, is_eager=True, help="Print the version.")
     ] = False,
     debug: Annotated[
-        bool, typer.Option("--debug", metavar="", help="On an internal error, print the full traceback.")
+        bool, typer.Option("--debug", metavar="",
+                           help="On an internal error (or a plug-in's mistake), print the full traceback.")
     ] = False,
 ) -> None:
     """altl — active task learning."""

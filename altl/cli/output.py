@@ -74,9 +74,10 @@ def fail(error: AltlError) -> NoReturn:
     raised (a ``PluginError``'s cause) is the plug-in author's to debug: ``--debug`` prints its
     traceback first, and without it the line says so."""
     line = error_line(error)
-    if isinstance(error, PluginError) and error.raised:
+    plugin = error if isinstance(error, PluginError) else error.__cause__  # a batch stopped by a plug-in's error
+    if isinstance(plugin, PluginError) and plugin.raised:
         if debugging():
-            traceback.print_exception(error, file=sys.stderr)
+            traceback.print_exception(plugin, file=sys.stderr)
         else:
             line += escape("; run again with --debug after 'altl' for the plug-in's traceback")
     err().print(line, highlight=False, soft_wrap=True)

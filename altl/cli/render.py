@@ -235,7 +235,7 @@ def render_show(task_name: str | None, scene: str | None, seed: int) -> Any:
     for action, obj in zip(task.actions, canonical_objects(task), strict=True):
         table.place(obj, action.expectation.mean)
     t = LiteralTable(title=f"{task.name}: actions in execution order (bottom first)", title_justify="left")
-    for col in ("#", "label", "criteria (ground truth)", "location mean (x, z)", "std"):
+    for col in ("#", "label", "criteria (ground truth)", "location mean (x, z) cm", "std (cm)"):
         t.add_column(col)
     for k, a in enumerate(task.actions):
         e = a.expectation
@@ -249,7 +249,7 @@ def learned_table(result: Any) -> LiteralTable:
     """What the robot knows at the end of a session, per action."""
     task, learner = result.config.task, result.learner
     t = LiteralTable(title="What the robot learned", title_justify="left")
-    for col in ("#", "action", "criteria", "sure", "hypotheses left", "location mean (x, z)"):
+    for col in ("#", "action", "criteria", "sure", "hypotheses left", "location mean (x, z) cm"):
         t.add_column(col)
     sure = learner.map_probabilities()
     for i, action in enumerate(task.actions):

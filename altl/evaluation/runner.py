@@ -200,7 +200,7 @@ def run_trials(specs: Sequence[TrialSpec], workers: int = 1, progress: Progress 
             except AltlError as e:  # a trial's own error: the finished runs are kept, as on Ctrl-C
                 if isinstance(e, SessionFileExists):
                     foreign.add(e.path)
-                raise stopped(str(e), runs, e.exit_code, sep="; ") from None
+                raise stopped(str(e), runs, e.exit_code, sep="; ") from e  # the cause: a plug-in's traceback
     except TrialsStopped:
         remove_unkept(files, runs, started, foreign)
         raise

@@ -48,5 +48,6 @@ def location_question(task: Task, action: int, obj: SceneObject, placement: Plac
     """"Can it go here?" about ``obj`` placed at ``point`` (``deviation`` of the way to the edge)."""
     label = task.actions[action].label
     where = LocationQuestion(action, question_text(task, "location", action, obj, point=placement.settled), obj,
-                             placement, partial(explain_location, label, obj, placement.settled, deviation))
+                             placement, partial(explain_location, label, obj, placement.settled, deviation,
+                                     task.domain.surface_cm))
     return LocationAsked(iteration, where, label, point, deviation)

@@ -53,8 +53,11 @@ def _agree(n: int, one: str, many: str) -> str:
     return one if n == 1 else many
 
 
-def explain_location(label: str, obj: SceneObject, settled: tuple[float, float], deviation: float) -> str:
-    """What "Can it go here?" asks about."""
+def explain_location(label: str, obj: SceneObject, settled: tuple[float, float], deviation: float,
+                     surface: float | None = None) -> str:
+    """What "Can it go here?" asks about (``surface``: the table top's z, to read z against)."""
+    table = f"; the table top is at z = {_cm(surface)}" if surface is not None else ""
     return (f"The robot placed object {obj.id} where it settled at x = {_cm(settled[0])}, "
-            f"z = {_cm(settled[1])} (it aimed {deviation:.0%} of the way to the edge of what "
-            f"it would consider). Say y if {label} may end up there, n if not.")
+            f"z = {_cm(settled[1])} (x = 0 is the assembly spot{table}). It aimed {deviation:.0%} of the way "
+            f"from where it expects {label} to the edge of the places it would consider. Say y if {label} may "
+            "end up there, n if not.")

@@ -107,9 +107,11 @@ def test_explanation_agrees_in_number_when_one_hypothesis_qualifies(sandwich):
 
 
 def test_location_explanation_gives_where_it_settled_and_how_far_it_aimed(sandwich):
-    text = explain_location("meat", _paper(sandwich, 2), (-3.2410779, 29.3978449), 0.6415067)
-    assert text == ("The robot placed object 2 where it settled at x = -3.2 cm, z = 29.4 cm (it aimed 64% "
-                    "of the way to the edge of what it would consider). Say y if meat may end up there, n if not.")
+    text = explain_location("meat", _paper(sandwich, 2), (-3.2410779, 29.3978449), 0.6415067, 21.0)
+    assert text == ("The robot placed object 2 where it settled at x = -3.2 cm, z = 29.4 cm (x = 0 is the "
+                    "assembly spot; the table top is at z = 21.0 cm). It aimed 64% of the way from where it "
+                    "expects meat to the edge of the places it would consider. Say y if meat may end up there, "
+                    "n if not.")
 
 
 # -- in a session --------------------------------------------------------------------------------------

@@ -186,7 +186,7 @@ def summary_lines(result: SessionResult) -> list[str]:
     if differ:  # the task file's criteria are what the simulated teacher answers by: a person may mean others
         lines.append("The task file says otherwise for " + "; ".join(
             f"{a.label}: {a.criteria.describe(task.domain)} (learned: {learned.describe(task.domain)})"
-            for a, learned in differ) + ". An answer may have been wrong; u takes answers back while teaching.")
+            for a, learned in differ) + ". An answer may have been wrong (next time, u takes one back as you go).")
     elif not open_criteria:
         lines.append("These are the task file's criteria for every action.")
     if options.teacher_error > 0 and result.confidence < options.stop_confidence:
