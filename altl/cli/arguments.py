@@ -70,6 +70,12 @@ def parse_teacher_errors(text: str) -> list[float]:
     return parse_probabilities(text, "--teacher-error", below=0.5, closed=False)
 
 
+def count_option(low: int, high: int, help: str) -> Any:
+    """A whole-number option from ``low`` to ``high``, shown as ``N`` and its range (Typer's own
+    ``<int range>`` widens the help's type column until the descriptions are squeezed at 80 columns)."""
+    return typer.Option(min=low, max=high, metavar="N", help=help)
+
+
 def seed_option(help: str) -> Any:
     """``--seed``, from 0 to what a session file holds."""
     # The range in words, checked by a callback: as the digits an int range shows, 2^63 - 1 splits

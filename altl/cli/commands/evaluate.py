@@ -13,6 +13,7 @@ import typer
 from altl.cli.arguments import (
     QueriesCsvOption,
     SetOption,
+    count_option,
     file_option,
     parse_noise,
     parse_sets,
@@ -40,9 +41,7 @@ def evaluate(
         typer.Argument(help="Task files or bundled task names; default: every bundled task.",
                        show_default=False),
     ] = None,
-    trials: Annotated[
-        int, typer.Option(min=1, max=MAX_TRIALS, metavar="N", help="Simulated sessions per task and strategy.")
-    ] = 1,
+    trials: Annotated[int, count_option(1, MAX_TRIALS, "Simulated sessions per task and strategy.")] = 1,
     seed: Annotated[int, seed_option("Seed of every random choice; same seed, same runs.")] = 0,
     scene: Annotated[
         str | None,
@@ -66,10 +65,8 @@ def evaluate(
         str, typer.Option(help="What the learner does on a contradiction: rebuild, verify or none "
                           "(comma-separated to compare; see docs/evaluate.md).")
     ] = "rebuild",
-    demos: Annotated[
-        int, typer.Option(min=0, max=MAX_DEMOS, metavar="N", help="Demonstrations before active learning starts.")
-    ] = 1,
-    workers: Annotated[int, typer.Option(min=1, max=MAX_WORKERS, metavar="N", help="Worker processes.")] = 1,
+    demos: Annotated[int, count_option(0, MAX_DEMOS, "Demonstrations before active learning starts.")] = 1,
+    workers: Annotated[int, count_option(1, MAX_WORKERS, "Worker processes.")] = 1,
     dask: Annotated[
         str | None, typer.Option(help="Run the trials on the Dask cluster at this address "
                                  "(needs the extra altl\\[dask]).")

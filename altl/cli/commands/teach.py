@@ -13,6 +13,7 @@ import typer
 
 from altl.cli.arguments import (
     SetOption,
+    count_option,
     file_option,
     parse_sets,
     parse_teacher_errors,
@@ -44,9 +45,7 @@ def teach(
     scene: Annotated[
         str | None, typer.Option(help="A scene named in the task file, or 'random'. Default: the first scene.")
     ] = None,
-    demos: Annotated[
-        int, typer.Option(min=0, max=MAX_DEMOS, metavar="N", help="Demonstrations you give before the robot asks.")
-    ] = 1,
+    demos: Annotated[int, count_option(0, MAX_DEMOS, "Demonstrations you give before the robot asks.")] = 1,
     seed: Annotated[int, seed_option("Seed of the robot's random choices (tie-breaks, query points).")] = 0,
     out_file: Annotated[
         Path | None, file_option("--out", "Session file to write, never overwritten. Default: a new file in "
