@@ -119,7 +119,11 @@ def _answers_panel(ax: Any, runs: Sequence[dict[str, Any]], task: str, rows: lis
                          np.percentile(ratio, 10), np.percentile(ratio, 90), len(least), "", ""))
     ax.set_yscale("log")
     _plain_log_ticks(ax)
-    noise_note = f" (noise {first[0]:g})" if first[0] else ""
+    # The curves are of one cell of the grid, its lowest: the title says which, when it is not plain.
+    cells = {(r["noise"], r.get("teacher_error", 0.0)) for r in runs if r["task"] == task}
+    shown = [f"noise {first[0]:g}"] * bool(first[0] or len(cells) > 1) + [f"ε {first[1]:g}"] * bool(
+        first[1] or len({e for _, e in cells}) > 1)
+    noise_note = f" ({', '.join(shown)}{' only' if len(cells) > 1 else ''})" if shown else ""
     ax.set_title(f"{task}: hypotheses left{noise_note}")
     ax.xaxis.set_major_locator(MaxNLocator(integer=True))  # answers are whole numbers
     # in lines that fit the panel's width: side by side, one long line ran into the next panel's

@@ -64,3 +64,18 @@ def test_panels_of_several_tasks_keep_their_captions_apart():
         assert all(float(t).is_integer() for t in ticks)  # answers are whole numbers
     finally:
         load_pyplot().close(fig)
+
+
+def test_the_hypotheses_panel_names_the_one_cell_of_the_grid_it_shows():
+    from altl.evaluation.plots import load_pyplot, runs_figure
+
+    coffee = str(TASKS / "coffee.yaml")
+    one = run_trials(make_specs([coffee], ["paper"], [0.0], trials=2, seed=3, scene="random", demos=1))
+    grid = run_trials(make_specs([coffee], ["paper"], [0.0, 0.1], trials=2, seed=3, scene="random", demos=1,
+                                 teacher_errors=(0.0, 0.1)))
+    titles = []
+    for runs in (one, grid):
+        fig, _ = runs_figure(runs)
+        titles.append(fig.axes[0].get_title())
+        load_pyplot().close(fig)
+    assert titles == ["serve-coffee: hypotheses left", "serve-coffee: hypotheses left (noise 0, ε 0 only)"]
