@@ -29,13 +29,14 @@ if TYPE_CHECKING:
 HELP = "y = yes, n = no, ? = explain, u = undo the last answer, q = quit (the session is saved)"
 
 
-def step_help(example_id: int | None, example: str) -> str:
+def step_help(example_id: int | None, example: str | None) -> str:
     """What a demonstration step may be, with an object of the task's own scene as the example."""
+    described = f" (e.g. {example}, values in any order)" if example else " (its values, in any order)"
     return (
         "A step names the object you put down for this action: its scene id (the number on its tile, "
-        f"e.g. {example_id}) or its description (e.g. {example}, values in any order). Add '@ X' to put "
-        f"it X cm right of the assembly spot (negative: left; at most 100), e.g. '{example_id} @ 1.5'. Enter "
-        "takes the offered object in brackets; u takes the last step back; q ends the session (it is saved)."
+        f"e.g. {example_id}) or its description{described}. Add '@ X' to put it X cm right of the assembly "
+        f"spot (negative: left; at most {TABLE_HALF_WIDTH_CM:g}), e.g. '{example_id} @ 1.5'. Enter takes the "
+        "offered object in brackets; u takes the last step back; q ends the session (it is saved)."
     )
 
 
@@ -223,12 +224,20 @@ class TerminalTeacher:
                 return parse_step(self.task, self.by_id, line)
             except InputError as e:
                 oid, example = self._example()
-                self.console.print(escape(f"  {e.message}. Try e.g. '{oid}', '{example}' or '{example} @ 1.5'."),
-                                   style="yellow", highlight=False)
+                tries = f"'{oid}', '{example}' or '{example} @ 1.5'" if example else f"'{oid}' or '{oid} @ 1.5'"
+                self.console.print(escape(f"  {e.message}. Try e.g. {tries}."), style="yellow", highlight=False)
 
-    def _example(self) -> tuple[int | None, str]:
-        """The first parked object's id and description, to show how a step is written in this domain."""
-        return self.scene[0].id, self.task.domain.describe(self.scene[0])
+    def _example(self) -> tuple[int | None, str | None]:
+        """A parked object's id and a description of one that reads back as that object (in a domain
+        whose attributes share values a description may not), to show how a step is written here."""
+        for obj in self.scene:
+            text = self.task.domain.describe(obj)
+            try:
+                if self.task.domain.parse_object(text).codes == obj.codes:
+                    return self.scene[0].id, text
+            except InputError:
+                continue
+        return self.scene[0].id, None
 
 
 def parse_step(task: Task, by_id: dict[int | None, SceneObject], line: str) -> tuple[SceneObject, float]:

@@ -287,6 +287,24 @@ def test_a_task_file_step_whose_words_alone_are_ambiguous_is_offered_and_taken(t
     assert runner.invoke(app, ["replay", str(out)]).exit_code == 0
 
 
+def test_a_refused_step_is_answered_with_examples_that_read_back(tmp_path):
+    # Both attributes have the values x and y: "x y" names no one object, so it is no example to give
+    (tmp_path / "d.yaml").write_text("name: xy\nattributes: {top: [x, y], bottom: [x, y]}\n"
+                                     "tiles: {by: top, x: {width: 8, thickness: 3}, y: {width: 8, thickness: 3}}\n"
+                                     "table: {surface: 21}\n")
+    (tmp_path / "t.yaml").write_text(
+        "name: xy\ndomain: d.yaml\nactions:\n  - {label: one, criteria: {top: x}, expectations: "
+        "{mean: [0.0, 22.5], std: [5.0, 2.0]}}\nscenes:\n"
+        "  s: [{id: 1, top: x, bottom: y}, {id: 2, top: y, bottom: x}]\n")
+    result = runner.invoke(app, ["teach", str(tmp_path / "t.yaml"), "--out", str(tmp_path / "s.mcap")],
+                           input="x y\n?\nq\n", env={"COLUMNS": "200"})
+    assert result.exit_code == 0, result.output
+    said = " ".join(result.output.split())
+    assert "'x' is ambiguous" in said and "Try e.g. '1' or '1 @ 1.5'." in said
+    assert "its description (its values, in any order)" in said and "e.g. x y" not in said
+    assert "at most 500" in said  # a step may go anywhere on the table
+
+
 def test_quitting_before_the_demonstrations_asked_for_are_given_replays_with_a_table(tmp_path):
     result, out = _teach(tmp_path, "q\n", "--demos", "3")
     assert result.exit_code == 0, result.output
