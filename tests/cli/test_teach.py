@@ -378,3 +378,17 @@ def test_the_summary_says_whether_what_was_learned_is_the_task_files(tmp_path):
     text = " ".join(wrong.output.split())
     assert "The task file says otherwise for meat: color: red, shape: circle (learned: color: red)." in text
     assert _replay_json(out)["correct"] is False
+
+
+def test_a_person_can_be_asked_by_any_strategy_and_the_session_says_which(tmp_path):
+    result, out = _teach(tmp_path, DEMOS + "y\n" * 30, "--strategy", "feature-only", "--teacher-id", "P07")
+    assert result.exit_code == 0, result.output
+    assert read_session(out).session["strategy"] == "feature-only"
+    asked = [q["kind"] for q in read_session(out).by_topic("/altl/query")]
+    assert "feature" in asked and "label" not in asked  # feature questions only (with their places, and the demo)
+    shown = runner.invoke(app, ["replay", str(out)], env={"COLUMNS": "200"})
+    assert shown.exit_code == 0, shown.output
+    title = " ".join(shown.stdout.split("┏")[0].split())  # above the table, wrapped to its width
+    assert "feature-only" in title and "taught at the terminal by P07" in title and "trial" not in title
+    unknown = runner.invoke(app, ["teach", "--strategy", "nope"], input="")
+    assert unknown.exit_code == 2 and "Teaching" not in unknown.output

@@ -35,6 +35,7 @@ def replay(
 
 def _replay(path: Path, json_out: bool, step: bool) -> None:
     from altl.cli.render import table_two
+    from altl.cli.terminal import TerminalTeacher
     from altl.sessions.replay import check
     from altl.sessions.replay import replay as run_replay
     from altl.sessions.runjson import run_json
@@ -54,8 +55,9 @@ def _replay(path: Path, json_out: bool, step: bool) -> None:
         _walk(run)
     else:  # --step without a terminal to step in: the whole table at once
         console = out()
-        title = (f"{path} — {run['task']}, {run['strategy']}, scene {run['scene']}, seed {run['seed']}, "
-                 f"trial {run['trial']}")
+        taught = (f"taught at the terminal{' by ' + str(run['teacher_id']) if run['teacher_id'] else ''}"
+                  if run["teacher"] == TerminalTeacher.kind else f"trial {run['trial']}")  # a person's has none
+        title = f"{path} — {run['task']}, {run['strategy']}, scene {run['scene']}, seed {run['seed']}, {taught}"
         console.print(table_two(run, title=title, width=console.width, notes=answer_notes(report.record, run)))
     for note in report.notes:
         say(messages, "yellow", f"note: {note}")

@@ -59,6 +59,10 @@ def teach(
         str | None, typer.Option(help="Who teaches, for a study (e.g. P07): recorded in the session, and a "
                                  "column of altl export. Default: none recorded.")
     ] = None,
+    strategy: Annotated[
+        str, typer.Option(help="How the robot picks its questions: paper, per-action, label-only, feature-only, "
+                          "random, passive, or one an installed plug-in adds; recorded in the session.")
+    ] = "paper",
     sets: SetOption = None,
 ) -> None:
     """Teach the robot a task by answering its questions in the terminal; the session is recorded.
@@ -70,13 +74,14 @@ def teach(
     stdin: altl teach < answers.txt.
     """
     try:
-        _teach(task, scene, demos, seed, out_file, sets, teacher_error, teacher_id)
+        _teach(task, scene, demos, seed, out_file, sets, teacher_error, teacher_id, strategy)
     except AltlError as e:
         fail(e)
 
 
 def _teach(task_name: str | None, scene: str | None, demos: int, seed: int, out_file: Path | None,
-           sets: list[str] | None, teacher_error: str | None = None, teacher_id: str | None = None) -> None:
+           sets: list[str] | None, teacher_error: str | None = None, teacher_id: str | None = None,
+           strategy: str = "paper") -> None:
     from rich.markup import escape
 
     from altl.cli.render import draw_table, learned_table
@@ -85,6 +90,7 @@ def _teach(task_name: str | None, scene: str | None, demos: int, seed: int, out_
     from altl.core.rngs import make_rngs
     from altl.files.recording import default_session_path, recorded_session
     from altl.files.taskfile import load_task, resolve_task
+    from altl.learning.strategies import get_strategy
     from altl.sessions.events import Undone
     from altl.sessions.loop import Session
     from altl.sessions.runs import SessionConfig
@@ -102,7 +108,8 @@ def _teach(task_name: str | None, scene: str | None, demos: int, seed: int, out_
     options = task_options(task, overrides)
     rngs = make_rngs(seed)
     scene_name, objects = scene_objects(task, scene or default_scene(task), rngs.scene, options.scene_objects)
-    config = SessionConfig(task, scene_name, objects, options, seed=seed, demos=demos)
+    get_strategy(strategy)  # an unknown name is refused before anything is shown
+    config = SessionConfig(task, scene_name, objects, options, strategy=strategy, seed=seed, demos=demos)
     path = (out_file or default_session_path(task.name)).resolve()
     if sys.stdin is None:  # started with stdin closed (<&-): no answers will come, end at once
         sys.stdin = open(os.devnull)  # noqa: SIM115 - stays open for the life of the process
