@@ -136,6 +136,10 @@ class TerminalTeacher:
             # The robot asks over its own execution; the table it has not touched since your
             # demonstration is still yours.
             whose = "your demonstration" if tiles and tiles == self._demo_tiles else "the robot's execution"
+            action = getattr(question, "action", None)
+            if whose != "your demonstration" and not placed and action == len(tiles) < len(self.task.actions):
+                # it executes the task bottom up, and stops to ask at the first step it is unsure of
+                whose += f" so far (it stops to ask about {self.task.actions[action].label})"
             self.show(table, highlight=len(tiles) - 1 if placed else None, caption=whose)
         again = getattr(question, "again", None)
         if again:

@@ -228,3 +228,17 @@ def test_an_at_sign_inside_a_value_is_part_of_the_description(tmp_path):
         assert task.domain.object_values(obj) == {"size": "large", "mark": "a@b"} and got == x
     with pytest.raises(InputError, match="'x' is not a number of cm"):
         parse_step(task, {}, "large plain @ x")
+
+
+def test_a_question_about_the_next_step_says_the_robot_stopped_there_to_ask(sandwich):
+    from altl.teachers.protocol import LabelQuestion
+
+    teacher, out = _teacher(sandwich, ["y", "y"])
+    table = Table(sandwich.domain, sandwich.scenes["paper"])
+    table.place(sandwich.scenes["paper"][3], (0.0, 21.0))  # the robot placed the bottom bread, then asks
+    teacher.table = table
+    teacher.answer(LabelQuestion(action=1, text="Can I use object 3 for cheese?", obj=sandwich.scenes["paper"][2]))
+    said = " ".join(out.getvalue().split())
+    assert "the robot's execution so far (it stops to ask about cheese), bottom first: 4 large green" in said
+    teacher.answer(LabelQuestion(action=0, text="Can I use object 4?", obj=sandwich.scenes["paper"][3]))
+    assert " ".join(out.getvalue().split()).count("stops to ask") == 1  # a step it placed: no such words
