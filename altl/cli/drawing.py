@@ -15,6 +15,7 @@ from collections import Counter
 from collections.abc import Sequence
 from typing import Any
 
+from rich.cells import cell_len
 from rich.text import Text
 
 from altl.core.domain import Domain, SceneObject
@@ -46,10 +47,18 @@ def _name(domain: Domain, obj: SceneObject) -> str:
 
 
 def _fit(label: str, room: int) -> str:
-    """``label`` cut to ``room`` characters, the cut marked with ``…`` (at least one character)."""
-    if len(label) <= room:
+    """``label`` cut to ``room`` columns (a CJK character takes two), the cut marked with ``…`` (at
+    least one character)."""
+    if cell_len(label) <= room:
         return label
-    return label[: max(1, room - 1)] + "…" if room > 1 else label[:1]
+    if room <= 1:
+        return label[:1]
+    cut = ""
+    for ch in label:
+        if cell_len(cut + ch) > room - 1:
+            break
+        cut += ch
+    return (cut or label[:1]) + "…"
 
 
 def _half_reach(t: Any) -> tuple[float, float]:
@@ -69,6 +78,7 @@ def draw_table(
     cm_per_row: float = 1.0,
     highlight: int | None = None,
     caption: str | None = None,
+    columns: int | None = None,
 ) -> Text:
     """The assembly spot seen from the side, in colour, with a caption and the parked objects.
 
@@ -84,9 +94,11 @@ def draw_table(
         cm_per_row: cm per text row.
         highlight: index of the tile to mark with ``▼`` on the top row.
         caption: whose stack it is (e.g. "your demonstration"), printed under the surface.
+        columns: the terminal's width: a narrower one than the view's columns gets a view that many
+            columns wide, each covering more cm.
     """
     surface = domain.surface_cm
-    n_cols = int(2 * half_width_cm / cm_per_col)
+    n_cols = min(int(2 * half_width_cm / cm_per_col), columns or 10**6)
     reach = max([half_width_cm] + [abs(t.x) + _half_reach(t)[0] + 1.0 for t in tiles])
     half = min(reach, max_half_width_cm)
     col_cm = 2 * half / n_cols
@@ -149,13 +161,15 @@ def _draw_tile(cells: list[list[tuple[str, str]]], domain: Domain, t: Any, k: in
     first, last = min(covered[r0]), max(covered[r0])
     room = last - first - 1
     label = _name(domain, t.obj)
-    if len(label) > room and t.obj.id is not None:  # the caption under the view names it whole
+    if cell_len(label) > room and t.obj.id is not None:  # the caption under the view names it whole
         label = str(t.obj.id)
     label = _fit(label, room)
-    start = first + (last - first + 1 - len(label)) // 2
-    for j, ch in enumerate(label):
-        if 0 <= start + j < n_cols:
-            cells[r0][start + j] = (ch, style)
+    col = first + (last - first + 1 - cell_len(label)) // 2
+    for ch in label:
+        width = cell_len(ch)
+        if col >= 0 and col + width <= n_cols:  # a wide character fills its second cell with nothing
+            cells[r0][col:col + width] = [(ch, style)] + [("", style)] * (width - 1)
+        col += width
     if marked and r0 > 0:
         cells[0][(first + last) // 2] = ("▼", "bold")
 
@@ -184,15 +198,15 @@ def _draw_parked(text: Text, domain: Domain, parked: Sequence[tuple[SceneObject,
     for obj, _, _ in parked:
         ends = _ends(domain, obj) or ("|", "|")
         chip = f"{ends[0]}{_name(domain, obj)}{ends[1]}"
-        if rows[-1] and used + 1 + len(chip) > n_cols:
+        if rows[-1] and used + 1 + cell_len(chip) > n_cols:  # cells: a CJK character takes two
             rows.append([])
             used = 0
         rows[-1].append((chip, _style(domain, obj)))
-        used += len(chip) + 1 if used else len(chip)
+        used += cell_len(chip) + 1 if used else cell_len(chip)
     for row in rows:
         for j, (chip, style) in enumerate(row):
             if j:
                 text.append(" ")
             text.append(chip, style=style)
         text.append("\n")
-        text.append("▔" * min(n_cols, sum(len(c) + 1 for c, _ in row) - 1) + "\n", style="color(94)")
+        text.append("▔" * min(n_cols, sum(cell_len(c) + 1 for c, _ in row) - 1) + "\n", style="color(94)")

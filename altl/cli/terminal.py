@@ -125,7 +125,7 @@ class TerminalTeacher:
     # -- the protocol ------------------------------------------------------------------------------
     def show(self, table: Table, highlight: int | None = None, caption: str | None = None) -> None:
         self.console.print(draw_table(self.task.domain, table.tiles(), table.parked, highlight=highlight,
-                                      caption=caption or self._whose))
+                                      caption=caption or self._whose, columns=self.console.width))
 
     def answer(self, question: Question) -> Answer:
         shown = self._now()  # the question is shown from here: the table first, then its words

@@ -129,6 +129,40 @@ def test_an_object_used_twice_in_a_stack_is_explained(sandwich):
     assert "object 2 used more than once: each placement takes a new copy" in text
 
 
+@pytest.mark.parametrize("columns", [60, 70])
+def test_a_narrow_terminal_gets_a_view_as_narrow_and_the_stack_keeps_its_proportions(sandwich, columns):
+    table = Table(sandwich.domain, sandwich.scenes["paper"])
+    for obj in (sandwich.scenes["paper"][3], sandwich.scenes["paper"][2]):  # large (12 cm), small (8 cm) tiles
+        table.place(obj, (0.0, 40.0))
+    text = _render(draw_table(sandwich.domain, table.tiles(), table.parked, columns=columns), columns)
+    lines = text.splitlines()
+    assert all(cell_len(line) <= columns for line in lines)  # the surface and the shelves no longer wrap
+    surface = next(line for line in lines if line.startswith("▔"))
+    assert cell_len(surface) == columns
+    # a tile's width: its label row (its id among its blocks), from its first to its last character
+    large, small = (len(next(line for line in lines if mark in line and re.search(f"[{TILE}]", line)).strip())
+                    for mark in "43")
+    assert large / small == pytest.approx(12 / 8, abs=0.15)  # the tiles keep their proportions
+    wide = _render(draw_table(sandwich.domain, table.tiles(), table.parked, columns=200), 200)
+    assert cell_len(next(line for line in wide.splitlines() if line.startswith("▔"))) == 80  # wider: as before
+
+
+def test_labels_of_wide_characters_keep_the_tile_rows_and_shelves_aligned():
+    from altl.core.domain import Domain, Tile
+
+    tea = Domain("茶", (("色", ("赤", "青")), ("形", ("丸", "角"))), "色", {"赤": Tile(12, 3), "青": Tile(12, 3)},
+                 21.0, {}, ())
+    objects = tuple(tea.make_object({"色": "赤", "形": "丸"}).with_id(k) for k in (1, 2))
+    table = Table(tea, objects)
+    table.place(objects[0], (0.0, 30.0))
+    lines = _render(draw_table(tea, table.tiles(), table.parked), 80).splitlines()
+    tile_rows = [line for line in lines if re.search(f"[{TILE}]", line)]
+    assert len(tile_rows) == 3 and {cell_len(line) for line in tile_rows} == {80}  # the label row as wide too
+    assert any("1 赤 丸" in line for line in tile_rows)
+    chips = lines.index(next(line for line in lines if "|1 赤 丸| |2 赤 丸|" in line))
+    assert cell_len(lines[chips + 1]) == cell_len(lines[chips])  # the shelf under the chips is as long
+
+
 def test_the_highlight_marks_the_column_of_that_tile_on_the_top_row(sandwich):
     # Two flat tiles on the table top (z 21 cm): one centred at x = -10 cm, one at x = 10 cm.
     # At 0.5 cm a column from x = -20 cm, x = 10 cm is column 60.

@@ -123,7 +123,7 @@ def _teach(task_name: str | None, scene: str | None, demos: int, seed: int, out_
     parked = Table(task.domain, objects).parked  # a scene too wide to park is an error before anything is shown
     console.print(escape(f"Teaching {task.name} — {counted(len(task.actions), 'action')}, bottom of the stack "
                          "first: " + ", ".join(a.label for a in task.actions)), style="bold", highlight=False)
-    console.print(draw_table(task.domain, [], parked))
+    console.print(draw_table(task.domain, [], parked, columns=console.width))
     console.print(HELP, style="dim", highlight=False)
     if options.solvable_scenes:
         say(console, "", "solvable_scenes is on: the robot assumes every step can use some object on this "
