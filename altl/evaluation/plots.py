@@ -18,10 +18,12 @@ of the plotted value, ``n`` the number of runs behind it.
 from __future__ import annotations
 
 import csv
+import re
+import warnings
 from collections import defaultdict
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -173,18 +175,33 @@ def csv_path(path: Path) -> Path:
     return Path(path).with_suffix(".csv")
 
 
-def plot_runs(runs: Sequence[dict[str, Any]], path: Path) -> Path:
-    """Write the figure for ``runs`` to ``path`` and its data beside it; return the CSV's path."""
+class Plotted(NamedTuple):
+    """What ``plot_runs`` wrote: the CSV beside the figure, and the characters of the names that the
+    font has no glyph for (drawn as boxes: a task named in a script DejaVu Sans lacks)."""
+
+    data: Path
+    missing: str
+
+
+def plot_runs(runs: Sequence[dict[str, Any]], path: Path) -> Plotted:
+    """Write the figure for ``runs`` to ``path`` and its data beside it."""
     plt = load_pyplot()
-    fig, rows = runs_figure(runs)
-    fig.savefig(path, dpi=120, bbox_inches="tight")
+    with warnings.catch_warnings(record=True) as caught:  # matplotlib warns of each missing glyph, as it lays out
+        warnings.simplefilter("always")
+        fig, rows = runs_figure(runs)
+        fig.savefig(path, dpi=120, bbox_inches="tight")
     plt.close(fig)
+    glyphs = [(w, re.match(r"Glyph (\d+) .*missing from font", str(w.message))) for w in caught]
+    for w, glyph in glyphs:
+        if glyph is None:  # any other warning is shown as it would have been
+            warnings.showwarning(w.message, w.category, w.filename, w.lineno)
+    missing = "".join(dict.fromkeys(chr(int(g[1])) for _, g in glyphs if g))
     data = csv_path(path)
     with open(data, "w", newline="") as f:
         writer = csv.writer(f)
         writer.writerow(CSV_COLUMNS)
         writer.writerows(rows)
-    return data
+    return Plotted(data, missing)
 
 
 def runs_figure(runs: Sequence[dict[str, Any]]) -> tuple[Any, list[tuple]]:

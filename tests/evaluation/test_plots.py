@@ -29,8 +29,8 @@ def test_plot_writes_the_figure_and_the_numbers_behind_it(tmp_path, suffix):
                        scene="random", demos=1, recoveries=("none",))
     runs = run_trials(specs)
     figure = tmp_path / f"fig{suffix}"
-    data = plot_runs(runs, figure)
-    assert figure.stat().st_size > 1000 and data == tmp_path / "fig.csv"
+    data, missing = plot_runs(runs, figure)
+    assert figure.stat().st_size > 1000 and data == tmp_path / "fig.csv" and missing == ""
     rows = list(csv.DictReader(data.open()))
     correct = [r for r in rows if r["panel"] == "correct"]
     assert {float(r["noise"]) for r in correct} == {0.0, 0.2}
@@ -79,3 +79,18 @@ def test_the_hypotheses_panel_names_the_one_cell_of_the_grid_it_shows():
         titles.append(fig.axes[0].get_title())
         load_pyplot().close(fig)
     assert titles == ["serve-coffee: hypotheses left", "serve-coffee: hypotheses left (noise 0, ε 0 only)"]
+
+
+def test_names_the_font_cannot_draw_are_one_note_not_a_python_warning(tmp_path):
+    import subprocess
+    import sys
+
+    text = (TASKS / "sandwich.yaml").read_text().replace("name: make-sandwich", "name: 三明治")
+    task = tmp_path / "t.yaml"
+    task.write_text(text.replace("domain: domains/blocks.yaml", f"domain: {TASKS / 'domains' / 'blocks.yaml'}"))
+    result = subprocess.run([sys.executable, "-m", "altl", "evaluate", str(task), "--plot", str(tmp_path / "p.png")],
+                            capture_output=True, text=True, timeout=120)
+    assert result.returncode == 0, result.stderr
+    assert "Warning" not in result.stderr and "plots.py" not in result.stderr
+    assert "note: the plot's font has no glyph for 三明治" in " ".join(result.stderr.split())
+    assert (tmp_path / "p.png").stat().st_size > 1000

@@ -246,8 +246,11 @@ def _evaluate(tasks: list[str] | None, trials: int, seed: int, scene: str | None
     if plot is not None:
         from altl.evaluation.plots import plot_runs
 
-        data = plot_runs(runs, plot)
-        messages.print(f"wrote {plot} and the data behind it, {data}", highlight=False, markup=False)
+        plotted = plot_runs(runs, plot)
+        messages.print(f"wrote {plot} and the data behind it, {plotted.data}", highlight=False, markup=False)
+        if plotted.missing:
+            messages.print(f"note: the plot's font has no glyph for {plotted.missing}; those characters of the "
+                           "names are drawn as boxes", highlight=False, markup=False, style="yellow")
     # A learner that allows for errors stops when it is sure enough ("confident"), by design, with
     # hypotheses left: only the runs that stopped otherwise, unsure, are worth a warning.
     failed = sum(not r["converged"] and r["stopped_by"] != "confident" for r in runs)
