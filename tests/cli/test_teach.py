@@ -268,15 +268,22 @@ def test_replay_piped_at_80_columns_shows_every_location_answer():
     assert [c.strip().startswith("yes") for c in cells] == [a["answer"] for a in located]
 
 
+def _one_action_task(folder: Path, name: str, attributes: str, criteria: str, rest: str) -> Path:
+    """A task of one action over two attributes, each of whose values has an 8 × 3 cm tile."""
+    first, values = attributes.split(": [", 1)[0].strip("{ "), attributes.split("[", 1)[1].split("]")[0]
+    tiles = ", ".join(f"{v.strip()}: {{width: 8, thickness: 3}}" for v in values.split(","))
+    (folder / "d.yaml").write_text(f"name: {name}\nattributes: {attributes}\ntiles: {{by: {first}, {tiles}}}\n"
+                                   "table: {surface: 21}\n")
+    (folder / "t.yaml").write_text(f"name: {name}\ndomain: d.yaml\nactions:\n  - {{label: one, criteria: {criteria}, "
+                                   f"expectations: {{mean: [0.0, 22.5], std: [5.0, 2.0]}}}}\n{rest}")
+    return folder / "t.yaml"
+
+
 def test_a_task_file_step_whose_words_alone_are_ambiguous_is_offered_and_taken(tmp_path):
     # "red" is a colour and a shade: the demonstration's object "red dark" is offered and Enter takes it
-    (tmp_path / "d.yaml").write_text("name: shades\nattributes: {colour: [red, blue], shade: [red, dark]}\n"
-                                     "tiles: {by: colour, red: {width: 8, thickness: 3}, blue: "
-                                     "{width: 8, thickness: 3}}\ntable: {surface: 21}\n")
-    (tmp_path / "t.yaml").write_text(
-        "name: one-red\ndomain: d.yaml\nactions:\n  - {label: one, criteria: {colour: red}, expectations: "
-        "{mean: [0.0, 22.5], std: [5.0, 2.0]}}\ndemonstrations:\n  - [{colour: red, shade: dark}]\n"
-        "scenes:\n  s: [{id: 1, colour: red, shade: red}, {id: 2, object: blue dark}]\n")
+    _one_action_task(tmp_path, "one-red", "{colour: [red, blue], shade: [red, dark]}", "{colour: red}",
+                     "demonstrations:\n  - [{colour: red, shade: dark}]\n"
+                     "scenes:\n  s: [{id: 1, colour: red, shade: red}, {id: 2, object: blue dark}]\n")
     out = tmp_path / "s.mcap"
     result = runner.invoke(app, ["teach", str(tmp_path / "t.yaml"), "--out", str(out)], input="\nq\n",
                            env={"COLUMNS": "100"})
@@ -289,13 +296,8 @@ def test_a_task_file_step_whose_words_alone_are_ambiguous_is_offered_and_taken(t
 
 def test_a_refused_step_is_answered_with_examples_that_read_back(tmp_path):
     # Both attributes have the values x and y: "x y" names no one object, so it is no example to give
-    (tmp_path / "d.yaml").write_text("name: xy\nattributes: {top: [x, y], bottom: [x, y]}\n"
-                                     "tiles: {by: top, x: {width: 8, thickness: 3}, y: {width: 8, thickness: 3}}\n"
-                                     "table: {surface: 21}\n")
-    (tmp_path / "t.yaml").write_text(
-        "name: xy\ndomain: d.yaml\nactions:\n  - {label: one, criteria: {top: x}, expectations: "
-        "{mean: [0.0, 22.5], std: [5.0, 2.0]}}\nscenes:\n"
-        "  s: [{id: 1, top: x, bottom: y}, {id: 2, top: y, bottom: x}]\n")
+    _one_action_task(tmp_path, "xy", "{top: [x, y], bottom: [x, y]}", "{top: x}",
+                     "scenes:\n  s: [{id: 1, top: x, bottom: y}, {id: 2, top: y, bottom: x}]\n")
     result = runner.invoke(app, ["teach", str(tmp_path / "t.yaml"), "--out", str(tmp_path / "s.mcap")],
                            input="x y\n?\nq\n", env={"COLUMNS": "200"})
     assert result.exit_code == 0, result.output
