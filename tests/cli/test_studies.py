@@ -137,9 +137,14 @@ def test_export_names_a_file_it_cannot_read_and_exports_the_rest(tmp_path):
     assert list(pd.read_csv(tmp_path / "s.csv")["task"]) == ["serve-coffee"]
 
 
-def test_export_without_a_table_to_write_is_a_usage_error():
-    result = runner.invoke(app, ["export", str(SESSIONS / "paper-coffee.mcap")])
-    assert result.exit_code == 2 and "--csv" in result.output
+def test_export_without_an_output_writes_the_sessions_table_to_stdout():
+    import csv
+    import io
+
+    result = runner.invoke(app, ["export", str(SESSIONS / "paper-coffee.mcap"), str(SESSIONS / "paper-sandwich.mcap")])
+    assert result.exit_code == 0, result.output
+    rows = list(csv.DictReader(io.StringIO(result.stdout)))
+    assert [(r["task"], r["seed"]) for r in rows] == [("serve-coffee", "316"), ("make-sandwich", "2370")]
 
 
 def test_yes_with_a_time_is_still_yes():

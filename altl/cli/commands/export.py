@@ -10,7 +10,7 @@ import typer
 from altl.cli.arguments import QueriesCsvOption, file_option
 from altl.cli.output import counted, err, fail, say
 from altl.cli.writable import check_outputs, shown_target, table_target
-from altl.errors import AltlError, InputError
+from altl.errors import AltlError
 
 
 def export(
@@ -19,7 +19,8 @@ def export(
                                    show_default=False)
     ],
     csv_file: Annotated[Path | None, file_option(
-        "--csv", "Write one row per session as CSV to FILE ('-' for stdout).")] = None,
+        "--csv", "Write one row per session as CSV to FILE ('-' for stdout, where it goes when neither "
+        "--csv nor --queries-csv is given).")] = None,
     queries_csv: QueriesCsvOption = None,
 ) -> None:
     """Turn recorded sessions into the tables of altl evaluate --csv/--queries-csv, with who taught
@@ -39,8 +40,8 @@ def _export(paths: list[Path], csv_file: Path | None, queries_csv: Path | None) 
     from altl.evaluation.studies import SessionRun, read_session_run
     from altl.evaluation.tables import write_run_tables
 
-    if csv_file is None and queries_csv is None:
-        raise InputError("nothing to write: give --csv FILE and/or --queries-csv FILE", field="--csv")
+    if csv_file is None and queries_csv is None:  # the sessions table, to be read or piped
+        csv_file = Path("-")
     check_outputs({"--csv": csv_file, "--queries-csv": queries_csv}, pipes=("--csv", "--queries-csv"), inputs=paths)
     runs_csv, questions_csv = table_target(csv_file, "--csv"), table_target(queries_csv, "--queries-csv")
     messages = err()
