@@ -79,6 +79,7 @@ def draw_table(
     highlight: int | None = None,
     caption: str | None = None,
     columns: int | None = None,
+    parked_rows: int | None = None,
 ) -> Text:
     """The assembly spot seen from the side, in colour, with a caption and the parked objects.
 
@@ -96,6 +97,8 @@ def draw_table(
         caption: whose stack it is (e.g. "your demonstration"), printed under the surface.
         columns: the terminal's width: a narrower one than the view's columns gets a view that many
             columns wide, each covering more cm.
+        parked_rows: at most this many rows of parked objects; more are summed up in one line (a
+            question names its object in words: the whole shelf would scroll the stack away).
     """
     surface = domain.surface_cm
     n_cols = min(int(2 * half_width_cm / cm_per_col), columns or 10**6)
@@ -131,7 +134,7 @@ def draw_table(
         text.append("off the view: " + "; ".join(outside) + "\n", style="yellow")
     if tiles:
         text.append_text(_stack_caption(domain, tiles, caption))
-    _draw_parked(text, domain, parked, n_cols)
+    _draw_parked(text, domain, parked, n_cols, parked_rows)
     return text
 
 
@@ -188,11 +191,30 @@ def _stack_caption(domain: Domain, tiles: Sequence[Any], caption: str | None) ->
 
 
 def _draw_parked(text: Text, domain: Domain, parked: Sequence[tuple[SceneObject, float, float]],
-                 n_cols: int) -> None:
-    """The parked objects as tiles side by side on a table line of their own, wrapped at ``n_cols``."""
+                 n_cols: int, most_rows: int | None = None) -> None:
+    """The parked objects as tiles side by side on a table line of their own, wrapped at ``n_cols``;
+    past ``most_rows`` rows of them, one line says how many there are."""
     if not parked:
         return
+    rows = _parked_rows(domain, parked, n_cols)
+    if most_rows is not None and len(rows) > most_rows:
+        ids = [str(obj.id) for obj, _, _ in parked]
+        text.append(f"parked beside the stack: {len(parked)} objects, ids {', '.join(ids)} (each demonstration "
+                    "step shows them all)\n", style="dim")
+        return
     text.append("parked beside the stack (pick by id or description):\n")
+    for row in rows:
+        for j, (chip, style) in enumerate(row):
+            if j:
+                text.append(" ")
+            text.append(chip, style=style)
+        text.append("\n")
+        text.append("▔" * min(n_cols, sum(cell_len(c) + 1 for c, _ in row) - 1) + "\n", style="color(94)")
+
+
+def _parked_rows(domain: Domain, parked: Sequence[tuple[SceneObject, float, float]],
+                 n_cols: int) -> list[list[tuple[str, str]]]:
+    """The parked objects' chips (their name in their shape's ends, and their style), in rows of ``n_cols``."""
     rows: list[list[tuple[str, str]]] = [[]]
     used = 0
     for obj, _, _ in parked:
@@ -203,10 +225,4 @@ def _draw_parked(text: Text, domain: Domain, parked: Sequence[tuple[SceneObject,
             used = 0
         rows[-1].append((chip, _style(domain, obj)))
         used += cell_len(chip) + 1 if used else cell_len(chip)
-    for row in rows:
-        for j, (chip, style) in enumerate(row):
-            if j:
-                text.append(" ")
-            text.append(chip, style=style)
-        text.append("\n")
-        text.append("▔" * min(n_cols, sum(cell_len(c) + 1 for c, _ in row) - 1) + "\n", style="color(94)")
+    return rows

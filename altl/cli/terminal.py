@@ -29,6 +29,9 @@ if TYPE_CHECKING:
 HELP = "y = yes, n = no, ? = explain, u = undo the last answer, q = quit (the session is saved)"
 
 
+QUESTION_SHELF = 3  # rows of parked objects shown with a question; the demonstration steps show every row
+
+
 def step_help(example_id: int | None, example: str | None) -> str:
     """What a demonstration step may be, with an object of the task's own scene as the example."""
     described = f" (e.g. {example}, values in any order)" if example else " (its values, in any order)"
@@ -123,9 +126,11 @@ class TerminalTeacher:
             self.console.print(f"Please answer y or n ({HELP}).", style="yellow")
 
     # -- the protocol ------------------------------------------------------------------------------
-    def show(self, table: Table, highlight: int | None = None, caption: str | None = None) -> None:
+    def show(self, table: Table, highlight: int | None = None, caption: str | None = None,
+             parked_rows: int | None = None) -> None:
         self.console.print(draw_table(self.task.domain, table.tiles(), table.parked, highlight=highlight,
-                                      caption=caption or self._whose, columns=self.console.width))
+                                      caption=caption or self._whose, columns=self.console.width,
+                                      parked_rows=parked_rows))
 
     def answer(self, question: Question) -> Answer:
         shown = self._now()  # the question is shown from here: the table first, then its words
@@ -140,7 +145,8 @@ class TerminalTeacher:
             if whose != "your demonstration" and not placed and action == len(tiles) < len(self.task.actions):
                 # it executes the task bottom up, and stops to ask at the first step it is unsure of
                 whose += f" so far (it stops to ask about {self.task.actions[action].label})"
-            self.show(table, highlight=len(tiles) - 1 if placed else None, caption=whose)
+            # a question names its object in words: a long shelf is summed up, not to scroll the stack away
+            self.show(table, highlight=len(tiles) - 1 if placed else None, caption=whose, parked_rows=QUESTION_SHELF)
         again = getattr(question, "again", None)
         if again:
             self.console.print(f"[yellow]{escape(again)}[/]", highlight=False)

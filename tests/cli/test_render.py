@@ -163,6 +163,15 @@ def test_labels_of_wide_characters_keep_the_tile_rows_and_shelves_aligned():
     assert cell_len(lines[chips + 1]) == cell_len(lines[chips])  # the shelf under the chips is as long
 
 
+def test_a_shelf_longer_than_its_rows_is_summed_up_in_one_line(sandwich):
+    shelf = Table(sandwich.domain, sandwich.scenes["paper"]).parked  # 4 objects: 2 rows at 80 columns, 4 at 30
+    assert "|1 small blue rectangle|" in _render(draw_table(sandwich.domain, [], shelf, parked_rows=3), 80)
+    narrow = _flat(_render(draw_table(sandwich.domain, [], shelf, columns=30, parked_rows=3), 30))
+    assert "parked beside the stack: 4 objects, ids 1, 2, 3, 4 (each demonstration step shows them all)" in narrow
+    assert "small blue rectangle" not in narrow
+    assert "|1 small blue rectangle|" in _render(draw_table(sandwich.domain, [], shelf, columns=30), 30)  # all rows
+
+
 def test_the_highlight_marks_the_column_of_that_tile_on_the_top_row(sandwich):
     # Two flat tiles on the table top (z 21 cm): one centred at x = -10 cm, one at x = 10 cm.
     # At 0.5 cm a column from x = -20 cm, x = 10 cm is column 60.

@@ -242,3 +242,26 @@ def test_a_question_about_the_next_step_says_the_robot_stopped_there_to_ask(sand
     assert "the robot's execution so far (it stops to ask about cheese), bottom first: 4 large green" in said
     teacher.answer(LabelQuestion(action=0, text="Can I use object 4?", obj=sandwich.scenes["paper"][3]))
     assert " ".join(out.getvalue().split()).count("stops to ask") == 1  # a step it placed: no such words
+
+
+def test_a_question_over_a_long_shelf_sums_the_shelf_up_and_a_demonstration_step_shows_it_all():
+    import numpy as np
+
+    from altl.files.taskfile import load_task
+    from altl.teachers.protocol import LabelQuestion
+    from altl.world.scenes import random_scene
+    from tests.conftest import TASKS
+
+    lunch = load_task(TASKS / "lunch.yaml")
+    scene = random_scene(lunch, np.random.default_rng(0), 12)  # twelve objects of 12 attributes: a line each
+    out = io.StringIO()
+    console = Console(file=out, width=80, color_system=None)
+    lines = iter(["y"])
+    teacher = TerminalTeacher(lunch, scene, console, read=lambda: next(lines))
+    teacher.table = Table(lunch.domain, scene)
+    teacher.answer(LabelQuestion(action=0, text="Can I use object 3 for board?", obj=scene[2]))
+    said = " ".join(out.getvalue().split())
+    assert "parked beside the stack: 12 objects, ids 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12" in said
+    assert "pick by id or description" not in said
+    teacher.show(Table(lunch.domain, scene))  # as a demonstration step does
+    assert "pick by id or description" in " ".join(out.getvalue().split())
