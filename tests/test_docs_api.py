@@ -39,3 +39,11 @@ def test_the_architecture_page_names_every_module():
     missing = [str(p.relative_to(package)) for p in sorted(package.rglob("*.py"))
                if p.name != "__init__.py" and f"`{p.name}`" not in table]
     assert not missing, missing
+
+
+def test_every_module_keeps_to_one_idea_of_at_most_300_lines():
+    # docs/architecture.md: one idea per module, split before it grows past 300 lines
+    package = DOC.parent.parent / "altl"
+    long = {str(p.relative_to(package)): n for p in sorted(package.rglob("*.py"))
+            if (n := len(p.read_text().splitlines())) > 300}
+    assert not long, long

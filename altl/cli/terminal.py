@@ -9,7 +9,6 @@ terminal the same lines are read from stdin; at the end of input the session is 
 
 from __future__ import annotations
 
-import math
 import time
 from collections.abc import Callable
 from typing import TYPE_CHECKING, Any
@@ -18,10 +17,10 @@ from rich.console import Console
 from rich.markup import escape
 
 from altl.cli.render import draw_table
+from altl.cli.steps import parse_step, step_help
 from altl.core.domain import DemoStep, SceneObject, Task
 from altl.errors import InputError
 from altl.teachers import Answer, Demonstration, No, Question, Quit, TableSnapshot, Undo, Yes, reply
-from altl.world.physics import TABLE_HALF_WIDTH_CM
 
 if TYPE_CHECKING:
     from altl.world.table import Placement, Table
@@ -30,17 +29,6 @@ HELP = "y = yes, n = no, ? = explain, u = undo the last answer, q = quit (the se
 
 
 QUESTION_SHELF = 3  # rows of parked objects shown with a question; the demonstration steps show every row
-
-
-def step_help(example_id: int | None, example: str | None) -> str:
-    """What a demonstration step may be, with an object of the task's own scene as the example."""
-    described = f" (e.g. {example}, values in any order)" if example else " (its values, in any order)"
-    return (
-        "A step names the object you put down for this action: its scene id (the number on its tile, "
-        f"e.g. {example_id}) or its description{described}. Add '@ X' to put it X cm right of the assembly "
-        f"spot (negative: left; at most {TABLE_HALF_WIDTH_CM:g}), e.g. '{example_id} @ 1.5'. Enter takes the "
-        "offered object in brackets; u takes the last step back; q ends the session (it is saved)."
-    )
 
 
 class _Ended(Exception):  # noqa: N818 - a signal inside this module, turned into ``Quit`` at its edge
@@ -248,56 +236,3 @@ class TerminalTeacher:
             except InputError:
                 continue
         return self.scene[0].id, None
-
-
-def parse_step(task: Task, by_id: dict[int | None, SceneObject], line: str) -> tuple[SceneObject, float]:
-    """``3``, ``large green rectangle`` or ``large green rectangle @ 1.5`` → (object, x in cm). The
-    offset follows the last ``@``; a line that is an object as a whole (a value ``a@b``) has none.
-
-    Raises:
-        InputError: no object, an ``@`` without a finite number of cm within 100 cm of the
-            assembly spot, an id not on the table, or a description the domain does not know.
-    """
-    text, sign, at = line.rpartition("@")
-    if not sign:
-        return _step_object(task, by_id, line.strip()), 0.0
-    try:
-        x = _offset(at)
-    except InputError as bad_offset:
-        try:
-            return _step_object(task, by_id, line.strip()), 0.0
-        except InputError:
-            raise bad_offset from None
-    try:
-        return _step_object(task, by_id, text.strip()), x
-    except InputError:
-        if "@" in text:
-            raise InputError("one '@ X' at most, after the object") from None
-        raise
-
-
-def _offset(text: str) -> float:
-    """The x offset in cm written after ``@``: finite, and on the table."""
-    if not text.strip():
-        raise InputError("'@' needs the x offset in cm after it (e.g. '@ 1.5')")
-    try:
-        x = float(text)
-    except ValueError:
-        raise InputError(f"{text.strip()!r} is not a number of cm") from None
-    if math.isnan(x):
-        raise InputError(f"{text.strip()!r} is not a number of cm")
-    if abs(x) > TABLE_HALF_WIDTH_CM:
-        raise InputError(f"{x:g} cm is off the table (at most {TABLE_HALF_WIDTH_CM:g} cm either side of the "
-                         "assembly spot)")
-    return x
-
-
-def _step_object(task: Task, by_id: dict[int | None, SceneObject], text: str) -> SceneObject:
-    if not text:
-        raise InputError("no object given")
-    if text.isascii() and text.isdigit():  # str.isdigit also takes '³', which int() refuses
-        obj = by_id.get(int(text))
-        if obj is None:
-            raise InputError(f"there is no object {text} on the table (ids: {', '.join(map(str, by_id))})")
-        return obj
-    return task.domain.parse_object(text)

@@ -7,7 +7,8 @@ import io
 import pytest
 from rich.console import Console
 
-from altl.cli.terminal import TerminalTeacher, parse_step
+from altl.cli.steps import parse_step
+from altl.cli.terminal import TerminalTeacher
 from altl.errors import InputError
 from altl.teachers.protocol import Demonstration, Quit
 from altl.world.table import Table

@@ -1,0 +1,75 @@
+"""A demonstration step as a person types it at ``altl teach``: a scene id (``3``) or a description
+in the domain's words (``large green rectangle``), optionally ``@ X`` for the x offset in cm.
+"""
+
+from __future__ import annotations
+
+import math
+
+from altl.core.domain import SceneObject, Task
+from altl.errors import InputError
+from altl.world.physics import TABLE_HALF_WIDTH_CM
+
+
+def step_help(example_id: int | None, example: str | None) -> str:
+    """What a demonstration step may be, with an object of the task's own scene as the example."""
+    described = f" (e.g. {example}, values in any order)" if example else " (its values, in any order)"
+    return (
+        "A step names the object you put down for this action: its scene id (the number on its tile, "
+        f"e.g. {example_id}) or its description{described}. Add '@ X' to put it X cm right of the assembly "
+        f"spot (negative: left; at most {TABLE_HALF_WIDTH_CM:g}), e.g. '{example_id} @ 1.5'. Enter takes the "
+        "offered object in brackets; u takes the last step back; q ends the session (it is saved)."
+    )
+
+
+def parse_step(task: Task, by_id: dict[int | None, SceneObject], line: str) -> tuple[SceneObject, float]:
+    """``3``, ``large green rectangle`` or ``large green rectangle @ 1.5`` → (object, x in cm). The
+    offset follows the last ``@``; a line that is an object as a whole (a value ``a@b``) has none.
+
+    Raises:
+        InputError: no object, an ``@`` without a finite number of cm on the table, an id not on
+            the table, or a description the domain does not know.
+    """
+    text, sign, at = line.rpartition("@")
+    if not sign:
+        return _step_object(task, by_id, line.strip()), 0.0
+    try:
+        x = _offset(at)
+    except InputError as bad_offset:
+        try:
+            return _step_object(task, by_id, line.strip()), 0.0
+        except InputError:
+            raise bad_offset from None
+    try:
+        return _step_object(task, by_id, text.strip()), x
+    except InputError:
+        if "@" in text:
+            raise InputError("one '@ X' at most, after the object") from None
+        raise
+
+
+def _offset(text: str) -> float:
+    """The x offset in cm written after ``@``: finite, and on the table."""
+    if not text.strip():
+        raise InputError("'@' needs the x offset in cm after it (e.g. '@ 1.5')")
+    try:
+        x = float(text)
+    except ValueError:
+        raise InputError(f"{text.strip()!r} is not a number of cm") from None
+    if math.isnan(x):
+        raise InputError(f"{text.strip()!r} is not a number of cm")
+    if abs(x) > TABLE_HALF_WIDTH_CM:
+        raise InputError(f"{x:g} cm is off the table (at most {TABLE_HALF_WIDTH_CM:g} cm either side of the "
+                         "assembly spot)")
+    return x
+
+
+def _step_object(task: Task, by_id: dict[int | None, SceneObject], text: str) -> SceneObject:
+    if not text:
+        raise InputError("no object given")
+    if text.isascii() and text.isdigit():  # str.isdigit also takes '³', which int() refuses
+        obj = by_id.get(int(text))
+        if obj is None:
+            raise InputError(f"there is no object {text} on the table (ids: {', '.join(map(str, by_id))})")
+        return obj
+    return task.domain.parse_object(text)
