@@ -14,6 +14,7 @@ from dataclasses import dataclass
 from importlib.metadata import entry_points
 from typing import Any
 
+from altl.core.validation import brief
 from altl.errors import InputError, PluginError
 
 
@@ -76,10 +77,28 @@ def loaded_factory(kind: str, name: str, load: Callable[[], object], field: str)
     return factory
 
 
-def shown(value: object, limit: int = 60) -> str:
-    """``value`` as a plug-in's mistake is quoted: its repr, cut to ``limit`` characters."""
-    text = repr(value)
-    return text if len(text) <= limit else text[: limit - 1] + "…"
+def shown(value: object) -> str:
+    """``value`` as a plug-in's mistake is quoted: its repr, cut to 60 characters."""
+    return brief(repr(value), 60)
+
+
+def call_plugin(kind: str, name: str, call: str, method: Callable[..., Any], *args: Any) -> Any:
+    """``method(*args)``, a plug-in's own method; what it raises is the ``PluginError`` of ``raised``."""
+    try:
+        return method(*args)
+    except Exception as e:  # whatever the plug-in raises is its mistake, named as such
+        raise raised(kind, name, call, e) from e
+
+
+def make_plugin(kind: str, name: str, factory: Callable[..., Any], params: str, *args: Any) -> Any:
+    """``factory(*args)``, the plug-in's object made; what the factory raises is a ``PluginError``
+    saying it could not be made (``params``: how the call is shown, e.g. ``task, options, rng``)."""
+    try:
+        return factory(*args)
+    except Exception as e:
+        what = getattr(factory, "__qualname__", shown(factory))
+        raise PluginError(f"plug-in {kind} {name!r} could not be made: {what}({params}) raised "
+                          f"{type(e).__name__}: {str(e)[:300]}", raised=True) from e
 
 
 def raised(kind: str, name: str, call: str, error: Exception) -> PluginError:

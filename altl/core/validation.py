@@ -32,9 +32,9 @@ class Problem(NamedTuple):
     key: bool = False
 
 
-def brief(text: str) -> str:
-    """``text`` cut to ``SHOWN`` characters, with "…" where it was cut."""
-    return text if len(text) <= SHOWN else text[: SHOWN - 1] + "…"
+def brief(text: str, limit: int = SHOWN) -> str:
+    """``text`` cut to ``limit`` characters, with "…" where it was cut."""
+    return text if len(text) <= limit else text[: limit - 1] + "…"
 
 
 def shown(value: object) -> str:

@@ -17,6 +17,7 @@ from altl.core.domain import SceneObject, Task
 from altl.core.limits import MAX_DEMOS, MAX_SEED
 from altl.core.options import recorded_options
 from altl.core.rngs import make_rngs
+from altl.core.validation import brief as cut
 from altl.errors import AltlError, ReplayDivergence, SessionFileError
 from altl.files.messages import to_json, without_none
 from altl.files.sessionfile import SessionRecord, read_session
@@ -153,8 +154,7 @@ def _describe(topic: str, payload: dict[str, Any] | None, first: list[str] | Non
 
 
 def _short(value: object, limit: int = 40) -> str:
-    text = repr(value)
-    return text if len(text) <= limit else text[: limit - 1] + "…"
+    return cut(repr(value), limit)
 
 
 def replay(path: str | Path) -> ReplayReport:

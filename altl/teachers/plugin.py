@@ -16,7 +16,7 @@ import numpy as np
 
 from altl.core.domain import Task
 from altl.core.options import Options
-from altl.core.plugins import raised, returned, shown
+from altl.core.plugins import call_plugin, make_plugin, returned, shown
 from altl.errors import PluginError
 from altl.teachers.protocol import Answer, Demonstration, No, Question, Quit, Teacher, Undo, Yes
 
@@ -44,7 +44,7 @@ class PluginTeacher:
     def demonstrate(self, table: Table, index: int) -> Demonstration | Quit:
         from altl.world.table import Table
 
-        shown_ = self._call("demonstrate()", self.teacher.demonstrate, table, index)
+        shown_ = call_plugin("teacher", self.kind, "demonstrate()", self.teacher.demonstrate, table, index)
         if isinstance(shown_, Quit):
             return self._quit(shown_, "demonstrate()")
         if not isinstance(shown_, Demonstration):
@@ -61,14 +61,8 @@ class PluginTeacher:
         return PluginError(f"plug-in teacher {self.kind!r} returned a Demonstration from demonstrate() that "
                            f"cannot be used: {what}")
 
-    def _call(self, call: str, method: Callable[..., Any], *args: Any) -> Any:
-        try:
-            return method(*args)
-        except Exception as e:  # whatever the plug-in raises is its mistake, named as such
-            raise raised("teacher", self.kind, call, e) from e
-
     def _answer(self, call: str, method: Callable[..., Any], *args: Any) -> Answer:
-        answer = self._call(call, method, *args)
+        answer = call_plugin("teacher", self.kind, call, method, *args)
         if isinstance(answer, (Yes, No)):
             s = answer.seconds
             if s is not None and (isinstance(s, bool) or not isinstance(s, (int, float)) or not math.isfinite(s)
@@ -96,12 +90,7 @@ def plugin_teacher(name: str, factory: Callable[..., Any], task: Task, options: 
     Raises:
         PluginError: the factory raised, or gave something without the teacher's methods.
     """
-    try:
-        teacher = factory(task, options, rng)
-    except Exception as e:
-        what = getattr(factory, "__qualname__", shown(factory))
-        raise PluginError(f"plug-in teacher {name!r} could not be made: {what}(task, options, rng) raised "
-                          f"{type(e).__name__}: {str(e)[:300]}", raised=True) from e
+    teacher = make_plugin("teacher", name, factory, "task, options, rng", task, options, rng)
     missing = [m for m in METHODS if not callable(getattr(teacher, m, None))]
     if missing:
         raise PluginError(f"plug-in teacher {name!r} gave {shown(teacher)}, which has no "

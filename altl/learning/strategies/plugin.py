@@ -13,7 +13,7 @@ from typing import Any
 import numpy as np
 
 from altl.core.options import Options
-from altl.core.plugins import raised, returned, shown
+from altl.core.plugins import call_plugin, make_plugin, returned, shown
 from altl.errors import PluginError
 from altl.learning.queries import Candidate
 from altl.learning.strategies.base import Choice, Strategy
@@ -30,7 +30,7 @@ class PluginStrategy:
         self.asks: bool = strategy.asks
 
     def choose(self, candidates: list[Candidate], rng: np.random.Generator) -> list[Choice]:
-        chosen = self._call("choose()", self.strategy.choose, candidates, rng)
+        chosen = call_plugin("strategy", self.name, "choose()", self.strategy.choose, candidates, rng)
         if not isinstance(chosen, (list, tuple)):
             raise returned("strategy", self.name, "choose()", chosen, "a list of Choice")
         actions = set()
@@ -50,17 +50,11 @@ class PluginStrategy:
         return list(chosen)
 
     def wants_demonstration(self, converged: bool, demos_asked: int, options: Options) -> bool:
-        wants = self._call("wants_demonstration()", self.strategy.wants_demonstration, converged, demos_asked,
-                           options)
+        wants = call_plugin("strategy", self.name, "wants_demonstration()", self.strategy.wants_demonstration,
+                            converged, demos_asked, options)
         if not isinstance(wants, (bool, np.bool_)):
             raise returned("strategy", self.name, "wants_demonstration()", wants, "True or False")
         return bool(wants)
-
-    def _call(self, call: str, method: Callable[..., Any], *args: Any) -> Any:
-        try:
-            return method(*args)
-        except Exception as e:  # whatever the plug-in raises is its mistake, named as such
-            raise raised("strategy", self.name, call, e) from e
 
 
 def plugin_strategy(name: str, factory: Callable[[], Any]) -> Strategy:
@@ -69,12 +63,7 @@ def plugin_strategy(name: str, factory: Callable[[], Any]) -> Strategy:
     Raises:
         PluginError: the factory raised, or gave something that is not a strategy.
     """
-    try:
-        strategy = factory()
-    except Exception as e:
-        what = getattr(factory, "__qualname__", shown(factory))
-        raise PluginError(f"plug-in strategy {name!r} could not be made: {what}() raised {type(e).__name__}: "
-                          f"{str(e)[:300]}", raised=True) from e
+    strategy = make_plugin("strategy", name, factory, "")
     missing = [f"{m}()" for m in NEEDED if not callable(getattr(strategy, m, None))]
     asks = getattr(strategy, "asks", None)
     if not isinstance(asks, bool):
