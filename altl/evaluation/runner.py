@@ -83,17 +83,11 @@ def run_trial(spec: TrialSpec) -> dict[str, Any]:
         from altl.evaluation.session_files import session_name
         from altl.files.recording import recorded_session
 
-        name = session_name(spec, task.name)
-        path, created = Path(spec.record_dir) / name, False
-        try:
-            with recorded_session(path) as emit:
-                created = True
-                result = Session(config, teacher, rngs, EventRecorder(emit)).run()
-            return _finished(result, spec, str(path))
-        except BaseException:  # Ctrl-C too: a trial that is not kept leaves no file of its own behind
-            if created:
-                path.unlink(missing_ok=True)
-            raise
+        # A trial cut off leaves its file finished; run_trials removes the files of the runs it does not keep.
+        path = Path(spec.record_dir) / session_name(spec, task.name)
+        with recorded_session(path) as emit:
+            result = Session(config, teacher, rngs, EventRecorder(emit)).run()
+        return _finished(result, spec, str(path))
     return _finished(Session(config, teacher, rngs).run(), spec)
 
 
