@@ -23,14 +23,15 @@ def split_list(text: str, what: str) -> list[str]:
     return items
 
 
-def refuse_repeats(values: list[Any], given: list[str], what: str) -> None:
+def refuse_repeats(values: list[Any], given: list[str], what: str, names: list[str] | None = None) -> None:
     """An ``InputError`` naming ``what`` and the value when two of ``values`` are equal (``given``: how
-    each was written): a value listed twice would run its runs twice, with the same seeds and trials."""
+    each was written; ``names``: how to name each, by default as first written): a value listed twice
+    would run its runs twice, with the same seeds and trials."""
     seen: dict[Any, str] = {}
-    for value, text in zip(values, given, strict=True):
+    for k, (value, text) in enumerate(zip(values, given, strict=True)):
         if value in seen:
             also = "" if seen[value] == text else f" (as {seen[value]} and {text})"
-            raise InputError(f"{seen[value]} is given twice{also}", field=what)
+            raise InputError(f"{names[k] if names else seen[value]} is given twice{also}", field=what)
         seen[value] = text
 
 

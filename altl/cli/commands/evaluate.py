@@ -18,6 +18,7 @@ from altl.cli.arguments import (
     parse_noise,
     parse_sets,
     parse_teacher_errors,
+    refuse_repeats,
     seed_option,
     split_list,
     teacher_error_option,
@@ -140,18 +141,6 @@ def _check_runnable(path: Path, task: Any, overrides: dict[str, Any]) -> None:
         raise locate_in(path, found)
 
 
-def _refuse_repeated_tasks(given: list[str], paths: list[Path]) -> None:
-    """Two arguments naming one task file (``sandwich tasks/sandwich.yaml``, or a link to it) would run
-    its runs twice, with the same seeds and trials: refused, naming the file."""
-    seen: dict[Path, str] = {}
-    for text, path in zip(given, paths, strict=True):
-        real = path.resolve()
-        if real in seen:
-            also = "" if seen[real] == text else f" (as {seen[real]} and {text})"
-            raise InputError(f"{path} is given twice{also}", field="TASK")
-        seen[real] = text
-
-
 def _evaluate(tasks: list[str] | None, trials: int, seed: int, scene: str | None, strategy: str,
               noise: str, recovery: str, demos: int, workers: int, dask: str | None,
               json_file: str | None, record: Path | None, plot: Path | None,
@@ -169,8 +158,8 @@ def _evaluate(tasks: list[str] | None, trials: int, seed: int, scene: str | None
     from altl.world.scenes import check_scene
 
     paths = [resolve_task(t) for t in tasks] if tasks else bundled_task_paths()
-    if tasks:
-        _refuse_repeated_tasks(tasks, paths)
+    if tasks:  # two arguments naming one file (sandwich tasks/sandwich.yaml, or a link to it)
+        refuse_repeats([p.resolve() for p in paths], tasks, "TASK", [str(p) for p in paths])
     overrides = parse_sets(sets)
     stems: dict[str, Path] = {}
     for p in paths:
