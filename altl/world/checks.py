@@ -63,8 +63,9 @@ def canonical_objects(task: Task) -> list[SceneObject]:
     ]
 
 
-def settle_task(task: Task) -> list[SettledAction]:
-    """Place the canonical stack at each action's expected x and report where it settles.
+def settle_task(task: Task, objects: list[SceneObject] | None = None) -> list[SettledAction]:
+    """Place the canonical stack (or ``objects``, for the first actions) at each action's expected
+    mean and report where each settles.
 
     Raises:
         InputError: a tile of the stack would lie off the table (``runnable_problems`` names it).
@@ -73,7 +74,7 @@ def settle_task(task: Task) -> list[SettledAction]:
 
     table = Table(task.domain, ())
     out = []
-    for action, obj in zip(task.actions, canonical_objects(task), strict=True):
+    for action, obj in zip(task.actions, objects or canonical_objects(task), strict=False):
         e = action.expectation
         p = table.place(obj, e.mean)
         out.append(SettledAction(action.label, task.domain.describe(obj), e.mean, e.std, p.settled))
@@ -200,24 +201,20 @@ def check_loaded(path: Path, loaded: Domain | Task, accept_radius: float | None 
 def _other_geometries(task: Task, accept_radius: float) -> list[str]:
     """Per action, the tile geometries its criteria allow that would settle outside its accepted region in
     the canonical stack: the simulated teacher never accepts such an object there, and tries others."""
-    from altl.world.table import Table
-
     d, canonical, found = task.domain, canonical_objects(task), []
     for i, action in enumerate(task.actions):
         if d.tile_by in action.criteria.as_mapping(d):
             continue  # the criteria fix the geometry: the canonical stack has tested it
         tried = d.object_values(canonical[i])[d.tile_by]
         for value in (v for v in d.values(d.tile_by) if v != tried):
-            table, e = Table(d, ()), action.expectation
-            objs = [*canonical[:i], d.make_object(d.object_values(canonical[i]) | {d.tile_by: value})]
+            other = d.make_object(d.object_values(canonical[i]) | {d.tile_by: value})
             try:
-                settled = [table.place(obj, task.actions[k].expectation.mean).settled for k, obj in enumerate(objs)]
+                placed = settle_task(task, [*canonical[:i], other])[-1]
             except InputError:
                 continue  # off the table: runnable_problems's part
-            dx, dz = ((settled[-1][j] - e.mean[j]) / e.std[j] for j in range(2))
-            if (dx * dx + dz * dz) ** 0.5 > accept_radius:
+            if placed.distance > accept_radius:
                 found.append(f"{action.label}: an object of {d.tile_by} {value} meets its criteria but settles "
-                             f"at {_at(settled[-1])}, outside what the simulated teacher "
+                             f"at {_at(placed.settled)}, outside what the simulated teacher "
                              "accepts; it demonstrates with other objects (a scene with only such objects cannot "
                              "be demonstrated)")
     return found
