@@ -16,17 +16,28 @@ from collections.abc import Sequence
 from typing import Any
 
 from rich.cells import cell_len
+from rich.color import Color, ColorTriplet
 from rich.text import Text
 
 from altl.core.domain import Domain, SceneObject
 
 _DEFAULT_COLOR = "grey62"
+# The luminance at which black and white text contrast equally with the background: (L+0.05)/0.05 = 1.05/(L+0.05).
+_EVEN = 0.179
 # How a tile's ends are drawn, by the word of its shape value (the rest: plain blocks).
 _ENDS = {"circle": ("(", ")"), "triangle": ("/", "\\"), "square": ("[", "]")}
 
 
 def _style(domain: Domain, obj: SceneObject) -> str:
-    return f"bold white on {_fill(domain, obj)}"
+    """The label's style: white or black on the tile's colour, whichever is easier to read on it."""
+    fill = _fill(domain, obj)
+    return f"bold {'black' if _luminance(Color.parse(fill).get_truecolor()) > _EVEN else 'white'} on {fill}"
+
+
+def _luminance(rgb: ColorTriplet) -> float:
+    """The relative luminance of ``rgb`` (0 black … 1 white), as the WCAG contrast ratio measures it."""
+    linear = [v / 12.92 if v <= 0.04045 else ((v + 0.055) / 1.055) ** 2.4 for v in rgb.normalized]
+    return 0.2126 * linear[0] + 0.7152 * linear[1] + 0.0722 * linear[2]
 
 
 def _fill(domain: Domain, obj: SceneObject) -> str:

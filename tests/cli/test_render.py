@@ -206,6 +206,15 @@ def test_tiles_are_drawn_in_their_domain_colour(sandwich):
     assert "48;2;214;39;40" in text  # the label's background
 
 
+def test_a_label_is_black_on_a_light_tile_and_white_on_a_dark_one(sandwich):
+    labels = {}
+    for obj in sandwich.scenes["paper"][:3]:  # blue rectangle, red circle, yellow circle
+        text = _render(draw_table(sandwich.domain, [TileState(obj, 0.0, 22.5, 0.0, 8.0, 3.0)]), 80,
+                       color_system="truecolor")
+        labels[sandwich.domain.describe(obj)] = set(re.findall(r"\x1b\[1;(3[07]);48;2;", text))
+    assert labels == {"small blue rectangle": {"37"}, "small red circle": {"37"}, "small yellow circle": {"30"}}
+
+
 def test_an_empty_table_is_the_surface_and_the_parked_objects(sandwich):
     table = Table(sandwich.domain, sandwich.scenes["paper"])
     text = _render(draw_table(sandwich.domain, table.tiles(), table.parked), 80)
