@@ -126,6 +126,12 @@ def test_help_names_every_recovery_rule_the_extras_and_no_bool_metavar():
     assert "--install-completion" in root and "<bool>" not in root
 
 
+@pytest.mark.parametrize("command", ["evaluate", "validate", "show", "teach", "replay", "recover", "export"])
+def test_a_usage_line_marks_a_repeated_argument_once(command):
+    usage = next(line for line in CliRunner().invoke(app, [command, "--help"]).stdout.splitlines() if "Usage" in line)
+    assert "......" not in usage and "...}" not in usage, usage
+
+
 @pytest.mark.parametrize("command", ["evaluate", "teach"])  # the commands with number ranges
 def test_help_at_80_columns_leaves_the_descriptions_half_the_width(command):
     # a long type column ("<int range> [0<=x<=10000]") squeezed every description into 28 columns

@@ -15,7 +15,7 @@ from altl.errors import AltlError
 
 def export(
     session_files: Annotated[
-        list[Path], typer.Argument(metavar="SESSION.mcap...", help="Recorded session files (cut-off ones too).",
+        list[Path], typer.Argument(metavar="SESSION.mcap", help="Recorded session files (cut-off ones too).",
                                    show_default=False)
     ],
     csv_file: Annotated[Path | None, file_option(
