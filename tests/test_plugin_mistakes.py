@@ -76,6 +76,19 @@ def test_a_plug_in_teacher_is_recorded_by_the_name_it_was_chosen_by(misbehaving,
     assert json.loads(replayed.stdout)["teacher"] == name
 
 
+@pytest.mark.parametrize("noise", ["0", "0.2"])  # answered by the plug-in itself / through the noise wrapper
+def test_a_plug_in_teachers_own_teacher_id_is_recorded_as_who_taught(misbehaving, tmp_path, noise):
+    result = _altl(misbehaving, "evaluate", "sandwich", "--teacher", "persona", "--noise", noise, "--record", "rec",
+                   "--json", "k.json", "--csv", "k.csv", cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    assert [r["teacher_id"] for r in json.loads((tmp_path / "k.json").read_text())["runs"]] == ["persona-7"]
+    assert [row["teacher_id"] for row in csv.DictReader((tmp_path / "k.csv").open())] == ["persona-7"]
+    [path] = (tmp_path / "rec").glob("*.mcap")
+    assert read_session(path).session["teacher_id"] == "persona-7"
+    exported = _altl(misbehaving, "export", str(path), "--csv", "-", cwd=tmp_path)
+    assert [row["teacher_id"] for row in csv.DictReader(io.StringIO(exported.stdout))] == ["persona-7"]
+
+
 def test_replay_json_says_who_taught_as_the_file_records_it(tmp_path):
     runner = CliRunner()
     run = json.loads(runner.invoke(app, ["replay", str(SESSIONS / "paper-sandwich.mcap"), "--json"]).stdout)
@@ -96,6 +109,7 @@ def test_replay_json_says_who_taught_as_the_file_records_it(tmp_path):
                                      "Yes/No/Undo/Quit (make-sandwich, trial 0)"),
     (["--teacher", "says-none"], "plug-in teacher 'says-none' returned None from answer(), not Yes/No/Undo/Quit"),
     (["--teacher", "says-true"], "plug-in teacher 'says-true' returned True from answer(), not Yes/No/Undo/Quit"),
+    (["--teacher", "bad-id"], "plug-in teacher 'bad-id' has teacher_id 7: it is None or a non-empty string"),
     (["--teacher", "no-demo"], "plug-in teacher 'no-demo' returned None from demonstrate(), not a Demonstration "
                                "or Quit (make-sandwich, trial 0)"),
     (["--teacher", "no-args"], "plug-in teacher 'no-args' could not be made: NoArgs(task, options, rng) raised "

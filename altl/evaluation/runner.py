@@ -73,7 +73,7 @@ def build_config(spec: TrialSpec, task: Task) -> tuple[SessionConfig, Rngs]:
 
 def run_trial(spec: TrialSpec) -> dict[str, Any]:
     """Run one trial and return its run JSON (see ``altl.sessions.runjson``), with ``teacher``:
-    the simulated teacher's name."""
+    the simulated teacher's name, and ``teacher_id``: whom a plug-in teacher stands for (else None)."""
     task = _task(spec.task_path)
     config, rngs = build_config(spec, task)
     teacher: Teacher = make_teacher(spec.teacher, task, config.options, rngs.teacher)
@@ -87,15 +87,17 @@ def run_trial(spec: TrialSpec) -> dict[str, Any]:
         path = Path(spec.record_dir) / session_name(spec, task.name)
         with recorded_session(path) as emit:
             result = Session(config, teacher, rngs, EventRecorder(emit)).run()
-        return _finished(result, spec, str(path))
-    return _finished(Session(config, teacher, rngs).run(), spec)
+        return _finished(result, spec, teacher, str(path))
+    return _finished(Session(config, teacher, rngs).run(), spec, teacher)
 
 
-def _finished(result: SessionResult, spec: TrialSpec, session_file: str | None = None) -> dict[str, Any]:
+def _finished(result: SessionResult, spec: TrialSpec, teacher: Teacher, session_file: str | None = None
+              ) -> dict[str, Any]:
     run = run_json(result, task_path=spec.task_path)
     if session_file is not None:
         run["session_file"] = session_file
     run["teacher"] = spec.teacher
+    run["teacher_id"] = getattr(teacher, "teacher_id", None)  # a plug-in's, as its session file records it
     return run
 
 

@@ -33,6 +33,7 @@ class NoisyTeacher:
         self.p = p
         self.rng = rng
         self.kind = teacher.kind  # the record names who answered; the noise is in the session config
+        self.teacher_id: str | None = getattr(teacher, "teacher_id", None)
 
     def answer(self, question: Question) -> Answer:
         answer = self.teacher.answer(question)

@@ -1,7 +1,8 @@
 """A plug-in's teacher as a session sees it: named as the user chose it, its replies checked.
 
 ``altl evaluate --teacher NAME`` runs a plug-in's teacher through ``PluginTeacher``: the session
-records ``NAME`` as the teacher (the class's own ``kind``, if it has one, is not used), and every call
+records ``NAME`` as the teacher (the class's own ``kind``, if it has one, is not used) and the plug-in's
+``teacher_id``, if it has one, as who taught; every call
 into the plug-in is checked where it returns, so that a mistake of the plug-in is a ``PluginError``
 naming it and the call, not a failure somewhere in the loop. The built-in oracle is not wrapped.
 """
@@ -34,6 +35,10 @@ class PluginTeacher:
         self.kind = name
         self.teacher = teacher
         self.actions = actions
+        self.teacher_id = getattr(teacher, "teacher_id", None)  # who it stands for, as altl teach --teacher-id
+        if self.teacher_id is not None and not (isinstance(self.teacher_id, str) and self.teacher_id.strip()):
+            raise PluginError(f"plug-in teacher {name!r} has teacher_id {shown(self.teacher_id)}: it is None or "
+                              "a non-empty string")
 
     def answer(self, question: Question) -> Answer:
         return self._answer("answer()", self.teacher.answer, question)

@@ -3,7 +3,8 @@
 Teachers: ``no-kind`` and ``other-kind`` answer as the oracle but do not set ``kind`` (so inherit the
 oracle's) or set another one; ``raiser`` raises in ``answer()``; ``says-yes-text``, ``says-none`` and
 ``says-true`` return what is not an answer; ``no-demo`` returns ``None`` from ``demonstrate()``;
-``no-args`` cannot be made with ``(task, options, rng)``; ``quitter`` quits at the first question.
+``no-args`` cannot be made with ``(task, options, rng)``; ``quitter`` quits at the first question;
+``persona`` names whom it stands for (``teacher_id``), ``bad-id`` does so with a number.
 Strategies: ``not-choices`` returns strings, ``raiser`` raises, ``needs-args`` cannot be made with no
 arguments.
 """
@@ -55,6 +56,14 @@ class NoArgs:
 class Quitter(OracleTeacher):
     def answer(self, question):
         return Quit("bored")
+
+
+class Persona(OracleTeacher):
+    teacher_id = "persona-7"
+
+
+class BadId(OracleTeacher):
+    teacher_id = 7
 
 
 class NotChoices(AskingStrategy):
