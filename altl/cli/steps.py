@@ -17,7 +17,8 @@ def step_help(example_id: int | None, example: str | None) -> str:
     return (
         "A step names the object you put down for this action: its scene id (the number on its tile, "
         f"e.g. {example_id}) or its description{described}. Add '@ X' to put it X cm right of the assembly "
-        f"spot (negative: left; at most {TABLE_HALF_WIDTH_CM:g}), e.g. '{example_id} @ 1.5'. Enter takes the "
+        f"spot (negative: left; the whole tile must lie on the table, which ends {TABLE_HALF_WIDTH_CM:g} cm either "
+        f"side), e.g. '{example_id} @ 1.5'. Enter takes the "
         "offered object in brackets; u takes the last step back; q ends the session (it is saved)."
     )
 
@@ -27,8 +28,9 @@ def parse_step(task: Task, by_id: dict[int | None, SceneObject], line: str) -> t
     offset follows the last ``@``; a line that is an object as a whole (a value ``a@b``) has none.
 
     Raises:
-        InputError: no object, an ``@`` without a finite number of cm on the table, an id not on
-            the table, or a description the domain does not know.
+        InputError: no object, an ``@`` without a finite number of cm on the table, an offset at
+            which the object's tile would overhang the table's end, an id not on the table, or a
+            description the domain does not know.
     """
     text, sign, at = line.rpartition("@")
     if not sign:
@@ -41,11 +43,16 @@ def parse_step(task: Task, by_id: dict[int | None, SceneObject], line: str) -> t
         except InputError:
             raise bad_offset from None
     try:
-        return _step_object(task, by_id, text.strip()), x
+        obj = _step_object(task, by_id, text.strip())
     except InputError:
         if "@" in text:
             raise InputError("one '@ X' at most, after the object") from None
         raise
+    room = TABLE_HALF_WIDTH_CM - task.domain.tile(obj).width_cm / 2  # the whole tile must lie on the table
+    if abs(x) > room:
+        raise InputError(f"at {x:g} cm the {task.domain.describe(obj)} would overhang the table's end (it is "
+                         f"{task.domain.tile(obj).width_cm:g} cm wide): at most {room:g} cm either side")
+    return obj, x
 
 
 def _offset(text: str) -> float:

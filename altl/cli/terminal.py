@@ -164,11 +164,13 @@ class TerminalTeacher:
 
     def _demonstrate(self, table: Table, index: int) -> Demonstration:
         defaults = self.task.demonstrations[index] if index < len(self.task.demonstrations) else None
+        offered = ("Enter takes the offered object in brackets ((new): not among the parked objects, a new one is "
+                   "taken)" if defaults is not None else "The task file has no demonstration of its own to offer "
+                   "for this one, so name every object")
         self.console.print(
             f"[bold]Please show me the whole task[/] (demonstration {index + 1}): one object per action, "
             "bottom first — a scene id or a description, optionally '@ X' for the x offset in cm. "
-            "[dim]Enter takes the offered object in brackets ((new): not among the parked objects, "
-            "a new one is taken); u takes the last step back, ? explains, q quits.[/]",
+            f"[dim]{offered}; u takes the last step back, ? explains, q quits.[/]",
             highlight=False,
         )
         before = list(table.placements)  # whatever was on the table before this demonstration

@@ -88,10 +88,11 @@ def test_quitting_instead_of_a_demonstration_asked_for_counts_no_demonstration(t
 
 
 def test_invalid_input_reprompts_and_records_nothing_of_it(tmp_path):
-    result, out = _teach(tmp_path, "purple thing\n42\n" + DEMOS + "maybe\ny\nq\n")
+    result, out = _teach(tmp_path, "purple thing\n42\n1 @ 499\n" + DEMOS + "maybe\ny\nq\n")
     assert result.exit_code == 0, result.output
     assert "'purple' is not a value of any attribute" in result.output
     assert "there is no object 42" in result.output
+    assert "at 499 cm the small blue rectangle would overhang the table's end" in " ".join(result.output.split())
     assert "Please answer y or n" in result.output
     record = read_session(out)
     answers = record.by_topic("/altl/answer")
@@ -152,7 +153,8 @@ def test_existing_session_file_is_never_overwritten(tmp_path):
     out = tmp_path / "s.mcap"
     out.write_bytes(b"precious")
     result = runner.invoke(app, ["teach", "--out", str(out)], input=DEMOS)
-    assert result.exit_code != 0 and "exists" in result.output
+    assert result.exit_code == 2 and "exists" in result.output
+    assert "Teaching" not in result.output and "recording to" not in result.output  # refused before the banner
     assert out.read_bytes() == b"precious"
 
 
@@ -304,7 +306,7 @@ def test_a_refused_step_is_answered_with_examples_that_read_back(tmp_path):
     said = " ".join(result.output.split())
     assert "'x' is ambiguous" in said and "Try e.g. '1' or '1 @ 1.5'." in said
     assert "its description (its values, in any order)" in said and "e.g. x y" not in said
-    assert "at most 500" in said  # a step may go anywhere on the table
+    assert "the whole tile must lie on the table, which ends 500 cm either side" in said  # anywhere on the table
 
 
 def test_quitting_before_the_demonstrations_asked_for_are_given_replays_with_a_table(tmp_path):
@@ -394,3 +396,12 @@ def test_a_person_can_be_asked_by_any_strategy_and_the_session_says_which(tmp_pa
     assert "feature-only" in title and "taught at the terminal by P07" in title and "trial" not in title
     unknown = runner.invoke(app, ["teach", "--strategy", "nope"], input="")
     assert unknown.exit_code == 2 and "Teaching" not in unknown.output
+
+
+def test_a_demonstration_the_task_file_has_none_for_offers_nothing_and_says_so(tmp_path):
+    result, _ = _teach(tmp_path, DEMOS + "q\n", "--strategy", "passive")  # passive asks for a third
+    assert result.exit_code == 0, result.output
+    first, third = (" ".join(part.split()) for part in result.output.split("(demonstration ")[1:4:2])
+    assert first.startswith("1)") and "Enter takes the offered object" in first
+    assert third.startswith("3)") and "Enter takes" not in third.split("1/4")[0]
+    assert "The task file has no demonstration of its own to offer for this one" in third

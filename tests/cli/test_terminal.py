@@ -80,6 +80,10 @@ def test_spaces_around_the_parts_do_not_matter(sandwich, by_id):
     ("3 @ 500.5", "500.5 cm is off the table (at most 500 cm either side of the assembly spot)"),
     ("3 @ -750", "-750 cm is off the table (at most 500 cm either side of the assembly spot)"),
     ("3 @ inf", "inf cm is off the table (at most 500 cm either side of the assembly spot)"),
+    ("3 @ 496.5", "at 496.5 cm the small yellow circle would overhang the table's end (it is 8 cm wide): at most "
+                  "496 cm either side"),
+    ("3 @ -497", "at -497 cm the small yellow circle would overhang the table's end (it is 8 cm wide): at most "
+                 "496 cm either side"),
     ("purple circle", "'purple' is not a value of any attribute"),
     ("large rectangle", "object lacks color"),
     ("large small red circle", "size given twice (large, small)"),
@@ -95,6 +99,10 @@ def test_a_step_can_go_wherever_a_task_file_may_expect_it_on_the_table(sandwich,
     # a task's expectation may lie 300 cm off the spot (side by side, not stacked): a person can put it there
     obj, x = parse_step(sandwich, by_id, "3 @ 300")
     assert obj is by_id[3] and x == 300.0
+
+
+def test_a_tile_may_reach_the_table_end_exactly(sandwich, by_id):
+    assert parse_step(sandwich, by_id, "3 @ -496") == (by_id[3], -496.0)  # 8 cm wide: its edge at -500
 
 
 def test_nan_is_not_an_offset(sandwich, by_id):

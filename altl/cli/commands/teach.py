@@ -121,17 +121,18 @@ def _teach(task_name: str | None, scene: str | None, demos: int, seed: int, out_
                               clock=time.monotonic if interactive else None,
                               teacher_id=teacher_id.strip() if teacher_id else None)
     parked = Table(task.domain, objects).parked  # a scene too wide to park is an error before anything is shown
-    console.print(escape(f"Teaching {task.name} — {counted(len(task.actions), 'action')}, bottom of the stack "
-                         "first: " + ", ".join(a.label for a in task.actions)), style="bold", highlight=False)
-    console.print(draw_table(task.domain, [], parked, columns=console.width))
-    console.print(HELP, style="dim", highlight=False)
-    if options.solvable_scenes:
-        say(console, "", "solvable_scenes is on: the robot assumes every step can use some object on this "
-            "table; if none can, it reports a contradiction.")
-    say(console, "dim", f"recording to {path}")
     previous, stopped = {s: signal.signal(s, _stop) for s in _STOPS}, False
     try:
-        with recorded_session(path) as emit:
+        with recorded_session(path) as emit:  # an existing file is refused before anything is shown
+            console.print(escape(f"Teaching {task.name} — {counted(len(task.actions), 'action')}, bottom of the "
+                                 "stack first: " + ", ".join(a.label for a in task.actions)), style="bold",
+                          highlight=False)
+            console.print(draw_table(task.domain, [], parked, columns=console.width))
+            console.print(HELP, style="dim", highlight=False)
+            if options.solvable_scenes:
+                say(console, "", "solvable_scenes is on: the robot assumes every step can use some object on this "
+                    "table; if none can, it reports a contradiction.")
+            say(console, "dim", f"recording to {path}")
             record = EventRecorder(emit)
 
             def listen(event: object) -> None:
