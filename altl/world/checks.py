@@ -189,7 +189,7 @@ def check_loaded(path: Path, loaded: Domain | Task, accept_radius: float | None 
                 f"{s.distance:.1f} std from where the canonical stack settles "
                 f"{_at(s.settled)}"
             )
-    report.warnings += _other_geometries(task, accept_radius)
+    report.warnings += _other_geometries(task, accept_radius, options.demo_objects)
     d, n = task.domain, max(options.scene_objects, task.n_actions)
     widest = max(d.tiles, key=lambda v: d.tiles[v].width_cm)
     if not _fits(d, _with_tiles(d, (widest,), n)):
@@ -198,9 +198,10 @@ def check_loaded(path: Path, loaded: Domain | Task, accept_radius: float | None 
     return report
 
 
-def _other_geometries(task: Task, accept_radius: float) -> list[str]:
+def _other_geometries(task: Task, accept_radius: float, demo_objects: str) -> list[str]:
     """Per action, the tile geometries its criteria allow that would settle outside its accepted region in
-    the canonical stack: the simulated teacher never accepts such an object there, and tries others."""
+    the canonical stack: the simulated teacher never accepts such an object there, so a demonstration it
+    draws one for fails (``demo_objects`` keep: the run stops) or is drawn again (redraw)."""
     d, canonical, found = task.domain, canonical_objects(task), []
     for i, action in enumerate(task.actions):
         if d.tile_by in action.criteria.as_mapping(d):
@@ -213,8 +214,9 @@ def _other_geometries(task: Task, accept_radius: float) -> list[str]:
             except InputError:
                 continue  # off the table: runnable_problems's part
             if placed.distance > accept_radius:
+                then = ("the simulated teacher then draws other objects for its demonstration" if demo_objects ==
+                        "redraw" else "a run whose simulated demonstration draws one stops there (--set "
+                        "demo_objects=redraw draws other objects instead)")
                 found.append(f"{action.label}: an object of {d.tile_by} {value} meets its criteria but settles "
-                             f"at {_at(placed.settled)}, outside what the simulated teacher "
-                             "accepts; it demonstrates with other objects (a scene with only such objects cannot "
-                             "be demonstrated)")
+                             f"at {_at(placed.settled)}, outside what the simulated teacher accepts; {then}")
     return found

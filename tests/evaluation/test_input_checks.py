@@ -94,7 +94,14 @@ def test_validate_warns_of_an_object_the_criteria_allow_that_settles_outside_its
                  "expectations: {mean: [0.0, 29.40], std: [5.0, 0.2]}")
     result = runner.invoke(app, ["validate", str(path)], env={"COLUMNS": "200"})
     assert result.exit_code == 0, result.output
-    assert "warning: meat: an object of size large meets its criteria but settles at (0.00, 29.90)" in result.output
+    said = " ".join(result.output.split())
+    assert ("warning: meat: an object of size large meets its criteria but settles at (0.00, 29.90), outside what "
+            "the simulated teacher accepts; a run whose simulated demonstration draws one stops there (--set "
+            "demo_objects=redraw draws other objects instead)") in said
+    path.write_text(path.read_text() + "\noptions: {demo_objects: redraw}\n")
+    redraw = " ".join(runner.invoke(app, ["validate", str(path)], env={"COLUMNS": "200"}).output.split())
+    assert "(0.00, 29.90), outside what the simulated teacher accepts; the simulated teacher then draws other " \
+           "objects for its demonstration" in redraw
     plain = runner.invoke(app, ["validate", "sandwich"], env={"COLUMNS": "200"})
     assert "warning" not in plain.output  # with std 2 either size is accepted
 
