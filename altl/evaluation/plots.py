@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import csv
 import re
+import shutil
 import warnings
 from collections import defaultdict
 from collections.abc import Sequence
@@ -227,12 +228,18 @@ def check_plot_file(path: Path) -> None:
     """That matplotlib writes the picture format ``path``'s suffix names, else an ``InputError`` (found
     before the first trial, not after the last); an ``AltlError`` when matplotlib is missing."""
     load_pyplot()
+    import matplotlib
     from matplotlib.backend_bases import FigureCanvasBase
 
-    formats = FigureCanvasBase.get_supported_filetypes()
-    if path.suffix.lower().lstrip(".") not in formats:
-        raise InputError(f"{str(path)!r}: the suffix names no picture format matplotlib writes (give one of "
-                         f"{', '.join(sorted(formats))})", field="--plot")
+    formats = set(FigureCanvasBase.get_supported_filetypes())
+    tex = matplotlib.rcParams["pgf.texsystem"]
+    if not shutil.which(tex):  # pgf is written through LaTeX: without it, savefig fails after the last trial
+        formats.discard("pgf")
+    suffix = path.suffix.lower().lstrip(".")
+    if suffix not in formats:
+        why = (f"matplotlib writes .pgf through {tex}, which is not installed" if suffix == "pgf" else
+               "the suffix names no picture format matplotlib writes")
+        raise InputError(f"{str(path)!r}: {why} (give one of {', '.join(sorted(formats))})", field="--plot")
 
 
 def load_pyplot() -> Any:

@@ -121,6 +121,17 @@ def test_a_plot_format_matplotlib_cannot_write_is_refused_before_any_trial(tmp_p
     assert not list(tmp_path.iterdir())
 
 
+def test_pgf_without_latex_is_refused_before_any_trial(tmp_path):
+    pytest.importorskip("matplotlib")
+    result = runner.invoke(app, ["evaluate", "coffee", "--plot", str(tmp_path / "runs.pgf")],
+                           env={"PATH": str(tmp_path)})  # no LaTeX on this PATH
+    assert result.exit_code == 2, result.output
+    said = " ".join(result.output.split())
+    assert "runs.pgf': matplotlib writes .pgf through xelatex, which is not installed (give one of" in said
+    assert "pdf" in said and "pgf," not in said and "|V|" not in said  # no trial ran
+    assert not list(tmp_path.iterdir())
+
+
 @pytest.mark.parametrize(("args", "says"), [
     (["--plot", "runs.png", "--csv", "runs.csv"], "--csv and --plot's data would both write"),
     (["--json", "a.json", "--queries-csv", "a.json"], "--json and --queries-csv would both write 'a.json'"),
