@@ -7,6 +7,7 @@ reproduces every choice of the learner even though the replay teacher draws noth
 
 from __future__ import annotations
 
+import numbers
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -26,8 +27,10 @@ class Rngs:
 
 def make_rngs(seed: int, trial: int = 0) -> Rngs:
     """The generators of trial ``trial`` of a run seeded with ``seed`` (independent of other trials);
-    both from 0 to ``MAX_SEED``, else an ``InputError``."""
+    both whole numbers (a NumPy integer too) from 0 to ``MAX_SEED``, else an ``InputError``."""
     for name, value in (("seed", seed), ("trial", trial)):
+        if isinstance(value, bool) or not isinstance(value, numbers.Integral):  # 1.5 would seed as 1
+            raise InputError(f"{value!r} is not a whole number", field=name)
         if not 0 <= value <= MAX_SEED:
             raise InputError(f"{value} is not from 0 to {MAX_SEED}", field=name)
     import numpy as np
