@@ -47,9 +47,16 @@ Text = Annotated[str, BeforeValidator(lambda v: v.text if isinstance(v, WrittenI
                  _rule(lambda s: not re.search(r"[\x00-\x1f\x7f-\x9f]", s), "must not hold a control character "
                        "(a newline, a tab, an escape), got {}")]
 Word = Annotated[Text, _rule(lambda s: not re.search(r"\s", s), "must be one word, got {}")]
-Colour = Annotated[str | None, _rule(lambda s: isinstance(s, str) and re.fullmatch(r"#[0-9a-fA-F]{6}", s),
-                                     'expected a colour like "#d62728" in quotes (an unquoted # starts a YAML '
-                                     "comment), got {}")]
+
+
+def _colour(value: str | None) -> str | None:
+    if isinstance(value, str) and re.fullmatch(r"#[0-9a-fA-F]{6}", value):
+        return value
+    unquoted = " in quotes (an unquoted # starts a YAML comment)" if value is None else ""
+    raise ValueError(f'expected a colour like "#d62728"{unquoted}, got {shown(value)}')
+
+
+Colour = Annotated[str | None, AfterValidator(_colour)]
 Cm = Annotated[Number, within(-1000, 1000)]  # sizes past these would make the physics meaningless or abort it
 Size = Annotated[Number, within(0.1, 100)]
 Pair = tuple[Cm, Cm]
@@ -156,6 +163,8 @@ def build_domain(doc: DomainDoc) -> Domain:
         for i, value in enumerate(values):
             _check(value not in values[:i], ("attributes", attr, i), f"{brief(repr(value))} is listed twice")
     _among(by, names, ("tiles", "by"), "an attribute")
+    _check("by" not in doc.attributes[by], ("tiles", "by"), f"{by} has the value 'by', which cannot be given a "
+           "tile geometry: under tiles, 'by' names the attribute (rename the value)")
     for value in tiles:
         _among(value, doc.attributes[by], ("tiles", value), f"a value of {by}", key=True)
     missing = [v for v in doc.attributes[by] if v not in tiles]

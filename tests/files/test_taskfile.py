@@ -637,6 +637,21 @@ def test_missing_tile_geometry(tmp_path):
     )
 
 
+def test_a_tile_value_named_by_is_refused_at_tiles_by(tmp_path):
+    # under tiles, "by" names the attribute, so a value "by" can never get a geometry of its own
+    _bad_domain(tmp_path, "size: [small, large]", "size: [small, large, by]", "  by: size", "tiles.by",
+                re.escape("size has the value 'by', which cannot be given a tile geometry: under tiles, 'by' names "
+                          "the attribute (rename the value)"))
+
+
+@pytest.mark.parametrize(("written", "message"), [
+    ('"#d6272"', 'expected a colour like "#d62728", got \'#d6272\''),  # quoted already: no hint of quotes
+    ("#d62728", 'expected a colour like "#d62728" in quotes (an unquoted # starts a YAML comment), got nothing'),
+])
+def test_a_bad_colour_hints_at_quotes_only_when_they_are_missing(tmp_path, written, message):
+    _bad_domain(tmp_path, 'red: "#d62728"', f"red: {written}", "  red: ", "colors.red", re.escape(message))
+
+
 def test_tile_for_an_unknown_value(tmp_path):
     _bad_domain(tmp_path, "  large: {", "  huge: {", "huge", "tiles.huge", "'huge' is not a value of size")
 
