@@ -50,7 +50,8 @@ def _usage_in_one_line(parent: Any = None) -> Iterator[None]:
             path = e.ctx.command_path
         elif parent is not None:  # the parser's own errors (a value missing) carry no context
             path = " ".join(p for p in (parent.command_path, parent.invoked_subcommand) if p)
-        where = f"; see '{path} --help'" if path else ""
+        # after Click's question ("Did you mean 'evaluate'?") a sentence of its own, else a clause
+        where = "" if not path else f" See '{path} --help'." if message.endswith("?") else f"; see '{path} --help'"
         err().print(error_line(message + where), highlight=False, soft_wrap=True)
         raise typer.Exit(code=e.exit_code) from None
 

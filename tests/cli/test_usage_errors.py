@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 from typer.testing import CliRunner
@@ -11,6 +12,8 @@ from typer.testing import CliRunner
 from altl.cli.app import app
 
 runner = CliRunner()
+
+SESSIONS = Path(__file__).resolve().parents[2] / "sessions"
 
 
 @pytest.mark.parametrize(("args", "says"), [
@@ -26,6 +29,9 @@ runner = CliRunner()
     (["teach", "--scene"], "option '--scene' requires an argument; see 'altl teach --help'"),
     (["replay"], "missing argument 'SESSION.mcap'; see 'altl replay --help'"),
     (["frobnicate"], "no such command 'frobnicate'; see 'altl --help'"),
+    (["evalute"], "no such command 'evalute'. Did you mean 'evaluate', 'validate'? See 'altl --help'."),
+    (["replay", str(SESSIONS / "paper-sandwich.mcap"), "--step", "--json"],
+     "--step: --json writes the whole session at once, so there is nothing to step through"),
     (["show", "a", "b"], "unexpected extra argument"),
     (["--bogus"], "no such option: --bogus; see 'altl --help'"),
 ])

@@ -10,7 +10,7 @@ from typing import TYPE_CHECKING, Annotated, Any
 import typer
 
 from altl.cli.output import counted, err, fail, out, say
-from altl.errors import AltlError
+from altl.errors import AltlError, InputError
 
 if TYPE_CHECKING:
     from altl.files.sessionfile import SessionRecord
@@ -40,6 +40,9 @@ def _replay(path: Path, json_out: bool, step: bool) -> None:
     from altl.sessions.replay import replay as run_replay
     from altl.sessions.runjson import run_json
 
+    if step and json_out:
+        raise InputError("--json writes the whole session at once, so there is nothing to step through: give one "
+                         "of the two", field="--step")
     report = run_replay(path)
     run = run_json(report.result)
     # who taught, as the file records it (and as altl export and evaluate --json name it)
@@ -51,14 +54,16 @@ def _replay(path: Path, json_out: bool, step: bool) -> None:
         run["replay"] = {"matches": report.ok, "compared": report.compared, "divergence": report.divergence,
                          "complete": report.record.complete, "end_note": report.record.end_note}
         sys.stdout.write(json.dumps(run, indent=1) + "\n")
-    elif step and sys.stdin is not None and sys.stdin.isatty():
-        _walk(run)
-    else:  # --step without a terminal to step in: the whole table at once
+    else:
         console = out()
         taught = (f"taught at the terminal{' by ' + str(run['teacher_id']) if run['teacher_id'] else ''}"
                   if run["teacher"] == TerminalTeacher.kind else f"trial {run['trial']}")  # a person's has none
         title = f"{path} — {run['task']}, {run['strategy']}, scene {run['scene']}, seed {run['seed']}, {taught}"
-        console.print(table_two(run, title=title, width=console.width, notes=answer_notes(report.record, run)))
+        notes = answer_notes(report.record, run)
+        if step and sys.stdin is not None and sys.stdin.isatty():
+            _walk(run, title, notes)
+        else:  # --step without a terminal to step in: the whole table at once
+            console.print(table_two(run, title=title, width=console.width, notes=notes))
     for note in report.notes:
         say(messages, "yellow", f"note: {note}")
     check(report)
@@ -94,7 +99,7 @@ def answer_notes(record: SessionRecord, run: dict[str, Any]) -> list[str]:
     return notes
 
 
-def _walk(run: dict[str, Any]) -> None:
+def _walk(run: dict[str, Any], title: str, notes: list[str]) -> None:
     from altl.cli.render import table_two
 
     console = out()
@@ -102,7 +107,7 @@ def _walk(run: dict[str, Any]) -> None:
     for k in range(1, n + 1):
         part = dict(run, trace=run["trace"][:k])
         console.clear()
-        console.print(table_two(part, width=console.width))
+        console.print(table_two(part, title=title, width=console.width, notes=notes if k == n else ()))
         if k < n and console.input("[dim]Enter for the next row, q to stop[/] ").strip().lower() == "q":
             return
 
