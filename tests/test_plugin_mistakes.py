@@ -89,6 +89,17 @@ def test_a_plug_in_teachers_own_teacher_id_is_recorded_as_who_taught(misbehaving
     assert [row["teacher_id"] for row in csv.DictReader(io.StringIO(exported.stdout))] == ["persona-7"]
 
 
+def test_a_ctrl_c_that_python_drops_in_a_finalizer_still_stops_the_batch(misbehaving, tmp_path):
+    # pymunk frees bodies in garbage-collection callbacks; a Ctrl-C landing there was printed as
+    # "Exception ignored" and lost, and the batch ran to its end
+    result = _altl(misbehaving, "evaluate", "sandwich", "--teacher", "ctrl-c-in-finalizer", "--trials", "3",
+                   "--workers", "1", "--json", "k.json", cwd=tmp_path)
+    assert result.returncode == 130, result.stderr
+    assert "Exception ignored" not in result.stderr and "Traceback" not in result.stderr
+    assert "interrupted (Ctrl-C): 0 of 3 runs finished and are kept" in result.stderr
+    assert json.loads((tmp_path / "k.json").read_text())["partial"] is True
+
+
 def test_replay_json_says_who_taught_as_the_file_records_it(tmp_path):
     runner = CliRunner()
     run = json.loads(runner.invoke(app, ["replay", str(SESSIONS / "paper-sandwich.mcap"), "--json"]).stdout)

@@ -19,6 +19,7 @@ from rich.markup import escape
 from altl.cli.render import draw_table
 from altl.cli.steps import parse_step, step_help
 from altl.core.domain import DemoStep, SceneObject, Task
+from altl.core.stops import check_stopped
 from altl.errors import InputError
 from altl.teachers import Answer, Demonstration, No, Question, Quit, TableSnapshot, Undo, Yes, reply
 
@@ -68,6 +69,7 @@ class TerminalTeacher:
 
     # -- input -----------------------------------------------------------------------------------
     def _ask(self, prompt: str) -> str:
+        check_stopped()  # a Ctrl-C dropped while the robot worked ends the session before the next prompt
         self.console.print(prompt, end="", markup=True, highlight=False)
         try:
             line = self._read()

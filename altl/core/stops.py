@@ -1,14 +1,26 @@
-"""SIGTERM and SIGHUP as an exception, so that a stop from outside runs the clean-up Ctrl-C runs.
+"""Ctrl-C, SIGTERM and SIGHUP as exceptions, so that a stop from outside runs the clean-up Ctrl-C runs,
+and is never lost.
 
-``teach`` and ``evaluate`` both catch it around their work: the session file is finished, the
-finished runs are kept, and the exit status is the shell's 128 + the signal's number.
+``teach`` and ``evaluate`` both catch them around their work (``catching_stops``): the session file
+is finished, the finished runs are kept, and the exit status is the shell's 128 + the signal's number.
+
+Python runs a signal's handler wherever the main thread is, a finalizer too: pymunk frees its bodies
+in garbage-collection callbacks, and an exception raised there is printed as "Exception ignored" and
+dropped, so the stop would be lost (and in ``teach``, whose handler ignores later signals, every later
+one too). The handler therefore records the stop before raising it, and ``check_stopped``, called at
+safe points (each physics settle, each iteration, each prompt), raises a recorded stop again.
 """
 
 from __future__ import annotations
 
 import signal
+import sys
+from collections.abc import Iterable, Iterator
+from contextlib import contextmanager
+from typing import Any
 
 STOPPING = (signal.SIGTERM, signal.SIGHUP)  # the terminal closing sends SIGHUP
+_PENDING: list[int] = []  # the signal being stopped for, from its handler until the stop is caught
 
 
 class Stopped(BaseException):
@@ -29,6 +41,43 @@ class Stopped(BaseException):
         return 128 + self.signum
 
 
+def _stop(signum: int) -> BaseException:
+    return KeyboardInterrupt() if signum == signal.SIGINT else Stopped(signum)
+
+
 def raise_stopped(signum: int, frame: object) -> None:
-    """A signal handler: raise ``Stopped`` in the main thread."""
-    raise Stopped(signum)
+    """A signal handler: record the stop, and raise it (``KeyboardInterrupt`` for SIGINT, else ``Stopped``)."""
+    _PENDING[:] = [signum]
+    raise _stop(signum)
+
+
+def check_stopped() -> None:
+    """At a safe point: raise again a stop whose exception Python dropped (see the module's docstring)."""
+    if _PENDING:
+        raise _stop(_PENDING[0])
+
+
+@contextmanager
+def catching_stops(signals: Iterable[int], handler: Any = raise_stopped) -> Iterator[None]:
+    """Within the block, ``signals`` raise their stop through ``handler`` (main thread only: Python delivers
+    signals there); a stop a finalizer dropped is not reported as an ignored exception, since
+    ``check_stopped`` raises it again. Afterwards the previous handlers are back, and no stop is pending."""
+    previous, hook = {}, sys.unraisablehook
+
+    def quiet(unraisable: Any) -> None:
+        if not (_PENDING and issubclass(unraisable.exc_type, KeyboardInterrupt | Stopped)):
+            hook(unraisable)
+
+    import threading
+
+    if threading.current_thread() is threading.main_thread():
+        previous = {s: signal.signal(s, handler) for s in signals}
+    _PENDING.clear()
+    sys.unraisablehook = quiet
+    try:
+        yield
+    finally:
+        _PENDING.clear()
+        sys.unraisablehook = hook
+        for s, old in previous.items():
+            signal.signal(s, old)

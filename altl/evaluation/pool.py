@@ -12,14 +12,13 @@ from __future__ import annotations
 import contextlib
 import os
 import signal
-import threading
 from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import Future, ProcessPoolExecutor, as_completed
 from concurrent.futures.process import BrokenProcessPool
 from multiprocessing import get_context
 from typing import Any, TypeVar
 
-from altl.core.stops import STOPPING, Stopped, raise_stopped
+from altl.core.stops import STOPPING, Stopped, catching_stops
 from altl.errors import AltlError
 
 Run = dict[str, Any]
@@ -51,21 +50,16 @@ def stopped(why: str, runs: Sequence[Run | None], exit_code: int, sep: str = ": 
 def stops_on_signals(runs: Sequence[Run | None]) -> Iterator[None]:
     """Turn Ctrl-C, SIGTERM and SIGHUP inside the block into ``TrialsStopped`` with the finished ``runs``.
 
-    SIGTERM and SIGHUP are caught only in the main thread (Python delivers signals there); the previous
+    The signals are caught only in the main thread (Python delivers signals there); the previous
     handlers are put back afterwards.
     """
-    previous = {}
-    if threading.current_thread() is threading.main_thread():
-        previous = {s: signal.signal(s, raise_stopped) for s in STOPPING}
     try:
-        yield
+        with catching_stops((signal.SIGINT, *STOPPING)):
+            yield
     except KeyboardInterrupt:
         raise stopped("interrupted (Ctrl-C)", runs, 130) from None
     except Stopped as e:
         raise stopped(e.why, runs, e.exit_code) from None
-    finally:
-        for s, handler in previous.items():
-            signal.signal(s, handler)
 
 
 def _worker_start() -> None:

@@ -15,6 +15,7 @@ from typing import Any
 from altl.core.domain import SceneObject
 from altl.core.evolve import evolve
 from altl.core.rngs import Rngs
+from altl.core.stops import check_stopped
 from altl.errors import AltlError, PluginError
 from altl.learning.learner import Evidence, Learner, Update
 from altl.learning.recovery import get_policy
@@ -109,6 +110,7 @@ class Session(Answering):
             if quit_ is not None:
                 return self._quit(quit_)
         while self.state.iteration < self.options.max_iterations:
+            check_stopped()  # a stop Python dropped in a finalizer (see altl.core.stops)
             flow = self._iterate()
             if isinstance(flow, Quit):
                 return self._quit(flow)

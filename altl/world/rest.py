@@ -24,6 +24,8 @@ from typing import Literal
 
 import pymunk
 
+from altl.core.stops import check_stopped
+
 try:  # pymunk's C layer: one call reads every body's pose (``Body.position`` builds a Vec2d per read), and
     # this runs once a window of every placement; the floats are the same either way
     from pymunk import batch
@@ -114,6 +116,7 @@ def _calm(before: list[float], after: list[float], max_move: float, max_turn: fl
 def settle_windowed(space: pymunk.Space, bodies: Sequence[pymunk.Body], dt_s: float) -> tuple[int, list[float]]:
     """Step ``space`` by ``dt_s`` until ``bodies`` were calm over a whole window; return the steps taken
     and the final poses (see ``Settle``)."""
+    check_stopped()  # a Ctrl-C that a pymunk finalizer dropped is raised here
     max_move = CALM_SPEED_CM_S * dt_s * CALM_STEPS
     max_turn = CALM_SPIN_RAD_S * dt_s * CALM_STEPS
     step, poses = space.step, _reader(space, bodies)
@@ -131,6 +134,7 @@ def settle_windowed(space: pymunk.Space, bodies: Sequence[pymunk.Body], dt_s: fl
 def settle_every_step(space: pymunk.Space, bodies: Sequence[pymunk.Body], dt_s: float) -> tuple[int, list[float]]:
     """Step ``space`` by ``dt_s`` until ``bodies`` were calm for ``CALM_STEPS`` steps in a row; return
     the steps taken and the final poses (see ``Settle``)."""
+    check_stopped()
     max_move = CALM_SPEED_CM_S * dt_s
     max_turn = CALM_SPIN_RAD_S * dt_s
     poses = _reader(space, bodies)

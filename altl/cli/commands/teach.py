@@ -22,7 +22,7 @@ from altl.cli.arguments import (
 )
 from altl.cli.output import counted, err, fail, out, percent, say
 from altl.core.limits import MAX_DEMOS
-from altl.core.stops import STOPPING, Stopped, raise_stopped
+from altl.core.stops import STOPPING, Stopped, catching_stops, raise_stopped
 from altl.errors import AltlError, InputError
 
 if TYPE_CHECKING:
@@ -33,11 +33,13 @@ _STOPS = (signal.SIGINT, *STOPPING)
 
 
 def _stop(signum: int, frame: object) -> None:
-    for s in _STOPS:  # the first stop is the one: a second Ctrl-C must not cut the file's finishing short
-        signal.signal(s, signal.SIG_IGN)
-    if signum == signal.SIGINT:
-        raise KeyboardInterrupt
+    _ignore_stops()  # the first stop is the one: a second Ctrl-C must not cut the file's finishing short
     raise_stopped(signum, frame)
+
+
+def _ignore_stops() -> None:
+    for s in _STOPS:
+        signal.signal(s, signal.SIG_IGN)
 
 
 def teach(
@@ -121,9 +123,8 @@ def _teach(task_name: str | None, scene: str | None, demos: int, seed: int, out_
                               clock=time.monotonic if interactive else None,
                               teacher_id=teacher_id.strip() if teacher_id else None)
     parked = Table(task.domain, objects).parked  # a scene too wide to park is an error before anything is shown
-    previous, stopped = {s: signal.signal(s, _stop) for s in _STOPS}, False
     try:
-        with recorded_session(path) as emit:  # an existing file is refused before anything is shown
+        with catching_stops(_STOPS, _stop), recorded_session(path) as emit:  # an existing file: refused at once
             console.print(escape(f"Teaching {task.name} — {counted(len(task.actions), 'action')}, bottom of the "
                                  "stack first: " + ", ".join(a.label for a in task.actions)), style="bold",
                           highlight=False)
@@ -145,17 +146,13 @@ def _teach(task_name: str | None, scene: str | None, demos: int, seed: int, out_
             teacher.table_source = lambda: session.table
             result = session.run()
     except KeyboardInterrupt:
-        stopped = True
+        _ignore_stops()  # after a stop they stay ignored: a repeat must not kill the exit
         say(err(), "", f"interrupted; the session so far is saved in {path}")
         raise typer.Exit(code=130) from None
     except Stopped as e:
-        stopped = True
+        _ignore_stops()
         say(err(), "", f"{e.why}; the session so far is saved in {path}")
         raise typer.Exit(code=e.exit_code) from None
-    finally:
-        if not stopped:  # after a stop they stay ignored: a repeat must not kill the exit
-            for s, handler in previous.items():
-                signal.signal(s, handler)
     console.print(learned_table(result))
     for line in summary_lines(result):
         console.print(escape(line), highlight=False)  # wrapped at words, unlike say()

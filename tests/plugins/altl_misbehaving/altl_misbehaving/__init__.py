@@ -4,12 +4,18 @@ Teachers: ``no-kind`` and ``other-kind`` answer as the oracle but do not set ``k
 oracle's) or set another one; ``raiser`` raises in ``answer()``; ``says-yes-text``, ``says-none`` and
 ``says-true`` return what is not an answer; ``no-demo`` returns ``None`` from ``demonstrate()``;
 ``no-args`` cannot be made with ``(task, options, rng)``; ``quitter`` quits at the first question;
-``persona`` names whom it stands for (``teacher_id``), ``bad-id`` does so with a number.
+``persona`` names whom it stands for (``teacher_id``), ``bad-id`` does so with a number;
+``ctrl-c-in-finalizer`` sends this process Ctrl-C from a finalizer at its second answer (as a signal
+that lands in one of pymunk's garbage-collection callbacks), so that Python drops the interrupt there.
 Strategies: ``not-choices`` returns strings, ``raiser`` raises, ``needs-args`` cannot be made with no
 arguments.
 """
 
 from __future__ import annotations
+
+import os
+import signal
+import time
 
 from altl.learning.strategies.base import AskingStrategy
 from altl.teachers import OracleTeacher, Quit
@@ -64,6 +70,24 @@ class Persona(OracleTeacher):
 
 class BadId(OracleTeacher):
     teacher_id = 7
+
+
+class _InterruptsWhenFreed:
+    def __del__(self):
+        os.kill(os.getpid(), signal.SIGINT)
+        deadline = time.monotonic() + 2
+        while time.monotonic() < deadline:  # the handler runs here, inside the finalizer
+            pass
+
+
+class CtrlCInFinalizer(OracleTeacher):
+    answers = 0
+
+    def answer(self, question):
+        CtrlCInFinalizer.answers += 1
+        if CtrlCInFinalizer.answers == 2:
+            _InterruptsWhenFreed()  # freed at once
+        return super().answer(question)
 
 
 class NotChoices(AskingStrategy):
