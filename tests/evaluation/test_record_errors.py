@@ -133,6 +133,15 @@ def test_two_tasks_whose_session_names_clash_are_refused_before_any_trial(tmp_pa
     assert not list((tmp_path / "rec").glob("*.mcap"))
 
 
+def test_two_task_files_of_one_name_are_refused_rather_than_pooled_in_one_summary_row(tmp_path):
+    one, two = _named(tmp_path, "one.yaml", "twin"), _named(tmp_path, "two.yaml", "twin")
+    two.write_text(two.read_text().replace("criteria: {color: red, shape: circle}", "criteria: {color: red}"))
+    result = CliRunner().invoke(app, ["evaluate", str(one), str(two), "--trials", "2"], env={"COLUMNS": "300"})
+    assert result.exit_code == 2
+    assert result.output.strip() == (f"altl: error: TASK: {one} and {two} are both named 'twin', so the summary "
+                                     "would pool their runs as one task's; give the tasks different names")
+
+
 def test_a_batch_stopped_before_any_run_finished_writes_the_partial_document_with_no_runs(tmp_path):
     (tmp_path / "sitecustomize.py").write_text(APPEARS)
     record, out = tmp_path / "rec", tmp_path / "runs.json"

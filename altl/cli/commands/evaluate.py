@@ -162,10 +162,15 @@ def _evaluate(tasks: list[str] | None, trials: int, seed: int, scene: str | None
         refuse_repeats([p.resolve() for p in paths], tasks, "TASK", [str(p) for p in paths])
     overrides = parse_sets(sets)
     stems: dict[str, Path] = {}
+    names: dict[str, Path] = {}
     for p in paths:
         _check_runnable(p, load_task(p), overrides)
         if scene is not None:
             check_scene(load_task(p), scene)
+        if names.setdefault(load_task(p).name, p) != p:  # the summary and every table key a task by its name
+            raise InputError(f"{names[load_task(p).name]} and {p} are both named {load_task(p).name!r}, so the "
+                             "summary would pool their runs as one task's; give the tasks different names",
+                             field="TASK")
         stem = file_stem(load_task(p).name)
         if record is not None and stems.setdefault(stem, p) != p:
             raise InputError(f"{stems[stem]} and {p} both name their sessions {stem!r}, so their files would "
