@@ -56,6 +56,15 @@ def row_labels(run: dict[str, Any]) -> list[str]:
     return names
 
 
+def _settings(run: dict[str, Any]) -> str:
+    """What of a run's settings is not the default, for its title: a batch's tables are told apart by it."""
+    parts = [f"teacher {run['teacher']}" if run.get("teacher", "oracle") != "oracle" else "",
+             f"noise {run['noise']:g}" if run.get("noise") else "",
+             f"teacher error {run['teacher_error']:g}" if run.get("teacher_error") else "",
+             f"recovery {run['recovery']}" if run.get("recovery", "rebuild") != "rebuild" else ""]
+    return "".join(f", {p}" for p in parts if p)
+
+
 def table_two(run: dict[str, Any], *, title: str | None = None, width: int = 200,
               notes: Sequence[str] = ()) -> LiteralTable:
     """The paper's Table II for one run: iteration, |V|, action, label, query, response, gain, and
@@ -69,7 +78,7 @@ def table_two(run: dict[str, Any], *, title: str | None = None, width: int = 200
     compact, short_place = width < 100, width < 110
     # No min_width on wrapping columns: rich applies it after fitting the table to the terminal,
     # and the right end was then cut off.
-    t = LiteralTable(title=title or f"{run['task']} — {run['strategy']}, scene {run['scene']}, "
+    t = LiteralTable(title=title or f"{run['task']} — {run['strategy']}{_settings(run)}, scene {run['scene']}, "
                   f"seed {run['seed']}, trial {run['trial']}", title_justify="left")
     columns: list[tuple[str, dict[str, Any]]] = [
         ("Iter" if compact else "Iteration", {"no_wrap": True}),

@@ -143,3 +143,12 @@ def test_validate_counts_the_empty_conjunction_when_the_task_allows_it(tmp_path)
     # {}, {kind: block}, {kind: ball} with the empty conjunction; without it the last two
     assert "hypotheses per action: 3" in runner.invoke(app, ["validate", str(tmp_path / "any.yaml")]).output
     assert "hypotheses per action: 2" in runner.invoke(app, ["validate", str(tmp_path / "some.yaml")]).output
+
+
+def test_the_tables_of_one_trial_over_a_grid_say_which_cell_each_is():
+    result = CliRunner().invoke(app, ["evaluate", "coffee", "--noise", "0,0.2", "--recovery", "none,verify"],
+                                env={"COLUMNS": "120"})
+    assert result.exit_code == 0, result.output
+    titles = [line.strip() for line in result.output.splitlines() if line.startswith("serve-coffee —")]
+    assert titles == [f"serve-coffee — paper{n}, recovery {r}, scene paper, seed 0, trial 0"
+                      for n in ("", ", noise 0.2") for r in ("none", "verify")]
