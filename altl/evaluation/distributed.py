@@ -61,7 +61,9 @@ def run_on_dask(
                               "on it", runs, 1)
             try:
                 run = runs[k] = fut.result()
-            except InputError as e:  # the worker's own files: say where it was read
+            except InputError as e:
+                if not e.where:  # found in the trial itself, not in a file the worker read
+                    raise
                 raise InputError(f"{e.message} (read on a Dask worker, which needs the task files at the same "
                                  "absolute paths)", where=e.where, field=e.field) from None
             advance(run)

@@ -14,7 +14,7 @@ from typing import Any
 from altl.core.domain import Task
 from altl.core.options import task_options
 from altl.core.rngs import Rngs, make_rngs
-from altl.errors import AltlError, SessionFileExists
+from altl.errors import AltlError, InputError, SessionFileExists
 from altl.evaluation.pool import TrialsStopped, run_in_pool, stopped, stops_on_signals
 from altl.evaluation.session_files import check_free, remove_unkept
 from altl.sessions.loop import Session
@@ -75,6 +75,13 @@ def run_trial(spec: TrialSpec) -> dict[str, Any]:
     """Run one trial and return its run JSON (see ``altl.sessions.runjson``), with ``teacher``:
     the simulated teacher's name, and ``teacher_id``: whom a plug-in teacher stands for (else None)."""
     task = _task(spec.task_path)
+    try:
+        return _run(spec, task)
+    except InputError as e:  # found in this trial alone (a random scene too wide to park): say which
+        raise InputError(f"{e.message} ({_describe_spec(spec)})", where=e.where, field=e.field) from None
+
+
+def _run(spec: TrialSpec, task: Task) -> dict[str, Any]:
     config, rngs = build_config(spec, task)
     teacher: Teacher = make_teacher(spec.teacher, task, config.options, rngs.teacher)
     if spec.noise > 0:

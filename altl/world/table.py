@@ -150,10 +150,9 @@ class Table:
                 parked.append((obj, behind - tile.width_cm / 2, z))
                 behind -= tile.width_cm + PARK_GAP_CM
             else:
-                raise InputError(
-                    f"a scene of {len(self.scene)} objects does not fit on the table "
-                    f"({2 * TABLE_HALF_WIDTH_CM:g} cm wide)"
-                )
+                wide = sum(self.domain.tile(o).width_cm + PARK_GAP_CM for o in self.scene)
+                raise InputError(f"a scene of {len(self.scene)} objects does not fit on the table "
+                                 f"({2 * TABLE_HALF_WIDTH_CM:g} cm wide): parked side by side, these take {wide:g} cm")
         return parked
 
     # -- placing --------------------------------------------------------------------------------

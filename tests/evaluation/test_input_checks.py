@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import re
 import shutil
 from pathlib import Path
 
@@ -191,3 +192,16 @@ actions:
     assert len(runs) == 10 and all(r["converged"] for r in runs)
     points = [e["location"]["point"] for r in runs for e in r["trace"] if e.get("location")]
     assert points and all(-500 <= x <= 500 for x, _ in points)
+
+
+def test_a_drawn_scene_too_wide_to_park_names_its_trial_and_its_width(tmp_path):
+    # validate only warns: a draw of many large (95 cm) tiles does not fit, one of few does
+    path = _task(tmp_path, "name: make-sandwich", "name: wide\noptions: {scene_objects: 17}")
+    domain = tmp_path / "domains" / "blocks.yaml"
+    domain.write_text(domain.read_text().replace("large: {width: 12.0,", "large: {width: 95.0,"))
+    result = runner.invoke(app, ["evaluate", str(path), "--scene", "random", "--trials", "3"],
+                           env={"COLUMNS": "300"})
+    assert result.exit_code == 2, result.output
+    said = " ".join(result.output.split())
+    assert re.search(r"a scene of 17 objects does not fit on the table \(1000 cm wide\): parked side by side, these "
+                     r"take [\d.]+ cm \(task paper noise 0 trial \d\)", said), said
