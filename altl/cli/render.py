@@ -164,7 +164,8 @@ def summary_table(summary: Sequence[dict[str, Any]], width: int = 200) -> Group:
     title = "altl evaluate — summary (means over runs" + (f"; teacher {', '.join(teachers)})" if teachers else ")")
     head = LiteralTable(title=title, title_justify="left",
                      box=box.SIMPLE_HEAD, pad_edge=False, padding=(0, 1, 0, 1), collapse_padding=True)
-    columns = ["#", "task", "strategy"] + (["noise"] if noisy else []) + ["runs", "correct", "answers"]
+    rules = len({s["recovery"] for s in summary}) > 1  # noiseless rows of two rules are told apart by it too
+    columns = ["#", "task", "strategy"] + (["noise"] if noisy or rules else []) + ["runs", "correct", "answers"]
     for col in columns:
         head.add_column(col, justify="left" if col in ("task", "strategy", "noise") else "right",
                         no_wrap=col not in ("task",), overflow="fold")

@@ -25,3 +25,11 @@ def test_summary_headline_columns_are_whole_at_80_columns():
     details = lines[lines.index(next(line for line in lines if line.startswith("details"))) :]
     assert any("bits/ans" in line and "wrong" in line for line in details)
     assert any(line.strip().startswith("#") and "hellinger" in line for line in details)
+
+
+def test_two_recovery_rules_without_noise_are_told_apart_in_the_headline():
+    result = CliRunner().invoke(app, ["evaluate", "sandwich", "--trials", "2", "--recovery", "rebuild,verify"],
+                                env={"COLUMNS": "80"})
+    assert result.exit_code == 0, result.output
+    rows = [line.split() for line in result.stdout.splitlines() if "make-sandwich" in line]
+    assert [row[3:5] for row in rows] == [["0", "2"], ["0", "verify"]]  # the noise column: 0, and 0 verify
