@@ -1,9 +1,9 @@
-"""Reading session files back, finished or cut off, and recovering cut-off ones.
+"""Reading session files back, finished, cut off or damaged, and recovering those read in part.
 
-The reader reads records in file order and stops at the first one that is cut off or corrupt, so a
-file left by a crashed process gives every message written before the crash. Every message is
-checked against its topic's dataclass as it is read: a malformed one is a ``SessionFileError``
-naming the message and the field, never a crash further on.
+The reader (``altl.files.salvage``) keeps every record it can read in file order and passes over
+damage, so a file left by a crashed process gives every message written before the crash, and a
+flipped bit costs one record. Every message is checked against its topic's dataclass as it is read:
+a malformed one is a ``SessionFileError`` naming the message and the field, never a crash further on.
 
 Only regular files are read (a FIFO would block, ``/dev/zero`` never ends), and at most
 ``MAX_SESSION_BYTES`` of them.
@@ -11,34 +11,30 @@ Only regular files are read (a FIFO would block, ``/dev/zero`` never ends), and 
 
 from __future__ import annotations
 
-import io
 import json
-import struct
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, BinaryIO
 
 from mcap.decoder import DecoderFactory
-from mcap.exceptions import McapError, RecordLengthLimitExceeded
-from mcap.records import Channel, Message, Metadata, Schema
-from mcap.stream_reader import StreamReader
-from zstandard import ZstdError
+from mcap.records import Schema
 
 from altl.core.version import __version__
 from altl.errors import SessionFileError
 from altl.files.message_check import MalformedMessage, parse_message
 from altl.files.recording import discard, open_new, os_error, writer_for
 from altl.files.regular import NotRegular, TooLarge, read_regular
+from altl.files.salvage import MAGIC, Salvage, salvage
+
+__all__ = ["MAGIC", "JsonDecoderFactory", "SessionRecord", "read_session", "recover"]
 
 # A session of the paper's length is ~10 KiB and a long taught session well under 1 MiB; a file
 # larger than this is not a session, and reading it whole would only exhaust memory.
 MAX_SESSION_BYTES = 256 * 1024 * 1024
-MAGIC = b"\x89MCAP0\r\n"
-# What a cut-off or corrupt record can raise inside mcap's stream reader: its own errors, short reads
-# in struct.unpack, bad UTF-8 in a cut string, failed chunk decompression (zstd/lz4 raise these).
-_UNREADABLE = (McapError, struct.error, ValueError, EOFError, RuntimeError, MemoryError, OverflowError,
-               ZstdError)
+# The metadata record ``recover`` adds when the file it copies was read in part: the reader reads it
+# back, so a recovered file still says that it is not a whole session.
+RECOVERED = "altl_recovered"
 
 
 class JsonDecoderFactory(DecoderFactory):
@@ -48,104 +44,12 @@ class JsonDecoderFactory(DecoderFactory):
         return json.loads if message_encoding == "json" else None
 
 
-@dataclass(frozen=True)
-class _Salvage:
-    """Every complete record of an MCAP file, in file order, and how the file ends."""
-
-    schemas: dict[int, Schema]
-    channels: dict[int, Channel]
-    messages: list[Message]
-    metadata: list[Metadata]
-    complete: bool
-    problem: str  # "" when complete
-    read_to_end: bool = False  # damaged, but read to its footer: records were passed over, not cut off
-
-
-def _salvage(data: bytes, name: str) -> _Salvage:
+def _salvage(data: bytes, name: str) -> Salvage:
     if not data:
         raise SessionFileError(f"{name}: the file is empty (0 bytes); it is not a session file")
     if not data.startswith(MAGIC):
         raise SessionFileError(f"{name}: not an MCAP file (it does not start with the MCAP magic bytes)")
-    schemas: dict[int, Schema] = {}
-    channels: dict[int, Channel] = {}
-    messages: list[Message] = []
-    metadata: list[Metadata] = []
-    skipped: list[str] = []  # corrupt records passed over, with the complete records after them kept
-    lost: list[str] = []  # intact records that cannot be used (their channel or schema is missing)
-    end = base = len(MAGIC)  # offset just past the last complete record; where this stretch of reading began
-    while True:
-        stream = io.BytesIO(data[base:])
-        try:
-            # A record longer than the whole file is cut off or corrupt: don't allocate for it. The
-            # reader stops by itself after the footer and the closing magic.
-            reader = StreamReader(stream, skip_magic=True, validate_crcs=True, record_size_limit=len(data))
-            for record in reader.records:
-                if isinstance(record, Schema):
-                    schemas.setdefault(record.id, record)  # the summary section repeats them
-                elif isinstance(record, Channel):
-                    if record.schema_id and record.schema_id not in schemas:
-                        lost.append(f"channel {record.id} names unknown schema {record.schema_id}")
-                    else:
-                        channels.setdefault(record.id, record)
-                elif isinstance(record, Message):
-                    if record.channel_id in channels:
-                        messages.append(record)
-                    else:  # its channel record was lost or damaged
-                        lost.append(f"a message on unknown channel {record.channel_id}")
-                elif isinstance(record, Metadata):
-                    metadata.append(record)
-                end = base + stream.tell()
-        except _UNREADABLE as e:
-            after = _next_record(data, end)
-            if after is None or isinstance(e, RecordLengthLimitExceeded) or len(skipped) >= MAX_SKIPPED:
-                return _Salvage(schemas, channels, messages, metadata, False,
-                                _cut_off(data, end, base + stream.tell(), e, skipped, lost))
-            # A damaged record whose length is intact: pass over it, so that one flipped bit costs one
-            # message and not the rest of the session.
-            skipped.append(f"byte {end} ({type(e).__name__}: {e})")
-            end = base = after
-            continue
-        if skipped or lost:
-            return _Salvage(schemas, channels, messages, metadata, False, _damage(skipped, lost), read_to_end=True)
-        return _Salvage(schemas, channels, messages, metadata, True, "")
-
-
-def _damage(skipped: list[str], lost: list[str]) -> str:
-    """The damage a file was read past, briefly (the first of each kind)."""
-    parts = []
-    if skipped:
-        parts.append(f"{len(skipped)} corrupt record{'s' if len(skipped) > 1 else ''} passed over (the first at "
-                     f"{skipped[0][:160]})")
-    if lost:
-        parts.append(f"{len(lost)} record{'s' if len(lost) > 1 else ''} left out as unusable ({lost[0]})")
-    return "; ".join(parts) + "; the records around the damage are kept"
-
-
-MAX_SKIPPED = 100  # corrupt records passed over before the rest of a file is given up
-
-
-def _next_record(data: bytes, at: int) -> int | None:
-    """Where the record after the one at ``at`` starts, by its length field (opcode, then 8 bytes of
-    length); ``None`` when that would not leave room for the closing magic."""
-    if at + 9 > len(data):
-        return None
-    after = at + 9 + int.from_bytes(data[at + 1:at + 9], "little")
-    return after if after + len(MAGIC) <= len(data) else None
-
-
-def _cut_off(data: bytes, end: int, reached: int, e: BaseException, skipped: list[str], lost: list[str]) -> str:
-    """How a file whose reading stopped after byte ``end`` ends, in words."""
-    if isinstance(e, RecordLengthLimitExceeded):  # its length runs past the end of the file
-        problem = (f"it was cut off in the middle of a record at byte {end}: the record is longer than "
-                   f"the {len(data) - end:,} bytes left in the file (written by a process that did not "
-                   "finish, or cut short)")
-    elif reached < len(data):
-        problem = f"the record at byte {end} is corrupt ({type(e).__name__}: {e})"
-    elif end == len(data):
-        problem = "it stops between two records, without the MCAP footer (written by a process that did not finish)"
-    else:
-        problem = f"it was cut off in the middle of a record at byte {end} (written by a process that did not finish)"
-    return problem + (f"; before it, {_damage(skipped, lost)}" if skipped or lost else "")
+    return salvage(data)
 
 
 @dataclass(frozen=True)
@@ -155,14 +59,20 @@ class SessionRecord:
     Attributes:
         path: the file it was read from.
         messages: ``(topic, decoded JSON)`` of every complete message, in file order.
-        complete: whether the file was finished (it ends with the MCAP footer and magic).
+        complete: whether the file was finished (it ends with the MCAP footer and magic) and read
+            whole, without damage, and was not recovered from a file read in part.
         end_note: one sentence on how the file ends, for the user.
+        damaged: whether records were passed over inside the file (not only cut off at its end).
+        lost: by topic, the messages the file's own statistics count that could not be read; ``None``
+            when it is damaged and its statistics are lost too, so the loss cannot be counted.
     """
 
     path: str
     messages: list[tuple[str, dict[str, Any]]]
     complete: bool
     end_note: str
+    damaged: bool = False
+    lost: dict[str, int] | None = field(default_factory=dict)
 
     @property
     def session(self) -> dict[str, Any]:
@@ -200,41 +110,80 @@ def _read_bytes(source: str | Path | BinaryIO) -> tuple[bytes, str]:
 
 
 def read_session(source: str | Path | BinaryIO) -> SessionRecord:
-    """Read a session file, finished or cut off, keeping every complete message in file order.
+    """Read a session file, finished, cut off or damaged, keeping every readable message in file order.
+
+    A file written by ``recover`` from one read in part is not complete either: its note says what
+    the file it was recovered from lost.
 
     Raises:
         SessionFileError: the file is not a regular file, too large, empty or not MCAP; a message
-            does not have its topic's shape; or it holds no ``/altl/session`` message.
+            does not have its topic's shape; or it holds no ``/altl/session`` message in JSON.
     """
     data, name = _read_bytes(source)
     found = _salvage(data, name)
     messages: list[tuple[str, dict[str, Any]]] = []
-    problem = found.problem
+    other: dict[str, str] = {}  # topic: encoding, of messages not in JSON (altl writes none)
     for k, record in enumerate(found.messages, start=1):
         channel = found.channels[record.channel_id]
         if channel.message_encoding != "json":
+            other.setdefault(channel.topic, channel.message_encoding)
             continue
         try:
             messages.append((channel.topic, parse_message(channel.topic, record.data)))
         except MalformedMessage as e:
             raise SessionFileError(f"{name}: message {k} ({channel.topic}) is malformed: {e}") from None
-    n, s = len(messages), "" if len(messages) == 1 else "s"
-    if found.read_to_end:
-        note = f"the file is read to its end, {n} message{s} in all, but it is damaged: {problem}"
-    else:
-        note = f"the file ends after {n} message{s}; {problem}" if problem else f"the file is complete: {n} message{s}"
+    note = _note(found, len(found.messages), len(found.messages) - len(messages))
+    if "/altl/session" in other:
+        raise SessionFileError(f"{name}: its /altl/session message is in the encoding {other['/altl/session'][:40]!r}, "
+                               f"not JSON, so it is not a session altl wrote (altl reads JSON messages only; {note})")
     if not any(topic == "/altl/session" for topic, _ in messages):
         raise SessionFileError(f"{name}: holds no /altl/session message, so it is not a readable session ({note})")
-    return SessionRecord(name, messages, found.complete and not problem, note)
+    recovered = [m.metadata for m in found.metadata if m.name == RECOVERED]
+    damaged, lost = bool(found.damage), found.lost
+    for marker in recovered:  # what the files it was recovered from had lost is lost here too
+        damaged = damaged or marker.get("damaged") == "true"
+        before = _counts(marker.get("lost", "{}"))
+        lost = None if lost is None or before is None else \
+            {topic: lost.get(topic, 0) + before.get(topic, 0) for topic in {*lost, *before}}
+    if recovered:
+        source_name, problem = recovered[0].get("source", "?")[:200], recovered[0].get("problem", "")[:600]
+        whole = f"the file holds {len(found.messages)} message{'' if len(found.messages) == 1 else 's'}"
+        note = (f"{whole if found.complete else note}{',' if found.complete else ';'} recovered (altl recover) "
+                f"from {source_name}, which was read in part: {problem or 'cut off or damaged'}")
+    return SessionRecord(name, messages, found.complete and not recovered, note, damaged, lost)
+
+
+def _counts(text: str) -> dict[str, int] | None:
+    """The ``lost`` counts a recovered file's marker holds (JSON; ``null``: not known)."""
+    try:
+        counts = json.loads(text)
+    except ValueError:
+        return None
+    if not isinstance(counts, dict):
+        return None
+    return {str(k)[:200]: v for k, v in counts.items() if isinstance(v, int) and not isinstance(v, bool) and v > 0}
+
+
+def _note(found: Salvage, n: int, not_json: int) -> str:
+    """How the file ends, in one sentence: ``n`` messages read, ``not_json`` of them left out."""
+    counted = f"{n} message{'' if n == 1 else 's'}" + (f" ({not_json} not in JSON, left out)" if not_json else "")
+    if found.complete:
+        return f"the file is complete: {counted}"
+    if found.read_to_end:
+        return f"the file is read to its end, {counted} in all, but it is damaged: {found.problem}"
+    return f"the file ends after {counted}; {found.problem}"
 
 
 def recover(broken: str | Path, fixed: str | Path) -> int:
-    """Copy every complete message of ``broken`` into a new, finished MCAP file at ``fixed``.
+    """Copy every readable message of ``broken`` into a new, finished MCAP file at ``fixed``.
 
-    Schemas, channels, log and publish times, sequence numbers and metadata are kept. Returns the
-    number of messages copied. Raises ``SessionFileError`` if ``broken`` is empty or not MCAP, if
-    ``fixed`` exists, or if it cannot be written (a full disk): then the part written is removed,
-    so that a retry is not blocked by it.
+    Schemas, channels, log and publish times, sequence numbers and metadata are kept. When
+    ``broken`` was read in part (cut off or damaged) a metadata record ``altl_recovered`` says so
+    (``source``: its file name, ``problem``: what was wrong, ``damaged``: ``true`` when records were
+    passed over inside it, ``lost``: the messages lost by topic, in JSON, ``null`` when not known),
+    and ``read_session`` reads the new file as not complete. Returns the number of messages copied.
+    Raises ``SessionFileError`` if ``broken`` is empty or not MCAP, if ``fixed`` exists, or if it
+    cannot be written (a full disk): then the part written is removed, so that a retry is not blocked.
     """
     found = _salvage(*_read_bytes(broken))
     stream = open_new(Path(fixed))
@@ -244,6 +193,10 @@ def recover(broken: str | Path, fixed: str | Path) -> int:
         writer.start(profile="", library=f"altl/{__version__} recover")
         for record in found.metadata:
             writer.add_metadata(record.name, record.metadata)
+        if not found.complete:
+            writer.add_metadata(RECOVERED, {"source": Path(broken).name, "problem": found.problem,
+                                            "damaged": "true" if found.damage else "false",
+                                            "lost": json.dumps(found.lost), "altl_version": __version__})
         schema_ids = {old: writer.register_schema(s.name, s.encoding, s.data) for old, s in found.schemas.items()}
         channel_ids = {
             old: writer.register_channel(c.topic, c.message_encoding, schema_ids.get(c.schema_id, 0), c.metadata)

@@ -172,7 +172,8 @@ def replay(path: str | Path) -> ReplayReport:
         # The learner asked something the record does not answer: the first differing message
         # (usually an update just before) says more than the mismatch itself.
         first = _first_difference(recorded, produced, partial=True)
-        raise ReplayDivergence(f"{record.path}: {first or _short(str(e), 600)}") from None
+        damage = f" (the file is damaged: {cut(record.end_note, 400)})" if record.damaged else ""
+        raise ReplayDivergence(f"{record.path}: {first or _short(str(e), 600)}{damage}") from None
     report = ReplayReport(record, result, compared=0)
     if not record.complete:
         report.notes.append(record.end_note)
@@ -180,6 +181,12 @@ def replay(path: str | Path) -> ReplayReport:
     if report.divergence:
         return report
     report.compared = len(recorded)
+    lost = {topic: n for topic, n in (record.lost or {}).items() if topic in COMPARED}
+    if lost or record.lost is None:  # damage cost messages the replay compares, or may have
+        what = (f"lost {', '.join(f'{n} {topic}' for topic, n in sorted(lost.items()))} message(s) to damage" if lost
+                else "is damaged, and what it lost cannot be counted")
+        report.divergence = f"the file {what}, so the replay cannot be checked against the whole record"
+        return report
     extra = produced[len(recorded):]
     # A session ends where its record ends: the replay may ask one more question (the one left
     # unanswered), but it must not go on answering.

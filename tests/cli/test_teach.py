@@ -199,7 +199,8 @@ def test_teach_killed_with_sigkill_keeps_every_answer(tmp_path):
     assert run["queries"]["total"] - run["queries"]["demo"] == k
     fixed = tmp_path / "fixed.mcap"
     assert runner.invoke(app, ["recover", str(out), str(fixed)]).exit_code == 0
-    assert read_session(fixed).complete
+    recovered = read_session(fixed)  # finished now, and still saying it holds only part of a session
+    assert not recovered.complete and "recovered (altl recover) from" in recovered.end_note
     assert runner.invoke(app, ["replay", str(fixed)]).exit_code == 0
 
 

@@ -236,9 +236,9 @@ def test_one_damaged_chunk_costs_one_message_not_the_rest_of_the_session(tmp_pat
     record = read_session(damaged)
     assert len(record.messages) == len(whole.messages) - 1 and not record.complete
     assert record.end_note.startswith(f"the file is read to its end, {len(whole.messages) - 1} messages in all, but "
-                                      f"it is damaged: 1 corrupt record passed over (the first at byte")
+                                      f"it is damaged: 1 damaged stretch passed over (the first: the record at byte")
     assert recover(damaged, tmp_path / "fixed.mcap") == len(whole.messages) - 1
-    assert read_session(tmp_path / "fixed.mcap").complete
+    assert not read_session(tmp_path / "fixed.mcap").complete  # recovered, so still read in part
 
 
 def test_a_recorded_value_out_of_range_says_got_once(tmp_path):

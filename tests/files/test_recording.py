@@ -319,7 +319,10 @@ def test_recover_writes_a_file_the_plain_reader_opens(tmp_path, session_bytes, f
     assert [(d.channel.topic, d.decoded_message) for d in copied] == salvaged.messages
     assert [d.message.log_time for d in copied] == [d.message.log_time for d in original]
     assert [d.schema.data for d in copied] == [d.schema.data for d in original]
-    assert read_session(fixed).complete
+    again = read_session(fixed)  # a file recovered from a cut-off one keeps saying so
+    assert again.complete is (fraction == 1.0)
+    assert ("recovered (altl recover) from broken.mcap, which was read in part: it was cut off" in again.end_note) \
+        is (fraction < 1.0)
 
 
 def test_recover_refuses_to_overwrite(tmp_path, session_bytes):

@@ -113,17 +113,20 @@ def _walk(run: dict[str, Any], title: str, notes: list[str]) -> None:
 
 
 def recover(
-    broken: Annotated[Path, typer.Argument(metavar="BROKEN.mcap", help="A session file cut off by a crash.")],
+    broken: Annotated[Path, typer.Argument(metavar="BROKEN.mcap", help="A session file cut off or damaged.")],
     fixed: Annotated[Path, typer.Argument(metavar="FIXED.mcap", help="Where to write the repaired file (new).")],
 ) -> None:
-    """Rewrite every complete record of a truncated session file into a valid MCAP file."""
+    """Rewrite every readable record of a cut-off or damaged session file into a valid MCAP file,
+    marked as recovered from a file read in part (replay and export go on saying so).
+    """
     from altl.files.sessionfile import read_session
     from altl.files.sessionfile import recover as do_recover
 
     try:
-        note = read_session(broken).end_note
+        record = read_session(broken)
         n = do_recover(broken, fixed)
     except AltlError as e:
         fail(e)
-    say(err(), "", f"{broken}: {note}")
-    say(out(), "", f"wrote {counted(n, 'message')} to {fixed}")
+    say(err(), "", f"{broken}: {record.end_note}")
+    marked = "" if record.complete else ", marked as recovered from a file read in part"
+    say(out(), "", f"wrote {counted(n, 'message')} to {fixed}{marked}")
