@@ -43,7 +43,8 @@ class TraceEntry:
 
     Attributes:
         iteration: the iteration it happened in.
-        V: |V| at the start of the iteration.
+        V: |V| as the question was asked: at the start of the iteration, less what the answers
+            and executed actions of the same execution before it ruled out.
         action, label: the action asked about (``None`` for a demonstration query or the stop).
         query: ``{"kind", "object", "feature", "value"}`` of the question (``None`` at the stop).
         answer: the teacher's answer to it.

@@ -44,7 +44,7 @@ def query_dict(kind: str, obj: int | None = None, feature: str | None = None,
 class _Row:
     """The row of the query being asked, filled in as its answers come."""
 
-    V: int
+    V: int  # |V| as it was asked
     asked: CriteriaAsked
     answer: bool | None = None
     location: LocationAsked | None = None
@@ -73,10 +73,9 @@ class Trace:
     contradictions: tuple[str, ...] = ()
     demos: int = 0
     begun: int | None = None  # |V| as the demonstration being given began
-    V: int = 0
     confidence: float = 0.0
     task_confidence: float = 0.0
-    size_now: int = 0
+    size_now: int = 0  # |V| now: at the start of the iteration, then after each update
     pending: _Row | None = None
 
     @property
@@ -92,7 +91,7 @@ class Trace:
             # A criteria question whose location question never came (not asked): its row ends here.
             return self._closed().fold(event)
         if isinstance(event, IterationStarted):
-            out = evolve(self, version_space=(*self.version_space, event.V), V=event.V,
+            out = evolve(self, version_space=(*self.version_space, event.V), size_now=event.V,
                           confidence=event.pairing.confidence, task_confidence=event.task_confidence)
             if event.stopping:
                 row = TraceEntry(event.iteration, event.V, None, None, None, None, None, None,
@@ -116,8 +115,8 @@ class Trace:
             return evolve(self, size_now=event.total_size)
         if isinstance(event, ContradictionFound):
             return evolve(self, contradictions=(*self.contradictions, event.message))
-        if isinstance(event, CriteriaAsked):
-            return evolve(self, pending=_Row(self.V, event))
+        if isinstance(event, CriteriaAsked):  # |V| now: an earlier answer of this execution may have changed it
+            return evolve(self, pending=_Row(self.size_now, event))
         if isinstance(event, LocationAsked) and self.pending is not None:
             return evolve(self, pending=evolve(self.pending, location=event))
         if isinstance(event, AnswerGiven) and event.kind in ANSWERED:
