@@ -4,6 +4,10 @@
 and recorded sessions of people are analysed alike. A value a run does not have (the teacher id
 of a simulated run, ``min_answers`` of an older run, the response time of an untimed answer) is an
 empty cell, which pandas reads as NaN.
+
+A run is told apart by its ``run`` number (its row in the run table, from 0) and its
+``session_file``; the question table carries both, so each question row belongs to one run row even
+when two runs share every other key (two sessions of one participant), and ``run`` is never empty.
 """
 
 from __future__ import annotations
@@ -15,9 +19,10 @@ from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import IO, Any
 
-# The columns that say which run a row belongs to, first in both tables.
+# The columns that say which run a row belongs to, first in both tables; with ``session_file``
+# (next to them in the question table) they tell every run of a table apart.
 RUN_KEYS = ("task", "strategy", "teacher", "teacher_id", "criteria_prior", "noise", "teacher_error", "recovery",
-            "scene", "seed", "trial")
+            "scene", "seed", "trial", "run")
 
 RUN_COLUMNS = (
     *RUN_KEYS, "demos", "converged", "correct", "stopped_by", "confidence",
@@ -27,7 +32,7 @@ RUN_COLUMNS = (
 )
 
 QUERY_COLUMNS = (
-    *RUN_KEYS, "iteration", "execution", "action", "label", "kind", "object", "feature", "value",
+    *RUN_KEYS, "session_file", "iteration", "execution", "action", "label", "kind", "object", "feature", "value",
     "gain", "n_best", "answer", "V_before", "V_after", "deviation", "again", "response_seconds",
 )
 
@@ -58,16 +63,23 @@ def answer_times(answers: Iterable[Mapping[str, Any]]) -> dict[AnswerKey, float]
     return times
 
 
-def run_row(run: Mapping[str, Any], times: Mapping[AnswerKey, float] | None = None) -> dict[str, Any]:
+def _keys(run: Mapping[str, Any], number: int | None) -> dict[str, Any]:
+    """The ``RUN_KEYS`` of ``run``, the ``number``-th run of its table, and its ``session_file``."""
+    return {**{k: run.get(k) for k in RUN_KEYS}, "run": number, "session_file": run.get("session_file")}
+
+
+def run_row(run: Mapping[str, Any], times: Mapping[AnswerKey, float] | None = None,
+            number: int | None = None) -> dict[str, Any]:
     """The ``RUN_COLUMNS`` of one run (the run JSON of ``evaluate --json`` or ``replay --json``).
 
     Args:
         run: the run; ``teacher_id``, ``session_file`` and ``complete`` are read when present.
         times: response times of its answers (``answer_times``); none for a simulated run.
+        number: its ``run`` number, the row of the run table it is (empty when not given).
     """
     q = run["queries"]
     seconds = list((times or {}).values())
-    row: dict[str, Any] = {k: run.get(k) for k in RUN_KEYS}
+    row = _keys(run, number)
     row.update(
         demos=run["demos"], converged=run["converged"], correct=run["correct"], stopped_by=run["stopped_by"],
         confidence=run.get("confidence"),
@@ -77,14 +89,15 @@ def run_row(run: Mapping[str, Any], times: Mapping[AnswerKey, float] | None = No
         contradictions=len(run.get("contradictions", [])),
         response_seconds_mean=statistics.fmean(seconds) if seconds else None,
         response_seconds_median=statistics.median(seconds) if seconds else None,
-        answers_timed=len(seconds), seconds=run.get("seconds"), session_file=run.get("session_file"),
-        complete=run.get("complete", True),
+        answers_timed=len(seconds), seconds=run.get("seconds"), complete=run.get("complete", True),
     )
     return row
 
 
-def query_rows(run: Mapping[str, Any], times: Mapping[AnswerKey, float] | None = None) -> list[dict[str, Any]]:
-    """The ``QUERY_COLUMNS`` of every question of ``run``, in the order asked.
+def query_rows(run: Mapping[str, Any], times: Mapping[AnswerKey, float] | None = None,
+               number: int | None = None) -> list[dict[str, Any]]:
+    """The ``QUERY_COLUMNS`` of every question of ``run`` (the ``number``-th run of the run table), in
+    the order asked.
 
     A criteria question and the location question asked with it ("can it go here?") are two rows
     of the same iteration; the location row's ``V_before`` and ``V_after`` are both ``|V|`` after
@@ -92,7 +105,7 @@ def query_rows(run: Mapping[str, Any], times: Mapping[AnswerKey, float] | None =
     entry of a stopped learner is not a question and gives no row.
     """
     times = times or {}
-    keys = {k: run.get(k) for k in RUN_KEYS}
+    keys = _keys(run, number)
     rows: list[dict[str, Any]] = []
     for entry in run["trace"]:
         query = entry.get("query")
@@ -139,10 +152,11 @@ def write_csv(path: Target, columns: Sequence[str], rows: Iterable[Mapping[str, 
 
 def write_run_tables(runs: Sequence[Mapping[str, Any]], runs_csv: Target | None, queries_csv: Target | None,
                      times: Sequence[Mapping[AnswerKey, float] | None] | None = None) -> None:
-    """Write the run table and/or the question table of ``runs`` (``times[k]``: run k's response times)."""
+    """Write the run table and/or the question table of ``runs`` (``times[k]``: run k's response times);
+    run k is ``run`` k in both."""
     per_run = list(times) if times is not None else [None] * len(runs)
     if runs_csv is not None:
-        write_csv(runs_csv, RUN_COLUMNS, (run_row(r, t) for r, t in zip(runs, per_run, strict=True)))
+        write_csv(runs_csv, RUN_COLUMNS, (run_row(r, t, k) for k, (r, t) in enumerate(zip(runs, per_run, strict=True))))
     if queries_csv is not None:
         write_csv(queries_csv, QUERY_COLUMNS,
-                  (row for r, t in zip(runs, per_run, strict=True) for row in query_rows(r, t)))
+                  (row for k, (r, t) in enumerate(zip(runs, per_run, strict=True)) for row in query_rows(r, t, k)))
