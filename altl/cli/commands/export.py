@@ -2,20 +2,21 @@
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 from typing import Annotated
 
 import typer
 
-from altl.cli.arguments import QueriesCsvOption, file_option
+from altl.cli.arguments import QueriesCsvOption, file_option, refuse_repeats
 from altl.cli.output import counted, err, fail, say
 from altl.cli.writable import check_outputs, shown_target, table_target
 from altl.errors import AltlError
 
 
 def export(
-    session_files: Annotated[
-        list[Path], typer.Argument(metavar="SESSION.mcap", help="Recorded session files (cut-off ones too).",
+    session_files: Annotated[  # as typed: Path would write ./a.mcap as a.mcap
+        list[str], typer.Argument(metavar="SESSION.mcap", help="Recorded session files (cut-off ones too).",
                                    show_default=False)
     ],
     csv_file: Annotated[Path | None, file_option(
@@ -26,14 +27,25 @@ def export(
     """Turn recorded sessions into the tables of altl evaluate --csv/--queries-csv, with who taught
     (teacher, teacher_id) and how long each answer took. Each file is replayed; a cut-off file gives
     what was recorded before the cut (and is said to be read only in part), a file that cannot be
-    read or replayed is named and left out (exit 1).
+    read or replayed is named and left out (exit 1). A file given twice is refused.
     """
     try:
-        failed = _export(session_files, csv_file, queries_csv)
+        refuse_repeats([_identity(Path(f)) for f in session_files], session_files, "SESSION.mcap")
+        failed = _export([Path(f) for f in session_files], csv_file, queries_csv)
     except AltlError as e:
         fail(e)
     if failed:
         raise typer.Exit(code=1)
+
+
+def _identity(path: Path) -> object:
+    """What ``path`` names, however written: the file itself (a link or another path to it is the same
+    file), or for a file that is not there, its absolute path."""
+    try:
+        found = os.stat(path)
+    except OSError:
+        return path.resolve()
+    return (found.st_dev, found.st_ino)
 
 
 def _export(paths: list[Path], csv_file: Path | None, queries_csv: Path | None) -> int:
