@@ -1,5 +1,5 @@
 """``python -m altl``: the same as the ``altl`` command."""
 
-from altl.cli.app import main
+from altl.cli.entry import main
 
 main()

@@ -23,6 +23,7 @@ from altl.cli.commands.replay import recover, replay
 from altl.cli.commands.teach import teach
 from altl.cli.output import BROKEN_PIPE, DEBUG_ENV, debugging, err, error_line
 from altl.cli.plugins import warn_shadowed_plugins
+from altl.core.stops import Stopped, check_stopped
 from altl.core.version import __version__
 
 # Click's exceptions, wherever this Typer takes Click from (recent Typers carry their own copy).
@@ -146,7 +147,12 @@ def main() -> None:
         sys.exit(2)
     stdout = _file_id(1)
     try:
+        check_stopped()  # a stop Python dropped while the command line was imported (altl.cli.entry)
         app()
+    except KeyboardInterrupt:  # before a command took charge of it: nothing to finish
+        sys.exit(130)
+    except Stopped as e:
+        sys.exit(e.exit_code)
     except SystemExit as e:
         # A reader that stopped reading (| head): Click swallows the broken pipe, wraps stdout so
         # that nothing more is written, and exits 1, the code of a failed run; the console that

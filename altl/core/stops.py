@@ -57,24 +57,38 @@ def check_stopped() -> None:
         raise _stop(_PENDING[0])
 
 
+def _quiet(unraisable: Any) -> None:
+    """``sys.unraisablehook`` while stops are caught: a dropped stop is raised again, so not reported."""
+    if not (_PENDING and issubclass(unraisable.exc_type, KeyboardInterrupt | Stopped)):
+        _HOOK[0](unraisable)
+
+
+_HOOK = [sys.unraisablehook]
+
+
+def catch_stops_from_start(signals: Iterable[int]) -> None:
+    """For a program's whole life: ``signals`` raise their recorded stop, and a dropped one is not reported."""
+    for s in signals:
+        signal.signal(s, raise_stopped)
+    if sys.unraisablehook is not _quiet:
+        _HOOK[0], sys.unraisablehook = sys.unraisablehook, _quiet
+
+
 @contextmanager
 def catching_stops(signals: Iterable[int], handler: Any = raise_stopped) -> Iterator[None]:
     """Within the block, ``signals`` raise their stop through ``handler`` (main thread only: Python delivers
     signals there); a stop a finalizer dropped is not reported as an ignored exception, since
-    ``check_stopped`` raises it again. Afterwards the previous handlers are back, and no stop is pending."""
+    ``check_stopped`` raises it again, and one dropped before the block (while the program was
+    starting) is raised as it begins. Afterwards the previous handlers are back, and no stop is pending."""
     previous, hook = {}, sys.unraisablehook
-
-    def quiet(unraisable: Any) -> None:
-        if not (_PENDING and issubclass(unraisable.exc_type, KeyboardInterrupt | Stopped)):
-            hook(unraisable)
-
     import threading
 
     if threading.current_thread() is threading.main_thread():
         previous = {s: signal.signal(s, handler) for s in signals}
-    _PENDING.clear()
-    sys.unraisablehook = quiet
+    if sys.unraisablehook is not _quiet:
+        _HOOK[0], sys.unraisablehook = hook, _quiet
     try:
+        check_stopped()
         yield
     finally:
         _PENDING.clear()

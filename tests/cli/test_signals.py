@@ -17,6 +17,9 @@ import time
 from pathlib import Path
 
 import pytest
+from typer.testing import CliRunner
+
+from altl.cli.app import app
 
 ROOT = Path(__file__).resolve().parents[2]
 pytestmark = pytest.mark.skipif(not Path("/proc/self/stat").exists(), reason="reads /proc")
@@ -282,3 +285,40 @@ def test_a_signal_on_dask_keeps_the_finished_runs_and_cancels_the_rest(tmp_path,
         files = sorted(p.name for p in record.glob("*.mcap"))
         assert files == sorted(Path(r["session_file"]).name for r in doc["runs"])
         assert all(read_session(record / name).complete for name in files)
+
+
+def test_a_stop_dropped_while_altl_starts_ends_it_with_the_code_of_ctrl_c(tmp_path):
+    # A Ctrl-C landing in importlib's callbacks was printed as "Exception ignored" and lost: the batch ran
+    script = (
+        "import os, signal, sys, time\n"
+        "from altl.core.stops import catch_stops_from_start\n"
+        "catch_stops_from_start((signal.SIGINT,))\n"
+        "class Dropped:\n"
+        "    def __del__(self):\n"
+        "        os.kill(os.getpid(), signal.SIGINT)\n"
+        "        end = time.monotonic() + 2\n"
+        "        while time.monotonic() < end: pass\n"
+        "Dropped()\n"
+        "sys.argv = ['altl', 'evaluate', 'sandwich', '--trials', '3', '--json', 'k.json']\n"
+        "from altl.cli.entry import main\n"
+        "main()\n"
+    )
+    done = subprocess.run([sys.executable, "-c", script], cwd=tmp_path, capture_output=True, text=True, timeout=120)
+    assert done.returncode == 130, done.stderr
+    assert "Exception ignored" not in done.stderr and "Traceback" not in done.stderr
+    assert not (tmp_path / "k.json").exists()  # stopped before any trial
+
+
+def test_teach_stopped_before_anything_is_recorded_says_so(tmp_path):
+    from altl.core.stops import raise_stopped
+
+    class Dropped:
+        def __del__(self):
+            raise_stopped(signal.SIGINT, None)
+
+    Dropped()  # a stop that arrived while teach was starting
+    out = tmp_path / "s.mcap"
+    result = CliRunner().invoke(app, ["teach", "--out", str(out)], input="")
+    assert result.exit_code == 130
+    assert "interrupted; nothing was recorded" in result.output and "saved in" not in result.output
+    assert not out.exists()

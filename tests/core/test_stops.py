@@ -55,3 +55,18 @@ def test_outside_a_stop_the_handlers_are_as_before():
     with catching_stops((signal.SIGTERM,)):
         assert signal.getsignal(signal.SIGTERM) is raise_stopped
     assert signal.getsignal(signal.SIGTERM) is before
+
+
+class _StopsWhenFreed:
+    """Raises the stop of SIGINT from its finalizer, as a handler run there would: Python drops it."""
+
+    def __del__(self) -> None:
+        raise_stopped(signal.SIGINT, None)
+
+
+def test_a_stop_dropped_before_the_block_is_raised_as_it_begins():
+    _StopsWhenFreed()  # dropped here, as one landing in importlib's callbacks while altl starts
+    with pytest.raises(KeyboardInterrupt), catching_stops((signal.SIGINT,)):
+        raise AssertionError("the block must not run")
+    with catching_stops((signal.SIGINT,)):  # caught: nothing is pending any more
+        pass

@@ -145,14 +145,13 @@ def _teach(task_name: str | None, scene: str | None, demos: int, seed: int, out_
             session = Session(config, teacher, rngs, listen)
             teacher.table_source = lambda: session.table
             result = session.run()
-    except KeyboardInterrupt:
+    except (KeyboardInterrupt, Stopped) as e:
         _ignore_stops()  # after a stop they stay ignored: a repeat must not kill the exit
-        say(err(), "", f"interrupted; the session so far is saved in {path}")
-        raise typer.Exit(code=130) from None
-    except Stopped as e:
-        _ignore_stops()
-        say(err(), "", f"{e.why}; the session so far is saved in {path}")
-        raise typer.Exit(code=e.exit_code) from None
+        why, code = (e.why, e.exit_code) if isinstance(e, Stopped) else ("interrupted", 130)
+        # a file stopped before its first message is removed: there is no session to speak of
+        kept = f"the session so far is saved in {path}" if path.exists() else "nothing was recorded"
+        say(err(), "", f"{why}; {kept}")
+        raise typer.Exit(code=code) from None
     console.print(learned_table(result))
     for line in summary_lines(result):
         console.print(escape(line), highlight=False)  # wrapped at words, unlike say()
