@@ -14,7 +14,10 @@ __all__ = ["app", "main"]
 
 def __getattr__(name: str) -> Any:
     if name in __all__:
-        from altl.cli import app as module
+        import importlib
 
-        return getattr(module, name)
+        module = importlib.import_module("altl.cli.app")
+        # importing it made ``app`` the submodule; the package's ``app`` is the Typer app, as before
+        globals().update(app=module.app, main=module.main)
+        return globals()[name]
     raise AttributeError(f"module 'altl.cli' has no attribute {name!r}")
