@@ -28,7 +28,7 @@ def parse_step(task: Task, by_id: dict[int | None, SceneObject], line: str) -> t
     offset follows the last ``@``; a line that is an object as a whole (a value ``a@b``) has none.
 
     Raises:
-        InputError: no object, an ``@`` without a finite number of cm on the table, an offset at
+        InputError: no object, an ``@`` without a number of cm, an offset at
             which the object's tile would overhang the table's end, an id not on the table, or a
             description the domain does not know.
     """
@@ -50,8 +50,10 @@ def parse_step(task: Task, by_id: dict[int | None, SceneObject], line: str) -> t
         raise
     room = TABLE_HALF_WIDTH_CM - task.domain.tile(obj).width_cm / 2  # the whole tile must lie on the table
     if abs(x) > room:
-        raise InputError(f"at {x:g} cm the {task.domain.describe(obj)} would overhang the table's end (it is "
-                         f"{task.domain.tile(obj).width_cm:g} cm wide): at most {room:g} cm either side")
+        where = "is off the table" if abs(x) > TABLE_HALF_WIDTH_CM else "would overhang the table's end"
+        raise InputError(f"at {x:g} cm the {task.domain.describe(obj)} {where} (it is "
+                         f"{task.domain.tile(obj).width_cm:g} cm wide): at most {room:g} cm either side of the "
+                         "assembly spot")
     return obj, x
 
 
@@ -65,10 +67,7 @@ def _offset(text: str) -> float:
         raise InputError(f"{text.strip()!r} is not a number of cm") from None
     if math.isnan(x):
         raise InputError(f"{text.strip()!r} is not a number of cm")
-    if abs(x) > TABLE_HALF_WIDTH_CM:
-        raise InputError(f"{x:g} cm is off the table (at most {TABLE_HALF_WIDTH_CM:g} cm either side of the "
-                         "assembly spot)")
-    return x
+    return x  # on the table or not is the object's: its width decides (parse_step)
 
 
 def _step_object(task: Task, by_id: dict[int | None, SceneObject], text: str) -> SceneObject:

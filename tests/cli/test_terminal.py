@@ -77,13 +77,16 @@ def test_spaces_around_the_parts_do_not_matter(sandwich, by_id):
     ("0", "there is no object 0 on the table (ids: 1, 2, 3, 4)"),
     ("3 @ abc", "'abc' is not a number of cm"),
     ("3 @ 1 @ 2", "one '@ X' at most, after the object"),
-    ("3 @ 500.5", "500.5 cm is off the table (at most 500 cm either side of the assembly spot)"),
-    ("3 @ -750", "-750 cm is off the table (at most 500 cm either side of the assembly spot)"),
-    ("3 @ inf", "inf cm is off the table (at most 500 cm either side of the assembly spot)"),
+    ("3 @ 500.5", "at 500.5 cm the small yellow circle is off the table (it is 8 cm wide): at most 496 cm either "
+                  "side of the assembly spot"),
+    ("3 @ -750", "at -750 cm the small yellow circle is off the table (it is 8 cm wide): at most 496 cm either "
+                 "side of the assembly spot"),
+    ("3 @ inf", "at inf cm the small yellow circle is off the table (it is 8 cm wide): at most 496 cm either side "
+                "of the assembly spot"),
     ("3 @ 496.5", "at 496.5 cm the small yellow circle would overhang the table's end (it is 8 cm wide): at most "
-                  "496 cm either side"),
+                  "496 cm either side of the assembly spot"),
     ("3 @ -497", "at -497 cm the small yellow circle would overhang the table's end (it is 8 cm wide): at most "
-                 "496 cm either side"),
+                 "496 cm either side of the assembly spot"),
     ("purple circle", "'purple' is not a value of any attribute"),
     ("large rectangle", "object lacks color"),
     ("large small red circle", "size given twice (large, small)"),
