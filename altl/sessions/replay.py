@@ -226,5 +226,7 @@ def _same(topic: str, payload: dict[str, Any], produced: tuple[str, dict[str, An
 
 def check(report: ReplayReport) -> None:
     """Raise ``ReplayDivergence`` when the replay differed from the record."""
-    if report.divergence:
-        raise ReplayDivergence(f"{report.record.path}: {report.divergence}")
+    if report.divergence:  # on a damaged file the damage is the likely cause: said wherever this is shown
+        damage = (f" (the file is damaged: {cut(report.record.end_note, 400)})"
+                  if report.record.damaged and "damage" not in report.divergence else "")
+        raise ReplayDivergence(f"{report.record.path}: {report.divergence}{damage}")

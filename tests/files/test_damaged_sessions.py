@@ -185,3 +185,14 @@ def test_a_session_message_in_another_encoding_is_refused_as_such(tmp_path):
     line = result.output.strip()
     assert line.startswith(f"altl: error: {path}: its /altl/session message is in the encoding 'protobuf', not JSON")
     assert "1 message" in line and "0 messages" not in line and "\n" not in line
+
+
+def test_export_leaving_out_a_damaged_file_says_it_is_damaged(recorded, tmp_path):
+    data = bytearray(recorded)
+    start, end = chunks(recorded)[10]
+    data[(start + end) // 2] ^= 0xFF  # inside the compressed records: that chunk's message is lost
+    broken = written(tmp_path / "inside.mcap", data)
+    result = runner.invoke(app, ["export", str(broken), "--csv", str(tmp_path / "s.csv")], env={"COLUMNS": "300"})
+    assert result.exit_code == 1, result.output
+    said = " ".join(result.output.split())
+    assert f"{broken}: left out:" in said and "damage" in said.split("left out:")[1], said
