@@ -231,9 +231,14 @@ def _sort(found: Salvage, records: list[McapRecord]) -> None:
         if channel.schema_id and channel.schema_id not in found.schemas:
             found.unusable.append(f"channel {channel.id} names unknown schema {channel.schema_id}")
             del found.channels[channel.id]
+    seen: set[tuple[int, int, int, bytes]] = set()
     for record in records:
         if isinstance(record, Message):
-            if record.channel_id in found.channels:
+            key = (record.channel_id, record.sequence, record.log_time, bytes(record.data))
+            if key in seen:  # a record written twice (altl's log times never repeat): once is the message
+                found.unusable.append(f"a message repeated (channel {record.channel_id}, log time {record.log_time})")
+            elif record.channel_id in found.channels:
+                seen.add(key)
                 found.messages.append(record)
             else:  # its channel record was lost or damaged
                 found.unusable.append(f"a message on unknown channel {record.channel_id}")

@@ -196,3 +196,20 @@ def test_export_leaving_out_a_damaged_file_says_it_is_damaged(recorded, tmp_path
     assert result.exit_code == 1, result.output
     said = " ".join(result.output.split())
     assert f"{broken}: left out:" in said and "damage" in said.split("left out:")[1], said
+
+
+def test_a_chunk_written_twice_is_read_once_and_the_file_said_damaged(recorded, tmp_path):
+    layout = records(recorded)
+    k = next(k for k, (opcode, _, _) in enumerate(layout) if opcode == 0x06 and k > 20)
+    j = k + 1
+    while layout[j][0] == 0x07:  # the chunk's message indexes go with it
+        j += 1
+    start, end = layout[k][1], layout[j - 1][2]
+    doubled = written(tmp_path / "doubled.mcap", recorded[:end] + recorded[start:end] + recorded[end:])
+    replayed = runner.invoke(app, ["replay", str(doubled)], env={"COLUMNS": "300"})
+    assert replayed.exit_code == 0, replayed.output  # nothing is lost: the replay matches
+    said = " ".join(replayed.output.split())
+    assert f"the file is read to its end, {len(plain(recorded))} messages in all, but it is damaged" in said
+    assert "a message repeated" in said
+    rows, _ = export_rows(tmp_path, doubled)
+    assert [row["complete"] for row in rows] == ["false"]
