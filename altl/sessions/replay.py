@@ -178,7 +178,9 @@ def replay(path: str | Path) -> ReplayReport:
     if not record.complete:
         report.notes.append(record.end_note)
     report.divergence = _first_difference(recorded, produced)
-    if report.divergence:
+    if report.divergence:  # the messages that matched before it count as compared
+        report.compared = next((k for k, (topic, payload) in enumerate(recorded)
+                                if k >= len(produced) or not _same(topic, payload, produced[k])), len(recorded))
         return report
     report.compared = len(recorded)
     lost = {topic: n for topic, n in (record.lost or {}).items() if topic in COMPARED}

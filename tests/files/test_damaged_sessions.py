@@ -9,7 +9,9 @@ from __future__ import annotations
 
 import csv
 import io
+import json
 import random
+import re
 from pathlib import Path
 
 import pytest
@@ -213,3 +215,15 @@ def test_a_chunk_written_twice_is_read_once_and_the_file_said_damaged(recorded, 
     assert "a message repeated" in said
     rows, _ = export_rows(tmp_path, doubled)
     assert [row["complete"] for row in rows] == ["false"]
+
+
+def test_replay_json_counts_the_messages_that_matched_before_a_divergence(recorded, tmp_path):
+    data = bytearray(recorded)
+    start, end = chunks(recorded)[10]
+    data[(start + end) // 2] ^= 0xFF
+    broken = written(tmp_path / "inside.mcap", data)
+    replayed = runner.invoke(app, ["replay", str(broken), "--json"])
+    assert replayed.exit_code == 1
+    check = json.loads(replayed.stdout)["replay"]
+    first = int(re.match(r"message (\d+) ", check["divergence"])[1])
+    assert check["matches"] is False and check["compared"] == first - 1 > 0
