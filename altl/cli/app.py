@@ -147,7 +147,7 @@ def main() -> None:
         sys.exit(2)
     stdout = _file_id(1)
     try:
-        check_stopped()  # a stop Python dropped while the command line was imported (altl.cli.entry)
+        check_stopped()  # a stop Python dropped while the command line was imported (altl.__main__)
         app()
     except KeyboardInterrupt:  # before a command took charge of it: nothing to finish
         sys.exit(130)

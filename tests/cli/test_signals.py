@@ -300,7 +300,7 @@ def test_a_stop_dropped_while_altl_starts_ends_it_with_the_code_of_ctrl_c(tmp_pa
         "        while time.monotonic() < end: pass\n"
         "Dropped()\n"
         "sys.argv = ['altl', 'evaluate', 'sandwich', '--trials', '3', '--json', 'k.json']\n"
-        "from altl.cli.entry import main\n"
+        "from altl.__main__ import main\n"
         "main()\n"
     )
     done = subprocess.run([sys.executable, "-c", script], cwd=tmp_path, capture_output=True, text=True, timeout=120)
