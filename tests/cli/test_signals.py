@@ -309,6 +309,7 @@ def test_a_stop_dropped_while_altl_starts_ends_it_with_the_code_of_ctrl_c(tmp_pa
     assert not (tmp_path / "k.json").exists()  # stopped before any trial
 
 
+@pytest.mark.filterwarnings("ignore::pytest.PytestUnraisableExceptionWarning")  # dropped on purpose
 def test_teach_stopped_before_anything_is_recorded_says_so(tmp_path):
     from altl.core.stops import raise_stopped
 

@@ -64,6 +64,7 @@ class _StopsWhenFreed:
         raise_stopped(signal.SIGINT, None)
 
 
+@pytest.mark.filterwarnings("ignore::pytest.PytestUnraisableExceptionWarning")  # dropped on purpose
 def test_a_stop_dropped_before_the_block_is_raised_as_it_begins():
     _StopsWhenFreed()  # dropped here, as one landing in importlib's callbacks while altl starts
     with pytest.raises(KeyboardInterrupt), catching_stops((signal.SIGINT,)):
