@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import signal
 import sys
+import threading
 from collections.abc import Iterable, Iterator
 from contextlib import contextmanager
 from typing import Any
@@ -66,12 +67,17 @@ def _quiet(unraisable: Any) -> None:
 _HOOK = [sys.unraisablehook]
 
 
+def _hush_dropped_stops() -> None:
+    """Make ``_quiet`` the unraisable hook, in front of the one in place (once: it may be already)."""
+    if sys.unraisablehook is not _quiet:
+        _HOOK[0], sys.unraisablehook = sys.unraisablehook, _quiet
+
+
 def catch_stops_from_start(signals: Iterable[int]) -> None:
     """For a program's whole life: ``signals`` raise their recorded stop, and a dropped one is not reported."""
     for s in signals:
         signal.signal(s, raise_stopped)
-    if sys.unraisablehook is not _quiet:
-        _HOOK[0], sys.unraisablehook = sys.unraisablehook, _quiet
+    _hush_dropped_stops()
 
 
 @contextmanager
@@ -81,12 +87,9 @@ def catching_stops(signals: Iterable[int], handler: Any = raise_stopped) -> Iter
     ``check_stopped`` raises it again, and one dropped before the block (while the program was
     starting) is raised as it begins. Afterwards the previous handlers are back, and no stop is pending."""
     previous, hook = {}, sys.unraisablehook
-    import threading
-
     if threading.current_thread() is threading.main_thread():
         previous = {s: signal.signal(s, handler) for s in signals}
-    if sys.unraisablehook is not _quiet:
-        _HOOK[0], sys.unraisablehook = hook, _quiet
+    _hush_dropped_stops()
     try:
         check_stopped()
         yield

@@ -172,8 +172,7 @@ def replay(path: str | Path) -> ReplayReport:
         # The learner asked something the record does not answer: the first differing message
         # (usually an update just before) says more than the mismatch itself.
         first = _first_difference(recorded, produced, partial=True)
-        damage = f" (the file is damaged: {cut(record.end_note, 400)})" if record.damaged else ""
-        raise ReplayDivergence(f"{record.path}: {first or _short(str(e), 600)}{damage}") from None
+        raise ReplayDivergence(f"{record.path}: {_with_damage(record, first or _short(str(e), 600))}") from None
     report = ReplayReport(record, result, compared=0)
     if not record.complete:
         report.notes.append(record.end_note)
@@ -228,7 +227,12 @@ def _same(topic: str, payload: dict[str, Any], produced: tuple[str, dict[str, An
 
 def check(report: ReplayReport) -> None:
     """Raise ``ReplayDivergence`` when the replay differed from the record."""
-    if report.divergence:  # on a damaged file the damage is the likely cause: said wherever this is shown
-        damage = (f" (the file is damaged: {cut(report.record.end_note, 400)})"
-                  if report.record.damaged and "damage" not in report.divergence else "")
-        raise ReplayDivergence(f"{report.record.path}: {report.divergence}{damage}")
+    if report.divergence:
+        raise ReplayDivergence(f"{report.record.path}: {_with_damage(report.record, report.divergence)}")
+
+
+def _with_damage(record: SessionRecord, divergence: str) -> str:
+    """``divergence``, and on a damaged file the damage, its likely cause (unless it names it already)."""
+    if record.damaged and "damage" not in divergence:
+        return f"{divergence} (the file is damaged: {cut(record.end_note, 400)})"
+    return divergence
