@@ -164,14 +164,14 @@ def _evaluate(tasks: list[str] | None, trials: int, seed: int, scene: str | None
     stems: dict[str, Path] = {}
     names: dict[str, Path] = {}
     for p in paths:
-        _check_runnable(p, load_task(p), overrides)
+        task = load_task(p)  # read once: every check below is of this task
+        _check_runnable(p, task, overrides)
         if scene is not None:
-            check_scene(load_task(p), scene)
-        if names.setdefault(load_task(p).name, p) != p:  # the summary and every table key a task by its name
-            raise InputError(f"{names[load_task(p).name]} and {p} are both named {load_task(p).name!r}, so the "
-                             "summary would pool their runs as one task's; give the tasks different names",
-                             field="TASK")
-        stem = file_stem(load_task(p).name)
+            check_scene(task, scene)
+        if names.setdefault(task.name, p) != p:  # the summary and every table key a task by its name
+            raise InputError(f"{names[task.name]} and {p} are both named {task.name!r}, so the summary would pool "
+                             "their runs as one task's; give the tasks different names", field="TASK")
+        stem = file_stem(task.name)
         if record is not None and stems.setdefault(stem, p) != p:
             raise InputError(f"{stems[stem]} and {p} both name their sessions {stem!r}, so their files would "
                              "clash; give the tasks different names", field="--record")
