@@ -95,5 +95,6 @@ class Answering:
         took_back = taken_back(given, drop)
         if self.options.undo == "last-answer":
             self._again = list(given[:-drop]) if len(given) > drop else []
-        self.state = replace(saved, answers=0, rng=None, given=())
+        # The state keeps its iteration's answers: the next undo in a row takes the one before back.
+        self.state = replace(saved, rng=None)
         self._emit(ev.Undone(self.state.iteration + 1, self.teacher.kind, took_back))

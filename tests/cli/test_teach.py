@@ -126,6 +126,19 @@ def test_undo_takes_back_exactly_the_last_answer_says_which_and_replays(tmp_path
     assert run["queries"]["label"] + run["queries"]["feature"] + run["queries"]["location"] == 2
 
 
+def test_undos_in_a_row_take_back_one_answer_each_back_through_the_iterations(tmp_path):
+    # Three answers over two iterations, then three undos: each takes back the answer before the
+    # last one taken, also across the start of an iteration.
+    result, out = _teach(tmp_path, DEMOS + "y\ny\ny\nu\nu\nu\nq\n")
+    assert result.exit_code == 0, result.output
+    record = read_session(out)
+    asked = [q["text"] for q in record.by_topic("/altl/query") if q["kind"] != "demo"][:3]
+    took_back = [a["took_back"] for a in record.by_topic("/altl/answer") if a["kind"] == "undo"]
+    assert took_back == [f"'yes' to {text}" for text in reversed(asked)]
+    assert "Nothing to take back" not in result.output
+    assert _replay_json(out)["replay"]["matches"]
+
+
 def test_undo_with_nothing_to_take_back_says_so(tmp_path):
     result, out = _teach(tmp_path, DEMOS + "u\nq\n")
     assert result.exit_code == 0, result.output
