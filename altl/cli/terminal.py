@@ -145,8 +145,9 @@ class TerminalTeacher:
     def confirm_contradiction(self, message: str) -> Answer:
         shown = self._now()
         self.console.print(f"[bold yellow]A contradiction:[/] {escape(self._name_action(message))}.", highlight=False)
-        explain = ("y keeps the new answer or demonstration: the robot rebuilds what it knows of this action "
-                   "from the demonstrations and drops the older answers that conflict. n takes it back.")
+        explain = ("y keeps the new one: the robot rebuilds what it knows of this action, trusting the "
+                   "demonstrations most (a new demonstration over an earlier one it conflicts with), then the "
+                   "newer answers, and drops what conflicts. n takes it back.")
         return self._yes_no("Keep the new one?", explain, allow_undo=False, shown=shown)
 
     def _name_action(self, message: str) -> str:

@@ -20,7 +20,7 @@ Std = Annotated[Number, within(0, 100, above=True)]
 # What a session file that does not record an option was made with: the behaviour of the altl
 # version before the option existed (an option not listed here had its default's behaviour).
 LEGACY_VALUES: dict[str, object] = {"location_query": "ray", "rest_rule": "every-step", "demo_rule": "any",
-                                    "location_questions": "always", "undo": "iteration"}
+                                    "location_questions": "always", "undo": "iteration", "demo_conflict": "older"}
 
 
 @dataclass(frozen=True)
@@ -50,6 +50,7 @@ class Options:
     rest_rule: Literal["windowed", "every-step"] = "windowed"
     demo_rule: Literal["stable", "any"] = "stable"
     demo_objects: Literal["keep", "redraw"] = "keep"
+    demo_conflict: Literal["newer", "older"] = "newer"
 
     def with_overrides(self, overrides: Mapping[str, object]) -> Options:
         """A copy with ``overrides`` applied; an unknown name or a bad value is an ``InputError``."""

@@ -11,11 +11,13 @@ The rules, chosen by name (``--recovery``):
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, replace
 from typing import Protocol
 
 from altl.errors import AltlError, ContradictionError, InputError
 from altl.learning.learner import Evidence, Learner, Update
+from altl.learning.version_space import VersionSpace
 
 MAX_VERIFY_DEMOS = 3  # verification demonstrations a ``verify`` session may ask for
 
@@ -50,25 +52,24 @@ class RecoveryPolicy(Protocol):
         ...
 
 
-def rebuild(learner: Learner, action: int, evidence: Evidence) -> tuple[Learner, Update, list[Evidence]]:
+def rebuild(learner: Learner, action: int, evidence: Evidence, newer_demo_wins: bool = True
+            ) -> tuple[Learner, Update, list[Evidence]]:
     """Rebuild V_action from its evidence plus ``evidence``; return the learner, the update and
     what was dropped (oldest first).
 
     The demonstrations are applied first, in order; then the answers from the newest (``evidence``)
     back to the oldest, each skipped when it would empty the space. So demonstrations are trusted
-    most, and of two answers that conflict the newer one stays.
+    most, and of two answers that conflict the newer one stays. When ``evidence`` is a demonstration
+    that conflicts with an earlier one, it is applied first when ``newer_demo_wins`` (the teacher who
+    keeps it means it), else it is the one skipped (the rule before the ``demo_conflict`` option).
     """
     before = learner.spaces[action]
     history = (*learner.evidence[action], evidence)
     demos = [e for e in history if e.cause == "demonstration"]
     answers = [e for e in history if e.cause != "demonstration"]
-    space = before.restarted()  # the same attributes, prior and assumed teacher error, no evidence
-    dropped: list[Evidence] = []
-    for e in [*demos, *reversed(answers)]:
-        try:
-            space = e.apply(space)
-        except (ContradictionError, AltlError):
-            dropped.append(e)
+    space, dropped = _applied(before.restarted(), [*demos, *reversed(answers)])
+    if newer_demo_wins and any(e is evidence for e in dropped) and evidence.cause == "demonstration":
+        space, dropped = _applied(before.restarted(), [evidence, *demos[:-1], *reversed(answers)])
     kept = tuple(e for e in history if not any(e is d for d in dropped))
     dropped_in_order = [e for e in history if any(e is d for d in dropped)]
     spaces = learner.spaces[:action] + (space,) + learner.spaces[action + 1 :]
@@ -77,9 +78,33 @@ def rebuild(learner: Learner, action: int, evidence: Evidence) -> tuple[Learner,
     return rebuilt, Update(action, evidence.cause, before.size, space.size), dropped_in_order
 
 
+def _applied(space: VersionSpace, evidence: list[Evidence]) -> tuple[VersionSpace, list[Evidence]]:
+    """``space`` after each of ``evidence`` in turn, skipping each that would empty it; and those skipped."""
+    dropped: list[Evidence] = []
+    for e in evidence:
+        try:
+            space = e.apply(space)
+        except (ContradictionError, AltlError):
+            dropped.append(e)
+    return space, dropped
+
+
+def dropped_note(dropped: list[Evidence], evidence: Evidence) -> str:
+    """What a rebuild dropped, in words: the new evidence, earlier demonstrations, earlier answers."""
+    demos = sum(e.cause == "demonstration" and e is not evidence for e in dropped)
+    answers = sum(e.cause != "demonstration" and e is not evidence for e in dropped)
+    parts = [f"{n} earlier {what}{'s' if n > 1 else ''}" for n, what in ((demos, "demonstration"),
+                                                                       (answers, "answer")) if n]
+    if any(e is evidence for e in dropped):
+        parts.insert(0, "the new answer, which conflicts with the demonstrations")
+    return f"rebuilt, dropping {' and '.join(parts)}" if parts else "rebuilt, dropping nothing"
+
+
+@dataclass(frozen=True)
 class NoRecovery:
     """``none``: the contradicting answer changes nothing."""
 
+    demo_conflict: str = "newer"  # unused: nothing is rebuilt
     name = "none"
 
     def resolve(self, learner: Learner, action: int, evidence: Evidence, message: str) -> Resolution:
@@ -90,14 +115,20 @@ class NoRecovery:
         return False
 
 
+@dataclass(frozen=True)
 class Rebuild:
-    """``rebuild``: see ``rebuild``."""
+    """``rebuild``: see ``rebuild``. ``demo_conflict`` is the option of that name: ``newer`` (a new
+    demonstration wins over an earlier one it conflicts with, and the note says what was dropped) or
+    ``older`` (the rule and note of sessions recorded before the option)."""
 
+    demo_conflict: str = "newer"
     name = "rebuild"
 
     def resolve(self, learner: Learner, action: int, evidence: Evidence, message: str) -> Resolution:
-        rebuilt, update, dropped = rebuild(learner, action, evidence)
-        return Resolution(rebuilt, update, f"{message}; rebuilt, dropping {len(dropped)} earlier answer(s)")
+        newer = self.demo_conflict == "newer"
+        rebuilt, update, dropped = rebuild(learner, action, evidence, newer_demo_wins=newer)
+        note = dropped_note(dropped, evidence) if newer else f"rebuilt, dropping {len(dropped)} earlier answer(s)"
+        return Resolution(rebuilt, update, f"{message}; {note}")
 
     def wants_check(self, checks_done: int, last_check_found: bool) -> bool:
         return False
@@ -114,13 +145,14 @@ class Verify(Rebuild):
         return checks_done == 0 or last_check_found
 
 
-POLICIES: dict[str, type[RecoveryPolicy]] = {p.name: p for p in (Rebuild, Verify, NoRecovery)}
+POLICIES: dict[str, Callable[[str], RecoveryPolicy]] = {p.name: p for p in (Rebuild, Verify, NoRecovery)}
 RECOVERY_RULES = tuple(POLICIES)
 
 
-def get_policy(name: str) -> RecoveryPolicy:
-    """The recovery policy called ``name``; an ``InputError`` listing the known ones otherwise."""
+def get_policy(name: str, demo_conflict: str = "newer") -> RecoveryPolicy:
+    """The recovery policy called ``name`` (``demo_conflict``: that option); an ``InputError`` listing the
+    known ones otherwise."""
     try:
-        return POLICIES[name]()
+        return POLICIES[name](demo_conflict)
     except KeyError:
         raise InputError(f"unknown rule {name!r} ({', '.join(RECOVERY_RULES)})", field="--recovery") from None

@@ -58,7 +58,7 @@ class Session(Answering):
         self.rng = rngs.learner
         self.listeners: list[Listener] = [listen] if listen is not None else []
         self.strategy = get_strategy(config.strategy)
-        self.policy = get_policy(config.recovery)
+        self.policy = get_policy(config.recovery, config.options.demo_conflict)
         self.table = Table(self.task.domain, config.scene, rest_rule=self.options.rest_rule)
         self.scene = list(config.scene)
         self.by_id = {o.id: o for o in self.scene}

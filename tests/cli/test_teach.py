@@ -146,6 +146,19 @@ def test_undo_with_nothing_to_take_back_says_so(tmp_path):
     assert runner.invoke(app, ["replay", str(out)]).exit_code == 0
 
 
+def test_keeping_a_contradicting_demonstration_keeps_it_over_the_earlier_one(tmp_path):
+    # The second demonstration's cheese (large red circle) shares no value with the first's (small
+    # yellow triangle); "y" keeps the new one, so cheese's hypotheses are the new one's.
+    result, out = _teach(tmp_path, "\n" * 5 + "large red circle\n" + "\n" * 2 + "y\n?\nq\n")
+    assert result.exit_code == 0, result.output
+    text = " ".join(result.output.split())
+    assert "kept: rebuilt, dropping 1 earlier demonstration" in text
+    assert "For cheese the robot still has 7 hypotheses: color: red; size: large;" in text
+    update = next(u for u in read_session(out).by_topic("/altl/update") if u.get("contradiction"))
+    assert update["contradiction"].endswith("; rebuilt, dropping 1 earlier demonstration")
+    assert _replay_json(out)["replay"]["matches"]
+
+
 def test_contradicting_demonstration_asks_to_keep_or_take_back(tmp_path):
     # The second demonstration's bottom bread shares no value with the first one's: V_1 would be empty.
     contradicting = "\n" * 4 + "small red circle\n" + "\n" * 3

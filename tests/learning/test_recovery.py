@@ -112,7 +112,41 @@ def test_none_keeps_the_space_and_rebuild_rebuilds(sandwich):
     for name in ("rebuild", "verify"):
         rebuilt = get_policy(name).resolve(learner, 1, blue_yes, "it contradicts")
         assert rebuilt.learner.spaces[1].size == 3
-        assert rebuilt.note == "it contradicts; rebuilt, dropping 1 earlier answer(s)"
+        assert rebuilt.note == "it contradicts; rebuilt, dropping 1 earlier answer"
+    # sessions recorded before the demo_conflict option replay with the older note
+    older = get_policy("rebuild", "older").resolve(learner, 1, blue_yes, "it contradicts")
+    assert older.note == "it contradicts; rebuilt, dropping 1 earlier answer(s)"
+
+
+def test_a_new_demonstration_wins_over_an_earlier_one_it_conflicts_with(sandwich):
+    d = sandwich.domain
+    first = Evidence("demonstration", True, obj=d.parse_object("small yellow triangle"))
+    color_yes = Evidence("feature", True, attribute=COLOR)
+    learner = _observed(sandwich, 1, first, color_yes)
+    new = Evidence("demonstration", True, obj=d.parse_object("large red circle"))  # shares no value
+    with pytest.raises(ContradictionError):
+        learner.observe(1, new)
+    rebuilt = get_policy("rebuild").resolve(learner, 1, new, "it contradicts")
+    # the new demonstration stands; "color matters" stays, as the new one fits it
+    assert rebuilt.learner.spaces[1].hypotheses() == [Criteria.from_mapping(d, {"color": "red"}), Criteria.from_mapping(
+        d, {"color": "red", "size": "large"}), Criteria.from_mapping(d, {"color": "red", "shape": "circle"}),
+        Criteria.from_mapping(d, {"color": "red", "size": "large", "shape": "circle"})]
+    assert rebuilt.learner.evidence[1] == (color_yes, new)
+    assert rebuilt.note == "it contradicts; rebuilt, dropping 1 earlier demonstration"
+    older = get_policy("rebuild", "older").resolve(learner, 1, new, "it contradicts")
+    assert older.learner.evidence[1] == (first, color_yes)  # the rule before the option: the first stands
+
+
+def test_a_new_answer_that_conflicts_with_the_demonstrations_is_the_one_dropped(sandwich):
+    d = sandwich.domain
+    learner = _observed(sandwich, 1, Evidence("demonstration", True, obj=d.parse_object("small yellow triangle")),
+                        Evidence("demonstration", True, obj=d.parse_object("small yellow square")))
+    shape_yes = Evidence("feature", True, attribute=SHAPE)  # the two shapes differ: it cannot matter
+    with pytest.raises(ContradictionError):
+        learner.observe(1, shape_yes)
+    rebuilt = get_policy("rebuild").resolve(learner, 1, shape_yes, "it contradicts")
+    assert rebuilt.learner.spaces[1].size == learner.spaces[1].size
+    assert rebuilt.note == "it contradicts; rebuilt, dropping the new answer, which conflicts with the demonstrations"
 
 
 def test_only_verify_asks_for_checking_demonstrations():
@@ -131,17 +165,19 @@ def test_rebuild_keeps_the_assumed_teacher_error_and_weighs_the_answers_again(sa
     d = sandwich.domain
     learner = Learner.start(sandwich, Options(teacher_error=0.2))
     demo_a = Evidence("demonstration", True, obj=d.parse_object("large blue rectangle"))
-    soft_no = Evidence("label", False, obj=d.parse_object("large red rectangle", id=2))
+    soft_no = Evidence("label", False, obj=d.parse_object("small red rectangle", id=2))
     demo_b = Evidence("demonstration", True, obj=d.parse_object("small green circle"))
     for ev in (demo_a, soft_no):
         learner, _ = learner.observe(0, ev)
     assert learner.spaces[0].size == 7  # a soft answer deletes nothing
     with pytest.raises(ContradictionError):
         learner.observe(0, demo_b)
+    older, _, dropped_older = rebuild(learner, 0, demo_b, newer_demo_wins=False)
+    assert dropped_older == [demo_b]  # the rule before the demo_conflict option: the earlier one stands
     recovered, _, dropped = rebuild(learner, 0, demo_b)
     space = recovered.spaces[0]
-    # Demonstrations are applied in order, so the later one (b) is what cannot be kept; what is left
-    # is a's space, weighed by the "no".
-    assert space.teacher_error == 0.2 and dropped == [demo_b]
+    # The newer demonstration (b) stands over the one it conflicts with; b's space, weighed by the "no".
+    assert space.teacher_error == 0.2 and dropped == [demo_a]
+    assert recovered.evidence[0] == (soft_no, demo_b)
     weights = space.weights()
     assert space.size == 7 and abs(weights.sum() - 1) < 1e-12 and weights.max() > weights.min()

@@ -93,7 +93,7 @@ def _teach(task_name: str | None, scene: str | None, demos: int, seed: int, out_
     from altl.files.recording import default_session_path, recorded_session
     from altl.files.taskfile import load_task, resolve_task
     from altl.learning.strategies import get_strategy
-    from altl.sessions.events import Undone
+    from altl.sessions.events import ModelUpdated, Undone
     from altl.sessions.loop import Session
     from altl.sessions.runs import SessionConfig
     from altl.sessions.wire import EventRecorder
@@ -141,6 +141,8 @@ def _teach(task_name: str | None, scene: str | None, demos: int, seed: int, out_
                 if isinstance(event, Undone):  # say exactly what the undo took back
                     say(console, "yellow", f"took back: {event.took_back}" if event.took_back
                         else "Nothing to take back yet.")
+                elif isinstance(event, ModelUpdated) and event.contradiction:  # what keeping it cost
+                    say(console, "yellow", f"kept: {event.contradiction.rpartition('; ')[2]}")
 
             session = Session(config, teacher, rngs, listen)
             teacher.table_source = lambda: session.table
