@@ -270,6 +270,16 @@ def test_the_summary_says_when_every_place_was_rejected(tmp_path):
     assert "No more questions" not in text and "learned every action" not in text
 
 
+def test_the_summary_after_a_quit_claims_neither_certainty_nor_the_end_of_questions(tmp_path):
+    # The learner that weighs answers always has a best guess; a quit early leaves it far from sure.
+    result, _ = _teach(tmp_path, "\n" * 6 + "y\n" * 8 + "q\n", "coffee", "--teacher-error", "0.1")
+    assert result.exit_code == 0, result.output
+    text = " ".join(result.output.split())
+    assert "Session ended by the teacher" in text and "It has a best guess of which objects every action takes." in text
+    assert "It is sure which" not in text and "No more questions" not in text
+    assert "It is only " in text and "sure of what it learned, below the 96.5% it aims for." in text
+
+
 def test_replay_piped_at_80_columns_shows_placements_undos_and_contradictions(tmp_path):
     # A contradicting second demonstration kept (y), one answer given and taken back (u), one more.
     contradicting = "\n" * 4 + "small red circle\n" + "\n" * 3

@@ -182,6 +182,8 @@ def summary_lines(result: SessionResult) -> list[str]:
     if not open_criteria and result.stopped_by == "confident":
         lines.append(f"It is {percent(result.confidence)} sure which objects every action takes "
                      f"(it stops at {percent(options.stop_confidence)}).")
+    elif not open_criteria and options.teacher_error > 0:  # a best guess for each, weighed, not yet sure
+        lines.append("It has a best guess of which objects every action takes.")
     elif not open_criteria:
         lines.append("It is sure which objects every action takes.")
     else:
@@ -195,11 +197,13 @@ def summary_lines(result: SessionResult) -> list[str]:
     elif not open_criteria:
         lines.append("These are the task file's criteria for every action.")
     if options.teacher_error > 0 and result.confidence < options.stop_confidence:
-        lines.append(f"It stopped ({result.stopped_by}) only {percent(result.confidence)} sure of what it learned, "
+        ended = "It is" if result.stopped_by.startswith("teacher") else f"It stopped ({result.stopped_by})"
+        lines.append(f"{ended} only {percent(result.confidence)} sure of what it learned, "
                      f"below the {percent(options.stop_confidence)} it aims for.")
     if rejected:
         lines.append(f"Every place it tried for {', '.join(rejected)} was rejected: there it knows only "
                      "the places of your demonstrations.")
     elif not open_criteria:
-        lines.append("Every place it tried was accepted at least once. No more questions.")
+        lines.append("Every place it tried was accepted at least once."
+                     + ("" if result.stopped_by.startswith("teacher") else " No more questions."))
     return lines
