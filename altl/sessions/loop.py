@@ -244,13 +244,14 @@ class Session(Answering):
         if obj is None:
             obj, _ = self.learner.best_object(c.action, self.scene)
         key, belief = asked_key(choice, obj), yes_probability(self.learner, choice, obj)
+        named = obj.id if key[0] == "label" else None  # the object a label question names
         asked = criteria_question(self.task, self.learner, choice, obj, self.state.iteration, confidence,
-                                  again=again_reason(self.state.asked, key))
+                                  again=again_reason(self.state.asked, key, named))
         self._emit(asked)
         answer = self._answer(asked.question)
         if not isinstance(answer, bool):
             return answer
-        self._set(asked=remember(self.state.asked, key, answer, belief))
+        self._set(asked=remember(self.state.asked, key, answer, belief, named))
         if isinstance(asked.question, FeatureQuestion):
             evidence = Evidence("feature", answer, attribute=asked.question.attribute)
         else:

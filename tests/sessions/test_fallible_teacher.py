@@ -61,15 +61,16 @@ def test_one_wrong_answer_is_outweighed_when_the_learner_assumes_errors(sandwich
     assert trusting.stopped_by == "converged" and not trusting.correct  # the paper's learner is fooled
 
 
-def test_every_question_asked_again_was_asked_before_in_the_same_words(coffee):
+def test_every_question_asked_again_was_asked_before(coffee):
     agains = 0
     for seed in range(8):
         result = _session(coffee, 0.2, seed=seed, teacher_of=lambda t, r: NoisyTeacher(t, 0.2, r.teacher))
+        codes = {o.id: o.codes for o in result.config.scene}  # a label question is about the object's values
         asked: list[tuple] = []
         for row in result.trace:
             if row.query is None or row.query["kind"] == "demo":
                 continue
-            key = (row.action, row.query["kind"], row.query["object"], row.query["feature"])
+            key = (row.action, row.query["kind"], codes.get(row.query["object"]), row.query["feature"])
             if row.again is not None:
                 agains += 1
                 assert key in asked and row.again.startswith("I am asking this again")
