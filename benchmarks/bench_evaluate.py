@@ -16,7 +16,7 @@ strategy, no noise, one demonstration), as ``altl evaluate --scene random --tria
 - the mean time outside physics of one iteration beside the mean physics time of one execution of the
   task on the table (a demonstration counts as an execution: it places one object per action too);
 - per task, the teacher's criteria answers (label + feature) beside the information bound
-  ``bound_bits = Σ log2 |V_i|`` when the first criteria question is asked.
+  ``bound_bits = Σ log2 |V_i|`` over what the demonstrations before the last criteria answer leave.
 
     python benchmarks/bench_evaluate.py [--quick] [--trials N] [--rounds R] [--json FILE]
 """

@@ -1,6 +1,6 @@
 """The fewest truthful answers that could have isolated an action's true criteria: an exact count.
 
-Given the hypotheses a run's demonstrations leave (``demonstrated_space``) and the queries the run
+Given the hypotheses the demonstrations known to a run's answers leave (``demonstrated_space``) and the queries the run
 could ask (a label query about each scene object, a feature query about each attribute), a set of
 queries isolates the truth when the truthful answers to them rule out every other hypothesis. The
 fewest such queries is a hitting-set problem: each wrong hypothesis must be hit by one query whose
@@ -32,11 +32,21 @@ if TYPE_CHECKING:
     from altl.learning.learner import Learner
 
 
+def known_to_answers(evidence: Sequence[Evidence]) -> Sequence[Evidence]:
+    """``evidence`` up to the action's last label or feature answer it keeps: what was known when
+    its criteria answers were given. A demonstration after that one (``verify``'s check, a
+    demonstration query once the action was learned) told the answers nothing. An action without
+    criteria answers keeps all of it."""
+    asked = [k for k, e in enumerate(evidence) if e.cause in ("label", "feature")]
+    return evidence[: asked[-1] + 1] if asked else evidence
+
+
 def demonstrated_space(space: VersionSpace, evidence: Sequence[Evidence]) -> VersionSpace:
-    """The hypotheses of one action before any question: its demonstrations and, when it was given
-    and still holds, the usable-scene promise (``space`` only lends its attributes, prior and ε)."""
+    """The hypotheses of one action before any question: the demonstrations given before its last
+    criteria answer (``known_to_answers``) and, when it was given and still holds, the usable-scene
+    promise (``space`` only lends its attributes, prior and ε)."""
     out = space.restarted()
-    for e in evidence:
+    for e in known_to_answers(evidence):
         if e.cause == "demonstration":
             out = e.apply(out)
     for e in evidence:
@@ -163,8 +173,8 @@ def demonstrated_spaces(learner: Learner) -> list[VersionSpace]:
 
 
 def demonstrated_bits(learner: Learner) -> float:
-    """Σ log2 |V_i| over the hypotheses every demonstration of the session (and the usable-scene
-    promise) leaves: what the criteria answers had to tell, in bits, under the uniform prior."""
+    """Σ log2 |V_i| over the hypotheses the demonstrations known to the criteria answers (and the
+    usable-scene promise) leave: what those answers had to tell, in bits, under the uniform prior."""
     return float(sum(np.log2(v.size) for v in demonstrated_spaces(learner)))
 
 

@@ -1,9 +1,9 @@
 """A finished session as a run: the JSON object ``altl evaluate --json`` and ``altl replay --json`` write.
 
 It holds the session's config, what was learned, Table II (``trace``), the counters, what the
-criteria answers had to tell (``bound_bits``: Σ log2 |V_i| over the hypotheses the session's
-demonstrations leave), the fewest truthful answers that could have isolated the true criteria with
-the run's scene and features (``min_answers``) and how well the location models match the ground truth.
+criteria answers had to tell (``bound_bits``: Σ log2 |V_i| over the hypotheses the demonstrations
+known to those answers leave), the fewest truthful answers that could have isolated the true criteria
+from there with the run's scene and features (``min_answers``) and how well the location models match the ground truth.
 """
 
 from __future__ import annotations

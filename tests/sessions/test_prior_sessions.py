@@ -87,8 +87,8 @@ def test_efficiency_is_reported_only_for_runs_that_converged():
     assert done["answers_over_min"] == answers / done["min_answers"]
 
 
-def test_bound_bits_count_every_demonstration_of_the_session_also_the_late_ones():
-    # ``verify`` asks for a checking demonstration after the questions: its objects count too.
+def test_bound_bits_leave_out_a_demonstration_after_the_last_answer():
+    # ``verify`` asks for a checking demonstration after the questions: it told the answers nothing.
     events = []
     spec = TrialSpec(str(TASKS / "sandwich.yaml"), scene="paper", recovery="verify", trial=1)
     from altl.files.taskfile import load_task
@@ -98,17 +98,18 @@ def test_bound_bits_count_every_demonstration_of_the_session_also_the_late_ones(
     result = Session(config, OracleTeacher(task, config.options, rngs.teacher), rngs, events.append).run()
     demos = [[e.obj for e in ev if e.cause == "demonstration"] for ev in result.learner.evidence]
     assert [len(d) for d in demos] == [3, 3, 3, 3]
+    assert all(ev[-1].cause == "demonstration" for ev in result.learner.evidence)  # the check came last
     cards = tuple(len(v) for _, v in task.domain.attributes)
     left = []
     for d in demos:
         hyps = [c for c in itertools.product(*[range(-1, k) for k in cards]) if any(v >= 0 for v in c)]
-        left.append(sum(all(v < 0 or o.codes[a] == v for a, v in enumerate(c) for o in d) for c in hyps))
+        left.append(sum(all(v < 0 or o.codes[a] == v for a, v in enumerate(c) for o in d[:2]) for c in hyps))
     run = run_json(result)
     assert run["bound_bits"] == float(np.sum(np.log2(left)))
     at_first_question = next(e.bound_bits for e in events if type(e).__name__ == "IterationStarted"
                              and not e.demonstration)
     assert at_first_question == 4 * np.log2(3)  # Table II's |V| = 12 after two demonstrations: 3 each
-    assert run["bound_bits"] == 2 * np.log2(3)  # the check ruled out two hypotheses of two actions
+    assert run["bound_bits"] == at_first_question  # not 2 * log2(3), what the check would have left
 
 
 def test_a_usable_scene_update_is_recorded_and_replays(tmp_path):
