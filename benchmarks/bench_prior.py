@@ -17,7 +17,8 @@ learner's stop rule counts) with the answer probabilities of the posterior.
 Worlds: synthetic tasks (``_common.synthetic_domain``: 4 values per attribute) with truths of
 ``--terms`` attributes, and the bundled tasks with their own truths on random scenes.
 
-    python benchmarks/bench_prior.py [--quick] [--worlds N] [--terms 1-3] [--json FILE]
+    python benchmarks/bench_prior.py [--quick] [--worlds N] [--terms 1-3] [--demos N] [--rules R,...]
+        [--no-bundled] [--json FILE]
 """
 
 from __future__ import annotations
