@@ -152,7 +152,7 @@ def summary_table(summary: Sequence[dict[str, Any]], width: int = 200) -> Group:
     assumed error): runs, the share correct and the teacher's answers (mean ± sd, every kind). The
     second, keyed by the row number, holds the details: the share wrong (runs that ended claiming
     criteria other than the truth), the learner's mean confidence (``sure``), answers by kind,
-    executions, the information bound and bits per criteria answer, seconds per run, and the learned
+    executions, the bits the criteria answers had to tell and bits per answer, seconds per run, and the learned
     location models' Hellinger distance from the truth and the share of their placements the oracle
     accepts; below 110 columns those two location figures are a third table, so that each fits 80.
     """
@@ -170,7 +170,7 @@ def summary_table(summary: Sequence[dict[str, Any]], width: int = 200) -> Group:
         head.add_column(col, justify="left" if col in ("task", "strategy", "noise") else "right",
                         no_wrap=col not in ("task",), overflow="fold")
     more = ["#"] + (["wrong"] if noisy else []) + (["sure"] if sure else [])
-    more += ["label", "feature", "demo", "execs", "bound", "bits/ans", "s/run"]
+    more += ["label", "feature", "demo", "execs", "bits", "bits/ans", "s/run"]
     located = ["#", "hellinger", "loc ok"]
     if width >= 110:  # one details table fits; below that, the location models get their own
         more, located = more[:-1] + located[1:] + more[-1:], []
@@ -187,7 +187,7 @@ def summary_table(summary: Sequence[dict[str, Any]], width: int = 200) -> Group:
             "hellinger": _mean(s["hellinger"], 2),
             "loc ok": "–" if s["placement_accept"]["mean"] is None else f"{s['placement_accept']['mean']:.0%}",
             "label": _mean(a["label"]), "feature": _mean(a["feature"]), "demo": _mean(a["demo"]),
-            "execs": _mean(s["executions"]), "bound": _mean(s["bound_bits"]),
+            "execs": _mean(s["executions"]), "bits": _mean(s["bound_bits"]),
             "bits/ans": _mean(s["efficiency"], 2), "s/run": f"{s['seconds']['mean']:.3f}",
         }
         head.add_row(*[cells[c] for c in columns])

@@ -61,8 +61,9 @@ def summarize(runs: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
                 "criteria_answers": _stats(r["queries"]["label"] + r["queries"]["feature"] for r in rs),
                 "executions": _stats(r["executions"] for r in rs),
                 "bound_bits": _stats(r["bound_bits"] for r in rs),
-                # No learner needs fewer answers on average than the bits it needs over what one
-                # noisy answer can carry. At noise 0.5 an answer carries nothing: no number of them is enough.
+                # The bits over what one noisy answer can carry: a bound on the mean answers only over
+                # truths drawn uniformly from V, not for the fixed truth of these runs. At noise 0.5 an
+                # answer carries nothing: no number of them is enough.
                 "noisy_bound": _stats(None if r["bound_bits"] is None or capacity == 0 else r["bound_bits"] / capacity
                                       for r in rs),
                 "efficiency": _stats(r["efficiency"] for r in rs),

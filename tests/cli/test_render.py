@@ -362,7 +362,7 @@ def test_the_summary_at_80_columns_puts_the_location_figures_in_a_third_table():
     assert _fits(text, 80)
     _headline(text)
     _, (detail_head, details), (loc_head, locs) = _simple_tables(text)
-    assert detail_head == ["#", "label", "feature", "demo", "execs", "bound", "bits/ans", "s/run"]
+    assert detail_head == ["#", "label", "feature", "demo", "execs", "bits", "bits/ans", "s/run"]
     assert details[0] == ["1", "3.0", "4.0", "1.0", "7.0", "6.3", "0.91", "0.071"]
     assert loc_head == ["#", "hellinger", "loc ok"]
     assert locs == [["1", "0.64", "99%"], ["2", "–", "–"]]  # no location model to judge in run 2
@@ -375,7 +375,7 @@ def test_the_summary_at_120_columns_has_every_detail_in_one_table():
     tables = _simple_tables(text)
     assert len(tables) == 2
     detail_head, details = tables[1]
-    assert detail_head == ["#", "label", "feature", "demo", "execs", "bound", "bits/ans", "hellinger", "loc ok",
+    assert detail_head == ["#", "label", "feature", "demo", "execs", "bits", "bits/ans", "hellinger", "loc ok",
                            "s/run"]
     assert details[0] == ["1", "3.0", "4.0", "1.0", "7.0", "6.3", "0.91", "0.64", "99%", "0.071"]
 

@@ -35,3 +35,12 @@ def test_a_checking_demonstration_after_the_last_answer_leaves_the_bounds_alone(
             assert verify[field] == none[field], (trial, field)
     summary = {s["recovery"]: s for s in json.loads(out.read_text())["summary"]}
     assert summary["verify"]["noisy_bound"] == summary["none"]["noisy_bound"]
+
+
+def test_the_details_name_bound_bits_the_bits_and_no_bound():
+    # bound_bits bounds the mean answers only over truths drawn from the hypotheses: not these runs'
+    r = runner.invoke(app, ["evaluate", "coffee", "--scene", "random", "--trials", "2"], env={"COLUMNS": "80"})
+    assert r.exit_code == 0, r.output
+    head = next(line.split() for line in r.output.splitlines() if "execs" in line.split())
+    assert head[head.index("execs") + 1:head.index("execs") + 3] == ["bits", "bits/ans"]
+    assert "bound" not in r.output
