@@ -13,8 +13,7 @@ from pathlib import Path
 from typing import Any
 
 from altl.evaluation.tables import AnswerKey, answer_times
-from altl.sessions.replay import check, replay
-from altl.sessions.runjson import run_json
+from altl.sessions.replay import check, recorded_run, replay
 
 
 @dataclass(frozen=True)
@@ -23,7 +22,8 @@ class SessionRun:
 
     Attributes:
         run: the run JSON (as ``altl evaluate --json`` writes one) with ``teacher``, ``teacher_id``,
-            ``session_file`` and ``complete`` added.
+            ``session_file`` and ``complete`` added, and ``seconds`` the session's own time as recorded
+            (``physics_seconds`` ``None``: the file does not record it).
         times: the response time in seconds of each answer that stands, by (iteration, kind,
             action); empty for sessions recorded without a clock (simulated teachers, older files).
         note: how the file ends, in words (``the file is complete: …`` or why it is cut off).
@@ -49,10 +49,7 @@ def read_session_run(path: str | Path) -> SessionRun:
     report = replay(path)
     check(report)
     record = report.record
-    run = run_json(report.result, task_path=None)
-    session = record.session
-    run["teacher"] = session.get("teacher")
-    run["teacher_id"] = session.get("teacher_id")
+    run = recorded_run(report)
     run["session_file"] = str(path)
     run["complete"] = record.complete
     return SessionRun(run, answer_times(record.by_topic("/altl/answer")), record.end_note)

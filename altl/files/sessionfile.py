@@ -65,6 +65,8 @@ class SessionRecord:
         damaged: whether records were passed over inside the file (not only cut off at its end).
         lost: by topic, the messages the file's own statistics count that could not be read; ``None``
             when it is damaged and its statistics are lost too, so the loss cannot be counted.
+        seconds: the session's own time as recorded, from the log time of its first readable message
+            to that of its last (the clock of the process that recorded it; a person's thinking included).
     """
 
     path: str
@@ -73,6 +75,7 @@ class SessionRecord:
     end_note: str
     damaged: bool = False
     lost: dict[str, int] | None = field(default_factory=dict)
+    seconds: float = 0.0
 
     @property
     def session(self) -> dict[str, Any]:
@@ -150,7 +153,9 @@ def read_session(source: str | Path | BinaryIO) -> SessionRecord:
         whole = f"the file holds {len(found.messages)} message{'' if len(found.messages) == 1 else 's'}"
         note = (f"{whole if found.complete else note}{',' if found.complete else ';'} recovered (altl recover) "
                 f"from {source_name}, which was read in part: {problem or 'cut off or damaged'}")
-    return SessionRecord(name, messages, found.complete and not recovered, note, damaged, lost)
+    times = [m.log_time for m in found.messages]  # max - min: a file made elsewhere need not keep them in order
+    seconds = (max(times) - min(times)) / 1e9
+    return SessionRecord(name, messages, found.complete and not recovered, note, damaged, lost, seconds)
 
 
 def _counts(text: str) -> dict[str, int] | None:

@@ -26,6 +26,7 @@ from altl.learning.recovery import RECOVERY_RULES
 from altl.learning.strategies import strategy_names
 from altl.sessions.events import Event
 from altl.sessions.loop import Session
+from altl.sessions.runjson import run_json
 from altl.sessions.runs import SessionConfig, SessionResult
 from altl.sessions.wire import EventRecorder
 from altl.teachers import RecordedDemo, ReplayTeacher
@@ -223,6 +224,18 @@ def _same(topic: str, payload: dict[str, Any], produced: tuple[str, dict[str, An
     a later altl version (e.g. the posterior of an update): a file made before it has nothing to
     compare it with."""
     return produced[0] == topic and all(produced[1].get(k) == v for k, v in payload.items() if k not in WORDING)
+
+
+def recorded_run(report: ReplayReport) -> dict[str, Any]:
+    """The replayed session as a run (the run JSON of ``evaluate --json``), with what its file records in
+    place of what the replay measured: who taught (``teacher``, ``teacher_id``) and ``seconds``, the
+    session's own time from its first message to its last (``SessionRecord.seconds``). The file does not
+    record the time spent in pymunk: ``physics_seconds`` is ``None``."""
+    session = report.record.session
+    run = run_json(report.result)
+    run.update(teacher=session.get("teacher"), teacher_id=session.get("teacher_id"),
+               seconds=report.record.seconds, physics_seconds=None)
+    return run
 
 
 def check(report: ReplayReport) -> None:

@@ -4,12 +4,14 @@ back by ``altl export`` (cut-off files too) into the tables of ``altl evaluate``
 from __future__ import annotations
 
 import io
+import json
 import shutil
 import subprocess
 import sys
 from pathlib import Path
 
 import pandas as pd
+import pytest
 from rich.console import Console
 from typer.testing import CliRunner
 
@@ -116,6 +118,31 @@ def test_export_gives_one_row_per_session_with_teacher_id_and_response_times(tmp
     assert answered["response_seconds"].notna().all() and len(answered) == mine["answers_total"] - mine["answers_demo"]
 
 
+def _recorded_span(path: Path) -> float:
+    """From the first message's log time to the last's, in seconds, as mcap's own reader gives them."""
+    from mcap.reader import make_reader
+
+    with open(path, "rb") as f:
+        times = [message.log_time for _, _, message in make_reader(f).iter_messages()]
+    return (max(times) - min(times)) / 1e9
+
+
+def test_export_and_replay_give_a_session_its_own_time_not_the_replays(tmp_path):
+    studied = _teach_at_a_terminal(tmp_path, [""] * 8 + ["y", "y", "q"], "--teacher-id", "P07")
+    paper = SESSIONS / "paper-sandwich.mcap"  # a simulated session, recorded long ago
+    result = runner.invoke(app, ["export", str(studied), str(paper), "--csv", str(tmp_path / "s.csv")])
+    assert result.exit_code == 0, result.output
+    exported = pd.read_csv(tmp_path / "s.csv")
+    for k, path in enumerate((studied, paper)):
+        assert exported.iloc[k]["seconds"] == pytest.approx(_recorded_span(path), abs=1e-6)
+        replayed = runner.invoke(app, ["replay", str(path), "--json"])
+        assert replayed.exit_code == 0, replayed.output
+        run = json.loads(replayed.stdout)
+        assert run["seconds"] == pytest.approx(_recorded_span(path), abs=1e-6)
+        assert run["physics_seconds"] is None  # the file does not record it
+        assert run["replay"]["seconds"] >= run["replay"]["physics_seconds"] >= 0  # the replay's own clock
+
+
 def test_export_reads_a_cut_off_session_in_part_and_says_so(tmp_path):
     whole = SESSIONS / "paper-sandwich.mcap"
     cut = tmp_path / "cut.mcap"
@@ -160,8 +187,7 @@ def test_a_table_written_to_stdout_is_the_file_alone(tmp_path):
         assert done.returncode == 0, done.stderr
         assert runner.invoke(app, ["export", *sessions, option, str(tmp_path / "t.csv")]).exit_code == 0
         piped, written = pd.read_csv(io.StringIO(done.stdout)), pd.read_csv(tmp_path / "t.csv")
-        clocks = [c for c in piped if "seconds" in c and "response" not in c]  # each replay's own time
-        assert len(piped) >= 2 and piped.drop(columns=clocks).equals(written.drop(columns=clocks))
+        assert len(piped) >= 2 and piped.equals(written)  # seconds too: the sessions' own, from their files
         assert "to stdout" in done.stderr
     done = subprocess.run([sys.executable, "-m", "altl", "evaluate", "coffee", "--trials", "2", "--csv", "-"],
                           capture_output=True, text=True, timeout=120)

@@ -36,23 +36,20 @@ def replay(
 def _replay(path: Path, json_out: bool, step: bool) -> None:
     from altl.cli.render import table_two
     from altl.cli.terminal import TerminalTeacher
-    from altl.sessions.replay import check
+    from altl.sessions.replay import check, recorded_run
     from altl.sessions.replay import replay as run_replay
-    from altl.sessions.runjson import run_json
 
     if step and json_out:
         raise InputError("--json writes the whole session at once, so there is nothing to step through: give one "
                          "of the two", field="--step")
     report = run_replay(path)
-    run = run_json(report.result)
-    # who taught, as the file records it (and as altl export and evaluate --json name it)
-    run["teacher"] = report.record.session.get("teacher")
-    run["teacher_id"] = report.record.session.get("teacher_id")
+    run = recorded_run(report)  # who taught and the session's own time, as the file records them
     run["session_file"] = str(path)
     messages = err()
     if json_out:
         run["replay"] = {"matches": report.ok, "compared": report.compared, "divergence": report.divergence,
-                         "complete": report.record.complete, "end_note": report.record.end_note}
+                         "complete": report.record.complete, "end_note": report.record.end_note,
+                         "seconds": report.result.seconds, "physics_seconds": report.result.physics_seconds}
         sys.stdout.write(json.dumps(run, indent=1) + "\n")
     else:
         console = out()
