@@ -53,13 +53,30 @@ def _cell(value: Any) -> Any:
 def answer_times(answers: Iterable[Mapping[str, Any]]) -> dict[AnswerKey, float]:
     """The response time of each answer that stands, from ``/altl/answer`` messages in file order.
 
-    Answers without ``seconds`` (simulated teachers, files recorded before it existed) are left out.
+    An undo takes the session back to the start of the iteration it names: every answer of that
+    iteration (and of any later one) is taken back. Those of them the loop gives again itself
+    (``repeated``: they were given before the answer the undo was for) stand again with the time
+    first measured; the others stand only if the teacher answers them anew. Answers without
+    ``seconds`` (simulated teachers, files recorded before it existed) are left out.
     """
     times: dict[AnswerKey, float] = {}
+    taken: dict[AnswerKey, float] = {}  # what the latest undo took back, for the answers given again
     for a in answers:
-        if a.get("kind") in ("undo", "quit") or a.get("seconds") is None:
+        kind, iteration = a.get("kind"), int(a["iteration"])
+        if kind == "undo":
+            taken = {key: t for key, t in times.items() if key[0] >= iteration}
+            times = {key: t for key, t in times.items() if key[0] < iteration}
             continue
-        times[(int(a["iteration"]), str(a["kind"]), a.get("action"))] = float(a["seconds"])
+        if kind == "quit":
+            continue
+        key = (iteration, str(kind), a.get("action"))
+        if a.get("repeated"):
+            if key in taken:
+                times[key] = taken.pop(key)
+        elif a.get("seconds") is None:
+            times.pop(key, None)
+        else:
+            times[key] = float(a["seconds"])
     return times
 
 
@@ -78,7 +95,10 @@ def run_row(run: Mapping[str, Any], times: Mapping[AnswerKey, float] | None = No
         number: its ``run`` number, the row of the run table it is (empty when not given).
     """
     q = run["queries"]
-    seconds = list((times or {}).values())
+    # the times of its questions' rows: the question table summed up (a contradiction's keep-or-take-back
+    # is not a question there, nor here)
+    seconds = [r["response_seconds"] for r in query_rows(run, times) if r["response_seconds"] is not None] \
+        if times else []
     row = _keys(run, number)
     row.update(
         demos=run["demos"], converged=run["converged"], correct=run["correct"], stopped_by=run["stopped_by"],

@@ -143,6 +143,39 @@ def test_export_and_replay_give_a_session_its_own_time_not_the_replays(tmp_path)
         assert run["replay"]["seconds"] >= run["replay"]["physics_seconds"] >= 0  # the replay's own clock
 
 
+def test_an_answer_taken_back_is_timed_in_neither_table_and_one_given_again_keeps_its_time(tmp_path):
+    # label y, location y; u (takes the location back, the label is given again by the robot); location y;
+    # feature y; u (takes the feature back, never answered again); q
+    studied = _teach_at_a_terminal(tmp_path, [""] * 8 + ["y", "y", "u", "y", "y", "u", "q"])
+    answers = [a for a in read_session(studied).by_topic("/altl/answer") if a["kind"] not in ("undo", "quit")]
+    assert [(a["kind"], bool(a.get("repeated")), a.get("seconds") is not None) for a in answers] == [
+        ("label", False, True), ("location", False, True), ("label", True, False), ("location", False, True),
+        ("feature", False, True)]
+    standing = [answers[0]["seconds"], answers[3]["seconds"]]  # the first label, the second location
+    result = runner.invoke(app, ["export", str(studied), "--csv", str(tmp_path / "s.csv"),
+                                 "--queries-csv", str(tmp_path / "q.csv")])
+    assert result.exit_code == 0, result.output
+    session = pd.read_csv(tmp_path / "s.csv").iloc[0]
+    timed = pd.read_csv(tmp_path / "q.csv")["response_seconds"].dropna()
+    assert session["answers_timed"] == len(timed) == 2
+    assert sorted(timed) == pytest.approx(sorted(standing))
+    assert session["response_seconds_mean"] == pytest.approx(sum(standing) / 2) == pytest.approx(timed.mean())
+
+
+def test_the_sessions_table_times_the_answers_the_questions_table_has(tmp_path):
+    # a second demonstration that contradicts the first, kept (y: a timed answer, but no question); y; q
+    studied = _teach_at_a_terminal(tmp_path, [""] * 4 + ["small red circle"] + [""] * 3 + ["y", "y", "q"])
+    kinds = [a["kind"] for a in read_session(studied).by_topic("/altl/answer") if a.get("seconds") is not None]
+    assert kinds[0] == "contradiction" and len(kinds) >= 2
+    result = runner.invoke(app, ["export", str(studied), "--csv", str(tmp_path / "s.csv"),
+                                 "--queries-csv", str(tmp_path / "q.csv")])
+    assert result.exit_code == 0, result.output
+    session = pd.read_csv(tmp_path / "s.csv").iloc[0]
+    timed = pd.read_csv(tmp_path / "q.csv")["response_seconds"].dropna()
+    assert session["answers_timed"] == len(timed) == len(kinds) - 1
+    assert session["response_seconds_mean"] == pytest.approx(timed.mean())
+
+
 def test_export_reads_a_cut_off_session_in_part_and_says_so(tmp_path):
     whole = SESSIONS / "paper-sandwich.mcap"
     cut = tmp_path / "cut.mcap"
