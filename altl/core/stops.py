@@ -42,6 +42,14 @@ class Stopped(BaseException):
         return 128 + self.signum
 
 
+def stop_reason(error: BaseException) -> str | None:
+    """What stopped the program, in words, when ``error`` is a stop: ``interrupted (Ctrl-C)`` (SIGINT),
+    ``terminated (SIGTERM)``, ``hung up (SIGHUP)``; ``None`` for any other exception."""
+    if isinstance(error, KeyboardInterrupt):
+        return "interrupted (Ctrl-C)"
+    return error.why if isinstance(error, Stopped) else None
+
+
 def _stop(signum: int) -> BaseException:
     return KeyboardInterrupt() if signum == signal.SIGINT else Stopped(signum)
 

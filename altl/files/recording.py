@@ -21,6 +21,7 @@ from typing import IO, Any, BinaryIO
 
 from mcap.writer import CompressionType, Writer
 
+from altl.core.stops import stop_reason
 from altl.core.version import __version__
 from altl.errors import SessionFileError, SessionFileExists
 from altl.files.foxglove import stamped
@@ -28,6 +29,9 @@ from altl.files.message_schema import schema_for
 from altl.files.messages import SCHEMA_NAMES, TOPICS, SceneUpdateMsg, to_json
 
 Emit = Callable[[str, Any], None]
+# The metadata record of a session stopped by a signal (Ctrl-C, SIGTERM, SIGHUP), written as the file
+# is finished: ``why`` says which. Not a message: nothing the learner or the teacher did.
+STOPPED = "altl_stopped"
 
 
 def os_error(what: object, doing: str, e: OSError) -> SessionFileError:
@@ -124,12 +128,14 @@ class Recorder:
         else:
             self.close(quiet=True)
 
-    def close(self, *, quiet: bool = False) -> None:
+    def close(self, *, quiet: bool = False, stopped: str | None = None) -> None:
         """Finish the file (summary, footer, magic); calling it again does nothing.
 
         Args:
             quiet: ignore a failure to finish (used while another error is already on its way:
                 that one is reported, and every message flushed before it stays readable).
+            stopped: the session was stopped by a signal, this one in words: recorded as the
+                metadata record ``STOPPED``.
 
         Raises:
             SessionFileError: the file could not be finished (a full disk, a file-size limit).
@@ -138,6 +144,8 @@ class Recorder:
             return
         self._closed = True
         try:
+            if stopped is not None:
+                self._guard(lambda: self._writer.add_metadata(STOPPED, {"why": stopped}))
             self._guard(self._writer.finish)
             self._guard(self._stream.flush)
         except SessionFileError:
@@ -154,7 +162,8 @@ class Recorder:
 
 @contextmanager
 def recorded_session(path: str | Path) -> Iterator[Emit]:
-    """Record to a new file at ``path``; the file is finished however the block ends (Ctrl-C too).
+    """Record to a new file at ``path``; the file is finished however the block ends (Ctrl-C too: a stop
+    by a signal is recorded, ``STOPPED``).
 
     Raises:
         SessionFileError: ``path`` exists or cannot be created.
@@ -170,11 +179,11 @@ def recorded_session(path: str | Path) -> Iterator[Emit]:
     except SessionFileError:
         recorder.abandon()  # writing failed: that first failure is the one to report
         raise
-    except BaseException:
+    except BaseException as e:
         if recorder.messages == 0:
             recorder.abandon()  # stopped before the session began: no file is left that holds none
         else:
-            recorder.close()
+            recorder.close(stopped=stop_reason(e))
         raise
     recorder.close()
 

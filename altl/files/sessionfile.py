@@ -23,7 +23,7 @@ from mcap.records import Schema
 from altl.core.version import __version__
 from altl.errors import SessionFileError
 from altl.files.message_check import MalformedMessage, parse_message
-from altl.files.recording import discard, open_new, os_error, writer_for
+from altl.files.recording import STOPPED, discard, open_new, os_error, writer_for
 from altl.files.regular import NotRegular, TooLarge, read_regular
 from altl.files.salvage import MAGIC, Salvage, salvage
 
@@ -67,6 +67,8 @@ class SessionRecord:
             when it is damaged and its statistics are lost too, so the loss cannot be counted.
         seconds: the session's own time as recorded, from the log time of its first readable message
             to that of its last (the clock of the process that recorded it; a person's thinking included).
+        stopped: when a signal stopped the session (its ``altl_stopped`` record), which, in words:
+            ``interrupted (Ctrl-C)``, ``terminated (SIGTERM)``, ``hung up (SIGHUP)``; else ``None``.
     """
 
     path: str
@@ -76,6 +78,7 @@ class SessionRecord:
     damaged: bool = False
     lost: dict[str, int] | None = field(default_factory=dict)
     seconds: float = 0.0
+    stopped: str | None = None
 
     @property
     def session(self) -> dict[str, Any]:
@@ -153,9 +156,13 @@ def read_session(source: str | Path | BinaryIO) -> SessionRecord:
         whole = f"the file holds {len(found.messages)} message{'' if len(found.messages) == 1 else 's'}"
         note = (f"{whole if found.complete else note}{',' if found.complete else ';'} recovered (altl recover) "
                 f"from {source_name}, which was read in part: {problem or 'cut off or damaged'}")
+    stops = [m.metadata for m in found.metadata if m.name == STOPPED]
+    stopped = (stops[0].get("why") or "by a signal")[:200] if stops else None
+    if stopped:
+        note = f"{note}; the session was stopped: {stopped}"
     times = [m.log_time for m in found.messages]  # max - min: a file made elsewhere need not keep them in order
     seconds = (max(times) - min(times)) / 1e9
-    return SessionRecord(name, messages, found.complete and not recovered, note, damaged, lost, seconds)
+    return SessionRecord(name, messages, found.complete and not recovered, note, damaged, lost, seconds, stopped)
 
 
 def _counts(text: str) -> dict[str, int] | None:

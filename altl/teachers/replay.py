@@ -40,6 +40,7 @@ class ReplayTeacher:
         self.quit_reason = quit_reason
         self.answered = 0
         self.demonstrated = 0
+        self.ran_out = False  # the session ended because the record did, not by a recorded quit
 
     @property
     def exhausted(self) -> bool:
@@ -50,6 +51,7 @@ class ReplayTeacher:
         if self.answered < len(self._answers) and self._answers[self.answered][0] == "quit":
             self.answered += 1
             return Quit(self.quit_reason)
+        self.ran_out = True
         return Quit(f"the record ends before {what}", said=False)
 
     def _next(self, kind_asked: str, text: str) -> Answer:

@@ -7,6 +7,7 @@ worker that died but was not reaped by this container's init shows as a zombie, 
 from __future__ import annotations
 
 import contextlib
+import csv
 import json
 import os
 import resource
@@ -214,10 +215,11 @@ def test_recover_on_a_full_disk_leaves_no_target_and_a_retry_works(tmp_path):
     assert again.returncode == 0 and target.stat().st_size > 6000
 
 
-@pytest.mark.parametrize(("sig", "code", "said"), [(signal.SIGINT, 130, "interrupted"),
-                                                    (signal.SIGTERM, 143, "terminated (SIGTERM)"),
-                                                    (signal.SIGHUP, 129, "hung up (SIGHUP)")])
-def test_teach_stopped_by_a_signal_finishes_the_file_with_every_answer(tmp_path, sig, code, said):
+@pytest.mark.parametrize(("sig", "code", "said", "recorded"), [
+    (signal.SIGINT, 130, "interrupted", "interrupted (Ctrl-C)"),
+    (signal.SIGTERM, 143, "terminated (SIGTERM)", "terminated (SIGTERM)"),
+    (signal.SIGHUP, 129, "hung up (SIGHUP)", "hung up (SIGHUP)")])
+def test_teach_stopped_by_a_signal_finishes_the_file_with_every_answer(tmp_path, sig, code, said, recorded):
     from altl.files.sessionfile import read_session
 
     out = tmp_path / "s.mcap"
@@ -239,6 +241,19 @@ def test_teach_stopped_by_a_signal_finishes_the_file_with_every_answer(tmp_path,
     record = read_session(out)
     assert record.complete  # finished with footer, not merely cut off
     assert len(record.by_topic("/altl/answer")) == 2
+    # replay and export say that a signal stopped it, not that the teacher ended it
+    exported = CliRunner().invoke(app, ["export", str(out), "--csv", str(tmp_path / "s.csv")])
+    assert exported.exit_code == 0, exported.output
+    with open(tmp_path / "s.csv", newline="") as f:
+        assert [row["stopped_by"] for row in csv.DictReader(f)] == [f"signal: {recorded}"]
+    replayed = CliRunner().invoke(app, ["replay", str(out), "--json"])
+    assert replayed.exit_code == 0, replayed.output
+    run = json.loads(replayed.stdout)
+    assert run["stopped_by"] == f"signal: {recorded}"
+    assert run["replay"]["end_note"].endswith(f"; the session was stopped: {recorded}")
+    table = CliRunner().invoke(app, ["replay", str(out)], env={"COLUMNS": "200"})
+    assert table.exit_code == 0
+    assert f"after AL 1: the session was stopped: {recorded}; nothing after it was recorded" in table.output
 
 
 def _messages(path: Path) -> list[tuple[str, object]]:

@@ -68,8 +68,9 @@ def _replay(path: Path, json_out: bool, step: bool) -> None:
 
 
 def answer_notes(record: SessionRecord, run: dict[str, Any]) -> list[str]:
-    """The undos and contradictions of a session, one line each with the table row of its iteration
-    (Table II has no row for them: an undone answer is gone, and a contradiction is not a query)."""
+    """The undos, quits and contradictions of a session, and a stop by a signal, one line each with the
+    table row of its iteration (Table II has no row for them: an undone answer is gone, and a
+    contradiction is not a query)."""
     from altl.cli.render import row_labels
 
     labels = [a["label"] for a in record.session["task"]["actions"]]
@@ -92,6 +93,9 @@ def answer_notes(record: SessionRecord, run: dict[str, Any]) -> list[str]:
             what = labels[action] if action is not None and 0 <= action < len(labels) else "an action"
             notes.append(f"{at(a['iteration'])}: a contradiction for {what}, "
                          f"{'kept (the robot rebuilt that action)' if a['answer'] else 'taken back'}")
+    if record.stopped:  # after the last row: the stop came before the next answer
+        last = max((e["iteration"] for e in run["trace"]), default=0)
+        notes.append(f"{at(last + 1)}: the session was stopped: {record.stopped}; nothing after it was recorded")
     notes += [f"contradiction kept: {c}" for c in run.get("contradictions", [])]
     return notes
 
