@@ -1,7 +1,9 @@
 """Figures of an evaluation (matplotlib, the optional ``plot`` extra), and the data behind them.
 
 - ``|V|`` against criteria answers, per strategy: the mean over runs with its 95 % interval (Student's
-  t) as error bars and the 10–90 % band of the runs, one panel per task, with a dotted line at the
+  t, cut at one hypothesis per action, below which |V| cannot go) as error bars and the 10–90 % band of
+  the runs (which the mean can lie above, when a few runs lag far behind), one panel per task, each
+  curve in a line style of its own (curves can coincide), with a dotted line at the
   runs' mean ``min_answers`` (the fewest truthful answers that could have isolated the true criteria;
   its CSV row has the mean answers as ``y`` and the 10 and 90 % points of each run's
   ``answers / min_answers`` as ``low`` and ``high``);
@@ -34,6 +36,7 @@ from altl.evaluation.intervals import wilson
 CSV_COLUMNS = ("panel", "task", "strategy", "recovery", "noise", "teacher_error", "x", "y", "low", "high", "n",
                "ci_low", "ci_high")
 _HATCHES = ("////", "\\\\\\\\", "....", "xxxx", "oo", "++")
+_LINES = ("-", "--", "-.", (0, (5, 1, 1, 1, 1, 1)))  # not ":", the dotted min_answers line
 
 
 def _curve(run: dict[str, Any]) -> tuple[np.ndarray, np.ndarray]:
@@ -48,8 +51,10 @@ def _curve(run: dict[str, Any]) -> tuple[np.ndarray, np.ndarray]:
     return np.arange(len(sizes), dtype=float), np.array(sizes, dtype=float)
 
 
-def mean_interval(values: np.ndarray) -> tuple[float, float]:
-    """The 95 % interval of the mean of ``values`` (Student's t; NaN left out). One value: itself."""
+def mean_interval(values: np.ndarray, floor: float = -np.inf) -> tuple[float, float]:
+    """The 95 % interval of the mean of ``values`` (Student's t; NaN left out), cut at ``floor``, the least
+    value the quantity can take: its mean cannot lie below it, so the cut interval holds the mean
+    whenever the whole one does. One value: itself."""
     from scipy.stats import t
 
     v = values[~np.isnan(values)]
@@ -57,7 +62,7 @@ def mean_interval(values: np.ndarray) -> tuple[float, float]:
         m = float(v[0]) if v.size else float("nan")
         return m, m
     half = float(t.ppf(0.975, v.size - 1) * v.std(ddof=1) / np.sqrt(v.size))
-    return float(v.mean()) - half, float(v.mean()) + half
+    return max(float(v.mean()) - half, floor), float(v.mean()) + half
 
 
 def _plain_log_ticks(ax: Any) -> None:
@@ -90,6 +95,10 @@ def _answers_panel(ax: Any, runs: Sequence[dict[str, Any]], task: str, rows: lis
             if r.get("min_answers"):
                 fewest[key].append((r["min_answers"], r["queries"]["label"] + r["queries"]["feature"]))
     rules = {recovery for _, recovery in by_strategy}
+    # |V| is at least one hypothesis per action: the least a run's curve, and so its mean, can be
+    floor = float(min(len(r["learned"]) for r in runs if r["task"] == task))
+    drawn: list[tuple[str, np.ndarray]] = []  # the curves so far, to name one that another hides
+    spread = min(0.12, 0.6 / len(by_strategy))  # the bars of the curves side by side, not on top of each other
     for k, ((strategy, recovery), curves) in enumerate(sorted(by_strategy.items())):
         named = f"{strategy}, {recovery}" if len(rules) > 1 else strategy
         top = int(max((a.max() for a, _ in curves if a.size), default=0))
@@ -102,15 +111,20 @@ def _answers_panel(ax: Any, runs: Sequence[dict[str, Any]], task: str, rows: lis
         label = f"{named} (n={len(curves)})"
         if top == 0:
             label += f": no questions, {np.mean(demos[(strategy, recovery)]):.0f} demonstrations"
-        line = ax.step(grid, mean, where="post", label=label, marker="o" if top == 0 else None)[0]
+        same = next((other for other, seen in drawn if np.array_equal(seen, mean)), None)
+        if same is not None:
+            label += f", the same curve as {same}"
+        drawn.append((named, mean))
+        # each its own line style: a curve drawn over an equal one leaves the one below in sight
+        line = ax.step(grid, mean, where="post", label=label, marker="o" if top == 0 else None,
+                       linestyle=_LINES[k % len(_LINES)])[0]
         # Bands of several strategies overlap: each gets its own hatch and edge so they stay apart.
         ax.fill_between(grid, lo, hi, step="post", facecolor="none", edgecolor=line.get_color(),
                         hatch=_HATCHES[k % len(_HATCHES)], linewidth=0.0, alpha=0.45)
-        ci = np.array([mean_interval(ys[:, x]) for x in grid]).reshape(-1, 2)
-        # The log axis has no room for a bound at or below 0: such a bound is drawn at |V| = 1.
-        yerr = np.array([mean - np.maximum(ci[:, 0], 1.0), ci[:, 1] - mean]).clip(min=0.0)
+        ci = np.array([mean_interval(ys[:, x], floor) for x in grid]).reshape(-1, 2)
+        yerr = np.array([mean - ci[:, 0], ci[:, 1] - mean]).clip(min=0.0)
         # Drawn mid-step (the value after x answers holds until the next answer), the last at its point.
-        at = np.minimum(grid + 0.5, top) if top else grid
+        at = (np.minimum(grid + 0.5, top) if top else grid) + (k - (len(by_strategy) - 1) / 2) * spread
         ax.errorbar(at, mean, yerr=yerr, fmt="none", ecolor=line.get_color(), capsize=2, linewidth=0.8)
         for x, m, a, b, (c0, c1) in zip(grid, mean, lo, hi, ci, strict=True):
             rows.append(("hypotheses", task, strategy, recovery, first[0], first[1], x, m, a, b, len(curves), c0, c1))
