@@ -9,6 +9,7 @@ from __future__ import annotations
 import os
 import sys
 import traceback
+from collections.abc import Sequence
 from typing import Any, NoReturn
 
 import typer
@@ -57,6 +58,11 @@ def percent(p: float) -> str:
     if p < 1 and round(p * 100, 1) >= 100:
         return "> 99.9%"
     return f"{p:.0%}" if round(p * 100, 1) == round(p * 100) else f"{p:.1%}"
+
+
+def point(xz: Sequence[float], digits: int, sep: str = ", ") -> str:
+    """``x, z`` in cm to ``digits`` decimals; what rounds to zero is ``0``, never ``-0``."""
+    return sep.join(f"{round(float(v), digits) + 0.0:.{digits}f}" for v in xz)
 
 
 def error_line(error: AltlError | str) -> str:

@@ -9,122 +9,11 @@ from rich.console import Group
 from rich.text import Text
 
 from altl.cli.drawing import draw_table
-from altl.cli.output import LiteralTable, percent
+from altl.cli.fitting import AtWidth, fit
+from altl.cli.output import LiteralTable, percent, point
+from altl.cli.table_two import row_labels, table_two
 
-__all__ = ["draw_table", "learned_table", "render_check", "render_show", "summary_table", "table_two"]
-
-
-def _query_text(q: dict[str, Any] | None, compact: bool = False) -> str:
-    if q is None:
-        return "NONE"
-    if q["kind"] == "demo":
-        return "<Demo>"
-    ref = "obj " if compact else "Obj ID "
-    if q["kind"] == "label":
-        return f"<Label, {ref}{q['object']}>"
-    obj = f"{ref}{q['object']}, " if q["object"] is not None else ""
-    return f"<Feature, {obj}{q['feature']}: {q['value']}>"
-
-
-def _point(xz: Sequence[float], digits: int, sep: str = ", ") -> str:
-    """``x, z`` in cm to ``digits`` decimals; what rounds to zero is ``0``, never ``-0``."""
-    return sep.join(f"{round(float(v), digits) + 0.0:.{digits}f}" for v in xz)
-
-
-def _yes_no(answer: bool | None) -> str:
-    return "" if answer is None else ("Yes" if answer else "No")
-
-
-def initial_demos(run: dict[str, Any]) -> int:
-    """How many demonstrations were given before active learning (a run without ``demos``: the |V| entries
-    that no trace row accounts for)."""
-    vs = run["version_space"]
-    return min(run.get("demos", len(vs) - len(run["trace"])), len(vs))
-
-
-def row_labels(run: dict[str, Any]) -> list[str]:
-    """The name of each trace row in Table II: ``Demo k`` for a demonstration the robot asked for
-    (numbered after those given first), ``AL n`` for a question and for the row where it stopped."""
-    names, demos, al = [], initial_demos(run), 0
-    for e in run["trace"]:
-        if e["query"] is not None and e["query"]["kind"] == "demo":
-            demos += 1
-            names.append(f"Demo {demos}")
-        else:
-            al += 1
-            names.append(f"AL {al}")
-    return names
-
-
-def _settings(run: dict[str, Any]) -> str:
-    """What of a run's settings is not the default, for its title: a batch's tables are told apart by it."""
-    parts = [f"teacher {run['teacher']}" if run.get("teacher", "oracle") != "oracle" else "",
-             f"noise {run['noise']:g}" if run.get("noise") else "",
-             f"teacher error {run['teacher_error']:g}" if run.get("teacher_error") else "",
-             f"recovery {run['recovery']}" if run.get("recovery", "rebuild") != "rebuild" else ""]
-    return "".join(f", {p}" for p in parts if p)
-
-
-def table_two(run: dict[str, Any], *, title: str | None = None, width: int = 200,
-              notes: Sequence[str] = ()) -> LiteralTable:
-    """The paper's Table II for one run: iteration, |V|, action, label, query, response, gain, and
-    where the queried tile settled and whether the teacher accepted that place.
-
-    The maximum gain is followed by how many queries tied for it. Below 110 columns the placement is
-    compact ("yes (-3,29)"); below 100 the headings are short and the action number is left out (the
-    label names the action), so that every column fits in 80. ``notes`` (undos, contradictions, with
-    their iteration) are listed under the table.
-    """
-    compact, short_place = width < 100, width < 110
-    # No min_width on wrapping columns: rich applies it after fitting the table to the terminal,
-    # and the right end was then cut off.
-    t = LiteralTable(title=title or f"{run['task']} — {run['strategy']}{_settings(run)}, scene {run['scene']}, "
-                  f"seed {run['seed']}, trial {run['trial']}", title_justify="left")
-    columns: list[tuple[str, dict[str, Any]]] = [
-        ("Iter" if compact else "Iteration", {"no_wrap": True}),
-        ("|V|", {"justify": "right", "min_width": 3}),
-        *([] if compact else [("Action", {"no_wrap": True})]),
-        ("Object" if compact else "Object label", {}),
-        ("Query" if compact else "Query generated", {}),
-        ("Ans" if compact else "Response", {}),
-        ("Gain (ties)" if compact else "Max info gain", {"justify": "right", "no_wrap": True}),
-        ("Placed" if short_place else "Placed: ok?", {}),
-    ]
-    for head, kw in columns:
-        t.add_column(head, **kw)
-
-    def add(iteration: str, v: str, action: str, label: str, query: str, answer: str, gain: str,
-            placed: str) -> None:
-        t.add_row(iteration, v, *([] if compact else [action]), label, query, answer, gain, placed)
-
-    vs = run["version_space"]
-    n_initial, labels = initial_demos(run), row_labels(run)
-    for k in range(n_initial):
-        add(f"Demo {k + 1}", str(vs[k]), "", "", "", "", "", "")
-    for e, name in zip(run["trace"], labels, strict=True):
-        q = e["query"]
-        if q is not None and q["kind"] == "demo":
-            conf = f"<Demo, conf. {e['confidence']:.4f}>" if compact else f"<Demo, confidence {e['confidence']:.4f}>"
-            add(f"{name}*" if compact else f"{name} (asked)", str(e["V"]), "Task", "", conf,
-                _yes_no(e["answer"]), "n/a", "")
-            continue
-        gain = "" if e["info_gain"] is None else f"{e['info_gain']:.{4 if compact else 6}f}"
-        if e.get("n_best") and e["n_best"] > 1:
-            gain += f" ({e['n_best']})"
-        loc = e.get("location")
-        loc_text = ""
-        if loc:
-            loc_text = (f"{_yes_no(loc['answer']).lower()} ({_point(loc['settled'], 0, ',')})" if short_place
-                        else f"({_point(loc['settled'], 1)}) {_yes_no(loc['answer'])}")
-        action = "" if e["action"] is None else f"Action {e['action'] + 1}"
-        add(name, str(e["V"]), action, e["label"] or "", _query_text(q, compact), _yes_no(e["answer"]),
-            gain, loc_text)
-    caption = list(notes)
-    if compact and any(e["query"] is not None and e["query"]["kind"] == "demo" for e in run["trace"]):
-        caption.insert(0, "* asked for by the robot (a demonstration query)")
-    if caption:
-        t.set_caption("\n".join(caption), justify="left")
-    return t
+__all__ = ["draw_table", "learned_table", "render_check", "render_show", "row_labels", "summary_table", "table_two"]
 
 
 def _ms(stats: dict[str, Any], digits: int = 1) -> str:
@@ -145,8 +34,8 @@ def _condition(s: dict[str, Any]) -> str:
     return text + (f" ε{eps:g}" if eps else "")
 
 
-def summary_table(summary: Sequence[dict[str, Any]], width: int = 200) -> Group:
-    """The summary of an evaluation as tables that each fit 80 columns.
+def summary_table(summary: Sequence[dict[str, Any]]) -> AtWidth:
+    """The summary of an evaluation as tables, laid out for the width they are printed at.
 
     The first holds what a reader looks for first, one row per (task, strategy, noise, recovery,
     assumed error): runs, the share correct and the teacher's answers (mean ± sd, every kind). The
@@ -155,7 +44,15 @@ def summary_table(summary: Sequence[dict[str, Any]], width: int = 200) -> Group:
     executions, the bits the criteria answers had to tell and bits per answer, seconds per run, and the learned
     location models' Hellinger distance from the truth and the share of their placements the oracle
     accepts; below 110 columns those two location figures are a third table, so that each fits 80.
+    Where a table is wider than the terminal, its last columns move to a table of their own that
+    starts with ``#`` (the first keeps ``#`` and the task): no value is cut.
     """
+    return AtWidth(lambda console, width: Group(*(
+        fit(console, table, width, keep=2 if k == 0 else 1) for k, table in enumerate(_summary_tables(summary, width))
+    )))
+
+
+def _summary_tables(summary: Sequence[dict[str, Any]], width: int) -> list[LiteralTable]:
     from rich import box
 
     noisy = any(s["noise"] > 0 or s.get("teacher_error", 0.0) > 0 for s in summary)
@@ -163,12 +60,12 @@ def summary_table(summary: Sequence[dict[str, Any]], width: int = 200) -> Group:
     teachers = sorted({s.get("teacher", "oracle") for s in summary} - {"oracle"})  # a plug-in's, when not ours
     title = "altl evaluate — summary (means over runs" + (f"; teacher {', '.join(teachers)})" if teachers else ")")
     head = LiteralTable(title=title, title_justify="left",
-                     box=box.SIMPLE_HEAD, pad_edge=False, padding=(0, 1, 0, 1), collapse_padding=True)
+                        box=box.SIMPLE_HEAD, pad_edge=False, padding=(0, 1, 0, 1), collapse_padding=True)
     rules = len({s["recovery"] for s in summary}) > 1  # noiseless rows of two rules are told apart by it too
     columns = ["#", "task", "strategy"] + (["noise"] if noisy or rules else []) + ["runs", "correct", "answers"]
-    for col in columns:
+    for col in columns:  # a task's name may wrap between its words, nothing else
         head.add_column(col, justify="left" if col in ("task", "strategy", "noise") else "right",
-                        no_wrap=col not in ("task",), overflow="fold")
+                        no_wrap=col != "task")
     more = ["#"] + (["wrong"] if noisy else []) + (["sure"] if sure else [])
     more += ["label", "feature", "demo", "execs", "bits", "bits/ans", "s/run"]
     located = ["#", "hellinger", "loc ok"]
@@ -193,7 +90,7 @@ def summary_table(summary: Sequence[dict[str, Any]], width: int = 200) -> Group:
         head.add_row(*[cells[c] for c in columns])
         for table, cols in zip(details, (more, located), strict=False):
             table.add_row(*[cells[c] for c in cols])
-    return Group(head, *details)
+    return [head, *details]
 
 
 def _plain_table(title: str, columns: Sequence[str]) -> LiteralTable:
@@ -220,7 +117,7 @@ def render_check(report: Any) -> LiteralTable | Text:
         t.add_column(col, no_wrap="x, z" in col)  # a point is read whole: the names wrap instead
     for s in report.stack:
         style = "yellow" if s.distance > 1.0 else ""
-        t.add_row(s.label, s.object_text, f"({_point(s.expected, 2)})", f"({_point(s.settled, 2)})",
+        t.add_row(s.label, s.object_text, f"({point(s.expected, 2)})", f"({point(s.settled, 2)})",
                   f"{s.distance:.2f}", style=style)
     if report.warnings:
         t.set_caption("\n".join(f"warning: {w}" for w in report.warnings), justify="left", style="yellow")
@@ -272,6 +169,6 @@ def learned_table(result: Any) -> LiteralTable:
             what = " | ".join(h.describe(task.domain) for h in space.hypotheses(limit=4)) or "(no example yet)"
             if space.size > 4:
                 what += " | …"
-        mean = f"({_point(loc.mean, 1)})" if loc.n else "–"
+        mean = f"({point(loc.mean, 1)})" if loc.n else "–"
         t.add_row(str(i + 1), action.label, what, percent(sure[i]) if crit is not None else "–", str(space.size), mean)
     return t

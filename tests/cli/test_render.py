@@ -261,7 +261,7 @@ PAPER_ROWS = [
 
 
 def test_table_two_at_80_columns_has_short_headings_the_placements_and_fits(paper_run):
-    text = _render(table_two(paper_run, width=80), 80)
+    text = _render(table_two(paper_run), 80)
     assert _fits(text, 80)
     assert "…" not in text
     assert _header(text) == ["Iter", "|V|", "Object", "Query", "Ans", "Gain (ties)", "Placed"]
@@ -278,13 +278,13 @@ def test_table_two_at_80_columns_has_short_headings_the_placements_and_fits(pape
 
 
 def test_table_two_lists_its_notes_under_the_table(paper_run):
-    text = _render(table_two(paper_run, width=80, notes=["iteration 3: the teacher took the last answer back"]),
+    text = _render(table_two(paper_run, notes=["iteration 3: the teacher took the last answer back"]),
                    80)
     assert text.rstrip().splitlines()[-1].strip() == "iteration 3: the teacher took the last answer back"
 
 
 def test_table_two_at_120_columns_has_the_paper_headings_and_placements(paper_run):
-    text = _render(table_two(paper_run, width=120), 120)
+    text = _render(table_two(paper_run), 120)
     assert _fits(text, 120)
     assert "…" not in text
     assert _header(text) == ["Iteration", "|V|", "Action", "Object label", "Query generated", "Response",
@@ -299,8 +299,8 @@ def test_table_two_at_120_columns_has_the_paper_headings_and_placements(paper_ru
 
 
 def test_table_two_in_between_has_long_headings_and_compact_placements(paper_run):
-    text = _render(table_two(paper_run, width=100), 100)
-    assert _fits(text, 100)
+    text = _render(table_two(paper_run), 115)
+    assert _fits(text, 115)
     assert _header(text)[-2:] == ["Max info gain", "Placed"]
     assert _rows(text)[2][7] == "yes (-3,29)"
 
@@ -358,7 +358,7 @@ def _headline(text: str) -> None:
 
 
 def test_the_summary_at_80_columns_puts_the_location_figures_in_a_third_table():
-    text = _render(summary_table(SUMMARY, width=80), 80)
+    text = _render(summary_table(SUMMARY), 80)
     assert _fits(text, 80)
     _headline(text)
     _, (detail_head, details), (loc_head, locs) = _simple_tables(text)
@@ -369,7 +369,7 @@ def test_the_summary_at_80_columns_puts_the_location_figures_in_a_third_table():
 
 
 def test_the_summary_at_120_columns_has_every_detail_in_one_table():
-    text = _render(summary_table(SUMMARY, width=120), 120)
+    text = _render(summary_table(SUMMARY), 120)
     assert _fits(text, 120)
     _headline(text)
     tables = _simple_tables(text)
@@ -381,7 +381,7 @@ def test_the_summary_at_120_columns_has_every_detail_in_one_table():
 
 
 def test_a_noisy_summary_at_80_columns_names_noise_and_recovery_and_the_wrong_share_apart():
-    text = _render(summary_table(NOISY, width=80), 80)
+    text = _render(summary_table(NOISY), 80)
     assert _fits(text, 80) and "…" not in text
     (head, rows), (detail_head, details), _ = _simple_tables(text)
     assert head == ["#", "task", "strategy", "noise", "runs", "correct", "answers"]
@@ -392,7 +392,7 @@ def test_a_noisy_summary_at_80_columns_names_noise_and_recovery_and_the_wrong_sh
 
 def test_the_summary_of_real_runs_renders_at_80_columns(paper_run):
     coffee = run_json(replay(SESSIONS / "paper-coffee.mcap").result)
-    text = _render(summary_table(summarize([paper_run, coffee]), width=80), 80)
+    text = _render(summary_table(summarize([paper_run, coffee])), 80)
     assert _fits(text, 80)
     assert "…" not in text
     _, rows = _simple_tables(text)[0]

@@ -83,7 +83,7 @@ def test_quitting_instead_of_a_demonstration_asked_for_counts_no_demonstration(t
     run = _replay_json(out)
     assert run["queries"]["demo"] == 0 and run["trace"][0]["query"]["kind"] == "demo"
     assert run["trace"][0]["answer"] is None and run["stopped_by"] == "teacher: quit"
-    table = runner.invoke(app, ["replay", str(out)], env={"COLUMNS": "100"}).output
+    table = runner.invoke(app, ["replay", str(out)], env={"COLUMNS": "120"}).output
     assert "Demo 1 (asked)" in table and "Yes" not in table  # asked, never answered
 
 

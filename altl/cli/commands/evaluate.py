@@ -146,7 +146,8 @@ def _evaluate(tasks: list[str] | None, trials: int, seed: int, scene: str | None
               json_file: str | None, record: Path | None, plot: Path | None,
               sets: list[str] | None, teacher_error: str | None = None, tables: Tables | None = None,
               teacher: str = "oracle") -> None:
-    from altl.cli.render import summary_table, table_two
+    from altl.cli.render import summary_table
+    from altl.cli.table_two import table_two
     from altl.evaluation.plots import csv_path
     from altl.evaluation.runner import make_specs
     from altl.evaluation.summary import report
@@ -221,9 +222,9 @@ def _evaluate(tasks: list[str] | None, trials: int, seed: int, scene: str | None
         console = out()
         if trials == 1:
             for run in runs:
-                console.print(table_two(run, width=console.width))
+                console.print(table_two(run))
         else:
-            console.print(summary_table(doc["summary"], width=console.width))
+            console.print(summary_table(doc["summary"]))
     if json_file not in (None, STDOUT):
         Path(json_file).write_text(json.dumps(doc, indent=1) + "\n")
         kind = "finished runs (partial)" if stop else "runs"

@@ -34,7 +34,7 @@ def replay(
 
 
 def _replay(path: Path, json_out: bool, step: bool) -> None:
-    from altl.cli.render import table_two
+    from altl.cli.table_two import table_two
     from altl.cli.terminal import TerminalTeacher
     from altl.sessions.replay import check, recorded_run
     from altl.sessions.replay import replay as run_replay
@@ -60,7 +60,7 @@ def _replay(path: Path, json_out: bool, step: bool) -> None:
         if step and sys.stdin is not None and sys.stdin.isatty():
             _walk(run, title, notes)
         else:  # --step without a terminal to step in: the whole table at once
-            console.print(table_two(run, title=title, width=console.width, notes=notes))
+            console.print(table_two(run, title=title, notes=notes))
     for note in report.notes:
         say(messages, "yellow", f"note: {note}")
     check(report)
@@ -71,7 +71,7 @@ def answer_notes(record: SessionRecord, run: dict[str, Any]) -> list[str]:
     """The undos, quits and contradictions of a session, and a stop by a signal, one line each with the
     table row of its iteration (Table II has no row for them: an undone answer is gone, and a
     contradiction is not a query)."""
-    from altl.cli.render import row_labels
+    from altl.cli.table_two import row_labels
 
     labels = [a["label"] for a in record.session["task"]["actions"]]
     rows = list(zip((e["iteration"] for e in run["trace"]), row_labels(run), strict=True))
@@ -101,14 +101,14 @@ def answer_notes(record: SessionRecord, run: dict[str, Any]) -> list[str]:
 
 
 def _walk(run: dict[str, Any], title: str, notes: list[str]) -> None:
-    from altl.cli.render import table_two
+    from altl.cli.table_two import table_two
 
     console = out()
     n = len(run["trace"])
     for k in range(1, n + 1):
         part = dict(run, trace=run["trace"][:k])
         console.clear()
-        console.print(table_two(part, title=title, width=console.width, notes=notes if k == n else ()))
+        console.print(table_two(part, title=title, notes=notes if k == n else ()))
         if k < n and console.input("[dim]Enter for the next row, q to stop[/] ").strip().lower() == "q":
             return
 

@@ -1,0 +1,168 @@
+"""Terminals narrower (and wider) than 80 columns, as in a split pane: through the real command line.
+
+At any width a table keeps the columns that tell its rows apart, and no value is cut or broken
+inside: a query wraps only between its parts, a number or a placement not at all, and what does not
+fit moves to a further table keyed by the same column.
+"""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import pytest
+from rich.cells import cell_len
+from typer.testing import CliRunner
+
+from altl.cli.app import app
+
+SESSIONS = Path(__file__).resolve().parents[2] / "sessions"
+
+
+def _run(width: int, *args: str) -> str:
+    result = CliRunner().invoke(app, list(args), env={"COLUMNS": str(width)})
+    assert result.exit_code == 0, result.output
+    assert all(cell_len(line) <= width for line in result.stdout.splitlines()), result.stdout
+    assert "…" not in result.stdout, result.stdout  # nothing cut
+    return result.stdout
+
+
+def _plain_tables(text: str) -> list[tuple[list[str], list[list[str]]]]:
+    """(header, rows) of each borderless table of the summary: cells are apart by two spaces or more."""
+    lines, tables = text.splitlines(), []
+    for k, line in enumerate(lines):
+        if line.strip() and set(line.strip()) == {"─"}:
+            rows = []
+            for row in lines[k + 1:]:
+                if not row.strip():
+                    break
+                rows.append(re.split(r"\s{2,}", row.strip()))
+            tables.append((re.split(r"\s{2,}", lines[k - 1].strip()), rows))
+    return tables
+
+
+def _boxed_tables(text: str) -> list[tuple[list[str], list[list[list[str]]]]]:
+    """(header, rows) of each boxed table (Table II): each row is its cells, each cell its lines."""
+    tables: list[tuple[list[str], list[list[list[str]]]]] = []
+    for line in text.splitlines():
+        if line.startswith("┏"):
+            tables.append(([], []))
+        elif line.startswith("┃"):
+            tables[-1][0].append(line)
+        elif line.startswith("│"):
+            cells = [c.strip() for c in line.strip("│").split("│")]
+            rows = tables[-1][1]
+            if rows and not cells[0]:  # a cell wrapped onto this line
+                for cell, part in zip(rows[-1], cells, strict=True):
+                    if part:
+                        cell.append(part)
+            else:
+                rows.append([[c] if c else [] for c in cells])
+    out = []
+    for head_lines, rows in tables:
+        parts = [[c.strip() for c in h.strip("┃").split("┃")] for h in head_lines]
+        out.append(([" ".join(p for p in col if p) for col in zip(*parts, strict=True)], rows))
+    return out
+
+
+def _column(tables, name: str) -> dict[str, list[str]]:
+    """Each row's cell of the column ``name`` (its lines), by the row's first cell, in whichever table has it."""
+    for header, rows in tables:
+        if name in header:
+            k = header.index(name)
+            return {" ".join(r[0]): r[k] for r in rows}
+    raise AssertionError(f"no column {name}")
+
+
+# the committed coffee session (the paper's own path), as Table II gives it
+COFFEE = {
+    "AL 1": ("coffee", "<Feature, obj 2, shape: triangle>", "Yes", "0.9183 (9)", "yes (-2,28)"),
+    "AL 2": ("coffee", "<Feature, obj 2, color: blue>", "Yes", "1.0000", "yes (-1,28)"),
+    "AL 3": ("cup", "<Label, obj 1>", "Yes", "0.9183 (7)", "no (-10,24)"),
+    "AL 4": ("saucer", "<Feature, obj 1, color: green>", "No", "0.9183 (4)", "yes (-1,22)"),
+}
+# the lines a query may be broken into: between its parts, never inside one (obj and its id, a feature
+# and its value, conf. and the confidence)
+BREAKS = re.compile(r"^(NONE|<Feature,|(obj|Obj ID) \d+,|\w+: \w+>|<Label, (obj|Obj ID) \d+>|<Demo,|"
+                    r"(conf\.|confidence) [\d.]+>)( |$)")
+
+
+def _whole_parts(line: str) -> bool:
+    while line:
+        found = BREAKS.match(line)
+        if not found:
+            return False
+        line = line[found.end():]
+    return True
+
+
+@pytest.mark.parametrize("width", [40, 60, 80, 100, 160])
+def test_table_two_at_any_width_keeps_every_value_whole_and_every_row_named(width):
+    text = _run(width, "replay", str(SESSIONS / "paper-coffee.mcap"))
+    tables = _boxed_tables(text)
+    assert tables
+    for header, rows in tables:  # every table starts with the iteration, and names every row
+        assert header[0] in ("Iter", "Iteration")
+        asked = "Demo 2*" if header[0] == "Iter" else "Demo 2 (asked)"
+        assert [" ".join(r[0]) for r in rows] == ["Demo 1", asked, "AL 1", "AL 2", "AL 3", "AL 4", "AL 5"]
+    compact = tables[0][0][0] == "Iter"
+    names = ("Object", "Query", "Ans", "Gain (ties)", "Placed") if compact else \
+        ("Object label", "Query generated", "Response", "Max info gain", "Placed: ok?")
+    cells = [_column(tables, name) for name in names]
+    for row, (label, query, answer, gain, placed) in COFFEE.items():
+        if not compact:  # the paper's own forms
+            query = query.replace("obj", "Obj ID")
+            gain = {"0.9183": "0.918296", "1.0000": "1.000000"}[gain[:6]] + gain[6:]
+        got = [c[row] for c in cells]
+        assert got[0] == [label] and got[2] == [answer] and got[3] == [gain]
+        assert " ".join(got[1]) == query and all(_whole_parts(line) for line in got[1]), got[1]
+        if compact:
+            assert got[4] == [placed]  # a placement is read whole, on one line
+    if width >= 100:  # room for every query on one line
+        assert all(len(cells[1][row]) == 1 for row in COFFEE)
+
+
+def test_table_two_at_60_columns_moves_the_last_columns_to_a_second_table_keyed_by_the_iteration():
+    tables = _boxed_tables(_run(60, "replay", str(SESSIONS / "paper-coffee.mcap")))
+    assert [header for header, _ in tables] == [["Iter", "|V|", "Object", "Query", "Ans"],
+                                                ["Iter", "Gain (ties)", "Placed"]]
+
+
+def test_a_label_query_is_never_broken_at_80_columns():
+    tables = _boxed_tables(_run(80, "replay", str(SESSIONS / "paper-sandwich.mcap")))
+    queries = _column(tables, "Query")
+    assert queries["AL 3"] == ["<Label, obj 3>"] and queries["AL 7"] == ["<Label, obj 1>"]
+    assert all(_whole_parts(line) for lines in queries.values() for line in lines), queries
+
+
+@pytest.mark.parametrize("width", [40, 60])
+def test_the_summary_at_any_width_names_every_row_by_number_and_task_and_cuts_no_value(width):
+    text = _run(width, "evaluate", "coffee", "sandwich", "--trials", "2", "--noise", "0,0.1",
+                "--teacher-error", "0,0.1", "--recovery", "rebuild,verify")
+    tables = _plain_tables(text)
+    numbers = [str(k) for k in range(1, 17)]  # 2 tasks x 2 noises x 2 errors x 2 rules
+    for header, rows in tables:
+        assert header[0] == "#" and [r[0] for r in rows] == numbers  # the link between the tables, whole
+        assert all(len(r) == len(header) for r in rows), (header, rows)
+    head, rows = tables[0]
+    assert head[:2] == ["#", "task"]
+    assert [r[1] for r in rows] == ["serve-coffee"] * 8 + ["make-sandwich"] * 8
+    columns = [c for header, _ in tables for c in header[1:]]
+    for name in ("task", "strategy", "noise", "runs", "correct", "answers", "wrong", "sure", "label", "feature",
+                 "demo", "execs", "bound", "bits/ans", "hellinger", "loc ok", "s/run"):
+        assert columns.count(name) == 1, (name, columns)
+    cells = {name: [r[header.index(name)] for r in rows] for header, rows in tables for name in header[1:]}
+    assert all(re.fullmatch(r"\d+%", v) for v in cells["sure"] + cells["correct"] + cells["wrong"])
+    assert all(re.fullmatch(r"\d+\.\d ± \d+\.\d", v) for v in cells["answers"])
+    assert all(re.fullmatch(r"\d+\.\d{3}", v) for v in cells["s/run"])
+    assert set(cells["noise"]) == {"0", "0 verify", "0 ε0.1", "0 verify ε0.1", "0.1 rebuild", "0.1 verify",
+                                   "0.1 rebuild ε0.1", "0.1 verify ε0.1"}
+
+
+def test_the_summary_at_80_columns_is_the_three_tables_it_was():
+    tables = _plain_tables(_run(80, "evaluate", "coffee", "--trials", "2"))
+    assert [header for header, _ in tables] == [
+        ["#", "task", "strategy", "runs", "correct", "answers"],
+        ["#", "sure", "label", "feature", "demo", "execs", "bound", "bits/ans", "s/run"],
+        ["#", "hellinger", "loc ok"],
+    ]
