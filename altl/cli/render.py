@@ -9,7 +9,7 @@ from rich.console import Group
 from rich.text import Text
 
 from altl.cli.drawing import draw_table
-from altl.cli.fitting import AtWidth, fit
+from altl.cli.fitting import AtWidth, Phrases, fit
 from altl.cli.output import LiteralTable, percent, point
 from altl.cli.table_two import row_labels, table_two
 
@@ -103,6 +103,12 @@ def _plain_table(title: str, columns: Sequence[str]) -> LiteralTable:
     return t
 
 
+def criteria_phrases(text: str) -> Phrases:
+    """Criteria in words (``color: blue, shape: triangle``), wrapping between their features only."""
+    parts = text.split(", ")
+    return Phrases([*(f"{p}," for p in parts[:-1]), parts[-1]])
+
+
 def render_check(report: Any) -> LiteralTable | Text:
     """``altl validate``'s report of one file."""
     head = Text()
@@ -124,10 +130,9 @@ def render_check(report: Any) -> LiteralTable | Text:
     return t
 
 
-def render_show(task_name: str | None, scene: str | None, seed: int) -> Any:
-    """``altl show``: the scene parked on the table, the goal stack, and the ground truth."""
-    from rich.console import Group
-
+def render_show(task_name: str | None, scene: str | None, seed: int) -> AtWidth:
+    """``altl show``: the scene parked on the table, the goal stack, and the ground truth, laid out for
+    the width they are printed at (as ``teach`` draws the table)."""
     from altl.core.options import task_options
     from altl.core.rngs import make_rngs
     from altl.files.taskfile import load_task, resolve_task
@@ -145,11 +150,13 @@ def render_show(task_name: str | None, scene: str | None, seed: int) -> Any:
     for col in ("#", "label", "criteria (ground truth)", "location mean (x, z) cm", "std (cm)"):
         t.add_column(col)
     for k, a in enumerate(task.actions):
-        e = a.expectation
-        t.add_row(str(k + 1), a.label, a.criteria.describe(task.domain), f"({e.mean[0]:g}, {e.mean[1]:g})",
-                  f"({e.std[0]:g}, {e.std[1]:g})")
+        e = a.expectation  # a point is read whole: its heading wraps instead
+        t.add_row(str(k + 1), a.label, criteria_phrases(a.criteria.describe(task.domain)),
+                  Phrases([f"({e.mean[0]:g}, {e.mean[1]:g})"]), Phrases([f"({e.std[0]:g}, {e.std[1]:g})"]))
     heading = Text(f"The goal stack of {task.name} (scene {name!r} parked beside it):\n", style="bold")
-    return Group(heading, draw_table(task.domain, table.tiles(), table.parked), t)
+    tiles, parked = table.tiles(), table.parked
+    return AtWidth(lambda console, width: Group(heading, draw_table(task.domain, tiles, parked, columns=width),
+                                                fit(console, t, width, keep=2)))
 
 
 def learned_table(result: Any) -> LiteralTable:

@@ -19,11 +19,13 @@ from altl.cli.app import app
 SESSIONS = Path(__file__).resolve().parents[2] / "sessions"
 
 
-def _run(width: int, *args: str) -> str:
+def _run(width: int, *args: str, drawing: bool = False) -> str:
+    """The output of altl with ``args`` at ``width`` columns: every line fits, and (but in the table
+    drawing, whose boxes are labelled as far as they go) nothing is cut."""
     result = CliRunner().invoke(app, list(args), env={"COLUMNS": str(width)})
     assert result.exit_code == 0, result.output
     assert all(cell_len(line) <= width for line in result.stdout.splitlines()), result.stdout
-    assert "…" not in result.stdout, result.stdout  # nothing cut
+    assert drawing or "…" not in result.stdout, result.stdout
     return result.stdout
 
 
@@ -166,3 +168,35 @@ def test_the_summary_at_80_columns_is_the_three_tables_it_was():
         ["#", "sure", "label", "feature", "demo", "execs", "bound", "bits/ans", "s/run"],
         ["#", "hellinger", "loc ok"],
     ]
+
+
+def _shelf(text: str) -> list[str]:
+    """The rows of parked objects under the drawing: the lines between its heading and the next empty line,
+    without the table lines under each row."""
+    lines = text.splitlines()
+    start = next(k for k, line in enumerate(lines) if line.startswith("parked beside the stack")) + 1
+    rows = []
+    for line in lines[start:]:
+        if not line.strip():
+            break
+        if "▔" not in line:
+            rows.append(line.rstrip())
+    return rows
+
+
+@pytest.mark.parametrize("width", [60, 80, 160])
+def test_show_draws_the_table_at_the_terminal_s_width_and_the_shelf_as_teach_does(width, tmp_path):
+    shown = _run(width, "show", "coffee", drawing=True)
+    surfaces = [line.rstrip() for line in shown.splitlines() if line.startswith("▔")]
+    assert len(surfaces[0]) == min(width, 80)  # the table top: as wide as the terminal, 80 at most
+    shelf = _shelf(shown)
+    assert sorted(chip for row in shelf for chip in re.findall(r"[/\[|][^/\[\]|\\]+[\\\]|]", row)) == [
+        "/2 small blue triangle\\", "[1 small green square]", "|3 large red rectangle|"]  # every object whole
+    taught = CliRunner().invoke(app, ["teach", "coffee", "--out", str(tmp_path / "s.mcap")], input="q\n",
+                                env={"COLUMNS": str(width)})
+    assert taught.exit_code == 0, taught.output
+    assert _shelf(taught.stdout) == shelf  # the two commands lay the scene out alike
+    truth = _boxed_tables(shown.split("actions in execution order")[1])
+    assert _column(truth, "location mean (x, z) cm")["3"] == ["(0, 29.4)"]  # a point whole
+    assert _column(truth, "criteria (ground truth)")["3"] in (["color: blue, shape: triangle"],
+                                                              ["color: blue,", "shape: triangle"])
