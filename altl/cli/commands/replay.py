@@ -13,6 +13,8 @@ from altl.cli.output import counted, err, fail, out, say
 from altl.errors import AltlError, InputError
 
 if TYPE_CHECKING:
+    from rich.console import Console
+
     from altl.files.sessionfile import SessionRecord
 
 
@@ -109,8 +111,21 @@ def _walk(run: dict[str, Any], title: str, notes: list[str]) -> None:
         part = dict(run, trace=run["trace"][:k])
         console.clear()
         console.print(table_two(part, title=title, notes=notes if k == n else ()))
-        if k < n and console.input("[dim]Enter for the next row, q to stop[/] ").strip().lower() == "q":
+        if k < n and _next_row(console) == "q":
             return
+
+
+def _next_row(console: Console) -> str:
+    """The person's word after a row: Enter for the next, ``q`` (or Ctrl-D, the end of input) to stop
+    there, the rest of the replay still checked. Ctrl-C ends the line it was pressed on, then altl."""
+    try:
+        return console.input("[dim]Enter for the next row, q to stop[/] ").strip().lower()
+    except EOFError:
+        console.print()
+        return "q"
+    except KeyboardInterrupt:
+        console.print()  # the shell's prompt on a line of its own, not after the ^C
+        raise
 
 
 def recover(
