@@ -43,8 +43,15 @@ def err() -> Console:
 
 
 def say(console: Console, style: str, text: str) -> None:
-    """Print ``text`` (taken literally) in ``style`` (rich markup, ours)."""
+    """Print ``text`` (taken literally) in ``style`` (rich markup, ours) as one line, left whole: a path
+    in it is never broken by a line break (the terminal wraps it where it must). Prose: ``tell``."""
     console.print(f"[{style}]{escape(text)}[/]" if style else escape(text), highlight=False, soft_wrap=True)
+
+
+def tell(console: Console, style: str, text: str) -> None:
+    """Print the sentences ``text`` (taken literally) in ``style``, wrapped between words at the
+    console's width, as the robot's questions and explanations are."""
+    console.print(f"[{style}]{escape(text)}[/]" if style else escape(text), highlight=False)
 
 
 def counted(n: int, noun: str) -> str:

@@ -175,6 +175,22 @@ def test_contradicting_demonstration_asks_to_keep_or_take_back(tmp_path):
     assert run["contradictions"] == []  # taken back: it is not one of the session's contradictions
 
 
+@pytest.mark.parametrize("width", [60, 80])
+def test_what_an_undo_took_back_is_wrapped_between_words_as_the_other_messages_are(tmp_path, width):
+    contradicting = "\n" * 4 + "small red circle\n" + "\n" * 3
+    result = runner.invoke(app, ["teach", "--out", str(tmp_path / "s.mcap")], input=contradicting + "n\n" + "q\n",
+                           env={"COLUMNS": str(width)})
+    assert result.exit_code == 0, result.output
+    lines = result.output.splitlines()
+    start = next(k for k, line in enumerate(lines) if line.startswith("took back:"))
+    said = lines[start:start + 3]
+    assert all(len(line) <= width for line in said), said
+    message = "took back: the demonstration that conflicted with what was shown before; it is asked again"
+    assert " ".join(" ".join(said).split()).startswith(message)
+    words = set(message.split())
+    assert all(set(line.split()) <= words for line in said[:2])  # whole words on every line, none cut in two
+
+
 def test_existing_session_file_is_never_overwritten(tmp_path):
     out = tmp_path / "s.mcap"
     out.write_bytes(b"precious")

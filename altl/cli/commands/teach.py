@@ -20,7 +20,7 @@ from altl.cli.arguments import (
     seed_option,
     teacher_error_option,
 )
-from altl.cli.output import counted, err, fail, out, percent, say
+from altl.cli.output import counted, err, fail, out, percent, say, tell
 from altl.core.limits import MAX_DEMOS
 from altl.core.stops import STOPPING, Stopped, catching_stops, raise_stopped
 from altl.errors import AltlError, InputError
@@ -131,18 +131,18 @@ def _teach(task_name: str | None, scene: str | None, demos: int, seed: int, out_
             console.print(draw_table(task.domain, [], parked, columns=console.width))
             console.print(HELP, style="dim", highlight=False)
             if options.solvable_scenes:
-                say(console, "", "solvable_scenes is on: the robot assumes every step can use some object on this "
-                    "table; if none can, it reports a contradiction.")
+                tell(console, "", "solvable_scenes is on: the robot assumes every step can use some object on this "
+                     "table; if none can, it reports a contradiction.")
             say(console, "dim", f"recording to {path}")
             record = EventRecorder(emit)
 
             def listen(event: object) -> None:
                 record(event)  # type: ignore[arg-type]
                 if isinstance(event, Undone):  # say exactly what the undo took back
-                    say(console, "yellow", f"took back: {event.took_back}" if event.took_back
-                        else "Nothing to take back yet.")
+                    tell(console, "yellow", f"took back: {event.took_back}" if event.took_back
+                         else "Nothing to take back yet.")
                 elif isinstance(event, ModelUpdated) and event.contradiction:  # what keeping it cost
-                    say(console, "yellow", f"kept: {event.contradiction.rpartition('; ')[2]}")
+                    tell(console, "yellow", f"kept: {event.contradiction.rpartition('; ')[2]}")
 
             session = Session(config, teacher, rngs, listen)
             teacher.table_source = lambda: session.table
@@ -156,7 +156,7 @@ def _teach(task_name: str | None, scene: str | None, demos: int, seed: int, out_
         raise typer.Exit(code=code) from None
     console.print(learned_table(result))
     for line in summary_lines(result):
-        console.print(escape(line), highlight=False)  # wrapped at words, unlike say()
+        tell(console, "", line)
     say(console, "", f"Saved to {path}")
     say(console, "", f"Replay it: altl replay {path}")  # a line of its own: a long path wraps, not the command
 
