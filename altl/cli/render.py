@@ -159,23 +159,28 @@ def render_show(task_name: str | None, scene: str | None, seed: int) -> AtWidth:
                                                 fit(console, t, width, keep=2)))
 
 
-def learned_table(result: Any) -> LiteralTable:
-    """What the robot knows at the end of a session, per action."""
+def learned_table(result: Any) -> AtWidth:
+    """What the robot knows at the end of a session, per action, laid out for the width it is printed
+    at: a heading wraps between its words, a criterion, a probability and a point never."""
     task, learner = result.config.task, result.learner
     t = LiteralTable(title="What the robot learned", title_justify="left")
     for col in ("#", "action", "criteria", "sure", "hypotheses left", "location mean (x, z) cm"):
-        t.add_column(col)
+        t.add_column(col, no_wrap=col in ("#", "sure"))
     sure = learner.map_probabilities()
     for i, action in enumerate(task.actions):
         crit = learner.learned_criteria(i)
         space = learner.spaces[i]
         loc = learner.locations[i]
+        what: str | Phrases
         if crit is not None:
-            what = crit.describe(task.domain)
+            what = criteria_phrases(crit.describe(task.domain))
         else:
-            what = " | ".join(h.describe(task.domain) for h in space.hypotheses(limit=4)) or "(no example yet)"
+            shown = [criteria_phrases(h.describe(task.domain)).phrases for h in space.hypotheses(limit=4)]
             if space.size > 4:
-                what += " | …"
-        mean = f"({point(loc.mean, 1)})" if loc.n else "–"
+                shown.append(["…"])
+            # each hypothesis but the last ends with the bar that parts it from the next
+            what = Phrases([*(p for h in shown[:-1] for p in (*h[:-1], f"{h[-1]} |")), *shown[-1]]) if shown \
+                else "(no example yet)"
+        mean = Phrases([f"({point(loc.mean, 1)})"]) if loc.n else "–"
         t.add_row(str(i + 1), action.label, what, percent(sure[i]) if crit is not None else "–", str(space.size), mean)
-    return t
+    return AtWidth(lambda console, width: fit(console, t, width, keep=2))

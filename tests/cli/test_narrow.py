@@ -200,3 +200,23 @@ def test_show_draws_the_table_at_the_terminal_s_width_and_the_shelf_as_teach_doe
     assert _column(truth, "location mean (x, z) cm")["3"] == ["(0, 29.4)"]  # a point whole
     assert _column(truth, "criteria (ground truth)")["3"] in (["color: blue, shape: triangle"],
                                                               ["color: blue,", "shape: triangle"])
+
+
+@pytest.mark.parametrize("width", [60, 70, 80])
+@pytest.mark.parametrize("answers", ["y\n" * 40, "q\n"], ids=["learned", "quit"])
+def test_what_the_robot_learned_keeps_its_headings_and_values_whole(tmp_path, width, answers):
+    result = CliRunner().invoke(app, ["teach", "--out", str(tmp_path / "s.mcap")], input="\n" * 8 + answers,
+                                env={"COLUMNS": str(width)})
+    assert result.exit_code == 0, result.output
+    learned = result.stdout.split("What the robot learned")[1]
+    learned = learned[:learned.index("\n", learned.rindex("┘"))]
+    assert all(cell_len(line) <= width for line in learned.splitlines()) and "…" not in learned, learned
+    tables = _boxed_tables(learned)
+    assert all(header[0] == "#" for header, _ in tables)
+    headings = [h for header, _ in tables for h in header if h != "#"]
+    assert headings == ["action", "criteria", "sure", "hypotheses left", "location mean (x, z) cm"]
+    means = _column(tables, "location mean (x, z) cm")
+    assert list(means) == ["1", "2", "3", "4"]
+    assert all(len(lines) == 1 and re.fullmatch(r"\(-?\d+\.\d, -?\d+\.\d\)", lines[0]) for lines in means.values())
+    features = re.compile(r"\w+: \w+(,| \|)?( \w+: \w+(,| \|)?)*")  # each feature with its value on one line
+    assert all(features.fullmatch(line) for lines in _column(tables, "criteria").values() for line in lines), tables
