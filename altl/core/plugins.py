@@ -5,6 +5,11 @@ A plug-in is used by its entry point's name. A name altl's own strategies or tea
 reserved: the built-in one is always used (so ``paper`` and ``oracle`` mean the same everywhere, and a
 session recorded with them replays the same), and ``shadowed`` says which plug-ins are so left out,
 for the command line to warn about. Of two plug-ins with one name, the first found is used.
+
+Whatever a plug-in's code raises is its mistake, named as such: ``SystemExit`` (``sys.exit()``),
+``GeneratorExit`` and a ``KeyboardInterrupt`` it raised itself too, which would otherwise end the
+command as if it had finished, or been interrupted; only a stop from outside (Ctrl-C, SIGTERM:
+``altl.core.stops.signalled``) goes on as a stop.
 """
 
 from __future__ import annotations
@@ -14,6 +19,7 @@ from dataclasses import dataclass
 from importlib.metadata import entry_points
 from typing import Any
 
+from altl.core.stops import signalled
 from altl.core.validation import brief
 from altl.errors import InputError, PluginError
 
@@ -69,8 +75,10 @@ def loaded_factory(kind: str, name: str, load: Callable[[], object], field: str)
     input, not altl's bug) naming the ``kind`` (strategy, teacher) and the option ``field``."""
     try:
         factory = load()
-    except Exception as e:  # whatever the plug-in's import raises
-        raise InputError(f"the plug-in {kind} {name!r} could not be loaded ({type(e).__name__}: {e})",
+    except BaseException as e:  # whatever the plug-in's import raises (sys.exit() too), but a stop from outside
+        if signalled(e):
+            raise
+        raise InputError(f"the plug-in {kind} {name!r} could not be loaded ({type(e).__name__}: {_said(e)})",
                          field=field) from None
     if not callable(factory):
         raise InputError(f"the plug-in {kind} {name!r} names {factory!r}, which cannot be called", field=field)
@@ -86,7 +94,9 @@ def call_plugin(kind: str, name: str, call: str, method: Callable[..., Any], *ar
     """``method(*args)``, a plug-in's own method; what it raises is the ``PluginError`` of ``raised``."""
     try:
         return method(*args)
-    except Exception as e:  # whatever the plug-in raises is its mistake, named as such
+    except BaseException as e:  # whatever the plug-in raises is its mistake, named as such (sys.exit() too)
+        if signalled(e):
+            raise
         raise raised(kind, name, call, e) from e
 
 
@@ -95,18 +105,25 @@ def make_plugin(kind: str, name: str, factory: Callable[..., Any], params: str, 
     saying it could not be made (``params``: how the call is shown, e.g. ``task, options, rng``)."""
     try:
         return factory(*args)
-    except Exception as e:
+    except BaseException as e:
+        if signalled(e):
+            raise
         what = getattr(factory, "__qualname__", shown(factory))
         raise PluginError(f"plug-in {kind} {name!r} could not be made: {what}({params}) raised "
-                          f"{type(e).__name__}: {str(e)[:300]}", raised=True) from e
+                          f"{type(e).__name__}: {_said(e)}", raised=True) from e
 
 
-def raised(kind: str, name: str, call: str, error: Exception) -> PluginError:
+def raised(kind: str, name: str, call: str, error: BaseException) -> PluginError:
     """The ``PluginError`` for an exception a plug-in raised in ``call`` (``answer()``); raise it
     ``from error``, so that ``--debug`` shows the plug-in's traceback."""
-    said = str(error)
+    said = _said(error)
     return PluginError(f"plug-in {kind} {name!r} raised {type(error).__name__} in {call}"
-                       + (f": {said[:300]}" if said else ""), raised=True)
+                       + (f": {said}" if said else ""), raised=True)
+
+
+def _said(error: BaseException) -> str:
+    """What ``error`` says, cut to 300 characters; a ``SystemExit`` as the call that raises it."""
+    return f"sys.exit({shown(error.code)})" if isinstance(error, SystemExit) else str(error)[:300]
 
 
 def returned(kind: str, name: str, call: str, value: object, expected: str) -> PluginError:

@@ -9,6 +9,9 @@ in garbage-collection callbacks, and an exception raised there is printed as "Ex
 dropped, so the stop would be lost (and in ``teach``, whose handler ignores later signals, every later
 one too). The handler therefore records the stop before raising it, and ``check_stopped``, called at
 safe points (each physics settle, each iteration, each prompt), raises a recorded stop again.
+
+That record also tells a stop from outside from a ``KeyboardInterrupt`` some code raised itself
+(``signalled``): a plug-in's is its mistake, not a reason to stop.
 """
 
 from __future__ import annotations
@@ -60,6 +63,24 @@ def raise_stopped(signum: int, frame: object) -> None:
     raise _stop(signum)
 
 
+_RECORDING: set[Any] = {raise_stopped}  # the handlers that record their stop (through raise_stopped)
+
+
+def signalled(error: BaseException) -> bool:
+    """Whether ``error`` may be a stop from outside, and so must go on stopping the program: a
+    ``KeyboardInterrupt`` or ``Stopped`` while a stop is recorded, or a ``KeyboardInterrupt`` in the
+    main thread while SIGINT is handled by a handler that records nothing (Python's own, in a program
+    that is not altl's command line). False: the code that raised it raised it itself."""
+    if not isinstance(error, KeyboardInterrupt | Stopped):
+        return False
+    if _PENDING:
+        return True
+    if isinstance(error, Stopped) or threading.current_thread() is not threading.main_thread():
+        return False  # only raise_stopped raises Stopped for a signal; Python delivers signals to the main thread
+    handler = signal.getsignal(signal.SIGINT)
+    return not (handler in (signal.SIG_IGN, signal.SIG_DFL) or any(handler is h for h in _RECORDING))
+
+
 def check_stopped() -> None:
     """At a safe point: raise again a stop whose exception Python dropped (see the module's docstring)."""
     if _PENDING:
@@ -90,11 +111,13 @@ def catch_stops_from_start(signals: Iterable[int]) -> None:
 
 @contextmanager
 def catching_stops(signals: Iterable[int], handler: Any = raise_stopped) -> Iterator[None]:
-    """Within the block, ``signals`` raise their stop through ``handler`` (main thread only: Python delivers
-    signals there); a stop a finalizer dropped is not reported as an ignored exception, since
-    ``check_stopped`` raises it again, and one dropped before the block (while the program was
-    starting) is raised as it begins. Afterwards the previous handlers are back, and no stop is pending."""
+    """Within the block, ``signals`` raise their stop through ``handler``, which records it with
+    ``raise_stopped`` (main thread only: Python delivers signals there); a stop a finalizer dropped is
+    not reported as an ignored exception, since ``check_stopped`` raises it again, and one dropped
+    before the block (while the program was starting) is raised as it begins. Afterwards the previous
+    handlers are back, and no stop is pending."""
     previous, hook = {}, sys.unraisablehook
+    _RECORDING.add(handler)
     if threading.current_thread() is threading.main_thread():
         previous = {s: signal.signal(s, handler) for s in signals}
     _hush_dropped_stops()

@@ -9,7 +9,7 @@ import time
 
 import pytest
 
-from altl.core.stops import Stopped, catching_stops, raise_stopped
+from altl.core.stops import Stopped, catching_stops, raise_stopped, signalled
 from altl.files.taskfile import load_task, resolve_task
 from altl.world.table import Table
 
@@ -71,3 +71,19 @@ def test_a_stop_dropped_before_the_block_is_raised_as_it_begins():
         raise AssertionError("the block must not run")
     with catching_stops((signal.SIGINT,)):  # caught: nothing is pending any more
         pass
+
+
+def test_a_keyboard_interrupt_some_code_raised_itself_is_told_from_a_real_ctrl_c():
+    with catching_stops((signal.SIGINT, signal.SIGTERM)):
+        assert not signalled(KeyboardInterrupt())  # altl's handler records a real one: none is recorded
+        assert not signalled(Stopped(signal.SIGTERM))
+        assert not signalled(SystemExit(0))
+        with pytest.raises(KeyboardInterrupt) as real:
+            os.kill(os.getpid(), signal.SIGINT)
+            time.sleep(5)  # the handler runs here
+        assert signalled(real.value)
+    before = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:  # Python's own handler records nothing: any KeyboardInterrupt may be Ctrl-C
+        assert signalled(KeyboardInterrupt())
+    finally:
+        signal.signal(signal.SIGINT, before)

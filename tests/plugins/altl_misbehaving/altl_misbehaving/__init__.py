@@ -6,15 +6,19 @@ oracle's) or set another one; ``raiser`` raises in ``answer()``; ``says-yes-text
 ``no-args`` cannot be made with ``(task, options, rng)``; ``quitter`` quits at the first question;
 ``persona`` names whom it stands for (``teacher_id``), ``bad-id`` does so with a number;
 ``ctrl-c-in-finalizer`` sends this process Ctrl-C from a finalizer at its second answer (as a signal
-that lands in one of pymunk's garbage-collection callbacks), so that Python drops the interrupt there.
+that lands in one of pymunk's garbage-collection callbacks), so that Python drops the interrupt there;
+``exits`` calls ``sys.exit(0)`` in ``answer()``, ``gen-exit`` raises ``GeneratorExit`` there and
+``interrupts-itself`` ``KeyboardInterrupt``, while ``ctrl-c-in-answer`` sends this process a real Ctrl-C
+and waits in ``answer()`` for it to arrive.
 Strategies: ``not-choices`` returns strings, ``raiser`` raises, ``needs-args`` cannot be made with no
-arguments.
+arguments, ``exits`` calls ``sys.exit(0)`` in ``choose()``.
 """
 
 from __future__ import annotations
 
 import os
 import signal
+import sys
 import time
 
 from altl.learning.strategies.base import AskingStrategy
@@ -90,6 +94,30 @@ class CtrlCInFinalizer(OracleTeacher):
         return super().answer(question)
 
 
+class Exits(OracleTeacher):
+    def answer(self, question):
+        sys.exit(0)
+
+
+class GenExit(OracleTeacher):
+    def answer(self, question):
+        raise GeneratorExit()
+
+
+class InterruptsItself(OracleTeacher):
+    def answer(self, question):
+        raise KeyboardInterrupt()
+
+
+class CtrlCInAnswer(OracleTeacher):
+    def answer(self, question):
+        os.kill(os.getpid(), signal.SIGINT)
+        deadline = time.monotonic() + 10
+        while time.monotonic() < deadline:  # the handler runs here, inside the plug-in's call
+            pass
+        return super().answer(question)
+
+
 class NotChoices(AskingStrategy):
     name = "not-choices"
     asks = True
@@ -112,3 +140,11 @@ class NeedsArgs(AskingStrategy):
 
     def __init__(self, x):
         self.x = x
+
+
+class ExitingStrategy(AskingStrategy):
+    name = "exits"
+    asks = True
+
+    def choose(self, candidates, rng):
+        sys.exit(0)
