@@ -130,6 +130,14 @@ def test_replay_json_says_who_taught_as_the_file_records_it(tmp_path):
     (["--strategy", "raiser"], "plug-in strategy 'raiser' raised RuntimeError in choose(): strategy boom "
                                "(make-sandwich, trial 0)"),
     (["--strategy", "needs-args"], "plug-in strategy 'needs-args' could not be made: NeedsArgs() raised TypeError"),
+    # reading an attribute runs the plug-in's code too (a property, __getattr__, __repr__): not altl's internal error
+    (["--teacher", "id-raises"], "plug-in teacher 'id-raises' raised RuntimeError in teacher_id: id boom "
+                                 "(make-sandwich, trial 0)"),
+    (["--teacher", "getattr-raises"], "plug-in teacher 'getattr-raises' raised KeyError in teacher_id: "
+                                      "'teacher_id' (make-sandwich, trial 0)"),
+    (["--teacher", "says-odd"], "plug-in teacher 'says-odd' returned a _Odd whose repr() raised ValueError from "
+                                "answer(), not Yes/No/Undo/Quit"),
+    (["--strategy", "asks-raises"], "plug-in strategy 'asks-raises' raised RuntimeError in asks: asks boom"),
 ])
 def test_a_plug_in_mistake_is_one_line_naming_the_plug_in(misbehaving, tmp_path, args, expected):
     result = _altl(misbehaving, "evaluate", "sandwich", "--seed", "3", *args, cwd=tmp_path)

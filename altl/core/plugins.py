@@ -86,8 +86,15 @@ def loaded_factory(kind: str, name: str, load: Callable[[], object], field: str)
 
 
 def shown(value: object) -> str:
-    """``value`` as a plug-in's mistake is quoted: its repr, cut to 60 characters."""
-    return brief(repr(value), 60)
+    """``value`` as a plug-in's mistake is quoted: its repr, cut to 60 characters (a plug-in's
+    ``__repr__`` that raises is named instead)."""
+    try:
+        text = repr(value)
+    except BaseException as e:
+        if signalled(e):
+            raise
+        text = f"a {type(value).__name__} whose repr() raised {type(e).__name__}"
+    return brief(text, 60)
 
 
 def call_plugin(kind: str, name: str, call: str, method: Callable[..., Any], *args: Any) -> Any:
@@ -98,6 +105,13 @@ def call_plugin(kind: str, name: str, call: str, method: Callable[..., Any], *ar
         if signalled(e):
             raise
         raise raised(kind, name, call, e) from e
+
+
+def plugin_attribute(kind: str, name: str, obj: object, attribute: str) -> Any:
+    """``obj.attribute`` of a plug-in's object, ``None`` where it has none: a property or a
+    ``__getattr__`` is the plug-in's code, and what it raises (but ``AttributeError``, no such
+    attribute) is the ``PluginError`` of ``raised``."""
+    return call_plugin(kind, name, attribute, getattr, obj, attribute, None)
 
 
 def make_plugin(kind: str, name: str, factory: Callable[..., Any], params: str, *args: Any) -> Any:

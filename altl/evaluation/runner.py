@@ -14,7 +14,7 @@ from typing import Any
 from altl.core.domain import Task
 from altl.core.options import task_options
 from altl.core.rngs import Rngs, make_rngs
-from altl.errors import AltlError, InputError, SessionFileExists
+from altl.errors import AltlError, InputError, PluginError, SessionFileExists
 from altl.evaluation.pool import TrialsStopped, run_in_pool, stopped, stops_on_signals
 from altl.evaluation.session_files import check_free, remove_unkept
 from altl.sessions.loop import Session
@@ -83,7 +83,10 @@ def run_trial(spec: TrialSpec) -> dict[str, Any]:
 
 def _run(spec: TrialSpec, task: Task) -> dict[str, Any]:
     config, rngs = build_config(spec, task)
-    teacher: Teacher = make_teacher(spec.teacher, task, config.options, rngs.teacher)
+    try:
+        teacher: Teacher = make_teacher(spec.teacher, task, config.options, rngs.teacher)
+    except PluginError as e:  # made for each trial: say which, as the session does of what follows
+        raise e.within(f"{task.name}, trial {spec.trial}") from e.__cause__
     if spec.noise > 0:
         teacher = NoisyTeacher(teacher, spec.noise, rngs.teacher)  # the teacher's generator: same draws
     if spec.record_dir:

@@ -17,7 +17,7 @@ import numpy as np
 
 from altl.core.domain import Task
 from altl.core.options import Options
-from altl.core.plugins import call_plugin, make_plugin, returned, shown
+from altl.core.plugins import call_plugin, make_plugin, plugin_attribute, returned, shown
 from altl.errors import PluginError
 from altl.teachers.protocol import Answer, Demonstration, No, Question, Quit, Teacher, Undo, Yes
 
@@ -35,7 +35,7 @@ class PluginTeacher:
         self.kind = name
         self.teacher = teacher
         self.actions = actions
-        self.teacher_id = getattr(teacher, "teacher_id", None)  # who it stands for, as altl teach --teacher-id
+        self.teacher_id = plugin_attribute("teacher", name, teacher, "teacher_id")  # as altl teach --teacher-id
         if self.teacher_id is not None and not (isinstance(self.teacher_id, str) and self.teacher_id.strip()):
             raise PluginError(f"plug-in teacher {name!r} has teacher_id {shown(self.teacher_id)}: it is None or "
                               "a non-empty string")
@@ -96,7 +96,7 @@ def plugin_teacher(name: str, factory: Callable[..., Any], task: Task, options: 
         PluginError: the factory raised, or gave something without the teacher's methods.
     """
     teacher = make_plugin("teacher", name, factory, "task, options, rng", task, options, rng)
-    missing = [m for m in METHODS if not callable(getattr(teacher, m, None))]
+    missing = [m for m in METHODS if not callable(plugin_attribute("teacher", name, teacher, m))]
     if missing:
         raise PluginError(f"plug-in teacher {name!r} gave {shown(teacher)}, which has no "
                           f"{', '.join(f'{m}()' for m in missing)} (see docs/api.md)")

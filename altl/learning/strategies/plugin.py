@@ -13,7 +13,7 @@ from typing import Any
 import numpy as np
 
 from altl.core.options import Options
-from altl.core.plugins import call_plugin, make_plugin, returned, shown
+from altl.core.plugins import call_plugin, make_plugin, plugin_attribute, returned, shown
 from altl.errors import PluginError
 from altl.learning.queries import Candidate
 from altl.learning.strategies.base import Choice, Strategy
@@ -22,12 +22,12 @@ NEEDED = ("choose", "wants_demonstration")
 
 
 class PluginStrategy:
-    """``strategy``, the plug-in strategy called ``name``."""
+    """``strategy``, the plug-in strategy called ``name``, which ``asks`` questions (or not)."""
 
-    def __init__(self, name: str, strategy: Any) -> None:
+    def __init__(self, name: str, strategy: Any, asks: bool) -> None:
         self.name = name
         self.strategy = strategy
-        self.asks: bool = strategy.asks
+        self.asks = asks
 
     def choose(self, candidates: list[Candidate], rng: np.random.Generator) -> list[Choice]:
         chosen = call_plugin("strategy", self.name, "choose()", self.strategy.choose, candidates, rng)
@@ -64,11 +64,11 @@ def plugin_strategy(name: str, factory: Callable[[], Any]) -> Strategy:
         PluginError: the factory raised, or gave something that is not a strategy.
     """
     strategy = make_plugin("strategy", name, factory, "")
-    missing = [f"{m}()" for m in NEEDED if not callable(getattr(strategy, m, None))]
-    asks = getattr(strategy, "asks", None)
+    missing = [f"{m}()" for m in NEEDED if not callable(plugin_attribute("strategy", name, strategy, m))]
+    asks = plugin_attribute("strategy", name, strategy, "asks")
     if not isinstance(asks, bool):
         missing.append("asks (True or False)")
     if missing:
         raise PluginError(f"plug-in strategy {name!r} gave {shown(strategy)}, which has no {', '.join(missing)} "
                           "(subclass AskingStrategy; see docs/api.md)")
-    return PluginStrategy(name, strategy)
+    return PluginStrategy(name, strategy, asks)

@@ -9,9 +9,12 @@ oracle's) or set another one; ``raiser`` raises in ``answer()``; ``says-yes-text
 that lands in one of pymunk's garbage-collection callbacks), so that Python drops the interrupt there;
 ``exits`` calls ``sys.exit(0)`` in ``answer()``, ``gen-exit`` raises ``GeneratorExit`` there and
 ``interrupts-itself`` ``KeyboardInterrupt``, while ``ctrl-c-in-answer`` sends this process a real Ctrl-C
-and waits in ``answer()`` for it to arrive.
+and waits in ``answer()`` for it to arrive; ``id-raises`` has a ``teacher_id`` property that raises,
+``getattr-raises`` a ``__getattr__`` that raises ``KeyError``, and ``says-odd`` answers with an object
+whose ``repr()`` raises.
 Strategies: ``not-choices`` returns strings, ``raiser`` raises, ``needs-args`` cannot be made with no
-arguments, ``exits`` calls ``sys.exit(0)`` in ``choose()``.
+arguments, ``exits`` calls ``sys.exit(0)`` in ``choose()``, ``asks-raises`` has an ``asks`` property
+that raises.
 """
 
 from __future__ import annotations
@@ -118,6 +121,27 @@ class CtrlCInAnswer(OracleTeacher):
         return super().answer(question)
 
 
+class IdRaises(OracleTeacher):
+    @property
+    def teacher_id(self):
+        raise RuntimeError("id boom")
+
+
+class GetattrRaises(OracleTeacher):
+    def __getattr__(self, name):
+        raise KeyError(name)
+
+
+class _Odd:
+    def __repr__(self):
+        raise ValueError("no repr")
+
+
+class SaysOdd(OracleTeacher):
+    def answer(self, question):
+        return _Odd()
+
+
 class NotChoices(AskingStrategy):
     name = "not-choices"
     asks = True
@@ -148,3 +172,14 @@ class ExitingStrategy(AskingStrategy):
 
     def choose(self, candidates, rng):
         sys.exit(0)
+
+
+class AsksRaises(AskingStrategy):
+    name = "asks-raises"
+
+    @property
+    def asks(self):
+        raise RuntimeError("asks boom")
+
+    def choose(self, candidates, rng):
+        return []
