@@ -1,11 +1,13 @@
 """Plug-in code that would get out of altl's guard, installed from ``tests/plugins`` as a real package and
 run through the real CLI: ``sys.exit()``, ``GeneratorExit`` and a ``KeyboardInterrupt`` of its own are
 the plug-in's mistakes, one line naming it, exit 1, with everything finished written; a real Ctrl-C
-while it runs still stops the command as Ctrl-C does."""
+while it runs still stops the command as Ctrl-C does; what it prints goes to stderr, never into the
+results on stdout."""
 
 from __future__ import annotations
 
 import csv
+import io
 import json
 import os
 import subprocess
@@ -93,3 +95,29 @@ def test_a_taught_session_whose_strategy_calls_sys_exit_is_not_passed_by_replay(
     assert exported.returncode == 1, exported.stderr
     assert f"s.mcap: left out: {said}" in exported.stderr
     assert list(csv.DictReader((tmp_path / "s.csv").open())) == []
+
+
+# -- what a plug-in prints ------------------------------------------------------------------------
+@pytest.mark.parametrize("workers", ["1", "2"])
+def test_what_a_plug_in_prints_goes_to_stderr_not_into_the_results_on_stdout(misbehaving, tmp_path, workers):
+    # print() in a plug-in went into `--json -` and `--csv -`, which no longer parsed
+    shown = _altl(misbehaving, "evaluate", "sandwich", "--teacher", "chatty", "--trials", "2", "--workers", workers,
+                  "--json", "-", cwd=tmp_path)
+    assert shown.returncode == 0, shown.stderr
+    assert [r["teacher"] for r in json.loads(shown.stdout)["runs"]] == ["chatty", "chatty"]
+    assert "chatty: imported" in shown.stderr and "chatty: made" in shown.stderr and "asked: Can I use" in shown.stderr
+    table = _altl(misbehaving, "evaluate", "sandwich", "--teacher", "chatty", "--trials", "2", "--workers", workers,
+                  "--csv", "-", cwd=tmp_path)
+    assert [row["teacher"] for row in csv.DictReader(io.StringIO(table.stdout))] == ["chatty", "chatty"]
+
+
+def test_a_printing_strategy_leaves_replay_json_and_export_csv_readable(misbehaving, tmp_path):
+    taught = _altl(misbehaving, "teach", "--strategy", "chatty", "--out", "s.mcap", cwd=tmp_path, stdin="\n" * 8)
+    assert taught.returncode == 0, taught.stderr
+    assert "choosing from" in taught.stderr and "choosing from" not in taught.stdout
+    replayed = _altl(misbehaving, "replay", "s.mcap", "--json", cwd=tmp_path)
+    assert replayed.returncode == 0, replayed.stderr
+    assert json.loads(replayed.stdout)["strategy"] == "chatty" and "choosing from" in replayed.stderr
+    exported = _altl(misbehaving, "export", "s.mcap", "--csv", "-", cwd=tmp_path)
+    assert exported.returncode == 0, exported.stderr
+    assert [row["strategy"] for row in csv.DictReader(io.StringIO(exported.stdout))] == ["chatty"]

@@ -9,12 +9,16 @@ for the command line to warn about. Of two plug-ins with one name, the first fou
 Whatever a plug-in's code raises is its mistake, named as such: ``SystemExit`` (``sys.exit()``),
 ``GeneratorExit`` and a ``KeyboardInterrupt`` it raised itself too, which would otherwise end the
 command as if it had finished, or been interrupted; only a stop from outside (Ctrl-C, SIGTERM:
-``altl.core.stops.signalled``) goes on as a stop.
+``altl.core.stops.signalled``) goes on as a stop. What a plug-in's code prints goes to stderr: stdout
+carries altl's results (``--json -``, ``--csv -``), which a plug-in's ``print()`` would corrupt.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable, Collection
+import sys
+import threading
+from collections.abc import Callable, Collection, Iterator
+from contextlib import contextmanager, redirect_stdout
 from dataclasses import dataclass
 from importlib.metadata import entry_points
 from typing import Any
@@ -70,11 +74,23 @@ def shadowed(kind: str, group: str, builtins: Collection[str]) -> list[str]:
     return lines
 
 
+@contextmanager
+def _printing_to_stderr() -> Iterator[None]:
+    """Within the block, ``print()`` and ``sys.stdout`` write to stderr (in the main thread: the threads
+    of a Dask worker share one ``sys.stdout``, and write no results to it)."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    with redirect_stdout(sys.stderr):
+        yield
+
+
 def loaded_factory(kind: str, name: str, load: Callable[[], object], field: str) -> Callable[..., Any]:
     """The callable a plug-in's entry point names; a broken plug-in is an ``InputError`` (the user's
     input, not altl's bug) naming the ``kind`` (strategy, teacher) and the option ``field``."""
     try:
-        factory = load()
+        with _printing_to_stderr():
+            factory = load()
     except BaseException as e:  # whatever the plug-in's import raises (sys.exit() too), but a stop from outside
         if signalled(e):
             raise
@@ -89,7 +105,8 @@ def shown(value: object) -> str:
     """``value`` as a plug-in's mistake is quoted: its repr, cut to 60 characters (a plug-in's
     ``__repr__`` that raises is named instead)."""
     try:
-        text = repr(value)
+        with _printing_to_stderr():
+            text = repr(value)
     except BaseException as e:
         if signalled(e):
             raise
@@ -100,7 +117,8 @@ def shown(value: object) -> str:
 def call_plugin(kind: str, name: str, call: str, method: Callable[..., Any], *args: Any) -> Any:
     """``method(*args)``, a plug-in's own method; what it raises is the ``PluginError`` of ``raised``."""
     try:
-        return method(*args)
+        with _printing_to_stderr():
+            return method(*args)
     except BaseException as e:  # whatever the plug-in raises is its mistake, named as such (sys.exit() too)
         if signalled(e):
             raise
@@ -118,7 +136,8 @@ def make_plugin(kind: str, name: str, factory: Callable[..., Any], params: str, 
     """``factory(*args)``, the plug-in's object made; what the factory raises is a ``PluginError``
     saying it could not be made (``params``: how the call is shown, e.g. ``task, options, rng``)."""
     try:
-        return factory(*args)
+        with _printing_to_stderr():
+            return factory(*args)
     except BaseException as e:
         if signalled(e):
             raise

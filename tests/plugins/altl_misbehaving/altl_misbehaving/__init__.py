@@ -15,6 +15,7 @@ whose ``repr()`` raises.
 Strategies: ``not-choices`` returns strings, ``raiser`` raises, ``needs-args`` cannot be made with no
 arguments, ``exits`` calls ``sys.exit(0)`` in ``choose()``, ``asks-raises`` has an ``asks`` property
 that raises.
+``chatty`` (a teacher and a strategy, in ``altl_misbehaving.chatty``) prints to stdout.
 """
 
 from __future__ import annotations
