@@ -2,7 +2,7 @@
 run through the real CLI: ``sys.exit()``, ``GeneratorExit`` and a ``KeyboardInterrupt`` of its own are
 the plug-in's mistakes, one line naming it, exit 1, with everything finished written; a real Ctrl-C
 while it runs still stops the command as Ctrl-C does; what it prints goes to stderr, never into the
-results on stdout."""
+results on stdout; one that undoes without end is stopped and named."""
 
 from __future__ import annotations
 
@@ -29,12 +29,13 @@ def misbehaving(tmp_path_factory) -> Path:
     return target
 
 
-def _altl(site: Path, *args: str, cwd: Path, stdin: str | None = None) -> subprocess.CompletedProcess[str]:
+def _altl(site: Path, *args: str, cwd: Path, stdin: str | None = None, timeout: float = 300
+          ) -> subprocess.CompletedProcess[str]:
     env = dict(os.environ, COLUMNS="200")
     env.pop("ALTL_DEBUG", None)
     env["PYTHONPATH"] = os.pathsep.join(p for p in (str(site), env.get("PYTHONPATH")) if p)
     return subprocess.run([sys.executable, "-m", "altl", *args], cwd=cwd, env=env, capture_output=True,
-                          text=True, timeout=300, input=stdin)
+                          text=True, timeout=timeout, input=stdin)
 
 
 def _last_line(result: subprocess.CompletedProcess[str]) -> str:
@@ -121,3 +122,21 @@ def test_a_printing_strategy_leaves_replay_json_and_export_csv_readable(misbehav
     exported = _altl(misbehaving, "export", "s.mcap", "--csv", "-", cwd=tmp_path)
     assert exported.returncode == 0, exported.stderr
     assert [row["strategy"] for row in csv.DictReader(io.StringIO(exported.stdout))] == ["chatty"]
+
+
+# -- a teacher that undoes without end ------------------------------------------------------------
+def test_a_plug_in_teacher_that_always_undoes_is_stopped_at_max_undos_and_named(misbehaving, tmp_path):
+    # an undo goes back to an earlier iteration, so max_iterations never tripped: evaluate ran forever,
+    # its session file growing without limit
+    result = _altl(misbehaving, "evaluate", "sandwich", "--teacher", "always-undo", "--record", "rec",
+                   "--json", "k.json", cwd=tmp_path, timeout=150)
+    assert result.returncode == 1, result.stderr
+    assert _last_line(result) == (
+        "altl: error: plug-in teacher 'always-undo' undid 1000 times in one session, the most max_undos allows: a "
+        "simulated teacher that keeps undoing never lets its session end (--set max_undos=N allows more, if it "
+        "means to) (make-sandwich, trial 0); 0 of 1 runs finished and are kept")
+    assert json.loads((tmp_path / "k.json").read_text())["partial"] is True
+    assert list((tmp_path / "rec").iterdir()) == []
+    capped = _altl(misbehaving, "evaluate", "sandwich", "--teacher", "always-undo", "--set", "max_undos=5",
+                   "--trials", "2", "--workers", "2", cwd=tmp_path)
+    assert capped.returncode == 1 and "undid 5 times in one session" in _last_line(capped)

@@ -38,6 +38,7 @@ class Options:
     location_prior_std: tuple[Std, Std] = (1.0, 0.5)
     scene_objects: Count = 0
     max_iterations: Annotated[Count, Field(ge=1)] = 200
+    max_undos: Annotated[Count, Field(ge=1)] = 1000
     passive_max_demos: Count = 10
     teacher_error: Annotated[Number, within(0, 0.5, below=True)] = 0.0
     stop_confidence: Annotated[Number, within(0, 1, above=True)] = 0.965

@@ -103,6 +103,12 @@ def _run(spec: TrialSpec, task: Task) -> dict[str, Any]:
 
 def _finished(result: SessionResult, spec: TrialSpec, teacher: Teacher, session_file: str | None = None
               ) -> dict[str, Any]:
+    if result.stopped_by == "max-undos":  # only a plug-in teacher undoes, and one that reaches the cap has a bug
+        cap = result.config.options.max_undos
+        raise PluginError(f"plug-in teacher {spec.teacher!r} undid {cap} times in one session, the most max_undos "
+                          "allows: a simulated teacher that keeps undoing never lets its session end (--set "
+                          "max_undos=N allows more, if it means to)").within(f"{result.config.task.name}, trial "
+                                                                            f"{spec.trial}")
     run = run_json(result, task_path=spec.task_path)
     if session_file is not None:
         run["session_file"] = session_file

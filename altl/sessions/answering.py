@@ -29,6 +29,7 @@ class Answering:
     _saved: list[LoopState]
     _again: list[Given]  # answers to give again after an undo, before asking the teacher
     _take_back: int  # how many of the iteration's last answers the next undo takes back
+    undos: int  # undos taken in the session so far (an undo does not take this back)
     _set: Callable[..., None]
     _emit: Callable[[Any], None]
 
@@ -98,3 +99,9 @@ class Answering:
         # The state keeps its iteration's answers: the next undo in a row takes the one before back.
         self.state = replace(saved, rng=None)
         self._emit(ev.Undone(self.state.iteration + 1, self.teacher.kind, took_back))
+
+    def _undos_used_up(self) -> bool:
+        """Count an undo just taken; whether it was the last that ``max_undos`` allows. An undo goes back
+        to an earlier iteration, so a teacher that undoes without end never reaches ``max_iterations``."""
+        self.undos += 1
+        return self.undos >= self.options.max_undos

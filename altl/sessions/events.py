@@ -253,7 +253,8 @@ class TeacherQuit(IterationEvent):
 
 
 class SessionStopped(IterationEvent):
-    """The session ended: converged, confident, no-query, demo-budget, max-iterations or ``teacher: <why>``."""
+    """The session ended: converged, confident, no-query, demo-budget, max-iterations, max-undos or
+    ``teacher: <why>``."""
 
     reason: str
 

@@ -66,6 +66,7 @@ class Session(Answering):
         self._saved: list[LoopState] = []  # the state at the end of each iteration before this one
         self._again: list[Given] = []  # answers to give again after an undo, before asking the teacher
         self._take_back = 1  # how many of the iteration's last answers the next undo takes back
+        self.undos = 0  # taken back in the session so far; at max_undos it stops (an undo does not undo this)
         self.physics_s = 0.0
 
     @property
@@ -106,9 +107,9 @@ class Session(Answering):
 
     def _run(self) -> str:
         for _ in range(self.config.demos):
-            quit_ = self._initial_demonstration()
-            if quit_ is not None:
-                return self._quit(quit_)
+            stopped_by = self._initial_demonstration()
+            if stopped_by is not None:
+                return stopped_by
         while self.state.iteration < self.options.max_iterations:
             check_stopped()  # a stop Python dropped in a finalizer (see altl.core.stops)
             flow = self._iterate()
@@ -116,6 +117,8 @@ class Session(Answering):
                 return self._quit(flow)
             if isinstance(flow, Undo):
                 self._undo()
+                if self._undos_used_up():
+                    return "max-undos"
             elif isinstance(flow, _Stop):
                 return self._why_stopped()
         return "max-iterations"
@@ -166,16 +169,20 @@ class Session(Answering):
         return self._execute(choices, pairing.confidence)
 
     # -- demonstrations --------------------------------------------------------------------------
-    def _initial_demonstration(self) -> Quit | None:
+    def _initial_demonstration(self) -> str | None:
         """One demonstration before active learning; taken back (a rejected contradiction), it is
-        given again."""
+        given again. What stopped the session, if anything did."""
         while True:
             before = self.state
             flow = self._demonstrate(requested=False)
+            if isinstance(flow, Quit):
+                return self._quit(flow)
             if not isinstance(flow, Undo):
-                return flow if isinstance(flow, Quit) else None
+                return None
             self.state = before
             self._emit(ev.Undone(self.state.iteration, self.teacher.kind))
+            if self._undos_used_up():
+                return "max-undos"
 
     def _demonstrate(self, requested: bool) -> Flow:
         s = self.state

@@ -159,6 +159,19 @@ def test_keeping_a_contradicting_demonstration_keeps_it_over_the_earlier_one(tmp
     assert _replay_json(out)["replay"]["matches"]
 
 
+def test_a_session_stops_at_its_last_undo_max_undos_allows_and_replays_so(tmp_path):
+    # an undo goes back to an earlier iteration, so a script undoing without end (yes u | altl teach)
+    # never reached max_iterations: the session, and its file, grew without limit
+    result, out = _teach(tmp_path, DEMOS + "y\n" + "u\n" * 50, "--set", "max_undos=3")
+    assert result.exit_code == 0, result.output
+    assert ("The session ended after 3 undos, the most one session takes (max_undos; --set max_undos=N allows "
+            "more)") in " ".join(result.output.split())
+    record = read_session(out)
+    assert record.complete and [a["kind"] for a in record.by_topic("/altl/answer")].count("undo") == 3
+    run = _replay_json(out)
+    assert run["replay"]["matches"] and run["stopped_by"] == "max-undos"
+
+
 def test_contradicting_demonstration_asks_to_keep_or_take_back(tmp_path):
     # The second demonstration's bottom bread shares no value with the first one's: V_1 would be empty.
     contradicting = "\n" * 4 + "small red circle\n" + "\n" * 3

@@ -170,6 +170,9 @@ def summary_lines(result: SessionResult) -> list[str]:
     if result.stopped_by.startswith("teacher"):
         why = result.stopped_by.partition(": ")[2] or "stopped"
         lines = [f"Session ended by the teacher ({why}), after {asked}."]
+    elif result.stopped_by == "max-undos":
+        lines = [f"The session ended after {counted(result.config.options.max_undos, 'undo')}, the most one session "
+                 f"takes (max_undos; --set max_undos=N allows more), after {asked}."]
     else:
         lines = [f"The robot stopped asking after {asked}."]
     open_criteria = [a.label for i, a in enumerate(task.actions) if learner.learned_criteria(i) is None]

@@ -11,7 +11,7 @@ that lands in one of pymunk's garbage-collection callbacks), so that Python drop
 ``interrupts-itself`` ``KeyboardInterrupt``, while ``ctrl-c-in-answer`` sends this process a real Ctrl-C
 and waits in ``answer()`` for it to arrive; ``id-raises`` has a ``teacher_id`` property that raises,
 ``getattr-raises`` a ``__getattr__`` that raises ``KeyError``, and ``says-odd`` answers with an object
-whose ``repr()`` raises.
+whose ``repr()`` raises; ``always-undo`` answers every question with ``Undo()``.
 Strategies: ``not-choices`` returns strings, ``raiser`` raises, ``needs-args`` cannot be made with no
 arguments, ``exits`` calls ``sys.exit(0)`` in ``choose()``, ``asks-raises`` has an ``asks`` property
 that raises.
@@ -26,7 +26,7 @@ import sys
 import time
 
 from altl.learning.strategies.base import AskingStrategy
-from altl.teachers import OracleTeacher, Quit
+from altl.teachers import OracleTeacher, Quit, Undo
 
 
 class NoKind(OracleTeacher):
@@ -141,6 +141,11 @@ class _Odd:
 class SaysOdd(OracleTeacher):
     def answer(self, question):
         return _Odd()
+
+
+class AlwaysUndo(OracleTeacher):
+    def answer(self, question):
+        return Undo()
 
 
 class NotChoices(AskingStrategy):
