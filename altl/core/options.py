@@ -20,7 +20,8 @@ Std = Annotated[Number, within(0, 100, above=True)]
 # What a session file that does not record an option was made with: the behaviour of the altl
 # version before the option existed (an option not listed here had its default's behaviour).
 LEGACY_VALUES: dict[str, object] = {"location_query": "ray", "rest_rule": "every-step", "demo_rule": "any",
-                                    "location_questions": "always", "undo": "iteration", "demo_conflict": "older"}
+                                    "location_questions": "always", "undo": "iteration", "demo_conflict": "older",
+                                    "sparse_at_half": "uniform"}
 
 
 @dataclass(frozen=True)
@@ -44,6 +45,7 @@ class Options:
     stop_confidence: Annotated[Number, within(0, 1, above=True)] = 0.965
     criteria_prior: Literal["uniform", "sparse"] = "uniform"
     prior_mean_attributes: Positive = 2.0
+    sparse_at_half: Literal["likelihood", "uniform"] = "likelihood"
     solvable_scenes: Annotated[bool, Strict()] = False
     location_query: Literal["exact", "ray"] = "exact"
     location_questions: Literal["informative", "always"] = "informative"

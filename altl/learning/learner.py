@@ -44,7 +44,8 @@ class Learner:
     @classmethod
     def start(cls, task: Task, options: Options) -> Learner:
         cards = tuple(len(v) for _, v in task.domain.attributes)
-        prior = CriteriaPrior.named(options.criteria_prior, options.prior_mean_attributes, len(cards))
+        prior = CriteriaPrior.named(options.criteria_prior, options.prior_mean_attributes, len(cards),
+                                    likelihood_at_half=options.sparse_at_half == "likelihood")
         spaces = tuple(
             VersionSpace(cards, options.allow_empty, teacher_error=options.teacher_error, prior=prior)
             for _ in task.actions

@@ -5,16 +5,18 @@ every hypothesis the same probability. The ``sparse`` prior gives a hypothesis w
 constraints a probability proportional to ``ρ^k (1 − ρ)^(m − k)``, whatever values it names, as
 if each attribute were constrained independently with probability ``ρ``. Its one parameter is the
 number of attributes a criterion is expected to constrain, ``μ``: ``ρ = min(1/2, μ/m)``, so that
-the prior means the same at 3 attributes as at 16. At ``ρ = 1/2`` it is the uniform prior, which
-already expects ``m/2 ≤ μ`` constraints: a prior cannot be sparser than that by favouring more.
+the prior means the same at 3 attributes as at 16. At ``ρ = 1/2`` its prior weights are the uniform
+prior's, which already expects ``m/2 ≤ μ`` constraints: a prior cannot be sparser than that by
+favouring more. Its demonstration likelihood (below) still applies there.
 
 A hypothesis that rejects a demonstration has probability 0. After the first positive example a
 mask's weight is the same formula over the masks that are left. The sparse prior is also a model of
 how demonstrations arise (the criteria's values, the other attributes uniform), so each later
 demonstration multiplies a mask's weight by ``k_a`` for every attribute ``a`` it constrains: two
 demonstrations that agree on an attribute by chance are less likely than by necessity
-(``demonstration_log_factor``). Under the uniform prior demonstrations only restrict, as in
-the paper.
+(``demonstration_log_factor``), at every ``ρ`` (altl before the ``sparse_at_half`` option dropped it
+at ``ρ = 1/2``, where the sparse prior was then the uniform one). Under the uniform prior
+demonstrations only restrict, as in the paper.
 """
 
 from __future__ import annotations
@@ -38,16 +40,19 @@ class CriteriaPrior:
         attribute_probability: ``ρ``, the prior probability that a criterion constrains any one
             attribute; ``1/2`` is the paper's uniform prior, smaller values favour hypotheses that
             constrain fewer attributes.
+        demonstration_likelihood: whether a demonstration after the first multiplies a mask's
+            weight by its likelihood (the sparse prior); false for the uniform prior (the paper's).
     """
 
     attribute_probability: float = 0.5
+    demonstration_likelihood: bool = False
 
     def __post_init__(self) -> None:
         if not 0.0 < self.attribute_probability <= 0.5:
             raise AltlError(f"a criteria prior needs 0 < ρ ≤ 1/2, got {self.attribute_probability!r}")
 
     @classmethod
-    def named(cls, kind: str, mean_attributes: float, m: int) -> CriteriaPrior:
+    def named(cls, kind: str, mean_attributes: float, m: int, likelihood_at_half: bool = True) -> CriteriaPrior:
         """The prior called ``kind`` for ``m`` attributes.
 
         Args:
@@ -55,13 +60,17 @@ class CriteriaPrior:
             mean_attributes: ``μ``, how many attributes the sparse prior expects a criterion to
                 constrain (ignored by the uniform prior).
             m: the number of attributes of the domain.
+            likelihood_at_half: whether the sparse prior weighs demonstrations by their likelihood
+                also when ``ρ`` is capped at 1/2 (false: altl before the ``sparse_at_half`` option,
+                whose sparse prior was then exactly the uniform one).
         """
         if kind == "uniform" or m == 0:
             return cls()
         if kind == "sparse":
             if mean_attributes <= 0:
                 raise AltlError(f"the sparse prior needs a positive mean, got {mean_attributes!r}")
-            return cls(min(0.5, mean_attributes / m))
+            rho = min(0.5, mean_attributes / m)
+            return cls(rho, demonstration_likelihood=rho < 0.5 or likelihood_at_half)
         raise AltlError(f"unknown criteria prior {kind!r} (known: {', '.join(PRIOR_KINDS)})")
 
     @property
@@ -82,16 +91,17 @@ class CriteriaPrior:
         return popcount(masks, m).astype(np.float64) * self.log_odds
 
     def demonstration_log_factor(self, masks: np.ndarray | None, cardinalities: Sequence[int]) -> np.ndarray | None:
-        """What a demonstration after the first adds to each mask's log-weight, or ``None`` (uniform).
+        """What a demonstration after the first adds to each mask's log-weight, or ``None`` (the
+        uniform prior: demonstrations only restrict).
 
         The sparse prior models how demonstrations arise: an object that meets the criteria, each
         attribute they leave free taking any of its ``k_a`` values with probability ``1/k_a``. So a
         later demonstration multiplies a mask's weight by ``k_a`` for every attribute it constrains
         (the demonstrations agree there by necessity, elsewhere by chance). The first one only creates
         the masks: its likelihood ``Π_{a free} 1/k_a``, over the prior ``ρ/k_a`` of each constraint's
-        value, leaves ``ρ^k (1 − ρ)^(m − k)``.
+        value, leaves ``ρ^k (1 − ρ)^(m − k)``. This holds at every ``ρ``, 1/2 included.
         """
-        if self.is_uniform or masks is None:
+        if not self.demonstration_likelihood or masks is None:
             return None
         logs = np.log(np.asarray(cardinalities, dtype=np.float64))
         bits = (masks[:, None] >> np.arange(len(cardinalities), dtype=np.uint32)) & np.uint32(1)

@@ -206,12 +206,12 @@ class VersionSpace:
         return self.memo(("positive", obj.codes), lambda: self._keep(self.accepts(obj), why))  # executions repeat
 
     def with_demonstration(self, obj: SceneObject) -> VersionSpace:
-        """A demonstration: ``with_positive``, then (a later one) the prior's likelihood of it."""
+        """A demonstration: ``with_positive``, then (a later one) its likelihood (no log-weights yet: zeros)."""
         kept = self.with_positive(obj)
         factor = None if self.masks is None else self.prior.demonstration_log_factor(kept.masks, self.cardinalities)
-        if factor is None or kept.log_weights is None:
+        if factor is None:
             return kept
-        return replace(kept, log_weights=kept.log_weights + factor, _cache={})
+        return replace(kept, log_weights=factor + (0.0 if kept.log_weights is None else kept.log_weights), _cache={})
 
     def with_negative(self, obj: SceneObject) -> VersionSpace:
         """Hard evidence: keep the hypotheses that reject ``obj``."""
