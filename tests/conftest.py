@@ -2,11 +2,14 @@
 
 from __future__ import annotations
 
+import json
 import signal
 from pathlib import Path
 
 import pytest
+from mcap.writer import Writer
 
+from altl.files.sessionfile import read_session
 from altl.files.taskfile import load_task
 
 TASKS = Path(__file__).resolve().parent.parent / "tasks"
@@ -26,3 +29,26 @@ def sandwich():
 @pytest.fixture(scope="session")
 def coffee():
     return load_task(TASKS / "coffee.yaml")
+
+
+def _without_option(src: Path, dst: Path, name: str) -> None:
+    """Copy a session file through mcap's writer, its /altl/session options lacking ``name``: a file
+    an altl from before the option would have written."""
+    record = read_session(src)
+    with dst.open("wb") as f:
+        w = Writer(f)
+        w.start()
+        channels: dict[str, int] = {}
+        for t, (topic, msg) in enumerate(record.messages):
+            if topic not in channels:
+                channels[topic] = w.register_channel(topic, "json", w.register_schema(topic, "jsonschema", b"{}"))
+            if topic == "/altl/session":
+                msg = dict(msg, options={k: v for k, v in msg["options"].items() if k != name})
+            w.add_message(channels[topic], log_time=t + 1, data=json.dumps(msg).encode(), publish_time=t + 1)
+        w.finish()
+
+
+@pytest.fixture
+def without_option():
+    """``without_option(src, dst, name)``: ``src`` rewritten to ``dst`` as if recorded before option ``name``."""
+    return _without_option

@@ -21,7 +21,7 @@ Std = Annotated[Number, within(0, 100, above=True)]
 # version before the option existed (an option not listed here had its default's behaviour).
 LEGACY_VALUES: dict[str, object] = {"location_query": "ray", "rest_rule": "every-step", "demo_rule": "any",
                                     "location_questions": "always", "undo": "iteration", "demo_conflict": "older",
-                                    "sparse_at_half": "uniform"}
+                                    "sparse_at_half": "uniform", "soft_rounding": "unguarded"}
 
 
 @dataclass(frozen=True)
@@ -43,6 +43,7 @@ class Options:
     passive_max_demos: Count = 10
     teacher_error: Annotated[Number, within(0, 0.5, below=True)] = 0.0
     stop_confidence: Annotated[Number, within(0, 1, above=True)] = 0.965
+    soft_rounding: Literal["guarded", "unguarded"] = "guarded"
     criteria_prior: Literal["uniform", "sparse"] = "uniform"
     prior_mean_attributes: Positive = 2.0
     sparse_at_half: Literal["likelihood", "uniform"] = "likelihood"

@@ -22,6 +22,7 @@ from altl.learning.location import LocationModel
 from altl.learning.posterior import RankedHypotheses, map_hypothesis, map_probability, ranked
 from altl.learning.priors import CriteriaPrior
 from altl.learning.queries import Candidate, answer_information
+from altl.learning.rounding import gain_floor
 from altl.learning.version_space import VersionSpace
 
 __all__ = ["Evidence", "Learner", "Pairing", "Update"]
@@ -150,7 +151,7 @@ class Learner:
         out: list[Candidate] = []
         # An action's candidates depend on its space, the scene and ε only: between two iterations
         # usually one action's space changed, so the others' are kept with their spaces.
-        key = ("candidates", self.options.teacher_error, *((o.id, o.codes) for o in scene))
+        key = ("candidates", self.options.teacher_error, gain_floor(self.options), *((o.id, o.codes) for o in scene))
         for i, space in enumerate(self.spaces):
             if space.size <= 1 or not space.has_positive or space.anchor is None:
                 continue
@@ -159,17 +160,17 @@ class Learner:
 
     def _action_candidates(self, i: int, space: VersionSpace, scene: Sequence[SceneObject]) -> tuple[Candidate, ...]:
         out: list[Candidate] = []
-        eps = self.options.teacher_error
+        eps, floor = self.options.teacher_error, gain_floor(self.options)
         size = space.size
         votes, probs = space.votes(scene)
         gains = answer_information(probs, eps)
-        for k in np.flatnonzero((votes > 0) & (votes < size) & (gains > 0)).tolist():
+        for k in np.flatnonzero((votes > 0) & (votes < size) & (gains > floor)).tolist():
             out.append(Candidate("label", i, float(gains[k]), object_id=scene[k].id))
         counts = space.feature_counts()
         gains = answer_information(space.feature_shares(), eps)
         anchor = space.anchor
         assert anchor is not None  # candidates() asks only actions with a positive example
-        for a in np.flatnonzero((counts > 0) & (counts < size) & (gains > 0)).tolist():
+        for a in np.flatnonzero((counts > 0) & (counts < size) & (gains > floor)).tolist():
             value = anchor[a]
             obj = self._phrase_object(probs, scene, a, value)
             out.append(Candidate("feature", i, float(gains[a]), obj, attribute=a, value=value))

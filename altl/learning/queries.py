@@ -11,6 +11,9 @@ import numpy as np
 QueryKind = Literal["label", "feature", "demo"]
 
 GAIN_TIE_TOLERANCE = 1e-9  # gains closer than this count as equal (2/6 and 1/3 differ in the last bit)
+# Under assumed teacher error a gain below this counts as no information: H(p̃) − H(ε) of an answer the
+# posterior is all but sure of is two nearly equal entropies, rounding (~1e-16 bits) long before it is 0.
+NO_INFORMATION = GAIN_TIE_TOLERANCE
 
 
 def binary_entropy(p: np.ndarray | float) -> np.ndarray:

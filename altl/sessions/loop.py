@@ -19,6 +19,7 @@ from altl.core.stops import check_stopped
 from altl.errors import AltlError, PluginError
 from altl.learning.learner import Evidence, Learner, Update
 from altl.learning.recovery import get_policy
+from altl.learning.rounding import learns_from_execution
 from altl.learning.strategies import Choice, get_strategy
 from altl.sessions import events as ev
 from altl.sessions.answering import Answering
@@ -236,7 +237,7 @@ class Session(Answering):
                 continue
             obj, prob = self.learner.best_object(i, self.scene)
             self._place(obj, tuple(self.learner.locations[i].mean))
-            if prob >= self.options.update_threshold:
+            if learns_from_execution(self.learner.spaces[i], self.options, obj, prob):
                 before = self.learner.spaces[i].size
                 update = self._observe(i, Evidence("execution", True, obj=obj))
                 if not isinstance(update, Update):

@@ -5,11 +5,9 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from mcap.writer import Writer
 from typer.testing import CliRunner
 
 from altl.cli.app import app
-from altl.files.sessionfile import read_session
 
 runner = CliRunner()
 NOISY = ["sandwich", "--scene", "random", "--trials", "10", "--teacher-error", "0.1"]
@@ -37,23 +35,7 @@ def test_the_sparse_prior_does_not_jump_to_the_uniform_one_where_rho_reaches_one
     assert [_decisions(r) for r in at_half] != [_decisions(r) for r in uniform]
 
 
-def _without_option(src: Path, dst: Path, name: str) -> None:
-    """Copy a session file through mcap's writer, its /altl/session options lacking ``name`` (an older altl's)."""
-    record = read_session(src)
-    with dst.open("wb") as f:
-        w = Writer(f)
-        w.start()
-        channels: dict[str, int] = {}
-        for t, (topic, msg) in enumerate(record.messages):
-            if topic not in channels:
-                channels[topic] = w.register_channel(topic, "json", w.register_schema(topic, "jsonschema", b"{}"))
-            if topic == "/altl/session":
-                msg = dict(msg, options={k: v for k, v in msg["options"].items() if k != name})
-            w.add_message(channels[topic], log_time=t + 1, data=json.dumps(msg).encode(), publish_time=t + 1)
-        w.finish()
-
-
-def test_a_sparse_session_recorded_before_the_option_replays_with_the_uniform_weights(tmp_path):
+def test_a_sparse_session_recorded_before_the_option_replays_with_the_uniform_weights(tmp_path, without_option):
     for rule in ("uniform", "likelihood"):
         result = runner.invoke(app, ["evaluate", "sandwich", "--scene", "random", "--trials", "3", "--teacher-error",
                                      "0.1", "--set", "criteria_prior=sparse", "--set", f"sparse_at_half={rule}",
@@ -65,11 +47,11 @@ def test_a_sparse_session_recorded_before_the_option_replays_with_the_uniform_we
     differs = 0
     for k, path in enumerate(old):
         legacy = tmp_path / f"legacy{k}.mcap"
-        _without_option(path, legacy, "sparse_at_half")
+        without_option(path, legacy, "sparse_at_half")
         replayed = runner.invoke(app, ["replay", str(legacy), "--json"])
         assert replayed.exit_code == 0, replayed.output
         assert json.loads(replayed.stdout)["replay"]["matches"]
         stripped = tmp_path / f"stripped{k}.mcap"
-        _without_option(new[k], stripped, "sparse_at_half")
+        without_option(new[k], stripped, "sparse_at_half")
         differs += runner.invoke(app, ["replay", str(stripped)]).exit_code == 1
     assert differs > 0  # the option matters: today's sessions replayed with the old rule diverge
