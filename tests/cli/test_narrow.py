@@ -151,7 +151,7 @@ def test_the_summary_at_any_width_names_every_row_by_number_and_task_and_cuts_no
     assert [r[1] for r in rows] == ["serve-coffee"] * 8 + ["make-sandwich"] * 8
     columns = [c for header, _ in tables for c in header[1:]]
     for name in ("task", "strategy", "noise", "runs", "correct", "answers", "wrong", "sure", "label", "feature",
-                 "demo", "execs", "bound", "bits/ans", "hellinger", "loc ok", "s/run"):
+                 "demo", "execs", "bits", "bits/ans", "hellinger", "loc ok", "s/run"):
         assert columns.count(name) == 1, (name, columns)
     cells = {name: [r[header.index(name)] for r in rows] for header, rows in tables for name in header[1:]}
     assert all(re.fullmatch(r"\d+%", v) for v in cells["sure"] + cells["correct"] + cells["wrong"])
@@ -165,7 +165,7 @@ def test_the_summary_at_80_columns_is_the_three_tables_it_was():
     tables = _plain_tables(_run(80, "evaluate", "coffee", "--trials", "2"))
     assert [header for header, _ in tables] == [
         ["#", "task", "strategy", "runs", "correct", "answers"],
-        ["#", "sure", "label", "feature", "demo", "execs", "bound", "bits/ans", "s/run"],
+        ["#", "sure", "label", "feature", "demo", "execs", "bits", "bits/ans", "s/run"],
         ["#", "hellinger", "loc ok"],
     ]
 
