@@ -17,6 +17,10 @@ if TYPE_CHECKING:
 Fraction = Annotated[Number, within(0, 1)]
 # cm, or (the radii) standard deviations: past 100 the maths overflows or the table is left
 Std = Annotated[Number, within(0, 100, above=True)]
+# The location floor, cm: added to a sample covariance that two demonstrations leave singular, so a
+# floor far below a millimetre is lost in rounding next to points metres apart (Cholesky then fails).
+# From 0.01 cm it stays at least 10^5 times what rounding loses on the 1,000 cm table.
+PriorStd = Annotated[Number, within(0.01, 100)]
 # What a session file that does not record an option was made with: the behaviour of the altl
 # version before the option existed (an option not listed here had its default's behaviour).
 LEGACY_VALUES: dict[str, object] = {"location_query": "ray", "rest_rule": "every-step", "demo_rule": "any",
@@ -36,7 +40,7 @@ class Options:
     distance_threshold: Std = 3.0
     accept_radius: Std = 2.0
     allow_empty: Annotated[bool, Strict()] = False
-    location_prior_std: tuple[Std, Std] = (1.0, 0.5)
+    location_prior_std: tuple[PriorStd, PriorStd] = (1.0, 0.5)
     scene_objects: Count = 0
     max_iterations: Annotated[Count, Field(ge=1)] = 200
     max_undos: Annotated[Count, Field(ge=1)] = 1000

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import pytest
 from typer.testing import CliRunner
@@ -10,6 +11,7 @@ from typer.testing import CliRunner
 from altl.cli.app import app
 
 runner = CliRunner()
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def _scene_sizes(tmp_path, *sets: str) -> list[int]:
@@ -37,6 +39,8 @@ def test_random_scenes_default_to_one_object_per_action(tmp_path):
         ("accept_radius=0", "--set accept_radius: must be above 0 and at most 100, got 0.0"),
         ("allow_empty=yes", "--set allow_empty: expected true or false, got 'yes'"),
         ("location_prior_std=[1]", "--set location_prior_std: expected a list of two numbers [x, z], got 1 items"),
+        ("location_prior_std=[1e-9,1e-9]", "--set location_prior_std[0]: must be between 0.01 and 100, got 1e-09"),
+        ("location_prior_std=[1,0.001]", "--set location_prior_std[1]: must be between 0.01 and 100, got 0.001"),
         ("confidence=0.5", "--set confidence: unknown option (expected confidence_threshold, "),
         ("=0.5", "--set: expected NAME=VALUE, got '=0.5'"),
     ],
@@ -66,3 +70,32 @@ def test_turning_allow_empty_off_for_a_task_with_empty_criteria_is_refused(tmp_p
                                          "any object, which the learner can learn only with allow_empty true; the "
                                          "options given turn it off")
     assert not (tmp_path / "s.mcap").exists()
+
+
+def test_a_location_floor_below_a_tenth_of_a_millimetre_is_refused_where_it_is_written(tmp_path):
+    # below 0.01 cm the floor is lost in rounding beside the sample covariance: evaluate (either query
+    # rule) and a task file's options are refused before any run, naming the range
+    for extra in ([], ["--set", "location_query=ray"]):
+        result = runner.invoke(app, ["evaluate", "sandwich", "--set", "location_prior_std=[1e-9,1e-9]", *extra])
+        assert result.exit_code == 2, result.output
+        assert "must be between 0.01 and 100, got 1e-09" in result.output
+        assert "internal error" not in result.output
+    task = tmp_path / "tiny.yaml"
+    blocks = (ROOT / "tasks" / "domains" / "blocks.yaml").as_posix()
+    task.write_text(f"name: tiny\ndomain: {blocks}\noptions: {{location_prior_std: [1.0e-10, 1.0e-10]}}\n"
+                    "actions:\n  - {label: base, criteria: {size: large},\n"
+                    "     expectations: {mean: [0, 22.96], std: [5, 2]}}\n")
+    for command in ("validate", "evaluate"):
+        result = runner.invoke(app, [command, str(task)])
+        assert result.exit_code == 2, result.output
+        assert result.output.strip() == (f"altl: error: {task}:3:32: options.location_prior_std[0]: "
+                                         "must be between 0.01 and 100, got 1e-10")
+
+
+def test_the_smallest_location_floor_runs_with_random_scenes_and_a_weighing_learner(tmp_path):
+    out = tmp_path / "out.json"
+    result = runner.invoke(app, ["evaluate", "sandwich", "coffee", "--scene", "random", "--trials", "4",
+                                 "--noise", "0,0.2", "--teacher-error", "0.1",
+                                 "--set", "location_prior_std=[0.01,0.01]", "--json", str(out)])
+    assert result.exit_code == 0, result.output
+    assert len(json.loads(out.read_text())["runs"]) == 16

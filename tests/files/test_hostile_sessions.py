@@ -124,6 +124,8 @@ MALFORMED = {
     "options not a mapping": ("/altl/session", lambda m: m.update(options=[1]), "options: Input should be an object"),
     "an unknown option value": ("/altl/session", lambda m: m["options"].update(confidence_threshold="x"),
                                 "options.confidence_threshold"),
+    "a location floor of 1e-10 cm": ("/altl/session", lambda m: m["options"].update(location_prior_std=[1e-10, 1e-10]),
+                                     "options.location_prior_std[0]: must be between 0.01 and 100, got 1e-10"),
     "std: [1]": ("/altl/session", lambda m: m["task"]["actions"][0]["expectations"].update(std=[1]),
                  "expectations.std.1: Field required"),
     "a label that is a list": ("/altl/session", lambda m: m["task"]["actions"][0].update(label=[1]), "label"),

@@ -80,7 +80,7 @@ def test_a_malformed_recorded_task_names_the_field():
         ({"max_demo_queries": True}, "options.max_demo_queries", "expected a whole number, got true"),
         ({"confidence_threshold": "high"}, "options.confidence_threshold", "expected a number, got 'high'"),
         ({"location_prior_std": [1.0, 0.0]}, "options.location_prior_std[1]",
-         "must be above 0 and at most 100, got 0.0"),
+         "must be between 0.01 and 100, got 0.0"),
         ({"accept_radius": float("inf")}, "options.accept_radius", "must be a finite number, got inf"),
     ],
 )
