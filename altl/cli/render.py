@@ -136,8 +136,8 @@ def render_show(task_name: str | None, scene: str | None, seed: int) -> AtWidth:
     from altl.core.options import task_options
     from altl.core.rngs import make_rngs
     from altl.files.taskfile import load_task, resolve_task
-    from altl.world.checks import canonical_objects
     from altl.world.scenes import default_scene, scene_objects
+    from altl.world.stacks import canonical_objects
     from altl.world.table import Table
 
     task = load_task(resolve_task(task_name))

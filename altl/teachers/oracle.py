@@ -30,14 +30,21 @@ X_DRIFT_CM = 0.05  # how far from its release x a tile landing flat may settle (
 GAVE_UP = "could not demonstrate the task with "  # how the oracle's reason for quitting starts
 
 
-def gave_up_advice(stopped_by: str) -> str:
+def gave_up_advice(stopped_by: str, demo_objects: str = "keep") -> str:
     """What to try when a run stopped (its ``stopped_by``) because the oracle's demonstration did not
-    settle (``OracleTeacher.demonstrate``, also in a plug-in that inherits it); empty for any other
-    reason a teacher quit, to which it does not apply."""
+    settle (``OracleTeacher.demonstrate``, also in a plug-in that inherits it), under the
+    ``demo_objects`` option it ran with; empty for any other reason a teacher quit, to which it does
+    not apply. ``altl validate`` settles stacks released at the means, never the teacher's spread of
+    release points, and the advice claims no more of it."""
     if not stopped_by.removeprefix("teacher: ").startswith(GAVE_UP):
         return ""
-    return ("altl validate checks where the stack settles; --set demo_objects=redraw lets the teacher try other "
-            "objects")
+    checked = ("altl validate warns of stacks the task allows that settle outside the expectations when released "
+               "at their means")
+    if demo_objects == "redraw":
+        return (f"demo_objects is already redraw (a demonstration the task file writes is still given as written); "
+                f"{checked}; a wider z std or a larger accept_radius leaves a stack more room, a narrower x std "
+                "staggers it less")
+    return f"{checked}; --set demo_objects=redraw lets the teacher try other objects"
 
 
 class OracleTeacher:

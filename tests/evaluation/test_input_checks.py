@@ -107,6 +107,24 @@ def test_validate_warns_of_an_object_the_criteria_allow_that_settles_outside_its
     assert "warning" not in plain.output  # with std 2 either size is accepted
 
 
+def test_validate_warns_of_the_drift_of_a_stack_of_the_thickest_tiles_the_criteria_allow(tmp_path):
+    # five blocks of any size expected where small ones settle (3 cm apart): one large block swapped in is
+    # accepted, but four of them below the fifth lift it 4 cm, past 2 std of 2 cm
+    actions = "".join(f"  - {{label: L{k}, criteria: {{color: {c}}}, expectations: {{mean: [0.0, {22.5 + 3 * k}], "
+                      "std: [5.0, 2.0]}}\n" for k, c in enumerate(["red", "yellow", "blue", "green", "red"]))
+    path = tmp_path / "tall.yaml"
+    path.write_text(f"name: tall\ndomain: {(TASKS / 'domains' / 'blocks.yaml').as_posix()}\nactions:\n{actions}")
+    result = runner.invoke(app, ["validate", str(path)], env={"COLUMNS": "200"})
+    assert result.exit_code == 0, result.output
+    warnings = [" ".join(w.split()) for w in result.output.split("warning: ")[1:]]
+    assert len(warnings) == 1, result.output
+    found = re.fullmatch(r"L4: when it and the actions below it use the thickest tiles their criteria allow \(size "
+                         r"large\), it settles at \(0\.00, ([\d.]+)\), outside what the simulated teacher accepts; a "
+                         r"run whose simulated demonstration draws such a stack stops there \(--set "
+                         r"demo_objects=redraw draws other objects instead\)", warnings[0])
+    assert found and 38.5 < float(found[1]) <= 39.0  # 21 cm table + 4 × 4 cm + half of 4 cm, less what it sinks
+
+
 def test_the_bundled_tasks_still_validate():
     result = runner.invoke(app, ["validate", "sandwich", "coffee"])
     assert result.exit_code == 0, result.output

@@ -61,7 +61,28 @@ def test_a_run_whose_demonstration_cannot_settle_stops_alone_and_the_batch_is_ke
     line = result.output.strip().splitlines()[-1]
     assert line.startswith(f"altl: error: {len(stopped)} of 6 runs stopped because the simulated teacher did; "
                            f"the first, covered-tray paper trial {stopped[0]['trial']}: could not demonstrate")
-    assert line.endswith("(altl validate checks where the stack settles; --set demo_objects=redraw lets the teacher "
-                         "try other objects)")  # the oracle's own failure: the advice is for it
+    assert line.endswith("(altl validate warns of stacks the task allows that settle outside the expectations when "
+                         "released at their means; --set demo_objects=redraw lets the teacher try other objects)")
     replayed = runner.invoke(app, ["replay", stopped[0]["session_file"]])
     assert replayed.exit_code == 0 and "replay matches the record" in replayed.output, replayed.output
+
+
+def test_with_redraw_set_the_advice_does_not_suggest_it_again(tmp_path: Path):
+    # the task file's second demonstration puts a clay tray under the lid: the teacher gives it as
+    # written, redraw or not, so every run that asks for it stops there
+    (tmp_path / "dom.yaml").write_text(DOMAIN)
+    demonstrations = "demonstrations:\n  - [steel tray, steel lid]\n  - [clay tray, steel lid]\n"
+    (tmp_path / "task.yaml").write_text(TASK + demonstrations)
+    validated = " ".join(runner.invoke(app, ["validate", str(tmp_path / "task.yaml")], env={"COLUMNS": "200"})
+                         .output.split())
+    assert "warning: demonstrations[1]: base: the tray clay settles at" in validated
+    assert "the teacher gives this demonstration as written, so a run that asks for it stops there" in validated
+    result = runner.invoke(app, ["evaluate", str(tmp_path / "task.yaml"), "--trials", "2", "--demos", "2",
+                                 "--set", "demo_objects=redraw"])
+    assert result.exit_code == 1, result.output
+    line = result.output.strip().splitlines()[-1]
+    assert line.startswith("altl: error: 2 of 2 runs stopped because the simulated teacher did; the first, "
+                           "covered-tray paper trial 0: could not demonstrate the task with tray clay, lid steel")
+    assert "--set demo_objects=redraw" not in line
+    assert "(demo_objects is already redraw (a demonstration the task file writes is still given as written); " \
+           "altl validate warns of stacks the task allows that settle outside the expectations" in line

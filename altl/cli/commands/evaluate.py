@@ -124,9 +124,9 @@ def _check_extras(plot: Path | None, dask_address: str | None) -> None:
             raise AltlError("--dask needs dask.distributed: python -m pip install 'altl[dask]'") from None
 
 
-def _check_runnable(path: Path, task: Any, overrides: dict[str, Any]) -> None:
+def _check_runnable(path: Path, task: Any, overrides: dict[str, Any]) -> Any:
     """A task that loads but cannot run (a tile off the table, a scene too wide, expectations no
-    stack settles in) is an input error at its line, found before the first trial."""
+    stack settles in) is an input error at its line, found before the first trial; else its options."""
     from altl.core.options import require_learnable, task_options
     from altl.files.sourcemarks import locate_in
     from altl.world.checks import runnable_problems
@@ -139,6 +139,7 @@ def _check_runnable(path: Path, task: Any, overrides: dict[str, Any]) -> None:
         if found.loc[:1] == ("options",) and found.loc[1:2] and found.loc[1] in overrides:  # the value of a --set
             raise InputError(found.message, field=f"--set {found.loc[1]}")
         raise locate_in(path, found)
+    return options
 
 
 def _evaluate(tasks: list[str] | None, trials: int, seed: int, scene: str | None, strategy: str,
@@ -164,9 +165,10 @@ def _evaluate(tasks: list[str] | None, trials: int, seed: int, scene: str | None
     overrides = parse_sets(sets)
     stems: dict[str, Path] = {}
     names: dict[str, Path] = {}
+    demo_objects: dict[str, str] = {}  # by task name: what the advice for a teacher that gave up depends on
     for p in paths:
         task = load_task(p)  # read once: every check below is of this task
-        _check_runnable(p, task, overrides)
+        demo_objects[task.name] = _check_runnable(p, task, overrides).demo_objects
         if scene is not None:
             check_scene(task, scene)
         if names.setdefault(task.name, p) != p:  # the summary and every table key a task by its name
@@ -256,7 +258,7 @@ def _evaluate(tasks: list[str] | None, trials: int, seed: int, scene: str | None
         from altl.teachers.oracle import gave_up_advice
 
         first = gave_up[0]
-        advice = gave_up_advice(first["stopped_by"])
+        advice = gave_up_advice(first["stopped_by"], demo_objects.get(first["task"], "keep"))
         raise AltlError(f"{len(gave_up)} of {len(runs)} runs stopped because the simulated teacher did; the first, "
                         f"{first['task']} {first['strategy']} trial {first['trial']}: "
                         f"{first['stopped_by'].removeprefix('teacher: ')}" + (f" ({advice})" if advice else ""))
