@@ -10,6 +10,7 @@ Reading, salvaging and recovering such files is ``altl.files.sessionfile``.
 from __future__ import annotations
 
 import contextlib
+import hashlib
 import json
 import re
 import time
@@ -197,10 +198,23 @@ def discard(stream: IO[bytes], path: Path) -> None:
         path.unlink()
 
 
+# The most bytes (UTF-8) of the part of a file name that a name gives: with the rest of the name (a
+# time, or the settings of a run, at most about 100 bytes) it stays within the 255 bytes of a file name.
+STEM_BYTES = 120
+_DIGEST = 10  # hex digits of the hash that keeps two shortened stems apart
+
+
 def file_stem(name: str) -> str:
     """``name`` (a task's, which may be any text) as part of a file name on any system: each run of
-    characters but letters (of any script: ``三明治``, ``ödd``), digits, ``.``, ``_`` and ``-`` becomes one ``-``."""
-    return re.sub(r"[^\w.-]+", "-", name).strip("-.") or "session"
+    characters but letters (of any script: ``三明治``, ``ödd``), digits, ``.``, ``_`` and ``-`` becomes one ``-``.
+    A stem longer than ``STEM_BYTES`` keeps its start and ends in ``-`` and a hash of the whole stem, so
+    that it is as deterministic, and as distinct from others, as the whole."""
+    stem = re.sub(r"[^\w.-]+", "-", name).strip("-.") or "session"
+    data = stem.encode()
+    if len(data) <= STEM_BYTES:
+        return stem
+    start = data[: STEM_BYTES - _DIGEST - 1].decode(errors="ignore")  # a character cut in two is dropped
+    return f"{start.rstrip('-.')}-{hashlib.sha256(data).hexdigest()[:_DIGEST]}"
 
 
 def default_session_path(task_name: str, directory: str | Path = "sessions", *,
