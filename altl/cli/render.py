@@ -124,7 +124,7 @@ def render_check(report: Any) -> LiteralTable | Text:
     for s in report.stack:
         style = "yellow" if s.distance > 1.0 else ""
         t.add_row(s.label, s.object_text, f"({point(s.expected, 2)})", f"({point(s.settled, 2)})",
-                  f"{s.distance:.2f}", style=style)
+                  s.shown_distance(2, 1.0), style=style)
     if report.warnings:
         t.set_caption("\n".join(f"warning: {w}" for w in report.warnings), justify="left", style="yellow")
     return t

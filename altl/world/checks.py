@@ -95,9 +95,10 @@ def runnable_problems(task: Task, accept_radius: float, scene_objects: int = 0) 
         # the means that settles farther than accept_radius std from them is never accepted, however
         # often the teacher tries (a z std of 1e-300 made it try for minutes).
         if s.distance > accept_radius:
+            off = s.shown_distance(2, accept_radius)
             problems.append(Problem(("actions", i, "expectations"),
                                     f"{s.label}: the stack settles at {shown_point(s.settled)} cm, "
-                                    f"{s.distance:.3g} std from the expected ({s.expected[0]:g}, {s.expected[1]:g}) "
+                                    f"{off} std from the expected ({s.expected[0]:g}, {s.expected[1]:g}) "
                                     f"(std {s.std[0]:g}, {s.std[1]:g}); the simulated teacher accepts at most "
                                     f"{accept_radius:g} std (accept_radius), so it could never demonstrate this task"))
     return problems
@@ -132,7 +133,7 @@ def check_loaded(path: Path, loaded: Domain | Task, accept_radius: float | None 
         if s.distance > 1.0:
             report.warnings.append(
                 f"{s.label}: expectation mean ({s.expected[0]:g}, {s.expected[1]:g}) is "
-                f"{s.distance:.1f} std from where the canonical stack settles "
+                f"{s.shown_distance(1, 1.0)} std from where the canonical stack settles "
                 f"{shown_point(s.settled)}"
             )
     report.warnings += drift_warnings(task, accept_radius, options.demo_objects)

@@ -42,6 +42,15 @@ class SettledAction:
         dz = (self.settled[1] - self.expected[1]) / self.std[1]
         return (dx * dx + dz * dz) ** 0.5
 
+    def shown_distance(self, decimals: int, limit: float) -> str:
+        """``distance`` to ``decimals`` places, or to as many more as it takes to show it beyond ``limit``
+        when it is: 2.004 std past a limit of 2 is "2.004", not a "2.00" that reads as within it."""
+        for places in range(decimals, 18):
+            text = f"{self.distance:.{places}f}"
+            if not self.distance > limit or float(text) > limit:
+                return text
+        return repr(self.distance)
+
 
 def canonical_objects(task: Task) -> list[SceneObject]:
     """The task's first demonstration, or per action the first object (in value order) meeting

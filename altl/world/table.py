@@ -22,6 +22,7 @@ from altl.core.domain import Domain, SceneObject, Tile
 from altl.core.tiles import TileState
 from altl.errors import InputError
 from altl.world.outline import highest_over
+from altl.world.parking import park
 from altl.world.physics import GRAVITY_CM_S2, TABLE_HALF_WIDTH_CM, box_corners, new_space, new_tile
 from altl.world.placement import Placement
 from altl.world.rest import RULES, RestRule
@@ -29,13 +30,6 @@ from altl.world.rest import RULES, RestRule
 DROP_GAP_CM = 0.3
 """Height above its support at which a tile is released. Small, because pymunk has no continuous
 collision detection: a tile must never fall far enough to pass through another in one step."""
-
-PARK_OFFSET_CM = 30.0
-"""Parked objects start this far from the assembly spot: to its right, then, when the right side of
-the table is full, to its left."""
-
-PARK_GAP_CM = 2.0
-"""Gap between neighbouring parked objects."""
 
 SLOP_FRACTION = 0.01
 """``collision_slop`` as a fraction of the thinnest tile: pymunk's default (0.1) is meant for pixels."""
@@ -130,30 +124,10 @@ class Table:
             self.assembly_x_cm - TABLE_HALF_WIDTH_CM,
             self.assembly_x_cm + TABLE_HALF_WIDTH_CM,
         )
-        self.parked: list[tuple[SceneObject, float, float]] = self._park()
+        self.parked: list[tuple[SceneObject, float, float]] = park(domain, self.scene, self.assembly_x_cm,
+                                                                  self.extent_cm)
 
         self.reset()
-
-    def _park(self) -> list[tuple[SceneObject, float, float]]:
-        """Where each scene object is drawn: (object, centre x, centre z), side by side on the top."""
-        parked = []
-        left, right = self.extent_cm
-        ahead = self.assembly_x_cm + PARK_OFFSET_CM  # next free x on the right, going right
-        behind = self.assembly_x_cm - PARK_OFFSET_CM  # next free x on the left, going left
-        for obj in self.scene:
-            tile = self.domain.tile(obj)
-            z = self.surface_cm + tile.thickness_cm / 2
-            if ahead + tile.width_cm <= right:
-                parked.append((obj, ahead + tile.width_cm / 2, z))
-                ahead += tile.width_cm + PARK_GAP_CM
-            elif behind - tile.width_cm >= left:
-                parked.append((obj, behind - tile.width_cm / 2, z))
-                behind -= tile.width_cm + PARK_GAP_CM
-            else:
-                wide = sum(self.domain.tile(o).width_cm + PARK_GAP_CM for o in self.scene)
-                raise InputError(f"a scene of {len(self.scene)} objects does not fit on the table "
-                                 f"({2 * TABLE_HALF_WIDTH_CM:g} cm wide): parked side by side, these take {wide:g} cm")
-        return parked
 
     # -- placing --------------------------------------------------------------------------------
     def support_cm(self, x0_cm: float, x1_cm: float) -> float:

@@ -221,5 +221,42 @@ def test_a_drawn_scene_too_wide_to_park_names_its_trial_and_its_width(tmp_path):
                            env={"COLUMNS": "300"})
     assert result.exit_code == 2, result.output
     said = " ".join(result.output.split())
-    assert re.search(r"a scene of 17 objects does not fit on the table \(1000 cm wide\): parked side by side, these "
-                     r"take [\d.]+ cm \(task paper noise 0 trial \d\)", said), said
+    assert re.search(r"a scene of 17 objects does not fit on the table: they are parked 2 cm apart on either side "
+                     r"of the stack, .* finds [\d.]+ cm left on the right and [\d.]+ cm on the left \(task paper "
+                     r"noise 0 trial \d\)", said), said
+
+
+def test_a_scene_too_wide_gives_the_room_each_side_has_left_not_a_total_under_the_table(tmp_path):
+    # 9 tiles 100 cm wide: each side of the stack has 470 cm (30 cm from the assembly spot to the end at
+    # 500), which takes 4 of them with 2 cm gaps (408 cm) and leaves 62 cm; the 9th fits on neither side
+    (tmp_path / "wide.yaml").write_text("name: wide\nattributes: {w: [a, b]}\ntable: {surface: 0}\ntiles: {by: w, "
+                                        "a: {width: 100, thickness: 1}, b: {width: 0.1, thickness: 0.1}}\n")
+    scene = ", ".join(f"{{id: {k}, w: a}}" for k in range(1, 10))
+    task = tmp_path / "task.yaml"
+    task.write_text("name: tw\ndomain: wide.yaml\nactions:\n  - {label: x, criteria: {w: a}, "
+                    f"expectations: {{mean: [0, 0.5], std: [5, 2]}}}}\nscenes:\n  s: [{scene}]\n")
+    result = runner.invoke(app, ["validate", str(task)])
+    assert result.exit_code == 2
+    assert result.output.strip() == (
+        f"altl: error: {task}:6:6: scenes.s: scene 's': a scene of 9 objects does not fit on the table: they are "
+        "parked 2 cm apart on either side of the stack, from 30 cm beside the assembly spot to the table's ends "
+        "(470 cm a side), and after 8 of them object 9 (a, 100 cm wide) finds 62 cm left on the right and 62 cm on "
+        "the left")
+
+
+def test_a_distance_just_past_its_limit_is_shown_past_it(tmp_path):
+    # bread (bottom) settles at z 22.96; a mean 4.01 cm above is 2.005 std of 2 cm off, which "2" to three
+    # digits read as within accept_radius 2; a mean 2.005 cm above is 1.0025 std, "1.0" as a warning had it
+    path = _task(tmp_path, "mean: [0.0, 22.96]", "mean: [0.0, 26.97]")
+    said = " ".join(runner.invoke(app, ["validate", str(path)]).output.split())
+    found = re.search(r"the stack settles at \(0\.00, 22\.96\) cm, ([\d.]+) std from the expected \(0, 26\.97\) "
+                      r"\(std 5, 2\); the simulated teacher accepts at most 2 std", said)
+    assert found and float(found[1]) > 2, said
+    path = _task(tmp_path / "warned", "mean: [0.0, 22.96]", "mean: [0.0, 24.965]")
+    result = runner.invoke(app, ["validate", str(path)], env={"COLUMNS": "200"})
+    assert result.exit_code == 0, result.output
+    said = " ".join(result.output.split())
+    found = re.search(r"warning: bread \(bottom\): expectation mean \(0, 24\.965\) is ([\d.]+) std from where", said)
+    assert found and float(found[1]) > 1, said
+    row = next(line for line in result.output.splitlines() if "bread (bottom)" in line and "24.9" in line)
+    assert float(row.split("│")[-2]) > 1, row  # the table's distance column too
