@@ -146,6 +146,12 @@ class YamlDoc:
             self.data = loader.construct_document(self.root)
             return self
         except yaml.MarkedYAMLError as e:
+            hidden = _comment_in_flow(text)
+            if hidden is not None:  # PyYAML's own words point past the line the comment swallowed
+                at, value = hidden
+                raise InputError(f"invalid YAML: an unquoted # inside {{ }} or [ ] starts a YAML comment, so the "
+                                 f"rest of the line is not read; quote it: \"{brief(value, 40)}\"",
+                                 where=f"{self.path}:{_line_column(text, at)}") from None
             mark = e.problem_mark or e.context_mark
             where = f"{self.path}:{mark.line + 1}:{mark.column + 1}" if mark else str(self.path)
             problem = ", ".join(p for p in (e.context, e.problem) if p)
@@ -158,6 +164,45 @@ class YamlDoc:
         except (ValueError, KeyError) as e:  # an explicit tag PyYAML cannot read: !!int abc, !!bool maybe
             raise InputError(f"invalid YAML: a tagged value cannot be read ({brief(str(e))})",
                              where=str(self.path)) from None
+
+
+def _comment_in_flow(text: str) -> tuple[int, str] | None:
+    """Where a comment inside a flow collection swallowed some of it (``{red: #ff0000, blue: …}``: the
+    ``,`` and ``}`` after the ``#`` are comment), and the word it begins with; None when no comment
+    does. Between two tokens of PyYAML's scanner there is only space and comments, so a ``#`` there
+    starts one."""
+    tokens, level = [], 0
+    try:
+        for token in yaml.scan(text, Loader=StrictLoader):
+            tokens.append((token.start_mark.index, token.end_mark.index, level))
+            if isinstance(token, yaml.FlowMappingStartToken | yaml.FlowSequenceStartToken):
+                level += 1
+            elif isinstance(token, yaml.FlowMappingEndToken | yaml.FlowSequenceEndToken):
+                level -= 1
+    except yaml.YAMLError:
+        pass  # the tokens before the scanner's own error are enough
+    for (_, end, _), (start, _, inside) in zip(tokens, tokens[1:], strict=False):
+        at = text.find("#", end, start)
+        if inside <= 0 or at < 0:  # ``inside``: the flow level just before the next token
+            continue
+        comment = text[at:start].split("\n", 1)[0]
+        word = re.split(r"[\s,\]}]", comment, maxsplit=1)[0]
+        if re.search(r"[,\]}]", comment) and _parses_past(text[:at] + f'"{word}"' + text[at + len(word):], at):
+            return at, word
+    return None
+
+
+def _parses_past(text: str, at: int) -> bool:
+    """Whether ``text`` (with the word at ``at`` quoted) parses, or fails only on a later line: then the
+    comment was the mistake, not a comment that happens to hold a comma beside another mistake."""
+    try:
+        yaml.compose(text, Loader=StrictLoader)
+    except yaml.MarkedYAMLError as e:
+        mark = e.problem_mark or e.context_mark
+        return mark is not None and mark.line > text.count("\n", 0, at)
+    except yaml.YAMLError:
+        return False
+    return True
 
 
 def _line_column(text: str | bytes, position: int) -> str:

@@ -197,3 +197,21 @@ def test_an_attribute_named_twice_in_the_phrase_says_so(tmp_path):
     path.write_text(BLOCKS.replace("phrase: [size, color, shape]", "phrase: [size, color, shape, shape]"))
     error = _error(load_domain, path)
     assert (error.field, error.message) == ("phrase[3]", "'shape' is named twice")
+
+
+def test_an_unquoted_colour_in_flow_style_says_it_is_a_comment_where_it_is(tmp_path):
+    # the # turns the rest of the line into a comment, so the mapping is never closed: PyYAML itself
+    # points past the end of the file
+    domain = tmp_path / "col.yaml"
+    domain.write_text("name: d\nattributes:\n  color: [red, blue]\ntiles:\n  by: color\n"
+                      "  red: {width: 8.0, thickness: 3.0}\n  blue: {width: 12.0, thickness: 4.0}\n"
+                      'table: {surface: 21.0}\ncolors: {red: #ff0000, blue: "#0000ff"}\n')
+    result = CliRunner().invoke(app, ["validate", str(domain)])
+    assert result.exit_code == 2
+    assert result.output.strip() == (f"altl: error: {domain}:9:15: invalid YAML: an unquoted # inside {{ }} or [ ] "
+                                     'starts a YAML comment, so the rest of the line is not read; quote it: "#ff0000"')
+    # a comment inside a flow mapping that is not the mistake is left alone: the error is PyYAML's own
+    domain.write_text(domain.read_text().replace('colors: {red: #ff0000, blue: "#0000ff"}',
+                                                 'colors: {\n  red: "#ff0000", # the red, bright\n  blue: x: y\n}'))
+    result = CliRunner().invoke(app, ["validate", str(domain)])
+    assert result.exit_code == 2 and f"{domain}:11:" in result.output and "comment" not in result.output
