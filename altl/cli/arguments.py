@@ -66,9 +66,15 @@ def teacher_error_option(more: str) -> Any:
                         + more)
 
 
-def parse_teacher_errors(text: str) -> list[float]:
-    """``--teacher-error``: one or more error rates ε in [0, 0.5)."""
-    return parse_probabilities(text, "--teacher-error", below=0.5, closed=False)
+def parse_teacher_errors(text: str, sets: dict[str, Any] | None = None) -> list[float]:
+    """``--teacher-error``: one or more error rates ε in [0, 0.5). With ``sets`` (the parsed ``--set``s)
+    holding ``teacher_error`` too, the two must say the same one rate: one silently winning over the
+    other would run a learner the user did not ask for."""
+    errors = parse_probabilities(text, "--teacher-error", below=0.5, closed=False)
+    if sets is not None and "teacher_error" in sets and errors != [float(sets["teacher_error"])]:
+        raise InputError(f"{text} disagrees with --set teacher_error={float(sets['teacher_error']):g}; give the "
+                         "error rate once", field="--teacher-error")
+    return errors
 
 
 def count_option(low: int, high: int, help: str) -> Any:

@@ -99,3 +99,20 @@ def test_the_smallest_location_floor_runs_with_random_scenes_and_a_weighing_lear
                                  "--set", "location_prior_std=[0.01,0.01]", "--json", str(out)])
     assert result.exit_code == 0, result.output
     assert len(json.loads(out.read_text())["runs"]) == 16
+
+
+@pytest.mark.parametrize("command", [["evaluate", "sandwich"], ["teach", "sandwich"]])
+@pytest.mark.parametrize("given", ["0.2", "0.1,0.2"])
+def test_teacher_error_given_twice_with_two_values_is_refused(command, given):
+    result = runner.invoke(app, [*command, "--teacher-error", given, "--set", "teacher_error=0.1"], input="")
+    assert result.exit_code == 2, result.output
+    assert result.output.strip() == (f"altl: error: --teacher-error: {given} disagrees with --set teacher_error=0.1; "
+                                     "give the error rate once")
+
+
+def test_teacher_error_given_twice_with_one_value_runs_with_it(tmp_path):
+    out = tmp_path / "out.json"
+    result = runner.invoke(app, ["evaluate", "sandwich", "--teacher-error", "0.10", "--set", "teacher_error=0.1",
+                                 "--json", str(out)])
+    assert result.exit_code == 0, result.output
+    assert [run["teacher_error"] for run in json.loads(out.read_text())["runs"]] == [0.1]

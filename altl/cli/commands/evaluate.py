@@ -189,7 +189,7 @@ def _evaluate(tasks: list[str] | None, trials: int, seed: int, scene: str | None
     noises = parse_noise(noise)
     errors: list[float | None] = [None]
     if teacher_error is not None:
-        errors = list[float | None](parse_teacher_errors(teacher_error))
+        errors = list[float | None](parse_teacher_errors(teacher_error, overrides))
     tables = tables or Tables()
     piped = check_outputs({"--json": json_file, "--csv": tables.runs, "--queries-csv": tables.queries, "--plot": plot,
                            "--plot's data": None if plot is None else csv_path(plot)},

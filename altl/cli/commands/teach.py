@@ -103,7 +103,7 @@ def _teach(task_name: str | None, scene: str | None, demos: int, seed: int, out_
     task = load_task(resolve_task(task_name))
     overrides = parse_sets(sets)
     if teacher_error is not None:
-        errors = parse_teacher_errors(teacher_error)
+        errors = parse_teacher_errors(teacher_error, overrides)
         if len(errors) > 1:
             raise InputError("teach takes one error rate (evaluate compares several)", field="--teacher-error")
         overrides["teacher_error"] = errors[0]
