@@ -9,6 +9,7 @@ terminal the same lines are read from stdin; at the end of input the session is 
 
 from __future__ import annotations
 
+import re
 import time
 from collections.abc import Callable
 from typing import TYPE_CHECKING, Any
@@ -29,6 +30,7 @@ if TYPE_CHECKING:
 HELP = "y = yes, n = no, ? = explain, u = undo the last answer, q = quit (the session is saved)"
 
 
+_NOT_UTF8 = re.compile("[\udc80-\udcff]")  # a byte that is not UTF-8, read with errors="surrogateescape"
 QUESTION_SHELF = 3  # rows of parked objects shown with a question; the demonstration steps show every row
 
 
@@ -69,19 +71,27 @@ class TerminalTeacher:
 
     # -- input -----------------------------------------------------------------------------------
     def _ask(self, prompt: str) -> str:
-        check_stopped()  # a Ctrl-C dropped while the robot worked ends the session before the next prompt
-        self.console.print(prompt, end="", markup=True, highlight=False)
-        try:
-            line = self._read()
-        except EOFError:
-            self.console.print()
-            raise _Ended("end of input") from None
-        except KeyboardInterrupt:
-            self.console.print()
-            raise
-        if self.echo:
-            self.console.print(line, markup=False, highlight=False)
-        return line.strip()
+        while True:
+            check_stopped()  # a Ctrl-C dropped while the robot worked ends the session before the next prompt
+            self.console.print(prompt, end="", markup=True, highlight=False)
+            try:
+                line = self._read()
+            except EOFError:
+                self.console.print()
+                raise _Ended("end of input") from None
+            except KeyboardInterrupt:
+                self.console.print()
+                raise
+            # Bytes that are not UTF-8 arrive as surrogate escapes (teach reads stdin so): they are
+            # named as bytes, and the line asked again, never shown as '\udcff' or taken as a word.
+            bad = _NOT_UTF8.search(line)
+            if self.echo:
+                shown = line.encode(errors="surrogateescape").decode(errors="replace") if bad else line
+                self.console.print(shown, markup=False, highlight=False)
+            if bad is None:
+                return line.strip()
+            self.console.print(f"  That is not UTF-8 text (byte 0x{ord(bad[0]) - 0xDC00:02x}); please type it again.",
+                               style="yellow", highlight=False)
 
     def _yes_no(self, prompt: str, explain: str, allow_undo: bool = True, shown: float | None = None) -> Answer:
         """The person's answer; a yes/no timed from ``shown`` (default: now, the prompt)."""

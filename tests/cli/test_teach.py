@@ -471,3 +471,20 @@ def test_a_demonstration_the_task_file_has_none_for_offers_nothing_and_says_so(t
     assert first.startswith("1)") and "Enter takes the offered object" in first
     assert third.startswith("3)") and "Enter takes" not in third.split("1/4")[0]
     assert "The task file has no demonstration of its own to offer for this one" in third
+
+
+def test_a_line_that_is_not_utf8_is_named_by_its_bytes_and_asked_again(tmp_path):
+    # bytes straight from the terminal or a script, through a real process's stdin, strict decoding too
+    out = tmp_path / "u.mcap"
+    answers = b"\xff\xfe\n" + b"gr\xfcn\n" + DEMOS.encode() + b"y\n" + b"\xff\n" + b"q\n"
+    for strict in ({}, {"PYTHONIOENCODING": "utf-8:strict"}):
+        out.unlink(missing_ok=True)
+        done = subprocess.run([sys.executable, "-m", "altl", "teach", "--out", str(out)], input=answers,
+                              capture_output=True, env={**os.environ, "COLUMNS": "100", **strict}, timeout=120)
+        said = done.stdout.decode("utf-8", errors="strict")  # altl writes only UTF-8 itself
+        assert done.returncode == 0, done.stderr
+        assert said.count("That is not UTF-8 text (byte 0xff); please type it again.") == 2  # a step, a y/n
+        assert "That is not UTF-8 text (byte 0xfc); please type it again." in said
+        assert "\\udc" not in said and "not a value of any attribute" not in said
+        answered = [a for a in read_session(out).by_topic("/altl/answer") if a["kind"] != "quit"]
+        assert len(answered) == 1 and answered[0]["answer"] is True  # the bad line was no answer

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import io
 import os
 import signal
 import sys
@@ -115,6 +116,8 @@ def _teach(task_name: str | None, scene: str | None, demos: int, seed: int, out_
     path = (out_file or default_session_path(task.name)).resolve()
     if sys.stdin is None:  # started with stdin closed (<&-): no answers will come, end at once
         sys.stdin = open(os.devnull)  # noqa: SIM115 - stays open for the life of the process
+    if isinstance(sys.stdin, io.TextIOWrapper):  # bytes that are not UTF-8 reach the prompt, which names them
+        sys.stdin.reconfigure(errors="surrogateescape")
     console = out()
     interactive = sys.stdin.isatty()
     if teacher_id is not None and not teacher_id.strip():
