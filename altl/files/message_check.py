@@ -59,7 +59,8 @@ def parse_message(topic: str, data: bytes) -> dict[str, Any]:
         except ValidationError as e:
             first = e.errors(include_url=False)[0]
             where = ".".join(str(part) for part in first["loc"]) or "the message"
-            said_got = first["type"] == "missing" or "got" in first["msg"]  # altl's own checks say it already
+            # altl's own checks say what they found already, or need not: "'red' is listed twice"
+            said_got = first["type"] == "missing" or first["type"].startswith("altl_") or "got" in first["msg"]
             got = "" if said_got else f", got {_shown(first.get('input'))}"
             raise MalformedMessage(f"{where}: {first['msg']}{got}") from None
     return parsed

@@ -105,8 +105,13 @@ class YamlDoc:
             _, key, node = entry
             at = (*at, part)
         assert key is not None and node is not None
+        message = found.message
+        if (isinstance(node, ScalarNode) and node.tag == _T + "null" and node.value  # written null or ~, not left out
+                and message.startswith("expected a string") and message.endswith(", got nothing")):
+            # as a key it is the word (every key is its text), as a value YAML's nothing: say how to mean the word
+            message = f"{message.removesuffix('nothing')}{node.value} (quote it to mean the word)"
         # Past a scalar the loc is the schema's own (``small red circle`` read as an object): name the scalar.
-        return self.fail(key if found.key else node, at if isinstance(node, ScalarNode) else found.loc, found.message)
+        return self.fail(key if found.key else node, at if isinstance(node, ScalarNode) else found.loc, message)
 
     def measure(self, node: Node, loc: Loc, seen: dict[int, tuple[int, int]], inside: dict[int, Loc]
                 ) -> tuple[int, int]:

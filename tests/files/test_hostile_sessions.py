@@ -154,6 +154,21 @@ def test_a_malformed_message_is_one_line_naming_the_message_and_field(tmp_path, 
     assert len(line) < 1000
 
 
+@pytest.mark.parametrize(("edit", "ending"), [
+    (lambda m: m["task"]["domain"]["attributes"].update(color=["red", "red", "blue"]),
+     "task.domain.attributes.color.1: 'red' is listed twice"),
+    (lambda m: m["task"]["domain"].update(phrase=["size"]),
+     "task.domain.phrase: must name every attribute once; it lacks color, shape"),
+    (lambda m: m["task"]["domain"]["tiles"].update(by="colour"),
+     "task.domain.tiles.by: 'colour' is not an attribute (color, size, shape)"),
+])
+def test_a_check_of_altl_s_own_ends_with_its_own_words(tmp_path, edit, ending):
+    # these checks hold no value of their own to show: no stray ", got None" after them
+    result = altl("replay", str(with_edit(tmp_path, "/altl/session", edit)))
+    assert result.returncode == 2
+    assert one_error_line(result).endswith(f"(/altl/session) is malformed: {ending}")
+
+
 def test_recover_reads_through_deep_nesting_without_recursion_error(tmp_path):
     path = with_edit(tmp_path, "/altl/answer", lambda m: b"{\"a\":" * 100_000 + b"1" + b"}" * 100_000)
     result = altl("recover", str(path), str(tmp_path / "fixed.mcap"))

@@ -215,3 +215,23 @@ def test_an_unquoted_colour_in_flow_style_says_it_is_a_comment_where_it_is(tmp_p
                                                  'colors: {\n  red: "#ff0000", # the red, bright\n  blue: x: y\n}'))
     result = CliRunner().invoke(app, ["validate", str(domain)])
     assert result.exit_code == 2 and f"{domain}:11:" in result.output and "comment" not in result.output
+
+
+def test_null_is_the_word_as_a_key_and_said_so_as_a_value(tmp_path):
+    # every key is its text, so an attribute may be called null; as a value null (or ~) is YAML's
+    # nothing, and the message says to quote it, as for true
+    domain = tmp_path / "nul.yaml"
+    text = ('name: d\nattributes:\n  null: [a, b]\ntiles:\n  by: "null"\n  a: {width: 8.0, thickness: 3.0}\n'
+            "  b: {width: 12.0, thickness: 4.0}\ntable: {surface: 21.0}\nphrase: [PHRASE]\n")
+    for written in ("null", "~"):
+        domain.write_text(text.replace("PHRASE", written))
+        result = CliRunner().invoke(app, ["validate", str(domain)])
+        assert result.exit_code == 2
+        assert result.output.strip() == (f"altl: error: {domain}:9:10: phrase[0]: expected a string, got {written} "
+                                         "(quote it to mean the word)")
+    domain.write_text(text.replace("PHRASE", '"null"'))
+    result = CliRunner().invoke(app, ["validate", str(domain)])
+    assert result.exit_code == 0 and "attributes: null (2)" in result.output, result.output
+    domain.write_text(text.replace("[PHRASE]", ""))  # left out, it is nothing still, as before
+    said = CliRunner().invoke(app, ["validate", str(domain)]).output
+    assert "phrase: expected a list, got nothing" in said and "quote" not in said, said
