@@ -170,7 +170,8 @@ def summary_lines(result: SessionResult) -> list[str]:
     task, learner = result.config.task, result.learner
     n = result.queries["total"]
     asked = f"{counted(n, 'question')} answered"
-    if result.stopped_by.startswith("teacher"):
+    quit_ = result.stopped_by.startswith("teacher")  # the teacher ended it, not the robot
+    if quit_:
         why = result.stopped_by.partition(": ")[2] or "stopped"
         lines = [f"Session ended by the teacher ({why}), after {asked}."]
     elif result.stopped_by == "max-undos":
@@ -203,7 +204,7 @@ def summary_lines(result: SessionResult) -> list[str]:
     elif not open_criteria:
         lines.append("These are the task file's criteria for every action.")
     if options.teacher_error > 0 and result.confidence < options.stop_confidence:
-        ended = "It is" if result.stopped_by.startswith("teacher") else f"It stopped ({result.stopped_by})"
+        ended = "It is" if quit_ else f"It stopped ({result.stopped_by})"
         lines.append(f"{ended} only {percent(result.confidence)} sure of what it learned, "
                      f"below the {percent(options.stop_confidence)} it aims for.")
     if rejected:
@@ -211,5 +212,5 @@ def summary_lines(result: SessionResult) -> list[str]:
                      "the places of your demonstrations.")
     elif not open_criteria:
         lines.append("Every place it tried was accepted at least once."
-                     + ("" if result.stopped_by.startswith("teacher") else " No more questions."))
+                     + ("" if quit_ else " No more questions."))
     return lines
