@@ -14,7 +14,7 @@ from functools import partial
 from typing import Any
 
 from altl.errors import AltlError, InputError
-from altl.evaluation.pool import stopped
+from altl.evaluation.pool import keep_before, stopped
 
 RUNNING_WAIT_S = 60  # how long a stopped batch waits for the trials Dask workers have begun
 
@@ -38,6 +38,8 @@ def run_on_dask(
     Raises:
         TrialsStopped: the workers running a trial died, and the scheduler gave up on it
             (``describe(spec)`` names it).
+        AltlError: a trial's own error, of the first trial in spec order that fails; ``runs`` then
+            holds the runs before it alone, as one worker would have run them.
     """
     try:
         from dask.distributed import Client, Event, KilledWorker, as_completed
@@ -50,24 +52,27 @@ def run_on_dask(
     futures: list[Any] = []
     index: dict[Any, int] = {}
     done, stop = False, Event(f"altl-stop-{uuid.uuid4().hex}", client=client)
+    failed: tuple[int, AltlError] | None = None  # the first trial, in spec order, known to have failed
     try:
         # pure=False: two identical specs are two trials, never one cached result
         futures = client.map(partial(_unless_stopped, run_trial, stop.name), list(specs), pure=False)
         index = {f.key: k for k, f in enumerate(futures)}
         for fut in as_completed(futures):
             k = index[fut.key]
+            if failed and k > failed[0]:
+                continue  # one worker would not have run it
             if fut.status == "error" and isinstance(fut.exception(), KilledWorker):
                 raise stopped(f"the Dask workers running {describe(specs[k])} died, and the scheduler gave up "
                               "on it", runs, 1)
             try:
                 run = runs[k] = fut.result()
-            except InputError as e:
-                if not e.where:  # found in the trial itself, not in a file the worker read
-                    raise
-                raise InputError(f"{e.message} (read on a Dask worker, which needs the task files at the same "
-                                 "absolute paths)", where=e.where, field=e.field) from None
-            advance(run)
-        done = True
+            except AltlError as e:
+                failed = (k, _on_worker(e))
+            else:
+                advance(run)
+            if failed and all(f.done() for f in futures if index[f.key] < failed[0]):
+                break
+        done = not failed
     finally:
         if not done:  # the batch stops: a second signal while it waits ends the wait, nothing more
             with contextlib.suppress(Exception):
@@ -76,6 +81,16 @@ def run_on_dask(
         # when the batch is being stopped; it must not hide the stop (or a lost trial) behind its error.
         with contextlib.suppress(Exception):
             client.close()
+    if failed:
+        raise keep_before(*failed, runs)
+
+
+def _on_worker(error: AltlError) -> AltlError:
+    """``error`` as a trial on a worker raised it, saying so when it is about a file the worker read."""
+    if not isinstance(error, InputError) or not error.where:  # found in the trial itself
+        return error
+    return InputError(f"{error.message} (read on a Dask worker, which needs the task files at the same absolute "
+                      "paths)", where=error.where, field=error.field)
 
 
 def _unless_stopped(run_trial: Callable[[Any], dict[str, Any]], stop: str, spec: Any) -> dict[str, Any] | None:

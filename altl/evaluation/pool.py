@@ -46,6 +46,13 @@ def stopped(why: str, runs: Sequence[Run | None], exit_code: int, sep: str = ": 
     return TrialsStopped(f"{why}{sep}{len(kept)} of {len(runs)} runs finished and are kept", kept, exit_code)
 
 
+def keep_before(k: int, error: AltlError, runs: list[Run | None]) -> AltlError:
+    """``error``, trial ``k``'s, after forgetting the runs after ``k``: with any number of workers a
+    failed trial keeps what one worker would have, the runs before it (each of which was waited for)."""
+    runs[k + 1:] = [None] * (len(runs) - k - 1)
+    return error
+
+
 @contextlib.contextmanager
 def stops_on_signals(runs: Sequence[Run | None]) -> Iterator[None]:
     """Turn Ctrl-C, SIGTERM and SIGHUP inside the block into ``TrialsStopped`` with the finished ``runs``.
@@ -81,20 +88,36 @@ def run_in_pool(function: Callable[[Spec], Run], specs: Sequence[Spec], workers:
 
     Raises:
         TrialsStopped: a worker process died (``describe(spec)`` names the runs lost).
+        AltlError: a trial's own error, of the first trial in spec order that fails; ``runs`` then
+            holds the runs before it alone, as one worker would have run them.
     """
     pool = ProcessPoolExecutor(max_workers=workers, mp_context=get_context("spawn"), initializer=_worker_start)
     finished, futures = False, dict[Future[Run], int]()
+    failed: tuple[int, AltlError] | None = None  # the first trial, in spec order, known to have failed
     try:
         futures = {pool.submit(function, s): k for k, s in enumerate(specs)}
         for future in as_completed(futures):
+            k = futures[future]
+            if failed and k > failed[0]:
+                continue  # one worker would not have run it
             try:
-                run = runs[futures[future]] = future.result()
+                run = runs[k] = future.result()
             except BrokenProcessPool:
                 lost = [describe(specs[k]) for k, r in enumerate(runs) if r is None]
                 shown = "; ".join(lost[:3]) + (f" and {len(lost) - 3} more" if len(lost) > 3 else "")
                 raise stopped(f"a worker process died (killed?), losing the unfinished runs ({shown})",
                               runs, 1) from None
-            advance(run)
+            except AltlError as e:
+                failed = (k, e)
+                for later, j in futures.items():
+                    if j > k:
+                        later.cancel()
+            else:
+                advance(run)
+            if failed and all(f.done() for f, j in futures.items() if j < failed[0]):
+                break
+        if failed:
+            raise keep_before(*failed, runs)
         finished = True
     finally:
         if finished:

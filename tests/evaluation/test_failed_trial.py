@@ -1,0 +1,75 @@
+"""A trial that fails stops the batch keeping what one worker would have: the runs before it, whatever the workers."""
+
+from __future__ import annotations
+
+import re
+import shutil
+from pathlib import Path
+
+import pytest
+
+from altl.evaluation.runner import TrialsStopped, make_specs, run_trials
+
+TASKS = Path(__file__).resolve().parents[2] / "tasks"
+TRIALS = 12
+
+
+@pytest.fixture(scope="module")
+def wide_task(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """The sandwich with 80 cm large tiles and 17 objects a scene: some draws cannot be parked, most can."""
+    folder = tmp_path_factory.mktemp("wide")
+    shutil.copytree(TASKS / "domains", folder / "domains")
+    blocks = folder / "domains" / "blocks.yaml"
+    blocks.write_text(blocks.read_text().replace("large: {width: 12.0,", "large: {width: 80.0,"))
+    task = folder / "wide.yaml"
+    task.write_text((TASKS / "sandwich.yaml").read_text().replace("name: make-sandwich",
+                                                                  "name: wide\noptions: {scene_objects: 17}"))
+    return task
+
+
+def _stopped(task: Path, record: Path, **how: object) -> tuple[TrialsStopped, set[str]]:
+    specs = make_specs([str(task)], ["paper"], [0.0], trials=TRIALS, seed=0, scene="random", demos=1,
+                       record_dir=str(record))
+    with pytest.raises(TrialsStopped) as stop:
+        run_trials(specs, **how)  # type: ignore[arg-type]
+    return stop.value, {p.name for p in record.iterdir()}
+
+
+def _strip(runs: list[dict]) -> list[dict]:
+    return [{k: v for k, v in r.items() if k not in ("seconds", "physics_seconds", "session_file")} for r in runs]
+
+
+@pytest.fixture(scope="module")
+def one_worker(wide_task: Path, tmp_path_factory: pytest.TempPathFactory) -> tuple[TrialsStopped, set[str], int]:
+    stop, files = _stopped(wide_task, tmp_path_factory.mktemp("one"), workers=1)
+    failed = int(re.search(r"trial (\d+)\); (\d+) of 12 runs finished", str(stop))[1])  # type: ignore[index]
+    assert 2 <= failed < TRIALS - 2, str(stop)  # the setup means a failure with runs both before and after it
+    return stop, files, failed
+
+
+def test_one_worker_keeps_the_runs_before_the_trial_that_failed(one_worker):
+    stop, files, failed = one_worker
+    assert [r["trial"] for r in stop.runs] == list(range(failed))
+    assert len(files) == failed and all(Path(r["session_file"]).name in files for r in stop.runs)
+    assert stop.exit_code == 2 and "does not fit on the table" in str(stop)
+
+
+@pytest.mark.parametrize("attempt", range(3))
+def test_two_workers_keep_exactly_those_runs_and_files(wide_task, tmp_path, one_worker, attempt):
+    # A failing draw fails at once, while the other worker is still running the trial before it: that
+    # run used to be ended and lost, and a later one kept, so that the runs kept depended on timing.
+    serial, serial_files, _ = one_worker
+    stop, files = _stopped(wide_task, tmp_path / "two", workers=2)
+    assert _strip(stop.runs) == _strip(serial.runs)
+    assert files == serial_files
+    assert str(stop) == str(serial) and stop.exit_code == serial.exit_code
+
+
+def test_a_dask_cluster_keeps_exactly_those_runs_and_files(wide_task, tmp_path, one_worker):
+    distributed = pytest.importorskip("dask.distributed")
+    serial, serial_files, _ = one_worker
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as c:
+        stop, files = _stopped(wide_task, tmp_path / "dask", dask_address=c.scheduler_address)
+    assert _strip(stop.runs) == _strip(serial.runs)
+    assert files == serial_files
+    assert str(stop) == str(serial)
