@@ -40,7 +40,7 @@ class SessionMsg(Record):
     teacher: str
     noise: float
     demos: int
-    recovery: str = "none"
+    recovery: str  # every altl version has written it
     teacher_id: str | None = None  # who taught, in a study (``altl teach --teacher-id``)
 
 

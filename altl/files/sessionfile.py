@@ -69,6 +69,9 @@ class SessionRecord:
             to that of its last (the clock of the process that recorded it; a person's thinking included).
         stopped: when a signal stopped the session (its ``altl_stopped`` record), which, in words:
             ``interrupted (Ctrl-C)``, ``terminated (SIGTERM)``, ``hung up (SIGHUP)``; else ``None``.
+        fields: by topic, the fields its JSON schema declares: those the altl version that wrote the
+            file knew, so that a declared field a message lacks was ``None`` (the writer leaves ``None``
+            out). A topic whose schema is missing or unreadable is absent.
     """
 
     path: str
@@ -79,6 +82,7 @@ class SessionRecord:
     lost: dict[str, int] | None = field(default_factory=dict)
     seconds: float = 0.0
     stopped: str | None = None
+    fields: dict[str, frozenset[str]] = field(default_factory=dict)
 
     @property
     def session(self) -> dict[str, Any]:
@@ -162,7 +166,24 @@ def read_session(source: str | Path | BinaryIO) -> SessionRecord:
         note = f"{note}; the session was stopped: {stopped}"
     times = [m.log_time for m in found.messages]  # max - min: a file made elsewhere need not keep them in order
     seconds = (max(times) - min(times)) / 1e9
-    return SessionRecord(name, messages, found.complete and not recovered, note, damaged, lost, seconds, stopped)
+    return SessionRecord(name, messages, found.complete and not recovered, note, damaged, lost, seconds, stopped,
+                         _declared(found))
+
+
+def _declared(found: Salvage) -> dict[str, frozenset[str]]:
+    """By topic, the top-level properties its channel's JSON schema declares (those of every channel
+    of the topic, if a file has several); a schema that is not JSON Schema or not readable declares none."""
+    declared: dict[str, frozenset[str]] = {}
+    for channel in found.channels.values():
+        schema = found.schemas.get(channel.schema_id)
+        try:
+            names = json.loads(schema.data)["properties"] if schema and schema.encoding == "jsonschema" else None
+        except (ValueError, TypeError, KeyError, RecursionError):
+            names = None
+        if isinstance(names, dict):
+            fields = frozenset(map(str, names))
+            declared[channel.topic] = declared[channel.topic] & fields if channel.topic in declared else fields
+    return declared
 
 
 def _counts(text: str) -> dict[str, int] | None:

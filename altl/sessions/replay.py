@@ -87,7 +87,7 @@ def config_from_record(record: SessionRecord) -> tuple[SessionConfig, Task]:
         config = SessionConfig(
             task=task, scene_name=s["scene_name"], scene=scene, options=options, strategy=s["strategy"],
             seed=int(s["seed"]), trial=int(s["trial"]), demos=int(s["demos"]), noise=float(s["noise"]),
-            recovery=s.get("recovery", "rebuild"),
+            recovery=s["recovery"],
         )
     except SessionFileError:
         raise
@@ -136,6 +136,13 @@ class _Collector:
                 self.stream.append((topic, to_json(message)))
 
 
+def _as_recorded(record: SessionRecord, topic: str, message: dict[str, Any]) -> dict[str, Any]:
+    """``message`` as the record means it. A field left out and a field written as null (older files)
+    are both ``None``, and so is a field its topic's schema declares that the message lacks: that
+    version knew the field and had no value for it. A field the schema does not declare came later."""
+    return {**dict.fromkeys(record.fields.get(topic, ())), **without_none(message)}
+
+
 def _compared_fields(topic: str, payload: dict[str, Any]) -> dict[str, Any]:
     skip = UNCOMPARED.get(topic, frozenset())
     return {k: v for k, v in payload.items() if k not in skip}
@@ -166,8 +173,7 @@ def replay(path: str | Path) -> ReplayReport:
     teacher = teacher_from_record(record, task)
     collect = _Collector()
     produced = collect.stream
-    # A field left out and a field written as null (older files) are the same: compare without them.
-    recorded = [(t, _compared_fields(t, without_none(m))) for t, m in record.messages if t in COMPARED]
+    recorded = [(t, _compared_fields(t, _as_recorded(record, t, m))) for t, m in record.messages if t in COMPARED]
     try:
         result = Session(config, teacher, make_rngs(config.seed, config.trial), collect).run()
         if teacher.ran_out and record.stopped:  # the record ends there because a signal stopped the session
@@ -225,7 +231,7 @@ WORDING = ("text", "again")
 def _same(topic: str, payload: dict[str, Any], produced: tuple[str, dict[str, Any]]) -> bool:
     """Whether the replay produced the recorded message. A field the record does not have came in
     a later altl version (e.g. the posterior of an update): a file made before it has nothing to
-    compare it with."""
+    compare it with (a field it has as ``None`` is compared: see ``_as_recorded``)."""
     return produced[0] == topic and all(produced[1].get(k) == v for k, v in payload.items() if k not in WORDING)
 
 

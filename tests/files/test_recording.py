@@ -58,7 +58,7 @@ def _events() -> list[tuple[str, object]]:
                          [{"key": "object", "value": "bread"}], [cube])
     return [
         ("/altl/session", SessionMsg(__version__, task_to_dict(load_task(resolve_task("sandwich"))), "paper",
-                                     [BREAD], {"epsilon": 0.5}, "paper", 7, 0, "oracle", 0.0, 1)),
+                                     [BREAD], {"epsilon": 0.5}, "paper", 7, 0, "oracle", 0.0, 1, "rebuild")),
         ("/altl/iteration", IterationMsg(1, 12, [1, 3], 0.25, False)),
         ("/altl/query", QueryMsg(1, "label", 0, "bread", object=BREAD, info_gain=0.918, n_best=2)),
         ("/altl/answer", AnswerMsg(1, "label", 0, True, "oracle")),

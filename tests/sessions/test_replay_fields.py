@@ -1,0 +1,94 @@
+"""Replay compares every field a record's schemas declare: a value left out is ``None``, not "newer than the file"."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+from mcap.reader import make_reader
+from mcap.writer import Writer
+from typer.testing import CliRunner
+
+from altl.cli.app import app
+
+runner = CliRunner()
+
+
+@pytest.fixture(scope="module")
+def session(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    root = tmp_path_factory.mktemp("rec")
+    result = runner.invoke(app, ["evaluate", "sandwich", "--scene", "paper", "--seed", "2370", "--record", str(root)])
+    assert result.exit_code == 0, result.output
+    [path] = root.glob("*.mcap")
+    return path
+
+
+def _rewrite(src: Path, dst: Path, change, schema=lambda topic, schema: schema) -> Path:
+    """Copy ``src`` with its own schemas (``schema(topic, parsed)`` may edit one), ``change(topic, message, k)``
+    editing the k-th message of its topic."""
+    with src.open("rb") as f, dst.open("wb") as out:
+        reader, writer = make_reader(f), Writer(out)
+        writer.start()
+        channels: dict[int, int] = {}
+        seen: dict[str, int] = {}
+        for sch, channel, message in reader.iter_messages():
+            if channel.id not in channels:
+                data = json.dumps(schema(channel.topic, json.loads(sch.data))).encode()
+                channels[channel.id] = writer.register_channel(
+                    channel.topic, channel.message_encoding, writer.register_schema(sch.name, sch.encoding, data))
+            k = seen[channel.topic] = seen.get(channel.topic, 0) + 1
+            payload = change(channel.topic, json.loads(message.data), k)
+            writer.add_message(channels[channel.id], log_time=message.log_time, data=json.dumps(payload).encode(),
+                               publish_time=message.publish_time, sequence=message.sequence)
+        writer.finish()
+    return dst
+
+
+def _without(topic: str, field: str, nth: int = 1):
+    def change(t: str, message: dict, k: int) -> dict:
+        if t == topic and field in message:
+            seen = change.count = getattr(change, "count", 0) + 1
+            if seen == nth:
+                return {key: v for key, v in message.items() if key != field}
+        return message
+    return change
+
+
+def test_the_copy_with_nothing_changed_replays(session, tmp_path):
+    copy = _rewrite(session, tmp_path / "same.mcap", lambda t, m, k: m)
+    result = runner.invoke(app, ["replay", str(copy)])
+    assert result.exit_code == 0, result.output
+
+
+@pytest.mark.parametrize(("topic", "field"), [
+    ("/altl/query", "object"), ("/altl/query", "info_gain"), ("/altl/query", "n_best"),
+    ("/altl/query", "feature"), ("/altl/answer", "settled"), ("/altl/answer", "action"),
+])
+def test_a_value_left_out_of_one_message_is_a_difference(session, tmp_path, topic, field):
+    bad = _rewrite(session, tmp_path / "cut.mcap", _without(topic, field))
+    result = runner.invoke(app, ["replay", str(bad)])
+    assert result.exit_code == 1, result.output
+    said = " ".join(result.output.split())
+    assert "differs" in said and f"recorded {topic}" in said and f"'{field}': None" in said, said
+
+
+def test_a_field_the_schema_does_not_declare_is_not_compared(session, tmp_path):
+    # as a file of an altl version before n_best existed: neither its schema nor its messages have it
+    def no_n_best(topic: str, schema: dict) -> dict:
+        if topic == "/altl/query":
+            schema = dict(schema, properties={k: v for k, v in schema["properties"].items() if k != "n_best"})
+        return schema
+
+    older = _rewrite(session, tmp_path / "older.mcap",
+                     lambda t, m, k: {key: v for key, v in m.items() if key != "n_best"}, no_n_best)
+    result = runner.invoke(app, ["replay", str(older)])
+    assert result.exit_code == 0, result.output
+
+
+def test_a_session_message_without_its_recovery_rule_is_named_so(session, tmp_path):
+    bad = _rewrite(session, tmp_path / "norule.mcap", _without("/altl/session", "recovery"))
+    result = runner.invoke(app, ["replay", str(bad)])
+    assert result.exit_code == 2
+    [line] = [line for line in result.output.splitlines() if line.strip()] or [""]
+    assert "recovery" in line and "'recovery'\"" not in line and "Traceback" not in result.output, result.output
