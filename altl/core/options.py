@@ -25,7 +25,8 @@ PriorStd = Annotated[Number, within(0.01, 100)]
 # version before the option existed (an option not listed here had its default's behaviour).
 LEGACY_VALUES: dict[str, object] = {"location_query": "ray", "rest_rule": "every-step", "demo_rule": "any",
                                     "location_questions": "always", "undo": "iteration", "demo_conflict": "older",
-                                    "sparse_at_half": "uniform", "soft_rounding": "unguarded"}
+                                    "sparse_at_half": "uniform", "soft_rounding": "unguarded",
+                                    "empty_undo": "recorded"}
 
 
 @dataclass(frozen=True)
@@ -55,6 +56,7 @@ class Options:
     location_query: Literal["exact", "ray"] = "exact"
     location_questions: Literal["informative", "always"] = "informative"
     undo: Literal["last-answer", "iteration"] = "last-answer"
+    empty_undo: Literal["ignored", "recorded"] = "ignored"
     rest_rule: Literal["windowed", "every-step"] = "windowed"
     demo_rule: Literal["stable", "any"] = "stable"
     demo_objects: Literal["keep", "redraw"] = "keep"

@@ -67,7 +67,7 @@ def answer_times(answers: Iterable[Mapping[str, Any]]) -> dict[AnswerKey, float]
             taken = {key: t for key, t in times.items() if key[0] >= iteration}
             times = {key: t for key, t in times.items() if key[0] < iteration}
             continue
-        if kind == "quit":
+        if kind in ("quit", "empty-undo"):
             continue
         key = (iteration, str(kind), a.get("action"))
         if a.get("repeated"):

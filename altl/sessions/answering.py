@@ -40,6 +40,8 @@ class Answering:
             value = self._again.pop(0).answer  # given before the answer an undo took back: given again
         else:
             answer = self.teacher.answer(question)
+            while isinstance(answer, Undo) and self._nothing_to_take_back():
+                answer = self.teacher.answer(question)
             if isinstance(answer, (Undo, Quit)):
                 return answer
             value, seconds = answer.value, answer.seconds
@@ -64,6 +66,8 @@ class Answering:
             kept = self._again.pop(0).answer
         else:
             keep = self.teacher.confirm_contradiction(message)
+            while isinstance(keep, Undo) and self._nothing_to_take_back():
+                keep = self.teacher.confirm_contradiction(message)
             if isinstance(keep, (Undo, Quit)):
                 return keep
             kept, seconds = isinstance(keep, Yes), keep.seconds
@@ -99,6 +103,26 @@ class Answering:
         # The state keeps its iteration's answers: the next undo in a row takes the one before back.
         self.state = replace(saved, rng=None)
         self._emit(ev.Undone(self.state.iteration + 1, self.teacher.kind, took_back))
+
+    def _take_undo(self) -> bool:
+        """Take the last answer back, unless ``max_undos`` is used up (by undos that took nothing back:
+        then nothing is); whether the session stops there."""
+        if self.undos >= self.options.max_undos:
+            return True
+        self._undo()
+        return self._undos_used_up()
+
+    def _nothing_to_take_back(self) -> bool:
+        """Whether an undo the teacher asks for now would take nothing back, and so is to be ignored
+        (option ``empty_undo: ignored``: the question is asked again, and the record says ``empty-undo``;
+        ``recorded``, altl's earlier rule, records an undo and starts the iteration again). It counts towards
+        ``max_undos`` all the same, so that a teacher that only undoes still comes to an end."""
+        if self.options.empty_undo != "ignored" or self._take_back != 1:
+            return False
+        if taken_back(undo_target(list(self._saved), self.state)[1], 1) is not None:
+            return False
+        self._emit(ev.NothingTakenBack(self.state.iteration, self.teacher.kind))
+        return not self._undos_used_up()
 
     def _undos_used_up(self) -> bool:
         """Count an undo just taken; whether it was the last that ``max_undos`` allows. An undo goes back

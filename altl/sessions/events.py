@@ -244,6 +244,14 @@ class Undone(IterationEvent):
     took_back: str | None = None
 
 
+class NothingTakenBack(IterationEvent):
+    """The teacher asked to take an answer back where there is none to take back; the same question is
+    asked again (option ``empty_undo: ignored``). Recorded as an answer of kind ``empty-undo``, so that a
+    replay counts it towards ``max_undos`` too."""
+
+    teacher: str
+
+
 class TeacherQuit(IterationEvent):
     """The teacher ended the session (``q``, the end of scripted input, a simulated teacher that cannot
     go on); ``reason`` in the teacher's words."""
@@ -262,5 +270,5 @@ class SessionStopped(IterationEvent):
 Event = (
     SessionStarted | IterationStarted | DemonstrationAsked | DemonstrationStarted | DemonstrationGiven
     | ExecutionStarted | ObjectPlaced | CriteriaAsked | LocationAsked | AnswerGiven | ContradictionFound
-    | ModelUpdated | Undone | TeacherQuit | SessionStopped
+    | ModelUpdated | Undone | NothingTakenBack | TeacherQuit | SessionStopped
 )

@@ -116,11 +116,9 @@ class Session(Answering):
             flow = self._iterate()
             if isinstance(flow, Quit):
                 return self._quit(flow)
-            if isinstance(flow, Undo):
-                self._undo()
-                if self._undos_used_up():
-                    return "max-undos"
-            elif isinstance(flow, _Stop):
+            if isinstance(flow, Undo) and self._take_undo():
+                return "max-undos"
+            if isinstance(flow, _Stop):
                 return self._why_stopped()
         return "max-iterations"
 

@@ -33,6 +33,7 @@ from altl.sessions.events import (
     IterationStarted,
     LocationAsked,
     ModelUpdated,
+    NothingTakenBack,
     ObjectPlaced,
     SessionStarted,
     TeacherQuit,
@@ -131,6 +132,8 @@ class EventRecorder:
         if isinstance(event, TeacherQuit):
             return [("/altl/answer", AnswerMsg(event.iteration, "quit", None, True, event.teacher,
                                                reason=event.reason))]
+        if isinstance(event, NothingTakenBack):  # a u that found nothing: kept, so that max_undos replays
+            return [("/altl/answer", AnswerMsg(event.iteration, "empty-undo", None, True, event.teacher))]
         if isinstance(event, Undone):
             return [("/altl/answer", AnswerMsg(event.iteration, "undo", None, True, event.teacher,
                                                took_back=event.took_back))]

@@ -58,7 +58,7 @@ class ReplayTeacher:
         if self.answered >= len(self._answers) or self._answers[self.answered][0] == "quit":
             return self._end(f"answer {self.answered + 1}")
         kind, answer = self._answers[self.answered]
-        if kind == "undo":
+        if kind in ("undo", "empty-undo"):  # an undo, or one that found nothing to take back
             self.answered += 1
             return Undo()
         if kind != kind_asked:

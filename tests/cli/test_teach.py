@@ -146,6 +146,32 @@ def test_undo_with_nothing_to_take_back_says_so(tmp_path):
     assert runner.invoke(app, ["replay", str(out)]).exit_code == 0
 
 
+def _kinds(path: Path) -> list[str]:
+    return [a["kind"] for a in read_session(path).by_topic("/altl/answer")]
+
+
+def test_an_undo_that_takes_nothing_back_starts_nothing_again_and_is_recorded_as_empty(tmp_path):
+    # u u y u u: two with nothing to take back, the yes, one that takes it back, one with nothing again
+    result, out = _teach(tmp_path, DEMOS + "u\nu\ny\nu\nu\nq\n")
+    assert result.exit_code == 0, result.output
+    assert result.output.count("Nothing to take back yet.") == 3 and result.output.count("took back: 'yes'") == 1
+    # the one that took something back is an undo; the others, recorded as what they were, start nothing again
+    assert _kinds(out) == ["empty-undo", "empty-undo", "label", "undo", "empty-undo", "quit"]
+    queries = [q["kind"] for q in read_session(out).by_topic("/altl/query")]
+    assert queries == ["demo", "label", "location", "label"]  # asked again only after the real undo
+    run = _replay_json(out)
+    assert run["replay"]["matches"]
+    notes = " ".join(runner.invoke(app, ["replay", str(out)], env={"COLUMNS": "200"}).output.split())
+    assert notes.count("the teacher asked to take an answer back, but there was none") == 3
+
+
+def test_empty_undo_recorded_keeps_the_earlier_rule_and_replays(tmp_path):
+    result, out = _teach(tmp_path, DEMOS + "u\nu\ny\nu\nu\nq\n", "--set", "empty_undo=recorded")
+    assert result.exit_code == 0, result.output
+    assert _kinds(out).count("undo") == 4  # every u, each one starting its iteration again
+    assert _replay_json(out)["replay"]["matches"]
+
+
 def test_keeping_a_contradicting_demonstration_keeps_it_over_the_earlier_one(tmp_path):
     # The second demonstration's cheese (large red circle) shares no value with the first's (small
     # yellow triangle); "y" keeps the new one, so cheese's hypotheses are the new one's.
@@ -167,7 +193,8 @@ def test_a_session_stops_at_its_last_undo_max_undos_allows_and_replays_so(tmp_pa
     assert ("The session ended after 3 undos, the most one session takes (max_undos; --set max_undos=N allows "
             "more)") in " ".join(result.output.split())
     record = read_session(out)
-    assert record.complete and [a["kind"] for a in record.by_topic("/altl/answer")].count("undo") == 3
+    # the first u takes the yes back; the next two find nothing to take back, and count all the same
+    assert record.complete and _kinds(out)[-3:] == ["undo", "empty-undo", "empty-undo"]
     run = _replay_json(out)
     assert run["replay"]["matches"] and run["stopped_by"] == "max-undos"
 

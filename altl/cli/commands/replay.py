@@ -88,6 +88,8 @@ def answer_notes(record: SessionRecord, run: dict[str, Any]) -> list[str]:
     for a in record.by_topic("/altl/answer"):
         if a["kind"] == "undo":
             notes.append(f"{at(a['iteration'])}: the teacher took the last answer back (undo)")
+        elif a["kind"] == "empty-undo":
+            notes.append(f"{at(a['iteration'])}: the teacher asked to take an answer back, but there was none")
         elif a["kind"] == "quit":
             notes.append(f"{at(a['iteration'])}: the teacher ended the session ({a.get('reason') or 'quit'})")
         elif a["kind"] == "contradiction":

@@ -94,7 +94,7 @@ def _teach(task_name: str | None, scene: str | None, demos: int, seed: int, out_
     from altl.files.recording import default_session_path, recorded_session
     from altl.files.taskfile import load_task, resolve_task
     from altl.learning.strategies import get_strategy
-    from altl.sessions.events import ModelUpdated, Undone
+    from altl.sessions.events import ModelUpdated, NothingTakenBack, Undone
     from altl.sessions.loop import Session
     from altl.sessions.runs import SessionConfig
     from altl.sessions.wire import EventRecorder
@@ -141,9 +141,9 @@ def _teach(task_name: str | None, scene: str | None, demos: int, seed: int, out_
 
             def listen(event: object) -> None:
                 record(event)  # type: ignore[arg-type]
-                if isinstance(event, Undone):  # say exactly what the undo took back
-                    tell(console, "yellow", f"took back: {event.took_back}" if event.took_back
-                         else "Nothing to take back yet.")
+                if isinstance(event, Undone | NothingTakenBack):  # say exactly what the undo took back
+                    took_back = isinstance(event, Undone) and event.took_back
+                    tell(console, "yellow", f"took back: {took_back}" if took_back else "Nothing to take back yet.")
                 elif isinstance(event, ModelUpdated) and event.contradiction:  # what keeping it cost
                     tell(console, "yellow", f"kept: {event.contradiction.rpartition('; ')[2]}")
 
