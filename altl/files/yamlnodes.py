@@ -69,10 +69,14 @@ def _written(kind: type[WrittenInt] | type[WrittenFloat]) -> Any:
 
 StrictLoader.add_constructor(_T + "int", _written(WrittenInt))
 StrictLoader.add_constructor(_T + "float", _written(WrittenFloat))
-for _tag, _regexp in (("bool", r"true|True|TRUE|false|False|FALSE"), ("int", r"[-+]?(?:0|[1-9][0-9]{0,3999})"),
-                      ("float", r"[-+]?(?:(?:\.[0-9]+|[0-9]+\.[0-9]*)(?:[eE][-+]?[0-9]+)?|[0-9]+[eE][-+]?[0-9]+)"
-                                r"|[-+]?\.(?:inf|Inf|INF)|\.(?:nan|NaN|NAN)"), ("null", r"~|null|Null|NULL|")):
-    StrictLoader.add_implicit_resolver(_T + _tag, re.compile(f"^(?:{_regexp})$"), None)
+# What each scalar tag reads, implicit or written (``!!bool on`` is no YAML 1.2 boolean, ``!!int 0x10`` no number here)
+_SCALARS = {_T + tag: (re.compile(f"^(?:{regexp})$"), words) for tag, regexp, words in (
+    ("bool", r"true|True|TRUE|false|False|FALSE", "true or false"),
+    ("int", r"[-+]?(?:0|[1-9][0-9]{0,3999})", "a whole number in decimal"),
+    ("float", r"[-+]?(?:(?:\.[0-9]+|[0-9]+\.[0-9]*)(?:[eE][-+]?[0-9]+)?|[0-9]+[eE][-+]?[0-9]+)"
+              r"|[-+]?\.(?:inf|Inf|INF)|\.(?:nan|NaN|NAN)", "a number"), ("null", r"~|null|Null|NULL|", "null"))}
+for _tag, (_regexp, _) in _SCALARS.items():
+    StrictLoader.add_implicit_resolver(_tag, _regexp, None)
 
 
 def _children(node: Node) -> list[tuple[Any, Node, Node]]:
@@ -124,6 +128,9 @@ class YamlDoc:
             if node.tag not in _TAGS or isinstance(node, ScalarNode) and _SURROGATE.search(node.value):
                 raise self.fail(node, loc, f"unsupported YAML tag {brief(node.tag)}" if node.tag not in _TAGS
                                 else "not valid text (a lone surrogate escape)")
+            if node.tag in _SCALARS and not _SCALARS[node.tag][0].match(node.value):  # written with its tag
+                raise self.fail(node, loc, f"!!{node.tag.removeprefix(_T)} {brief(repr(node.value))}: not "
+                                f"{_SCALARS[node.tag][1]}")
             for k, knode, _ in _children(node) if isinstance(node, MappingNode) else ():
                 if not isinstance(knode, ScalarNode) or knode.tag not in _TAGS or _SURROGATE.search(k):
                     raise self.fail(knode, loc, "a key must be a plain word")
@@ -166,9 +173,6 @@ class YamlDoc:
             shown = f"#x{character:04x}" if isinstance(character, int) else "a character"
             raise InputError(f"invalid YAML: {shown} is not allowed (a control character)",
                              where=f"{self.path}:{_line_column(text, getattr(e, 'position', 0))}") from None
-        except (ValueError, KeyError) as e:  # an explicit tag PyYAML cannot read: !!int abc, !!bool maybe
-            raise InputError(f"invalid YAML: a tagged value cannot be read ({brief(str(e))})",
-                             where=str(self.path)) from None
 
 
 def _comment_in_flow(text: str) -> tuple[int, str] | None:

@@ -714,6 +714,22 @@ def test_unsupported_tag(tmp_path):
     )
 
 
+@pytest.mark.parametrize(("written", "message"), [
+    ("!!float abc", "!!float 'abc': not a number"),
+    ("!!int 0x10", "!!int '0x10': not a whole number in decimal"),  # as 0x10 without the tag is no number
+    ("!!bool on", "!!bool 'on': not true or false"),  # YAML 1.1's yes/on/off are words here, tagged or not
+    ("!!null x", "!!null 'x': not null"),
+])
+def test_a_tagged_value_its_tag_does_not_read_is_named_at_its_line(tmp_path, written, message):
+    _bad_task(tmp_path, "label: top", f"label: {written}", written, "actions[1].label", message)
+
+
+def test_standard_tags_read_what_they_would_read_untagged(tmp_path):
+    task = load_task(_write(tmp_path, TASK.replace("label: top", "label: !!str 1e3").replace(
+        "name: tower", "name: tower\noptions: {allow_empty: !!bool false, max_iterations: !!int 12}")))
+    assert task.actions[1].label == "1e3" and task.options == {"allow_empty": False, "max_iterations": 12}
+
+
 # -- nothing but InputError escapes ---------------------------------------------------------------------
 _FUZZ_DIR = Path(tempfile.mkdtemp(prefix="altl-taskfile-"))
 _SANDWICH_TEXT = SANDWICH.read_text()
