@@ -15,7 +15,8 @@ if TYPE_CHECKING:
     from altl.world.table import Table
 
 OVERHANG_MARGIN_CM = 0.5
-"""A tile's centre must lie this far inside the ends of the face below it to be predicted to stay."""
+"""A tile's centre must lie this far inside the ends of the face below it to be predicted to stay, or
+a quarter of the face's width when that is less (a face 1 cm wide or narrower had no such point)."""
 
 FLAT_RAD = 1e-3
 """A face tilted more than this is not predicted on (a tile on it may slide)."""
@@ -32,7 +33,7 @@ still being pushed out."""
 def flat_landing(table: Table, tile: Tile, x_cm: float) -> float | None:
     """The z (cm) of the centre of a ``tile`` released flat at ``x_cm`` once it rests flat on the
     stack, before any sinking into the slop; ``None`` when that cannot be predicted: the support
-    is tilted, made of several faces, or ends less than ``OVERHANG_MARGIN_CM`` from the centre.
+    is tilted, made of several faces, or ends nearer the centre than ``OVERHANG_MARGIN_CM`` (see there).
     """
     half = tile.width_cm / 2
     support = table.support_cm(x_cm - half, x_cm + half)
@@ -48,5 +49,6 @@ def flat_landing(table: Table, tile: Tile, x_cm: float) -> float | None:
     face = faces[0]
     if abs(face.angle_rad) > FLAT_RAD:
         return None
-    inside = face.x - face.width_cm / 2 + OVERHANG_MARGIN_CM <= x_cm <= face.x + face.width_cm / 2 - OVERHANG_MARGIN_CM
+    margin = min(OVERHANG_MARGIN_CM, face.width_cm / 4)
+    inside = face.x - face.width_cm / 2 + margin <= x_cm <= face.x + face.width_cm / 2 - margin
     return support + tile.thickness_cm / 2 if inside else None

@@ -45,3 +45,18 @@ def test_no_prediction_over_a_tilted_tile(domain):
     table.place(domain.parse_object("large"), (0.0, SURFACE))
     table.place(domain.parse_object("small"), (9.0, SURFACE))  # tips off and leans beside the stack
     assert flat_landing(table, SMALL, 10.0) is None
+
+
+@pytest.mark.parametrize("width", [0.4, 1.0, 1.5])
+def test_a_narrow_face_still_has_a_middle_where_a_tile_is_predicted_to_stay_and_does(width):
+    # the half-centimetre margin alone left a face 1 cm wide or narrower no point at all
+    narrow = Tile(width, 1.0)
+    domain = Domain(name="narrow", attributes=(("size", ("s",)),), tile_by="size", tiles={"s": narrow},
+                    surface_cm=SURFACE)
+    table = Table(domain, ())
+    table.place(domain.parse_object("s"), (0.0, SURFACE))
+    x = width / 8  # inside the middle half of the face
+    predicted = flat_landing(table, narrow, x)
+    assert predicted is not None and flat_landing(table, narrow, width * 0.4) is None
+    settled = table.place(domain.parse_object("s"), (x, SURFACE)).settled
+    assert predicted - 2 * SINK_PER_CONTACT_CM <= settled[1] <= predicted
