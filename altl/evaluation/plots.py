@@ -228,13 +228,18 @@ def runs_figure(runs: Sequence[dict[str, Any]]) -> tuple[Any, list[tuple]]:
     several = len({c[:2] for c in conditions}) > 1
     n_panels = len(tasks) + (1 if several else 0)
     n_lines = len({(r["task"], r["strategy"], r["recovery"], r.get("teacher_error", 0.0)) for r in runs})
-    fig, axes = plt.subplots(1, n_panels, figsize=(5.6 * n_panels, 4.6 + 0.16 * n_lines), squeeze=False)
+    # Two panels a row at most, so that the figure keeps a page's proportions however many tasks it has.
+    cols = min(2, n_panels)
+    grid = plt.subplots(-(-n_panels // cols), cols, figsize=(5.6 * cols, (4.6 + 0.16 * n_lines) * -(-n_panels // cols)),
+                        squeeze=False, layout="constrained")
+    fig, axes = grid[0], list(grid[1].flat)
     rows: list[tuple] = []
-    for ax, task in zip(axes[0], tasks, strict=False):
+    for ax, task in zip(axes, tasks, strict=False):
         _answers_panel(ax, runs, task, rows)
     if several:
-        _correct_panel(ax=axes[0][-1], runs=runs, rows=rows)
-    fig.tight_layout()
+        _correct_panel(ax=axes[n_panels - 1], runs=runs, rows=rows)
+    for ax in axes[n_panels:]:
+        ax.remove()
     return fig, rows
 
 

@@ -55,11 +55,15 @@ def test_panels_of_several_tasks_keep_their_captions_apart():
                        [0.0, 0.1], trials=2, seed=3, scene="random", demos=1)
     fig, _ = runs_figure(run_trials(specs))
     try:
+        fig.canvas.draw()  # lays the panels out, as saving does
         renderer = fig.canvas.get_renderer()
         boxes = [ax.xaxis.label.get_window_extent(renderer) for ax in fig.axes]
         assert len(boxes) == 3  # two tasks and the panel across noise levels
-        for left, right in zip(boxes, boxes[1:], strict=False):
-            assert left.x1 < right.x0, (left, right)  # side by side, and not running into each other
+        for k, box in enumerate(boxes):
+            assert not any(box.overlaps(other) for other in boxes[k + 1:]), boxes  # none runs into another
+        # two panels a row at most: three panels in a row made a figure too wide for a page
+        assert len({round(ax.get_position().x0, 3) for ax in fig.axes}) == 2
+        assert fig.get_size_inches()[0] < fig.get_size_inches()[1] * 1.5
         ticks = [t for t in fig.axes[0].get_xticks() if t >= 0]
         assert all(float(t).is_integer() for t in ticks)  # answers are whole numbers
     finally:
