@@ -34,8 +34,12 @@ from altl.teachers import RecordedDemo, ReplayTeacher
 
 # The topics compared: what the learner and the teacher did. The session message is the input of
 # the replay, and the table snapshots are physics output already compared through the demonstrations'
-# settled points and the answers' settled points.
+# settled points and the answers' settled points. A topic added here later is compared only in the
+# files that can have it (see ``compared_topics``).
 COMPARED = ("/altl/demonstration", "/altl/query", "/altl/answer", "/altl/update", "/altl/iteration")
+# The compared topics every altl version wrote: compared in every file, whatever its schemas say.
+IN_EVERY_VERSION = frozenset({"/altl/demonstration", "/altl/query", "/altl/answer", "/altl/update",
+                              "/altl/iteration"})
 Stream = list[tuple[str, dict[str, Any]]]
 # Fields a rerun cannot reproduce: how long the person took to answer was measured by their clock.
 UNCOMPARED = {"/altl/answer": frozenset({"seconds"})}
@@ -123,16 +127,26 @@ def _point(values: list[float]) -> tuple[float, float]:
     return float(values[0]), float(values[1])
 
 
-class _Collector:
-    """The rerun's event stream, as the recorder would write it (compared topics only)."""
+def compared_topics(record: SessionRecord) -> frozenset[str]:
+    """The topics of ``COMPARED`` that ``record`` can have: those every version wrote, and a later one
+    only when the file declares it (it has the topic's channel, with its schema) or holds its messages.
+    A file made before a topic existed lacks it; comparing the streams message by message would then
+    put every message after the first of that topic out of step."""
+    present = {topic for topic, _ in record.messages}
+    return frozenset(t for t in COMPARED if t in IN_EVERY_VERSION or t in record.fields or t in present)
 
-    def __init__(self) -> None:
+
+class _Collector:
+    """The rerun's event stream, as the recorder would write it (the ``topics`` compared only)."""
+
+    def __init__(self, topics: frozenset[str]) -> None:
         self.stream: Stream = []
+        self._topics = topics
         self._wire = EventRecorder(lambda topic, message: None, tables=False)
 
     def __call__(self, event: Event) -> None:
         for topic, message in self._wire.messages(event):
-            if topic in COMPARED:
+            if topic in self._topics:
                 self.stream.append((topic, to_json(message)))
 
 
@@ -171,9 +185,10 @@ def replay(path: str | Path) -> ReplayReport:
     record = read_session(path)
     config, task = config_from_record(record)
     teacher = teacher_from_record(record, task)
-    collect = _Collector()
+    topics = compared_topics(record)
+    collect = _Collector(topics)
     produced = collect.stream
-    recorded = [(t, _compared_fields(t, _as_recorded(record, t, m))) for t, m in record.messages if t in COMPARED]
+    recorded = [(t, _compared_fields(t, _as_recorded(record, t, m))) for t, m in record.messages if t in topics]
     try:
         result = Session(config, teacher, make_rngs(config.seed, config.trial), collect).run()
         if teacher.ran_out and record.stopped:  # the record ends there because a signal stopped the session
@@ -192,7 +207,7 @@ def replay(path: str | Path) -> ReplayReport:
                                 if k >= len(produced) or not _same(topic, payload, produced[k])), len(recorded))
         return report
     report.compared = len(recorded)
-    lost = {topic: n for topic, n in (record.lost or {}).items() if topic in COMPARED}
+    lost = {topic: n for topic, n in (record.lost or {}).items() if topic in topics}
     if lost or record.lost is None:  # damage cost messages the replay compares, or may have
         what = (f"lost {', '.join(f'{n} {topic}' for topic, n in sorted(lost.items()))} message(s) to damage" if lost
                 else "is damaged, and what it lost cannot be counted")
