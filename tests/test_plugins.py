@@ -83,3 +83,11 @@ def test_unknown_names_list_the_plug_ins(site, tmp_path):
 def test_without_the_plug_in_its_strategy_is_unknown(tmp_path):
     result = _altl(None, "evaluate", "sandwich", "--strategy", "example", cwd=tmp_path)
     assert result.returncode == 2 and "unknown strategy 'example'" in result.stderr
+
+
+def test_the_help_lists_the_installed_plug_ins(site, tmp_path):
+    result = _altl(site, "evaluate", "--help", cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    said = " ".join(result.stdout.replace("│", " ").split())
+    assert "random, passive, or one an installed plug-in adds: example" in said, said
+    assert "oracle, or one an installed plug-in adds: example-hesitant" in said, said

@@ -21,6 +21,7 @@ from altl.cli.commands.export import export
 from altl.cli.commands.files import show, validate
 from altl.cli.commands.replay import recover, replay
 from altl.cli.commands.teach import teach
+from altl.cli.help_names import NamedHelp
 from altl.cli.output import BROKEN_PIPE, DEBUG_ENV, debugging, err, error_line
 from altl.cli.plugins import warn_shadowed_plugins
 from altl.core.stops import Stopped, check_stopped
@@ -123,7 +124,7 @@ def _paragraphs(doc: str | None) -> str:
 
 
 def _command(function: Callable[..., Any]) -> None:
-    app.command(help=_paragraphs(function.__doc__))(function)
+    app.command(cls=NamedHelp, help=_paragraphs(function.__doc__))(function)
 
 
 for _f in (evaluate, validate, show, teach, replay, recover, export):

@@ -126,6 +126,35 @@ def test_help_names_every_recovery_rule_the_extras_and_no_bool_metavar():
     assert "--install-completion" in root and "<bool>" not in root
 
 
+def _option_help(command: str, option: str) -> str:
+    """The help of ``option`` of ``command``, on one line (wide enough not to wrap)."""
+    text = CliRunner().invoke(app, [command, "--help"], env={"COLUMNS": "400"}).stdout
+    [row] = [line for line in text.splitlines() if re.match(rf"^│ {option}\s", line)]
+    return " ".join(row.strip("│ ").split()[2:])  # past the option and its type
+
+
+def test_help_lists_the_strategies_teachers_and_recovery_rules_registered_now(monkeypatch):
+    # a list written into the help went stale as soon as a strategy, teacher or rule was added
+    from altl.learning import recovery
+    from altl.learning.strategies import STRATEGIES, get_strategy, register_strategy
+    from altl.teachers.registry import TEACHERS, register_teacher
+
+    assert "cautious" not in _option_help("evaluate", "--recovery")
+    register_strategy("mine", type(get_strategy("paper")))
+    register_teacher("my-teacher", TEACHERS["oracle"])
+    monkeypatch.setattr(recovery, "RECOVERY_RULES", (*recovery.RECOVERY_RULES, "cautious"))
+    try:
+        for command in ("evaluate", "teach"):
+            said = _option_help(command, "--strategy")
+            assert "random, passive, or one an installed plug-in adds: mine" in said, said
+        assert "oracle, or one an installed plug-in adds: my-teacher" in _option_help("evaluate", "--teacher")
+        assert "rebuild, verify, none or cautious" in _option_help("evaluate", "--recovery")
+    finally:
+        STRATEGIES.pop("mine", None)
+        TEACHERS.pop("my-teacher", None)
+    assert "mine" not in _option_help("teach", "--strategy")  # the help says what is registered when it is shown
+
+
 @pytest.mark.parametrize("command", ["evaluate", "validate", "show", "teach", "replay", "recover", "export"])
 def test_a_usage_line_marks_a_repeated_argument_once(command):
     usage = next(line for line in CliRunner().invoke(app, [command, "--help"]).stdout.splitlines() if "Usage" in line)

@@ -50,11 +50,10 @@ def evaluate(
                      "Default: the task's first scene."),
     ] = None,
     strategy: Annotated[
-        str, typer.Option(help="Query strategies, comma-separated: paper, per-action, label-only, "
-                          "feature-only, random, passive, or one an installed plug-in adds.")
+        str, typer.Option(help="Query strategies, comma-separated: {strategies}.")
     ] = "paper",
     teacher: Annotated[
-        str, typer.Option(help="The simulated teacher: oracle, or one an installed plug-in adds.")
+        str, typer.Option(help="The simulated teacher: {teachers}.")
     ] = "oracle",
     noise: Annotated[
         str, typer.Option(help="Probabilities that the teacher flips a yes/no answer, comma-separated.")
@@ -63,7 +62,7 @@ def evaluate(
         str | None, teacher_error_option("Comma-separated, each beside every --noise. Default: the task's option.")
     ] = None,
     recovery: Annotated[
-        str, typer.Option(help="What the learner does on a contradiction: rebuild, verify or none "
+        str, typer.Option(help="What the learner does on a contradiction: {recovery_rules} "
                           "(comma-separated to compare; see docs/evaluate.md).")
     ] = "rebuild",
     demos: Annotated[int, count_option(0, MAX_DEMOS, "Demonstrations before active learning starts.")] = 1,

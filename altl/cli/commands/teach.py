@@ -63,8 +63,8 @@ def teach(
                                  "column of altl export. Default: none recorded.")
     ] = None,
     strategy: Annotated[
-        str, typer.Option(help="How the robot picks its questions: paper, per-action, label-only, feature-only, "
-                          "random, passive, or one an installed plug-in adds; recorded in the session.")
+        str, typer.Option(help="How the robot picks its questions: {strategies}; recorded in "
+                          "the session.")
     ] = "paper",
     sets: SetOption = None,
 ) -> None:
