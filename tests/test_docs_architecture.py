@@ -41,3 +41,9 @@ def test_every_file_a_recipe_names_exists():
     assert named
     missing = sorted(p for p in named if not (ROOT / p).exists())
     assert not missing, missing
+
+
+def test_the_teacher_recipe_says_where_a_built_in_teacher_goes_and_names_teacher_id():
+    recipe = _recipe("A teacher")
+    for needle in ("`TEACHERS`", "altl/teachers/registry.py", "`BUILT_IN`", "`teacher_id`", "`teacher_id_of`"):
+        assert needle in recipe, needle

@@ -23,7 +23,7 @@ from altl.sessions import events as ev
 from altl.sessions.executing import Executing
 from altl.sessions.runs import SessionConfig, SessionResult
 from altl.sessions.state import Given, LoopState
-from altl.teachers import Quit, Teacher, Undo
+from altl.teachers import Quit, Teacher, Undo, teacher_id_of
 
 Listener = Callable[[ev.Event], None]
 
@@ -87,7 +87,7 @@ class Session(Executing):
             PluginError: a plug-in teacher or strategy misbehaved; it says in which task and trial.
         """
         t0 = time.perf_counter()
-        self._emit(ev.SessionStarted(self.config, self.teacher.kind, getattr(self.teacher, "teacher_id", None)))
+        self._emit(ev.SessionStarted(self.config, self.teacher.kind, teacher_id_of(self.teacher)))
         try:
             stopped_by = self._run()
         except PluginError as e:

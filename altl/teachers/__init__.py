@@ -17,6 +17,7 @@ from altl.teachers.protocol import (
     Undo,
     Yes,
     reply,
+    teacher_id_of,
 )
 from altl.teachers.replay import RecordedDemo, ReplayTeacher
 
@@ -39,4 +40,5 @@ __all__ = [
     "Undo",
     "Yes",
     "reply",
+    "teacher_id_of",
 ]

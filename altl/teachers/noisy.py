@@ -7,7 +7,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from altl.errors import InputError
-from altl.teachers.protocol import Answer, Demonstration, No, Question, Quit, Teacher, Yes, flipped
+from altl.teachers.protocol import Answer, Demonstration, No, Question, Quit, Teacher, Yes, flipped, teacher_id_of
 
 if TYPE_CHECKING:
     from altl.world.table import Table
@@ -33,7 +33,7 @@ class NoisyTeacher:
         self.p = p
         self.rng = rng
         self.kind = teacher.kind  # the record names who answered; the noise is in the session config
-        self.teacher_id: str | None = getattr(teacher, "teacher_id", None)
+        self.teacher_id = teacher_id_of(teacher)
 
     def answer(self, question: Question) -> Answer:
         answer = self.teacher.answer(question)

@@ -192,7 +192,15 @@ class Demonstration:
 
 
 class Teacher(Protocol):
-    """What the session needs of a teacher."""
+    """What the session needs of a teacher.
+
+    Attributes:
+        kind: the teacher as the session file records it (``oracle``, ``terminal``, a plug-in's name).
+
+    A teacher may also have ``teacher_id``, who it stands for in a study (``altl teach --teacher-id``):
+    a non-empty string, recorded in the session file, or ``None``. It is optional, so it is not part of
+    the protocol's type: ``teacher_id_of`` reads it, ``None`` for a teacher without one.
+    """
 
     kind: str
 
@@ -208,3 +216,8 @@ class Teacher(Protocol):
         """An answer contradicts earlier ones: keep it (``Yes``, the learner recovers), take it back
         (``No``) or end the session (``Quit``)."""
         ...
+
+
+def teacher_id_of(teacher: Teacher) -> str | None:
+    """``teacher``'s optional ``teacher_id`` (see ``Teacher``), ``None`` if it has none."""
+    return getattr(teacher, "teacher_id", None)
