@@ -3,7 +3,11 @@
 from __future__ import annotations
 
 import re
+import subprocess
+import sys
 from pathlib import Path
+
+import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
 DOC = ROOT / "docs" / "architecture.md"
@@ -47,3 +51,77 @@ def test_the_teacher_recipe_says_where_a_built_in_teacher_goes_and_names_teacher
     recipe = _recipe("A teacher")
     for needle in ("`TEACHERS`", "altl/teachers/registry.py", "`BUILT_IN`", "`teacher_id`", "`teacher_id_of`"):
         assert needle in recipe, needle
+
+
+def _section(start: str, end: str) -> str:
+    doc = DOC.read_text()
+    return doc[doc.index(start):doc.index(end)]
+
+
+def _rule(number: int) -> str:
+    rules = _section("## The import rules", "## The walk of data")
+    start = rules.index(f"\n{number}. ")
+    end = rules.find(f"\n{number + 1}. ", start)
+    return " ".join(rules[start:end if end > 0 else None].split())
+
+
+def _contracts() -> list[dict]:
+    tomllib = pytest.importorskip("tomllib")  # Python 3.11+
+    return tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["importlinter"]["contracts"]
+
+
+def _forbidding(sources: set[str]) -> dict:
+    [contract] = [c for c in _contracts() if c["type"] == "forbidden" and set(c["source_modules"]) == sources]
+    return contract
+
+
+def _listed_after(text: str, words: str) -> list[str]:
+    """The names in the list that follows ``words`` (a pattern) in ``text``, up to its full stop."""
+    rest = text[re.search(words, text).end():]
+    return [n.strip() for n in rest[:rest.index(".")].split(",")]
+
+
+@pytest.mark.parametrize(("rule", "sources"), [(2, {"altl.learning", "altl.core"}), (3, {"altl.world"})])
+def test_the_rules_name_the_modules_their_contract_forbids(rule, sources):
+    text = _rule(rule)
+    contract = _forbidding(sources)
+    assert _listed_after(text, r"imports? none of ") == contract["forbidden_modules"], text
+
+
+def test_only_the_cli_imports_rich_and_typer_as_rule_4_says():
+    # every module of altl but the CLI's is a source of the contract, or the one that starts it
+    text = _rule(4)
+    package = ROOT / "altl"
+    covered = [c for c in _contracts() if c["type"] == "forbidden" and set(c["forbidden_modules"]) == {"rich", "typer"}]
+    sources = {s for c in covered for s in c["source_modules"]}
+    tops = {f"altl.{p.stem if p.is_file() else p.name}" for p in package.iterdir()
+            if (p.suffix == ".py" and p.name != "__init__.py") or (p / "__init__.py").is_file()}
+    assert tops - {"altl.cli"} == sources, tops ^ sources
+    [program] = [c for c in covered if c["source_modules"] == ["altl.__main__"]]
+    assert program.get("allow_indirect_imports") is True and "`altl/__main__.py`" in text
+
+
+def test_import_altl_loads_what_the_page_says():
+    loads = " ".join(_section("`import altl` loads", "## The walk of data").split())
+    named = re.findall(r"`(altl[\w.]*)`", loads[:loads.index(" only ")])
+    code = "import sys, altl; print(' '.join(sorted(m for m in sys.modules if m.split('.')[0] == 'altl')))"
+    loaded = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, timeout=60)
+    assert sorted(named) == loaded.stdout.split(), (named, loaded.stdout)
+
+
+def test_the_walk_names_the_module_of_the_strict_loader():
+    from altl.files.yamlnodes import StrictLoader
+
+    walk = " ".join(_section("## The walk of data", "## Where a change goes").split())
+    first = walk[walk.index("1. "):walk.index("2. ")]
+    assert "strict loader" in first
+    module = StrictLoader.__module__.removeprefix("altl.").replace(".", "/") + ".py"
+    before = first[:first.index("strict loader")]
+    assert f"`{module}`" in before[before.rindex(";") if ";" in before else 0:], first
+
+
+def test_every_module_of_the_sessions_row_is_named_beside_its_idea():
+    row = next(line for line in DOC.read_text().splitlines() if line.startswith("| `altl/sessions/` |"))
+    _, _, modules, ideas, _ = row.split("|")
+    missing = [m for m in re.findall(r"`(\w+\.py)`", modules) if f"`{m}`" not in ideas]
+    assert not missing, missing
