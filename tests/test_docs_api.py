@@ -31,19 +31,3 @@ def test_every_python_block_of_the_api_page_runs(tmp_path, monkeypatch, capsys):
         STRATEGIES.pop("features-first", None)  # the page registers a strategy: other tests must not see it
     assert (tmp_path / "one.mcap").is_file() and (tmp_path / "runs.csv").is_file()
 
-
-def test_the_architecture_page_names_every_module():
-    doc = (DOC.parent / "architecture.md").read_text()
-    table = doc[doc.index("## What lives where"):doc.index("## The import rules")]
-    package = DOC.parent.parent / "altl"
-    missing = [str(p.relative_to(package)) for p in sorted(package.rglob("*.py"))
-               if p.name != "__init__.py" and f"`{p.name}`" not in table]
-    assert not missing, missing
-
-
-def test_every_module_keeps_to_one_idea_of_at_most_300_lines():
-    # docs/architecture.md: one idea per module, split before it grows past 300 lines
-    package = DOC.parent.parent / "altl"
-    long = {str(p.relative_to(package)): n for p in sorted(package.rglob("*.py"))
-            if (n := len(p.read_text().splitlines())) > 300}
-    assert not long, long

@@ -1,4 +1,6 @@
-"""docs/architecture.md: its recipes ("where a change goes") name the places a change really touches."""
+"""docs/architecture.md: its table names every module, package by package (and none over 300 lines), its
+import rules say what pyproject.toml's contracts check, and its recipes ("where a change goes") name
+the places a change really touches."""
 
 from __future__ import annotations
 
@@ -125,3 +127,48 @@ def test_every_module_of_the_sessions_row_is_named_beside_its_idea():
     _, _, modules, ideas, _ = row.split("|")
     missing = [m for m in re.findall(r"`(\w+\.py)`", modules) if f"`{m}`" not in ideas]
     assert not missing, missing
+
+
+def _table_modules() -> set[str]:
+    """Every module the table of "What lives where" names, as its path in ``altl/`` (``sessions/replay.py``)."""
+    named: set[str] = set()
+    for row in _section("## What lives where", "## The import rules").splitlines():
+        found = re.match(r"^\| `altl/([\w/]*)` \| (.*?) \|", row)
+        if not found:
+            continue
+        package, cell = found.groups()
+        for sub, inner in re.findall(r"`(\w+/)` \(([^)]*)\)", cell):  # a sub-package inline: `commands/` (`a.py`, …)
+            named |= {package + sub + m for m in re.findall(r"`(\w+\.py)`", inner)}
+        named |= {package + m for m in re.findall(r"`(\w+\.py)`", re.sub(r"`\w+/` \([^)]*\)", "", cell))}
+    return named
+
+
+def _modules() -> list[str]:
+    package = ROOT / "altl"
+    return [p.relative_to(package).as_posix() for p in sorted(package.rglob("*.py")) if p.name != "__init__.py"]
+
+
+def _unlisted(modules: list[str]) -> list[str]:
+    named = _table_modules()
+    return [m for m in modules if m not in named]
+
+
+def test_the_architecture_page_names_every_module_in_its_package():
+    assert not _unlisted(_modules())
+    stale = sorted(_table_modules() - set(_modules()))  # and names none that is gone
+    assert not stale, stale
+
+
+def test_a_module_named_like_one_of_another_package_is_not_taken_as_listed():
+    # replay.py is in sessions/ and cli/commands/, plugin.py in teachers/ and learning/strategies/
+    assert "sessions/replay.py" in _table_modules() and "teachers/plugin.py" in _table_modules()
+    extra = ["world/replay.py", "files/plugin.py", "cli/commands/plugins.py"]
+    assert _unlisted([*_modules(), *extra]) == extra
+
+
+def test_every_module_keeps_to_one_idea_of_at_most_300_lines():
+    # docs/architecture.md: one idea per module, split before it grows past 300 lines
+    package = ROOT / "altl"
+    long = {str(p.relative_to(package)): n for p in sorted(package.rglob("*.py"))
+            if (n := len(p.read_text().splitlines())) > 300}
+    assert not long, long
