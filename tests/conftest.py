@@ -1,4 +1,5 @@
-"""Shared fixtures: the bundled tasks, loaded through the real task-file loader."""
+"""Shared fixtures: the bundled tasks, loaded through the real task-file loader; files rewritten as
+older versions wrote them; one simulated session with every message it emits."""
 
 from __future__ import annotations
 
@@ -9,8 +10,12 @@ from pathlib import Path
 import pytest
 from mcap.writer import Writer
 
+from altl.evaluation.runner import TrialSpec, build_config
 from altl.files.sessionfile import read_session
 from altl.files.taskfile import load_task
+from altl.sessions.loop import Session
+from altl.sessions.wire import EventRecorder
+from altl.teachers import NoisyTeacher, OracleTeacher
 
 TASKS = Path(__file__).resolve().parent.parent / "tasks"
 
@@ -52,3 +57,23 @@ def _without_option(src: Path, dst: Path, name: str) -> None:
 def without_option():
     """``without_option(src, dst, name)``: ``src`` rewritten to ``dst`` as if recorded before option ``name``."""
     return _without_option
+
+
+def _run_session(s: TrialSpec, task, wrap=None):
+    """One trial as ``run_trial`` runs it, but keeping every emitted message; ``wrap(strategy, session)``,
+    if given, stands in for the session's strategy (to check what it chooses)."""
+    config, rngs = build_config(s, task)
+    teacher = OracleTeacher(task, config.options, rngs.teacher)
+    if s.noise > 0:
+        teacher = NoisyTeacher(teacher, s.noise, rngs.teacher)
+    messages: list[tuple[str, object]] = []
+    session = Session(config, teacher, rngs, EventRecorder(lambda topic, msg: messages.append((topic, msg))))
+    if wrap is not None:
+        session.strategy = wrap(session.strategy, session)
+    return session.run(), messages
+
+
+@pytest.fixture(scope="session")
+def run_session():
+    """``run_session(spec, task, wrap=None)``: ``(result, messages)`` of one simulated session."""
+    return _run_session

@@ -172,3 +172,12 @@ def test_every_module_keeps_to_one_idea_of_at_most_300_lines():
     long = {str(p.relative_to(package)): n for p in sorted(package.rglob("*.py"))
             if (n := len(p.read_text().splitlines())) > 300}
     assert not long, long
+
+
+def test_the_strategies_contract_is_in_tests_learning_and_the_recipes_name_the_tests_that_list_names():
+    contract = [p.relative_to(ROOT).as_posix() for p in sorted((ROOT / "tests").rglob("test_*.py"))
+                if re.search(r"^def test_every_strategy_is_covered_by_the_contract\(", p.read_text(), flags=re.M)]
+    assert contract == ["tests/learning/test_strategies.py"]
+    assert "tests/learning/test_strategies.py" in _recipe("A query strategy")
+    assert "tests/learning/test_recovery.py" in _recipe("A recovery rule")
+    assert "tests/test_docs_architecture.py" in _recipe("A module")

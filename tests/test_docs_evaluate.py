@@ -1,4 +1,5 @@
-"""docs/evaluate.md names every key of the JSON that evaluate --json and replay --json write."""
+"""docs/evaluate.md names every key of the JSON that evaluate --json and replay --json write, and every
+built-in strategy."""
 
 from __future__ import annotations
 
@@ -57,3 +58,11 @@ def test_replay_json_keys_are_named():
     table = _section("## A run\n", "\nA `trace` entry")
     assert set(run["replay"]) - _named(table) == set()
     assert "replay" in _named(table)
+
+
+def test_the_strategies_table_has_a_row_for_every_built_in_strategy():
+    from altl.learning.strategies import BUILT_IN, STRATEGIES
+
+    table = _section("## Strategies\n", "\nAll of them")
+    rows = re.findall(r"^\| `([\w-]+)` \|", table, flags=re.M)
+    assert rows == [name for name in STRATEGIES if name in BUILT_IN]

@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import re
+from pathlib import Path
+
 import pytest
 
 from altl.core.domain import Criteria
@@ -92,6 +95,13 @@ def test_rebuild_keeps_an_answer_in_between_that_fits_both(sandwich):
         Criteria.from_mapping(d, {"size": "small"}),
         Criteria.from_mapping(d, {"size": "small", "shape": "triangle"}),
     }
+
+
+def test_docs_method_describes_every_rule():
+    method = (Path(__file__).resolve().parents[2] / "docs" / "method.md").read_text()
+    rules = method[method.index("the **recovery rule** applies"):]
+    described = re.findall(r"^  - `([\w-]+)`(?: \(default\))?:", rules[:rules.index("\n\n")], flags=re.M)
+    assert sorted(described) == sorted(RECOVERY_RULES)
 
 
 def test_policies_by_name(sandwich):
