@@ -10,7 +10,8 @@ from __future__ import annotations
 import os
 import sys
 import tempfile
-from collections.abc import Collection
+from collections.abc import Callable, Collection, Iterable
+from dataclasses import dataclass
 from pathlib import Path
 from typing import IO
 
@@ -19,29 +20,63 @@ from altl.errors import InputError
 STDOUT = "-"  # as a file name: standard output
 
 
+def identity(path: Path | str) -> object:
+    """What ``path`` names, however written: the file itself (a link, a hard link or another path to it
+    is the same file), or for a file that is not there, the path a write would create (every link on
+    the way followed, a dangling one too)."""
+    try:
+        found = os.stat(path)
+    except (OSError, ValueError):
+        return Path(os.path.realpath(path))
+    return (found.st_dev, found.st_ino)
+
+
 def check_outputs(outputs: dict[str, Path | str | None], pipes: Collection[str] = (),
-                  inputs: Collection[Path | str] = ()) -> bool:
+                  inputs: Collection[Path | str] = (), made: Made | None = None) -> bool:
     """That the files ``outputs`` name (option → its file; ``None``: not asked for) can be written as
     asked: at most one of the options ``pipes`` is ``-`` (more would mix on stdout), no two name one
-    file (the second would overwrite the first without a word), and none is one of the command's
-    ``inputs``. Whether one writes to stdout; else an ``InputError`` naming the option."""
+    file (the second would overwrite the first without a word), none is one of the command's
+    ``inputs`` (a task file, its domain file, a session file read), and none is one of the new files
+    that ``made`` plans (``--record``'s sessions), written before the outputs. Files are compared as
+    what they are, through links too (``identity``). Whether one writes to stdout; else an
+    ``InputError`` naming the option."""
     piped = [what for what in pipes if str(outputs.get(what)) == STDOUT]
     if len(piped) > 1:
         raise InputError(f"only one output can be '-' (stdout), not {' and '.join(piped)}", field=piped[1])
-    seen: dict[Path, str] = {}
+    read = {identity(given) for given in inputs}
+    seen: dict[object, str] = {}
     for what, path in outputs.items():
         if path is None or what in piped:
             continue
-        key = Path(os.path.abspath(path))
+        key, option = identity(path), what.split("'")[0]
         if key in seen:
             raise InputError(f"{seen[key]} and {what} would both write {str(path)!r}; give each its own file",
-                             field=what.split("'")[0])
+                             field=option)
         seen[key] = what
-        for given in inputs:
-            if key.exists() and os.path.samefile(key, given):
-                raise InputError(f"{str(path)!r} is one of the files this command reads; give the output its own "
-                                 "file", field=what.split("'")[0])
+        if key in read:
+            raise InputError(f"{str(path)!r} is one of the files this command reads; give the output its own "
+                             "file", field=option)
+        if made is not None and made.plans(path):
+            raise InputError(f"{str(path)!r} is one of the session files {made.option} writes, and the output "
+                             "would replace it; give the output its own file", field=option)
     return bool(piped)
+
+
+@dataclass(frozen=True)
+class Made:
+    """The new files an option (``--record``) writes into ``folder``, all named by ``plan()``, which is
+    called only for an output in that folder (a batch of 100,000 trials plans as many names)."""
+
+    option: str
+    folder: Path
+    plan: Callable[[], Iterable[Path]]
+
+    def plans(self, path: Path | str) -> bool:
+        """Whether writing ``path`` would write one of the planned files (they do not exist yet)."""
+        real = Path(os.path.realpath(path))
+        if real.parent != Path(os.path.realpath(self.folder)):
+            return False
+        return any(planned.name == real.name for planned in self.plan())
 
 
 def shown_target(path: Path | str) -> str:

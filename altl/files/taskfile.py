@@ -18,7 +18,8 @@ from altl.files.bundled import bundled_task_paths, bundled_tasks_dir, is_path, r
 from altl.files.schema import DomainDoc, TaskDoc, build_domain, build_task
 from altl.files.yamlnodes import YamlDoc, read_yaml
 
-__all__ = ["bundled_task_paths", "bundled_tasks_dir", "load_any", "load_domain", "load_task", "resolve_task"]
+__all__ = ["bundled_task_paths", "bundled_tasks_dir", "load_any", "load_domain", "load_task", "read_by",
+           "resolve_task"]
 
 _T = TypeVar("_T")
 _KIND = {"actions": "task", "attributes": "domain"}
@@ -32,6 +33,14 @@ def load_domain(path: str | Path) -> Domain:
 def load_task(path: str | Path) -> Task:
     """Read and validate a task file and the domain file it names (relative to the task file)."""
     return _task(read_yaml(Path(path)))
+
+
+def read_by(path: str | Path) -> list[Path]:
+    """The files ``load_task(path)`` reads: the task file and the domain file it names (which no output
+    of a command that reads the task may write over)."""
+    doc = read_yaml(Path(path))
+    domain = doc.data.get("domain") if isinstance(doc.data, dict) else None
+    return [Path(path), *([doc.path.parent / domain] if isinstance(domain, str) else [])]
 
 
 def load_any(path: str | Path) -> Domain | Task:

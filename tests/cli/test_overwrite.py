@@ -73,3 +73,64 @@ def test_a_fifo_is_still_an_output_the_tables_can_go_to(tmp_path):
     reader.join(timeout=30)
     assert result.returncode == 0, result.stderr
     assert got and got[0].startswith(b"task,") and got[0].count(b"\n") == 3  # the header and two runs
+
+
+@pytest.fixture
+def tasks(tmp_path):
+    shutil.copytree(bundled_tasks_dir(), tmp_path / "tasks")
+    return tmp_path / "tasks"
+
+
+@pytest.mark.parametrize("option", ["--json", "--csv", "--queries-csv"])
+@pytest.mark.parametrize("written", ["as named", "through a link", "by another path"])
+def test_evaluate_does_not_write_over_the_domain_file_its_task_reads(tasks, option, written):
+    # `evaluate sandwich --json tasks/domains/blocks.yaml` wrote the JSON over the bundled domain, exit 0
+    domain = tasks / "domains" / "blocks.yaml"
+    target = {"as named": domain, "by another path": tasks / ".." / "tasks" / "domains" / "blocks.yaml",
+              "through a link": tasks.parent / "link.yaml"}[written]
+    if written == "through a link":
+        target.symlink_to(domain)
+    before = domain.read_bytes()
+    result = runner.invoke(app, ["evaluate", str(tasks / "sandwich.yaml"), option, str(target)])
+    assert result.exit_code == 2, result.output
+    assert f"altl: error: {option}: '{target}' is one of the files this command reads" in result.output
+    assert domain.read_bytes() == before
+
+
+def test_evaluate_does_not_write_the_plots_data_over_a_domain_file(tasks):
+    # --plot d.png writes its data to d.csv, which was the task's domain file
+    domain = tasks / "d.csv"
+    shutil.copy(tasks / "domains" / "blocks.yaml", domain)
+    task = tasks / "mine.yaml"
+    task.write_text((tasks / "sandwich.yaml").read_text().replace("domain: domains/blocks.yaml", "domain: d.csv"))
+    before = domain.read_bytes()
+    result = runner.invoke(app, ["evaluate", str(task), "--plot", str(tasks / "d.png")])
+    assert result.exit_code == 2, result.output
+    assert "is one of the files this command reads" in result.output and "d.csv" in result.output
+    assert domain.read_bytes() == before
+
+
+@pytest.mark.parametrize("option", ["--json", "--csv", "--queries-csv"])
+@pytest.mark.parametrize("linked", [False, True])
+def test_no_output_replaces_a_session_file_record_is_to_write(tmp_path, option, linked):
+    # `--record rr/ --json rr/<the run's session file>` wrote the JSON over the only record, exit 0
+    first = tmp_path / "first"
+    assert runner.invoke(app, ["evaluate", "sandwich", "--record", str(first)]).exit_code == 0
+    (name,) = [p.name for p in first.iterdir()]  # the name a run's session file gets
+    folder = tmp_path / "rr"
+    folder.mkdir()
+    into = folder
+    if linked:  # the same folder by another name
+        into = tmp_path / "rr-link"
+        into.symlink_to(folder)
+    result = runner.invoke(app, ["evaluate", "sandwich", "--record", str(folder), option, str(into / name)])
+    assert result.exit_code == 2, result.output
+    assert f"altl: error: {option}: '{into / name}' is one of the session files --record writes" in result.output
+    assert list(folder.iterdir()) == []  # refused before any run
+
+
+def test_an_output_beside_the_records_is_still_written(tmp_path):
+    folder = tmp_path / "rr"
+    result = runner.invoke(app, ["evaluate", "sandwich", "--record", str(folder), "--json", str(folder / "runs.json")])
+    assert result.exit_code == 0, result.output
+    assert sorted(p.suffix for p in folder.iterdir()) == [".json", ".mcap"]

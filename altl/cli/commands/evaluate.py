@@ -26,6 +26,7 @@ from altl.cli.arguments import (
 from altl.cli.output import err, fail, out
 from altl.cli.writable import (
     STDOUT,
+    Made,
     check_outputs,
     shown_target,
     table_target,
@@ -149,10 +150,10 @@ def _evaluate(tasks: list[str] | None, trials: int, seed: int, scene: str | None
     from altl.cli.render import summary_table
     from altl.cli.table_two import table_two
     from altl.evaluation.plots import csv_path
-    from altl.evaluation.runner import make_specs
+    from altl.evaluation.runner import make_specs, planned_files
     from altl.evaluation.summary import report
     from altl.files.recording import file_stem
-    from altl.files.taskfile import bundled_task_paths, load_task, resolve_task
+    from altl.files.taskfile import bundled_task_paths, load_task, read_by, resolve_task
     from altl.learning.recovery import RECOVERY_RULES
     from altl.learning.strategies import get_strategy
     from altl.teachers.registry import teacher_factory
@@ -190,9 +191,16 @@ def _evaluate(tasks: list[str] | None, trials: int, seed: int, scene: str | None
     if teacher_error is not None:
         errors = list[float | None](parse_teacher_errors(teacher_error, overrides))
     tables = tables or Tables()
+    specs = make_specs(
+        [str(p) for p in paths], strategies, noises, trials=trials, seed=seed, scene=scene,
+        demos=demos, overrides=overrides, recoveries=recoveries,
+        record_dir=str(record) if record else None, teacher_errors=errors, teacher=teacher,
+    )
     piped = check_outputs({"--json": json_file, "--csv": tables.runs, "--queries-csv": tables.queries, "--plot": plot,
                            "--plot's data": None if plot is None else csv_path(plot)},
-                          pipes=("--json", "--csv", "--queries-csv"), inputs=paths)
+                          pipes=("--json", "--csv", "--queries-csv"), inputs=[f for p in paths for f in read_by(p)],
+                          made=None if record is None else Made("--record", record,
+                                                                 lambda: filter(None, planned_files(specs))))
     if json_file not in (None, STDOUT):
         writable_file(Path(json_file), "--json")
     if plot is not None:
@@ -201,11 +209,6 @@ def _evaluate(tasks: list[str] | None, trials: int, seed: int, scene: str | None
     if record is not None:
         writable_folder(record, "--record")
     _check_extras(plot, dask)
-    specs = make_specs(
-        [str(p) for p in paths], strategies, noises, trials=trials, seed=seed, scene=scene,
-        demos=demos, overrides=overrides, recoveries=recoveries,
-        record_dir=str(record) if record else None, teacher_errors=errors, teacher=teacher,
-    )
     from altl.evaluation.runner import TrialsStopped
 
     stop: TrialsStopped | None = None

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import os
 from pathlib import Path
 from typing import Annotated
 
@@ -10,7 +9,7 @@ import typer
 
 from altl.cli.arguments import QueriesCsvOption, file_option, refuse_repeats
 from altl.cli.output import counted, err, fail, say
-from altl.cli.writable import check_outputs, shown_target, table_target
+from altl.cli.writable import check_outputs, identity, shown_target, table_target
 from altl.errors import AltlError
 
 
@@ -30,22 +29,12 @@ def export(
     read or replayed is named and left out (exit 1). A file given twice is refused.
     """
     try:
-        refuse_repeats([_identity(Path(f)) for f in session_files], session_files, "SESSION.mcap")
+        refuse_repeats([identity(f) for f in session_files], session_files, "SESSION.mcap")
         failed = _export([Path(f) for f in session_files], csv_file, queries_csv)
     except AltlError as e:
         fail(e)
     if failed:
         raise typer.Exit(code=1)
-
-
-def _identity(path: Path) -> object:
-    """What ``path`` names, however written: the file itself (a link or another path to it is the same
-    file), or for a file that is not there, its absolute path."""
-    try:
-        found = os.stat(path)
-    except OSError:
-        return path.resolve()
-    return (found.st_dev, found.st_ino)
 
 
 def _export(paths: list[Path], csv_file: Path | None, queries_csv: Path | None) -> int:
