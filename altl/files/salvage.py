@@ -77,8 +77,10 @@ class Salvage:
     """Every readable record of an MCAP file, in file order, and how the file ends.
 
     Attributes:
-        complete: read to its footer without damage.
+        complete: read to its footer without damage, and nothing after it.
         read_to_end: read to its footer, with damage passed over (``damage`` says where).
+        trailing: how many bytes follow the footer's closing magic (another file appended, or junk):
+            not read, and the file is not complete.
         problem: how the file ends or is damaged, in words ("" when complete).
         lost: by topic, the messages the file's own statistics count that were not read; ``None``
             when the file is damaged and its statistics could not be read, so the loss is not known.
@@ -93,6 +95,7 @@ class Salvage:
     lost: dict[str, int] | None = field(default_factory=dict)
     complete: bool = False
     read_to_end: bool = False
+    trailing: int = 0
     problem: str = ""
 
 
@@ -190,13 +193,25 @@ def salvage(data: bytes) -> Salvage:
         if isinstance(record, Footer):
             if data[at:at + len(MAGIC)] != MAGIC:
                 stop = "it was cut off in its closing magic bytes, after the footer"
+            found.trailing = max(0, len(data) - at - len(MAGIC))
             break
     _sort(found, records)
     found.read_to_end = not stop
-    found.complete = not stop and not found.damage and not found.unusable
+    found.complete = not stop and not found.damage and not found.unusable and not found.trailing
     found.problem = stop + (f"; before it, {damage_note(found)}" if stop and (found.damage or found.unusable)
-                            else "" if stop else damage_note(found) if not found.complete else "")
+                            else "" if stop else damage_note(found) if found.damage or found.unusable else "")
+    if found.trailing:
+        found.problem = "; ".join(filter(None, [found.problem, _trailing_note(data, found.trailing)]))
     return found
+
+
+def _trailing_note(data: bytes, n: int) -> str:
+    """The bytes after a file's closing magic, in words: nothing MCAP writes, so not read as this session."""
+    start = len(data) - n
+    joined = data[start:].startswith(MAGIC)
+    return (f"{n:,} byte{'' if n == 1 else 's'} follow its MCAP footer (from byte {start} to the end), which were "
+            "not read" + (": they start as an MCAP file does, so another file was appended to this one (tail -c "
+                          f"+{start + 1} gives it back)" if joined else ""))
 
 
 def _stopped(data: bytes, at: int, reason: str, e: BaseException) -> str:
