@@ -20,7 +20,7 @@ from typing import Any, BinaryIO
 from mcap.decoder import DecoderFactory
 from mcap.records import Schema
 
-from altl.core.version import __version__
+from altl.core.version import __version__, written_by_newer
 from altl.errors import SessionFileError
 from altl.files.message_check import MalformedMessage, parse_message
 from altl.files.recording import STOPPED, discard, open_new, os_error, writer_for
@@ -133,14 +133,20 @@ def read_session(source: str | Path | BinaryIO) -> SessionRecord:
     found = _salvage(data, name)
     messages: list[tuple[str, dict[str, Any]]] = []
     other: dict[str, str] = {}  # topic: encoding, of messages not in JSON (altl writes none)
+    newer: str | None = None  # what the session message says of the altl that wrote the file
     for k, record in enumerate(found.messages, start=1):
         channel = found.channels[record.channel_id]
         if channel.message_encoding != "json":
             other.setdefault(channel.topic, channel.message_encoding)
             continue
+        if channel.topic == "/altl/session" and newer is None:
+            newer = written_by_newer(_recorded_version(record.data))
         try:
             messages.append((channel.topic, parse_message(channel.topic, record.data)))
         except MalformedMessage as e:
+            if newer:  # a later altl may write a message this one does not know the shape of
+                raise SessionFileError(f"{name}: the file was {newer}, which cannot read its message {k} "
+                                       f"({channel.topic}: {e}); upgrade altl to read it") from None
             raise SessionFileError(f"{name}: message {k} ({channel.topic}) is malformed: {e}") from None
     note = _note(found, len(found.messages), len(found.messages) - len(messages))
     if "/altl/session" in other:
@@ -168,6 +174,15 @@ def read_session(source: str | Path | BinaryIO) -> SessionRecord:
     seconds = (max(times) - min(times)) / 1e9
     return SessionRecord(name, messages, found.complete and not recovered, note, damaged, lost, seconds, stopped,
                          _declared(found))
+
+
+def _recorded_version(data: bytes) -> object:
+    """The ``altl_version`` a session message records, read before the message is checked."""
+    try:
+        parsed = json.loads(data)
+    except (ValueError, RecursionError):
+        return None
+    return parsed.get("altl_version") if isinstance(parsed, dict) else None
 
 
 def _declared(found: Salvage) -> dict[str, frozenset[str]]:

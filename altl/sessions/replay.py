@@ -19,6 +19,7 @@ from altl.core.limits import MAX_DEMOS, MAX_SEED
 from altl.core.options import recorded_options
 from altl.core.rngs import make_rngs
 from altl.core.validation import brief as cut
+from altl.core.version import written_by_newer
 from altl.errors import AltlError, ReplayDivergence, SessionFileError
 from altl.files.messages import to_json, without_none
 from altl.files.sessionfile import SessionRecord, read_session
@@ -64,40 +65,49 @@ def _object(task: Task, msg: dict[str, Any]) -> SceneObject:
     return task.domain.make_object(msg["values"], id=msg.get("id"))
 
 
-def _in_range(s: dict[str, Any], name: str, low: float, high: float) -> None:
+def _in_range(s: dict[str, Any], name: str, low: int, high: int) -> None:
     whole = name != "noise"  # the recorder writes the others as JSON integers: 1.0, true and "1" are none
     if isinstance(s[name], bool) or not isinstance(s[name], int if whole else (int, float)):
         raise ValueError(f"{name}: expected {'a whole number' if whole else 'a number'}, got {_short(s[name])}")
     if not low <= s[name] <= high:
-        raise ValueError(f"{name}: {s[name]!r} is outside [{low:g}, {high:g}]")
+        raise ValueError(f"{name}: {_short(s[name])} is outside [{low}, {high}]")
 
 
 def config_from_record(record: SessionRecord) -> tuple[SessionConfig, Task]:
     """The session's config, rebuilt from its ``/altl/session`` message (whose field types the reader
-    has checked); ``SessionFileError`` naming the field when a value cannot be used."""
-    s = record.session
+    has checked); ``SessionFileError`` naming the file and the field when a value cannot be used, and
+    saying so when a later altl wrote the file (what it records may be what this version cannot know)."""
     try:
-        for name, high in (("seed", MAX_SEED), ("trial", MAX_SEED), ("demos", MAX_DEMOS), ("noise", 1)):
-            _in_range(s, name, 0, high)
-        if s["strategy"] not in strategy_names():  # plug-ins too
-            raise SessionFileError(f"{record.path}: the session was made with the strategy {s['strategy'][:40]!r}, "
-                                   f"which is not installed here (known: {', '.join(strategy_names())}); install "
-                                   "the plug-in that provides it to replay this file")
-        if s["recovery"] not in RECOVERY_RULES:
-            raise ValueError(f"recovery: unknown recovery {s['recovery'][:40]!r} (known: {', '.join(RECOVERY_RULES)})")
-        task = task_from_dict(s["task"])
-        scene = tuple(_object(task, o) for o in s["scene"])
-        options = recorded_options(s["options"])
-        config = SessionConfig(
-            task=task, scene_name=s["scene_name"], scene=scene, options=options, strategy=s["strategy"],
-            seed=int(s["seed"]), trial=int(s["trial"]), demos=int(s["demos"]), noise=float(s["noise"]),
-            recovery=s["recovery"],
-        )
-    except SessionFileError:
-        raise
+        return _config(record)
     except (AltlError, KeyError, TypeError, ValueError, OverflowError) as e:
-        raise SessionFileError(f"{record.path}: the /altl/session message is malformed: {_short(str(e), 300)}") \
-            from None
+        detail = f"{e.args[0]}: required key is missing" if isinstance(e, KeyError) else cut(str(e), 300)
+        newer = written_by_newer(record.session.get("altl_version"))
+        if newer:
+            raise SessionFileError(f"{record.path}: the file was {newer}, which cannot replay it ({detail}); "
+                                   "upgrade altl to replay it") from None
+        if isinstance(e, SessionFileError):
+            raise SessionFileError(f"{record.path}: {detail}") from None
+        raise SessionFileError(f"{record.path}: the /altl/session message is malformed: {detail}") from None
+
+
+def _config(record: SessionRecord) -> tuple[SessionConfig, Task]:
+    s = record.session
+    for name, high in (("seed", MAX_SEED), ("trial", MAX_SEED), ("demos", MAX_DEMOS), ("noise", 1)):
+        _in_range(s, name, 0, high)
+    if s["strategy"] not in strategy_names():  # plug-ins too
+        raise SessionFileError(f"the session was made with the strategy {s['strategy'][:40]!r}, which is not "
+                               f"installed here (known: {', '.join(strategy_names())}); install the plug-in "
+                               "that provides it to replay this file")
+    if s["recovery"] not in RECOVERY_RULES:
+        raise ValueError(f"recovery: unknown recovery {s['recovery'][:40]!r} (known: {', '.join(RECOVERY_RULES)})")
+    task = task_from_dict(s["task"])
+    scene = tuple(_object(task, o) for o in s["scene"])
+    options = recorded_options(s["options"])
+    config = SessionConfig(
+        task=task, scene_name=s["scene_name"], scene=scene, options=options, strategy=s["strategy"],
+        seed=int(s["seed"]), trial=int(s["trial"]), demos=int(s["demos"]), noise=float(s["noise"]),
+        recovery=s["recovery"],
+    )
     return config, task
 
 
@@ -201,6 +211,10 @@ def replay(path: str | Path) -> ReplayReport:
     report = ReplayReport(record, result, compared=0)
     if not record.complete:
         report.notes.append(record.end_note)
+    newer = written_by_newer(record.session.get("altl_version"))
+    if newer:  # a field it added is not compared (see _same): the match is of what this version knows
+        report.notes.append(f"the file was {newer}: only what this version knows of is compared; upgrade altl "
+                            "to replay it in full")
     report.divergence = _first_difference(recorded, produced)
     if report.divergence:  # the messages that matched before it count as compared
         report.compared = next((k for k, (topic, payload) in enumerate(recorded)
@@ -269,7 +283,9 @@ def check(report: ReplayReport) -> None:
 
 
 def _with_damage(record: SessionRecord, divergence: str) -> str:
-    """``divergence``, and on a damaged file the damage, its likely cause (unless it names it already)."""
+    """``divergence``, and its likely cause: on a damaged file the damage (unless it names it already),
+    on a file a later altl wrote that version."""
     if record.damaged and "damage" not in divergence:
-        return f"{divergence} (the file is damaged: {cut(record.end_note, 400)})"
-    return divergence
+        divergence = f"{divergence} (the file is damaged: {cut(record.end_note, 400)})"
+    newer = written_by_newer(record.session.get("altl_version"))
+    return f"{divergence} (the file was {newer}: upgrade altl to replay it)" if newer else divergence
