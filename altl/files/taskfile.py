@@ -6,6 +6,8 @@ its names are re-exported here.)
 
 from __future__ import annotations
 
+import errno
+import os
 from collections.abc import Callable
 from pathlib import Path
 from typing import TypeVar
@@ -14,7 +16,8 @@ from pydantic import ValidationError
 
 from altl.core.domain import Domain, Task
 from altl.core.validation import Problem, fail, problem, shown
-from altl.files.bundled import bundled_task_paths, bundled_tasks_dir, is_path, resolve_task
+from altl.errors import InputError
+from altl.files.bundled import bundled_task_paths, bundled_tasks_dir, resolve_task
 from altl.files.schema import DomainDoc, TaskDoc, build_domain, build_task
 from altl.files.yamlnodes import YamlDoc, read_yaml
 
@@ -65,6 +68,23 @@ def _top(doc: YamlDoc, wanted: str | None) -> dict[str, object]:
     return doc.data
 
 
+def _missing(path: Path) -> str | None:
+    """Why there is no domain file at ``path`` to read, in words; ``None`` when there is something."""
+    try:
+        os.stat(path)
+    except ValueError:  # a NUL byte in the name
+        return f"domain file not found: {path}"
+    except OSError as e:
+        if e.errno == errno.ELOOP:
+            return f"the domain file is a loop of symbolic links: {path}"
+        if e.errno not in (errno.ENOENT, errno.ENOTDIR):
+            return f"cannot read the domain file {path}: {e.strerror}"
+        if os.path.islink(path):
+            return f"domain file not found: {path} is a link to {os.readlink(path)}, which does not exist"
+        return f"domain file not found: {path}"
+    return None
+
+
 def _located(doc: YamlDoc, build: Callable[[], _T]) -> _T:
     try:
         return build()
@@ -83,12 +103,19 @@ def _task(doc: YamlDoc) -> Task:
     def build() -> Task:
         task = TaskDoc.model_validate(doc.data)
         domain_path = doc.path.parent / task.domain
-        if not is_path(domain_path, "any"):  # a folder or a FIFO is read, and says what it is
-            raise fail(("domain",), f"domain file not found: {domain_path}")
+        missing = _missing(domain_path)
+        if missing:
+            raise fail(("domain",), missing)
+        try:
+            domain = load_domain(domain_path)
+        except InputError as e:
+            if e.where != str(domain_path):  # a problem inside the domain file: at its own line
+                raise
+            raise fail(("domain",), f"{domain_path}: {e.message}") from None  # a folder, a FIFO: at the task's line
         try:
             source = doc.path.resolve()
         except (OSError, RuntimeError):
             source = doc.path.absolute()
-        return build_task(task, load_domain(domain_path), source)
+        return build_task(task, domain, source)
 
     return _located(doc, build)

@@ -175,6 +175,26 @@ def test_a_domain_that_is_a_folder_or_a_fifo_says_what_it_is(tmp_path):
         assert said in str(_error(load_task, path))
 
 
+@pytest.mark.parametrize(("given", "said"), [
+    (".", "domain: {}: cannot read the file: a folder"),
+    ("pipe.yaml", "domain: {}: cannot read the file: a FIFO"),
+    ("loop.yaml", "domain: the domain file is a loop of symbolic links: {}"),
+    ("dangling.yaml", "domain: domain file not found: {} is a link to nowhere.yaml, which does not exist"),
+    ("missing.yaml", "domain: domain file not found: {}"),
+])
+def test_a_domain_that_cannot_be_read_is_named_at_the_task_files_domain_line(tmp_path, given, said):
+    # `domain: .` said only `.: cannot read the file: a folder`, without the task file; a link loop said "not found"
+    os.mkfifo(tmp_path / "pipe.yaml")
+    (tmp_path / "loop.yaml").symlink_to("loop.yaml")
+    (tmp_path / "dangling.yaml").symlink_to("nowhere.yaml")
+    task = tmp_path / "task.yaml"
+    task.write_text(SANDWICH.replace("domain: domains/blocks.yaml", f"domain: {given}"))
+    line = next(n for n, text in enumerate(task.read_text().splitlines(), start=1) if text.startswith("domain:"))
+    result = CliRunner().invoke(app, ["validate", str(task)])
+    assert result.exit_code == 2
+    assert result.output == f"altl: error: {task}:{line}:9: {said.format(tmp_path / given)}\n"
+
+
 @pytest.mark.parametrize(("given", "said"), [("''", "TASK: no task given"), ("FIFO", "cannot read the file: a FIFO")])
 def test_a_task_argument_that_is_no_file_says_what_it_is(tmp_path, given, said):
     fifo = tmp_path / "task.yaml"
