@@ -79,6 +79,13 @@ class Made:
         return any(planned.name == real.name for planned in self.plan())
 
 
+def not_stdout(path: Path | str | None, what: str, why: str, noun: str = "file") -> None:
+    """An ``InputError`` naming the option ``what`` when ``path`` is ``-``: a session file (or a
+    folder of them) is no stream; ``why`` says what stdout cannot be for it."""
+    if path is not None and str(path) == STDOUT:
+        raise InputError(f"{why}; give a {noun} name (./- for a {noun} named '-')", field=what)
+
+
 def shown_target(path: Path | str) -> str:
     """``path`` as a message names it: ``stdout`` for ``-``."""
     return "stdout" if str(path) == STDOUT else str(path)

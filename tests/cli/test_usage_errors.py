@@ -82,3 +82,19 @@ def test_the_largest_seed_is_recorded_and_replays(tmp_path):
 def test_more_demonstrations_than_a_session_file_holds_are_refused(command):
     result = runner.invoke(app, [*command, "--demos", "10001"], input="")  # 10**6 ran for hours
     assert result.exit_code == 2 and result.output.startswith("altl: error: --demos: "), result.output
+
+
+@pytest.mark.parametrize(("args", "says"), [
+    (["teach", "--out", "-"], "--out: the session file cannot be stdout ('-'), where the robot talks to you; give a "
+                              "file name (./- for a file named '-')"),
+    (["recover", str(SESSIONS / "paper-sandwich.mcap"), "-"], "FIXED.mcap: the recovered session cannot be stdout"),
+    (["evaluate", "sandwich", "--record", "-"], "--record: the sessions are files in a folder, not stdout ('-'); "
+                                                "give a folder name (./- for a folder named '-')"),
+])
+def test_a_session_file_output_of_dash_is_refused_not_made_a_file_named_dash(tmp_path, monkeypatch, args, says):
+    # `altl teach --out -` recorded to a file named '-' (and so did recover; --record made a folder '-')
+    monkeypatch.chdir(tmp_path)
+    result = runner.invoke(app, args, input="")
+    assert result.exit_code == 2
+    assert result.output.startswith(f"altl: error: {says}") and result.output.count("\n") == 1, result.output
+    assert list(tmp_path.iterdir()) == []

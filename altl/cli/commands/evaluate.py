@@ -28,6 +28,7 @@ from altl.cli.writable import (
     STDOUT,
     Made,
     check_outputs,
+    not_stdout,
     shown_target,
     table_target,
     writable_file,
@@ -191,6 +192,7 @@ def _evaluate(tasks: list[str] | None, trials: int, seed: int, scene: str | None
     if teacher_error is not None:
         errors = list[float | None](parse_teacher_errors(teacher_error, overrides))
     tables = tables or Tables()
+    not_stdout(record, "--record", "the sessions are files in a folder, not stdout ('-')", "folder")
     specs = make_specs(
         [str(p) for p in paths], strategies, noises, trials=trials, seed=seed, scene=scene,
         demos=demos, overrides=overrides, recoveries=recoveries,

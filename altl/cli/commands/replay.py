@@ -137,10 +137,12 @@ def recover(
     """Rewrite every readable record of a cut-off or damaged session file into a valid MCAP file,
     marked as recovered from a file read in part (replay and export go on saying so).
     """
+    from altl.cli.writable import not_stdout
     from altl.files.sessionfile import read_session
     from altl.files.sessionfile import recover as do_recover
 
     try:
+        not_stdout(fixed, "FIXED.mcap", "the recovered session cannot be stdout ('-'): it is a file to replay")
         record = read_session(broken)
         n = do_recover(broken, fixed)
     except AltlError as e:

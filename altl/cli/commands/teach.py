@@ -22,6 +22,7 @@ from altl.cli.arguments import (
     teacher_error_option,
 )
 from altl.cli.output import counted, err, fail, out, percent, say, tell
+from altl.cli.writable import not_stdout
 from altl.core.limits import MAX_DEMOS
 from altl.core.stops import STOPPING, Stopped, catching_stops, raise_stopped
 from altl.errors import AltlError, InputError
@@ -101,6 +102,7 @@ def _teach(task_name: str | None, scene: str | None, demos: int, seed: int, out_
     from altl.world.scenes import default_scene, scene_objects
     from altl.world.table import Table
 
+    not_stdout(out_file, "--out", "the session file cannot be stdout ('-'), where the robot talks to you")
     task = load_task(resolve_task(task_name))
     overrides = parse_sets(sets)
     if teacher_error is not None:
