@@ -90,6 +90,8 @@ def test_a_taught_session_whose_strategy_calls_sys_exit_is_not_passed_by_replay(
     assert taught.returncode == 1, taught.stderr
     said = "plug-in strategy 'exits' raised SystemExit in choose(): sys.exit(0) (make-sandwich, trial 0)"
     assert said in _last_line(taught)
+    # where the session went was not said, as it is after every other stop
+    assert f"{said}; the session so far is saved in {(tmp_path / 's.mcap').resolve()}" in _last_line(taught)
     replayed = _altl(misbehaving, "replay", "s.mcap", cwd=tmp_path)
     assert replayed.returncode == 1 and said in _last_line(replayed)
     exported = _altl(misbehaving, "export", "s.mcap", "--csv", "s.csv", cwd=tmp_path)

@@ -82,11 +82,12 @@ def debugging() -> bool:
     return bool(os.environ.get(DEBUG_ENV)) or "--debug" in sys.argv
 
 
-def fail(error: AltlError) -> NoReturn:
-    """Print one clear line for ``error`` on stderr and exit with its code. An exception a plug-in
-    raised (a ``PluginError``'s cause) is the plug-in author's to debug: ``--debug`` prints its
-    traceback first, and without it the line says so."""
-    line = error_line(error)
+def fail(error: AltlError, then: str = "") -> NoReturn:
+    """Print one clear line for ``error`` (and ``then``, what became of the work: ``the session so far
+    is saved in …``) on stderr and exit with its code. An exception a plug-in raised (a
+    ``PluginError``'s cause) is the plug-in author's to debug: ``--debug`` prints its traceback first,
+    and without it the line says so."""
+    line = error_line(error) + (escape(f"; {then}") if then else "")
     plugin = error if isinstance(error, PluginError) else error.__cause__  # a batch stopped by a plug-in's error
     if isinstance(plugin, PluginError) and plugin.raised:
         if debugging():

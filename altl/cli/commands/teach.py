@@ -128,8 +128,10 @@ def _teach(task_name: str | None, scene: str | None, demos: int, seed: int, out_
                               clock=time.monotonic if interactive else None,
                               teacher_id=teacher_id.strip() if teacher_id else None)
     parked = Table(task.domain, objects).parked  # a scene too wide to park is an error before anything is shown
+    recording = False  # whether the file is this session's (an existing one is refused, and is not)
     try:
         with catching_stops(_STOPS, _stop), recorded_session(path) as emit:  # an existing file: refused at once
+            recording = True
             console.print(escape(f"Teaching {task.name} — {counted(len(task.actions), 'action')}, bottom of the "
                                  "stack first: " + ", ".join(a.label for a in task.actions)), style="bold",
                           highlight=False)
@@ -159,6 +161,10 @@ def _teach(task_name: str | None, scene: str | None, demos: int, seed: int, out_
         kept = f"the session so far is saved in {path}" if path.exists() else "nothing was recorded"
         say(err(), "", f"{why}; {kept}")
         raise typer.Exit(code=code) from None
+    except AltlError as e:  # a plug-in's mistake, a full disk: the file holds what came before, finished
+        if recording and path.exists():
+            fail(e, then=f"the session so far is saved in {path}")
+        raise
     console.print(learned_table(result))
     for line in summary_lines(result):
         tell(console, "", line)
