@@ -8,4 +8,7 @@ MAX_DEMOS = 10_000
 # Trials of one evaluate cell, and worker processes: every trial is planned before the first runs.
 MAX_TRIALS = 100_000
 MAX_WORKERS = 256
+# Scene ids: recorded as JSON integers, which JSON readers (Foxglove's too) hold as doubles, exact only
+# up to 2^53 - 1; a larger id would reach them as another number.
+MAX_SCENE_ID = 2**53 - 1
 MAX_ATTRIBUTES = 24  # a hypothesis is a bitmask over the attributes: 2**24 of them is 64 MiB as uint32

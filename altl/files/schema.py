@@ -14,7 +14,7 @@ from typing import Annotated, Any
 from pydantic import AfterValidator, BaseModel, BeforeValidator, Field, Strict, model_validator
 
 from altl.core.domain import Action, Criteria, DemoStep, Domain, Expectation, SceneObject, Task, Tile
-from altl.core.limits import MAX_ATTRIBUTES
+from altl.core.limits import MAX_ATTRIBUTES, MAX_SCENE_ID
 from altl.core.options import parse_options
 from altl.core.validation import Loc, Number, brief, fail, known, shown, within
 from altl.errors import InputError
@@ -128,7 +128,8 @@ class StepDoc(ObjectDoc):
 
 
 class SceneObjectDoc(ObjectDoc):
-    id: Annotated[int, Strict(), Field(gt=0)]
+    id: Annotated[int, Strict(), Field(gt=0), _rule(lambda i: i <= MAX_SCENE_ID, "must be at most 2^53 - 1 "
+                  f"({MAX_SCENE_ID}, the largest whole number JSON readers hold exactly), got {{}}")]
     at: Annotated[None, BeforeValidator(_no_point)] = None
 
 

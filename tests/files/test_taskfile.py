@@ -561,6 +561,41 @@ def test_scene_id_must_be_a_positive_whole_number(tmp_path):
     )
 
 
+def test_a_scene_id_is_at_most_what_a_json_reader_holds_exactly(tmp_path):
+    # id: 99999999999999999999999999 was accepted and recorded; Foxglove read it as another number
+    for big in (10**26, 2**53):
+        _bad_task(
+            tmp_path,
+            "{id: 2, object",
+            f"{{id: {big}, object",
+            f"{{id: {big}, object",
+            "scenes.paper[1].id",
+            re.escape("must be at most 2^53 - 1 (9007199254740991, the largest whole number JSON readers hold "
+                      f"exactly), got {big}"),
+        )
+
+
+def test_the_largest_scene_id_is_recorded_as_a_json_reader_reads_it(tmp_path):
+    from mcap.reader import make_reader
+    from typer.testing import CliRunner
+
+    from altl.cli.app import app
+
+    largest = 2**53 - 1
+    folder = tmp_path / "tasks"
+    shutil.copytree(TASKS, folder)
+    task = folder / "sandwich.yaml"
+    task.write_text(task.read_text().replace("{id: 1,", f"{{id: {largest},", 1))
+    result = CliRunner().invoke(app, ["evaluate", str(task), "--record", str(tmp_path / "rec")])
+    assert result.exit_code == 0, result.output
+    (path,) = (tmp_path / "rec").glob("*.mcap")
+    with path.open("rb") as f:
+        (_, _, message), = make_reader(f).iter_messages(topics=["/altl/session"])
+    as_doubles = json.loads(message.data, parse_int=float)  # numbers as JavaScript (Foxglove) holds them
+    assert int(max(o["id"] for o in as_doubles["scene"])) == largest  # read back exactly
+    assert CliRunner().invoke(app, ["replay", str(path)]).exit_code == 0
+
+
 def test_scene_object_needs_an_id(tmp_path):
     _bad_task(
         tmp_path, "{id: 2, object", "{object", "{object", "scenes.paper[1].id", "required key is missing"
