@@ -138,11 +138,27 @@ def test_replay_json_says_who_taught_as_the_file_records_it(tmp_path):
     (["--teacher", "says-odd"], "plug-in teacher 'says-odd' returned a _Odd whose repr() raised ValueError from "
                                 "answer(), not Yes/No/Undo/Quit"),
     (["--strategy", "asks-raises"], "plug-in strategy 'asks-raises' raised RuntimeError in asks: asks boom"),
+    # what an exception says is the plug-in's code too: a __str__ (and __repr__) that raises is named, not
+    # altl's internal error; a message of many lines is one line, its control characters escaped
+    (["--teacher", "str-raises"], "plug-in teacher 'str-raises' raised _StrRaises in answer(): its str() raised "
+                                  "RuntimeError (make-sandwich, trial 0)"),
+    (["--teacher", "repr-raises"], "plug-in teacher 'repr-raises' raised _ReprRaises in answer(): its str() raised "
+                                   "RuntimeError (make-sandwich, trial 0)"),
+    (["--teacher", "escapes-error"], "plug-in teacher 'escapes-error' raised ValueError in answer(): "
+                                     "line1\\nline2\\x00\\x1b[31m (make-sandwich, trial 0)"),
 ])
 def test_a_plug_in_mistake_is_one_line_naming_the_plug_in(misbehaving, tmp_path, args, expected):
     result = _altl(misbehaving, "evaluate", "sandwich", "--seed", "3", *args, cwd=tmp_path)
     assert result.returncode == 1
     assert expected in _error_line(result)
+
+
+def test_a_huge_exception_message_is_cut(misbehaving, tmp_path):
+    result = _altl(misbehaving, "evaluate", "sandwich", "--teacher", "huge-error", cwd=tmp_path)  # 5 million x
+    assert result.returncode == 1
+    line = _error_line(result)
+    assert "plug-in teacher 'huge-error' raised ValueError in answer(): xxx" in line
+    assert "x… (make-sandwich, trial 0)" in line and len(line) < 600
 
 
 def test_in_workers_too(misbehaving, tmp_path):

@@ -24,7 +24,7 @@ from importlib.metadata import entry_points
 from typing import Any
 
 from altl.core.stops import signalled
-from altl.core.validation import brief
+from altl.core.text import one_line
 from altl.errors import InputError, PluginError
 
 
@@ -94,24 +94,24 @@ def loaded_factory(kind: str, name: str, load: Callable[[], object], field: str)
     except BaseException as e:  # whatever the plug-in's import raises (sys.exit() too), but a stop from outside
         if signalled(e):
             raise
-        raise InputError(f"the plug-in {kind} {name!r} could not be loaded ({type(e).__name__}: {_said(e)})",
+        raise InputError(f"the plug-in {kind} {name!r} could not be loaded ({_type(e)}: {_said(e)})",
                          field=field) from None
     if not callable(factory):
-        raise InputError(f"the plug-in {kind} {name!r} names {factory!r}, which cannot be called", field=field)
+        raise InputError(f"the plug-in {kind} {name!r} names {shown(factory)}, which cannot be called", field=field)
     return factory
 
 
 def shown(value: object) -> str:
-    """``value`` as a plug-in's mistake is quoted: its repr, cut to 60 characters (a plug-in's
-    ``__repr__`` that raises is named instead)."""
+    """``value`` as a plug-in's mistake is quoted: its repr as one line (``one_line``), cut to 60
+    characters (a plug-in's ``__repr__`` that raises is named instead)."""
     try:
         with _printing_to_stderr():
             text = repr(value)
     except BaseException as e:
         if signalled(e):
             raise
-        text = f"a {type(value).__name__} whose repr() raised {type(e).__name__}"
-    return brief(text, 60)
+        text = f"a {_type(value)} whose repr() raised {_type(e)}"
+    return one_line(text, 60)
 
 
 def call_plugin(kind: str, name: str, call: str, method: Callable[..., Any], *args: Any) -> Any:
@@ -141,22 +141,49 @@ def make_plugin(kind: str, name: str, factory: Callable[..., Any], params: str, 
     except BaseException as e:
         if signalled(e):
             raise
-        what = getattr(factory, "__qualname__", shown(factory))
+        what = _qualname(factory)
         raise PluginError(f"plug-in {kind} {name!r} could not be made: {what}({params}) raised "
-                          f"{type(e).__name__}: {_said(e)}", raised=True) from e
+                          f"{_type(e)}: {_said(e)}", raised=True) from e
 
 
 def raised(kind: str, name: str, call: str, error: BaseException) -> PluginError:
     """The ``PluginError`` for an exception a plug-in raised in ``call`` (``answer()``); raise it
     ``from error``, so that ``--debug`` shows the plug-in's traceback."""
     said = _said(error)
-    return PluginError(f"plug-in {kind} {name!r} raised {type(error).__name__} in {call}"
+    return PluginError(f"plug-in {kind} {name!r} raised {_type(error)} in {call}"
                        + (f": {said}" if said else ""), raised=True)
 
 
 def _said(error: BaseException) -> str:
-    """What ``error`` says, cut to 300 characters; a ``SystemExit`` as the call that raises it."""
-    return f"sys.exit({shown(error.code)})" if isinstance(error, SystemExit) else str(error)[:300]
+    """What ``error`` says, as one line (``one_line``: escaped, cut to 300 characters); a ``SystemExit``
+    as the call that raises it. Its ``__str__`` is the plug-in's code: one that raises is named instead."""
+    if isinstance(error, SystemExit):
+        return f"sys.exit({shown(error.code)})"
+    try:
+        with _printing_to_stderr():
+            text = str(error)
+    except BaseException as e:
+        if signalled(e):
+            raise
+        return f"its str() raised {_type(e)}"
+    return one_line(text)
+
+
+def _type(value: object) -> str:
+    """The name of ``value``'s class, as one line (a class made with ``type()`` may be named anything)."""
+    return one_line(type(value).__name__, 80)
+
+
+def _qualname(factory: object) -> str:
+    """How a plug-in's factory is named: its ``__qualname__`` (read safely: a metaclass may compute it),
+    else its repr as ``shown`` quotes it."""
+    try:
+        name = getattr(factory, "__qualname__", None)
+    except BaseException as e:
+        if signalled(e):
+            raise
+        name = None
+    return one_line(name, 80) if isinstance(name, str) else shown(factory)
 
 
 def returned(kind: str, name: str, call: str, value: object, expected: str) -> PluginError:
