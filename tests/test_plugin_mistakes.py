@@ -138,6 +138,23 @@ def test_replay_json_says_who_taught_as_the_file_records_it(tmp_path):
     (["--teacher", "says-odd"], "plug-in teacher 'says-odd' returned a _Odd whose repr() raised ValueError from "
                                 "answer(), not Yes/No/Undo/Quit"),
     (["--strategy", "asks-raises"], "plug-in strategy 'asks-raises' raised RuntimeError in asks: asks boom"),
+    # every field of a demonstration is checked where demonstrate() returns: a wrong object or point was
+    # altl's internal error deep in the learner, or an input error (exit 2) naming no plug-in
+    (["--teacher", "codes-out-of-range"], "plug-in teacher 'codes-out-of-range' returned a Demonstration from "
+                                          "demonstrate() that cannot be used: placements[0].obj.codes is (99, 99, 99): "
+                                          "the color index 99 is not from 0 to 3 (make-sandwich, trial 0)"),
+    (["--teacher", "codes-too-few"], "plug-in teacher 'codes-too-few' returned a Demonstration from demonstrate() "
+                                     "that cannot be used: placements[0].obj.codes is (0,): a tuple of one value index "
+                                     "for each of the domain's 3 attributes (make-sandwich, trial 0)"),
+    (["--teacher", "settled-nan"], "plug-in teacher 'settled-nan' returned a Demonstration from demonstrate() that "
+                                   "cannot be used: placements[0].settled is (nan, inf): a tuple of two finite "
+                                   "numbers (x, z) in cm (make-sandwich, trial 0)"),
+    (["--teacher", "not-an-object"], "plug-in teacher 'not-an-object' returned a Demonstration from demonstrate() "
+                                     "that cannot be used: placements[0].obj is 'bread', not a SceneObject"),
+    (["--teacher", "settled-text"], "plug-in teacher 'settled-text' returned a Demonstration from demonstrate() "
+                                    "that cannot be used: placements[0].settled is 'here': a tuple of two finite"),
+    (["--teacher", "snapshot-text"], "plug-in teacher 'snapshot-text' returned a Demonstration from demonstrate() "
+                                     "that cannot be used: snapshots[0] is 'snapshot', not a TableSnapshot"),
     # what an exception says is the plug-in's code too: a __str__ (and __repr__) that raises is named, not
     # altl's internal error; a message of many lines is one line, its control characters escaped
     (["--teacher", "str-raises"], "plug-in teacher 'str-raises' raised _StrRaises in answer(): its str() raised "

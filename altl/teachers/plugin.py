@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from altl.core.domain import Task
+from altl.core.domain import Domain, Task
 from altl.core.options import Options
 from altl.core.plugins import call_plugin, make_plugin, plugin_attribute, returned, shown
 from altl.errors import PluginError
@@ -31,10 +31,11 @@ METHODS = ("answer", "demonstrate", "confirm_contradiction")
 class PluginTeacher:
     """``teacher``, the plug-in teacher called ``name``, for sessions of a task of ``actions`` actions."""
 
-    def __init__(self, name: str, teacher: Any, actions: int) -> None:
+    def __init__(self, name: str, teacher: Any, actions: int, domain: Domain) -> None:
         self.kind = name
         self.teacher = teacher
         self.actions = actions
+        self.domain = domain
         self.teacher_id = plugin_attribute("teacher", name, teacher, "teacher_id")  # as altl teach --teacher-id
         if self.teacher_id is not None and not (isinstance(self.teacher_id, str) and self.teacher_id.strip()):
             raise PluginError(f"plug-in teacher {name!r} has teacher_id {shown(self.teacher_id)}: it is None or "
@@ -47,24 +48,18 @@ class PluginTeacher:
         return self._answer("confirm_contradiction()", self.teacher.confirm_contradiction, message)
 
     def demonstrate(self, table: Table, index: int) -> Demonstration | Quit:
-        from altl.world.table import Table
+        from altl.teachers.demo_check import problem  # the world's types: imported where a plug-in demonstrates
 
         shown_ = call_plugin("teacher", self.kind, "demonstrate()", self.teacher.demonstrate, table, index)
         if isinstance(shown_, Quit):
             return self._quit(shown_, "demonstrate()")
         if not isinstance(shown_, Demonstration):
             raise returned("teacher", self.kind, "demonstrate()", shown_, "a Demonstration or Quit")
-        if not isinstance(shown_.table, Table):
-            raise self._bad_demo(f"its table is {shown(shown_.table)}, not a Table")
-        steps = (len(shown_.placements), len(shown_.snapshots))
-        if steps != (self.actions, self.actions):
-            raise self._bad_demo(f"it has {steps[0]} placements and {steps[1]} snapshots, the task has "
-                                 f"{self.actions} actions")
+        what = problem(shown_, self.domain, self.actions)
+        if what is not None:
+            raise PluginError(f"plug-in teacher {self.kind!r} returned a Demonstration from demonstrate() that "
+                              f"cannot be used: {what}")
         return shown_
-
-    def _bad_demo(self, what: str) -> PluginError:
-        return PluginError(f"plug-in teacher {self.kind!r} returned a Demonstration from demonstrate() that "
-                           f"cannot be used: {what}")
 
     def _answer(self, call: str, method: Callable[..., Any], *args: Any) -> Answer:
         answer = call_plugin("teacher", self.kind, call, method, *args)
@@ -100,4 +95,4 @@ def plugin_teacher(name: str, factory: Callable[..., Any], task: Task, options: 
     if missing:
         raise PluginError(f"plug-in teacher {name!r} gave {shown(teacher)}, which has no "
                           f"{', '.join(f'{m}()' for m in missing)} (see docs/api.md)")
-    return PluginTeacher(name, teacher, len(task.actions))
+    return PluginTeacher(name, teacher, len(task.actions), task.domain)
