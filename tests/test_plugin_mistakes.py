@@ -121,6 +121,8 @@ def test_replay_json_says_who_taught_as_the_file_records_it(tmp_path):
     (["--teacher", "says-none"], "plug-in teacher 'says-none' returned None from answer(), not Yes/No/Undo/Quit"),
     (["--teacher", "says-true"], "plug-in teacher 'says-true' returned True from answer(), not Yes/No/Undo/Quit"),
     (["--teacher", "bad-id"], "plug-in teacher 'bad-id' has teacher_id 7: it is None or a non-empty string"),
+    (["--teacher", "id-escapes"], "plug-in teacher 'id-escapes' has teacher_id 'P\\x1b[31m07': it is None or a "
+                                  "non-empty string without control characters (as --teacher-id)"),
     (["--teacher", "no-demo"], "plug-in teacher 'no-demo' returned None from demonstrate(), not a Demonstration "
                                "or Quit (make-sandwich, trial 0)"),
     (["--teacher", "no-args"], "plug-in teacher 'no-args' could not be made: NoArgs(task, options, rng) raised "
@@ -203,6 +205,41 @@ def test_a_plug_in_teacher_that_quits_gets_no_advice_about_demonstrations(misbeh
     line = result.stderr.strip().splitlines()[-1]  # after "2 of 2 runs did not converge"
     assert line.endswith("2 of 2 runs stopped because the simulated teacher did; the first, make-sandwich paper "
                          "trial 0: bored"), line
+
+
+def test_a_plug_in_teachers_reason_for_quitting_is_shown_as_one_line_and_recorded_whole(misbehaving, tmp_path):
+    # "line1\nline2\x00\x1b[31m" was printed raw: three lines, a NUL and an escape sequence the terminal obeyed
+    result = _altl(misbehaving, "evaluate", "sandwich", "--teacher", "quits-escapes", "--json", "k.json",
+                   "--record", "rec", cwd=tmp_path)
+    assert result.returncode == 1
+    assert result.stderr.splitlines() == [
+        "wrote 1 runs to k.json", "1 of 1 runs did not converge",
+        "altl: error: 1 of 1 runs stopped because the simulated teacher did; the first, make-sandwich paper trial 0: "
+        "line1\\nline2\\x00\\x1b[31m"]
+    assert json.loads((tmp_path / "k.json").read_text())["runs"][0]["stopped_by"] == "teacher: line1\nline2\x00\x1b[31m"
+    [path] = (tmp_path / "rec").glob("*.mcap")
+    [quit_] = [a for a in read_session(path).by_topic("/altl/answer") if a["kind"] == "quit"]
+    assert quit_["reason"] == "line1\nline2\x00\x1b[31m"
+    replayed = _altl(misbehaving, "replay", str(path), cwd=tmp_path)
+    assert replayed.returncode == 0, replayed.stderr
+    assert "the teacher ended the session (line1\\nline2\\x00\\x1b[31m)" in replayed.stdout
+    assert "\x1b" not in replayed.stdout and "\x00" not in replayed.stdout
+
+
+def test_a_huge_reason_for_quitting_is_cut_where_it_is_shown(misbehaving, tmp_path):
+    # a reason of 5 million characters was a 5 MB line on stderr, and again on stdout in replay's notes
+    result = _altl(misbehaving, "evaluate", "sandwich", "--teacher", "quits-huge", "--json", "k.json",
+                   "--record", "rec", cwd=tmp_path)
+    assert result.returncode == 1
+    line = result.stderr.splitlines()[-1]
+    assert line.startswith("altl: error: 1 of 1 runs stopped because") and line.endswith("xxx…")
+    assert len(result.stderr) < 2000
+    assert json.loads((tmp_path / "k.json").read_text())["runs"][0]["stopped_by"] == "teacher: " + "x" * 5_000_000
+    [path] = (tmp_path / "rec").glob("*.mcap")
+    replayed = _altl(misbehaving, "replay", str(path), cwd=tmp_path)
+    assert replayed.returncode == 0, replayed.stderr
+    assert "the teacher ended the session" in replayed.stdout and "xxx…)" in replayed.stdout
+    assert len(replayed.stdout) < 20_000
 
 
 # -- 4. a plug-in named like a built-in one --------------------------------------------------------

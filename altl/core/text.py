@@ -12,6 +12,7 @@ from __future__ import annotations
 import re
 
 SHOWN = 300  # the most characters of a text from elsewhere that a line quotes
+QUIT_SHOWN = 1000  # of a teacher's reason for quitting: the oracle's names every object it tried to stack
 # C0 and C1 controls and DEL, the line and paragraph separators, and lone surrogates (bytes that were
 # not UTF-8, read with errors="surrogateescape"): none of them can be shown as themselves
 CONTROL = re.compile("[\x00-\x1f\x7f-\x9f\u2028\u2029\ud800-\udfff]")

@@ -97,6 +97,38 @@ def test_an_empty_teacher_id_is_refused(tmp_path):
     assert not (tmp_path / "s.mcap").exists()
 
 
+@pytest.mark.parametrize("teacher_id", ["P\x1b[31m07", "P07\n", "P\tO7", "P\udcff07"])  # the last: byte 0xff
+def test_a_teacher_id_with_a_control_character_is_refused(tmp_path, teacher_id):
+    # it was recorded and printed raw by replay: an escape sequence the terminal obeyed
+    result = runner.invoke(app, ["teach", "--teacher-id", teacher_id, "--out", str(tmp_path / "s.mcap")], input="")
+    assert result.exit_code == 2, result.output
+    [line] = result.output.splitlines()
+    assert line.startswith("altl: error: --teacher-id: must not hold a control character") and "\x1b" not in line
+    assert not (tmp_path / "s.mcap").exists()
+
+
+def test_replay_shows_a_recorded_teacher_id_escaped(sandwich, tmp_path):
+    # a file from elsewhere (written by another program, or an altl that took any --teacher-id) may hold one
+    from altl.core.options import task_options
+    from altl.core.rngs import make_rngs
+    from altl.files.recording import recorded_session
+    from altl.sessions.loop import Session
+    from altl.sessions.runs import SessionConfig
+    from altl.sessions.wire import EventRecorder
+
+    lines = iter([""] * 8 + ["q"])
+    console = Console(file=io.StringIO(), width=80, color_system=None)
+    teacher = TerminalTeacher(sandwich, sandwich.scenes["paper"], console, read=lambda: next(lines),
+                              teacher_id="P\x1b[31m07")
+    config = SessionConfig(sandwich, "paper", sandwich.scenes["paper"], task_options(sandwich, {}), seed=0)
+    with recorded_session(tmp_path / "s.mcap") as emit:
+        Session(config, teacher, make_rngs(0), EventRecorder(emit)).run()
+    assert read_session(tmp_path / "s.mcap").session["teacher_id"] == "P\x1b[31m07"  # the record keeps it whole
+    result = runner.invoke(app, ["replay", str(tmp_path / "s.mcap")], env={"COLUMNS": "200"})
+    assert result.exit_code == 0, result.output
+    assert "taught at the terminal by P\\x1b[31m07" in result.output and "\x1b" not in result.output
+
+
 def test_export_gives_one_row_per_session_with_teacher_id_and_response_times(tmp_path):
     studied = _teach_at_a_terminal(tmp_path, [""] * 8 + ["y", "y", "q"], "--teacher-id", "P07")
     old = SESSIONS / "paper-sandwich.mcap"  # recorded before teacher ids and response times existed

@@ -35,6 +35,7 @@ from altl.cli.writable import (
     writable_folder,
 )
 from altl.core.limits import MAX_DEMOS, MAX_TRIALS, MAX_WORKERS
+from altl.core.text import QUIT_SHOWN, one_line
 from altl.errors import AltlError, InputError
 
 
@@ -263,9 +264,10 @@ def _evaluate(tasks: list[str] | None, trials: int, seed: int, scene: str | None
 
         first = gave_up[0]
         advice = gave_up_advice(first["stopped_by"], demo_objects.get(first["task"], "keep"))
+        said = one_line(first["stopped_by"].removeprefix("teacher: "), QUIT_SHOWN)  # --json, --csv: kept whole
         raise AltlError(f"{len(gave_up)} of {len(runs)} runs stopped because the simulated teacher did; the first, "
-                        f"{first['task']} {first['strategy']} trial {first['trial']}: "
-                        f"{first['stopped_by'].removeprefix('teacher: ')}" + (f" ({advice})" if advice else ""))
+                        f"{first['task']} {first['strategy']} trial {first['trial']}: {said}"
+                        + (f" ({advice})" if advice else ""))
 
 
 def _run(specs: list[Any], workers: int, dask: str | None) -> list[dict[str, Any]]:

@@ -10,6 +10,7 @@ from typing import TYPE_CHECKING, Annotated, Any
 import typer
 
 from altl.cli.output import counted, err, fail, out, say
+from altl.core.text import QUIT_SHOWN, one_line
 from altl.errors import AltlError, InputError
 
 if TYPE_CHECKING:
@@ -55,9 +56,12 @@ def _replay(path: Path, json_out: bool, step: bool) -> None:
         sys.stdout.write(json.dumps(run, indent=1) + "\n")
     else:
         console = out()
-        taught = (f"taught at the terminal{' by ' + str(run['teacher_id']) if run['teacher_id'] else ''}"
+        # what the file records is shown as one line (a file from elsewhere may hold an escape sequence)
+        who = one_line(str(run["teacher_id"])) if run["teacher_id"] else ""
+        taught = (f"taught at the terminal{' by ' + who if who else ''}"
                   if run["teacher"] == TerminalTeacher.kind else f"trial {run['trial']}")  # a person's has none
-        title = f"{path} — {run['task']}, {run['strategy']}, scene {run['scene']}, seed {run['seed']}, {taught}"
+        task, strategy, scene = (one_line(str(run[key])) for key in ("task", "strategy", "scene"))
+        title = f"{path} — {task}, {strategy}, scene {scene}, seed {run['seed']}, {taught}"
         notes = answer_notes(report.record, run)
         if step and sys.stdin is not None and sys.stdin.isatty():
             _walk(run, title, notes)
@@ -91,7 +95,8 @@ def answer_notes(record: SessionRecord, run: dict[str, Any]) -> list[str]:
         elif a["kind"] == "empty-undo":
             notes.append(f"{at(a['iteration'])}: the teacher asked to take an answer back, but there was none")
         elif a["kind"] == "quit":
-            notes.append(f"{at(a['iteration'])}: the teacher ended the session ({a.get('reason') or 'quit'})")
+            said = one_line(str(a.get("reason") or "quit"), QUIT_SHOWN)  # a plug-in's words, kept whole in the file
+            notes.append(f"{at(a['iteration'])}: the teacher ended the session ({said})")
         elif a["kind"] == "contradiction":
             action = a.get("action")
             what = labels[action] if action is not None and 0 <= action < len(labels) else "an action"
@@ -99,7 +104,8 @@ def answer_notes(record: SessionRecord, run: dict[str, Any]) -> list[str]:
                          f"{'kept (the robot rebuilt that action)' if a['answer'] else 'taken back'}")
     if record.stopped:  # after the last row: the stop came before the next answer
         last = max((e["iteration"] for e in run["trace"]), default=0)
-        notes.append(f"{at(last + 1)}: the session was stopped: {record.stopped}; nothing after it was recorded")
+        notes.append(f"{at(last + 1)}: the session was stopped: {one_line(str(record.stopped))}; nothing after it "
+                     "was recorded")
     notes += [f"contradiction kept: {c}" for c in run.get("contradictions", [])]
     return notes
 

@@ -25,6 +25,8 @@ from altl.cli.output import counted, err, fail, out, percent, say, tell
 from altl.cli.writable import not_stdout
 from altl.core.limits import MAX_DEMOS
 from altl.core.stops import STOPPING, Stopped, catching_stops, raise_stopped
+from altl.core.text import has_control
+from altl.core.validation import shown
 from altl.errors import AltlError, InputError
 
 if TYPE_CHECKING:
@@ -124,6 +126,9 @@ def _teach(task_name: str | None, scene: str | None, demos: int, seed: int, out_
     interactive = sys.stdin.isatty()
     if teacher_id is not None and not teacher_id.strip():
         raise InputError("must not be empty", field="--teacher-id")
+    if teacher_id is not None and has_control(teacher_id):  # it is shown by replay and in the tables of export
+        raise InputError(f"must not hold a control character (a newline, a tab, an escape) or a byte that is not "
+                         f"UTF-8, got {shown(teacher_id)}", field="--teacher-id")
     teacher = TerminalTeacher(task, objects, console, echo=not interactive,  # a script's answers take no time
                               clock=time.monotonic if interactive else None,
                               teacher_id=teacher_id.strip() if teacher_id else None)
