@@ -157,6 +157,11 @@ def test_replay_json_says_who_taught_as_the_file_records_it(tmp_path):
                                     "that cannot be used: placements[0].settled is 'here': a tuple of two finite"),
     (["--teacher", "snapshot-text"], "plug-in teacher 'snapshot-text' returned a Demonstration from demonstrate() "
                                      "that cannot be used: snapshots[0] is 'snapshot', not a TableSnapshot"),
+    # a reply of the right class is checked inside too, and what the check runs of the plug-in's code is its own
+    (["--teacher", "yes-says-maybe"], "plug-in teacher 'yes-says-maybe' returned _Maybe(seconds=None) from "
+                                      "answer(): a Yes's value is True and a No's False (make-sandwich, trial 0)"),
+    (["--strategy", "eq-raises"], "plug-in strategy 'eq-raises' raised RuntimeError in choose(): eq boom "
+                                  "(make-sandwich, trial 0)"),
     # what an exception says is the plug-in's code too: a __str__ (and __repr__) that raises is named, not
     # altl's internal error; a message of many lines is one line, its control characters escaped
     (["--teacher", "str-raises"], "plug-in teacher 'str-raises' raised _StrRaises in answer(): its str() raised "

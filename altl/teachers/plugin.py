@@ -54,35 +54,41 @@ class PluginTeacher:
 
         shown_ = call_plugin("teacher", self.kind, "demonstrate()", self.teacher.demonstrate, table, index)
         if isinstance(shown_, Quit):
-            return self._quit(shown_, "demonstrate()")
+            return self._checked("demonstrate()", shown_)
         if not isinstance(shown_, Demonstration):
             raise returned("teacher", self.kind, "demonstrate()", shown_, "a Demonstration or Quit")
-        what = problem(shown_, self.domain, self.actions)
+        # what the check reads of the plug-in's objects may run its code (a property): its mistake too
+        what = call_plugin("teacher", self.kind, "demonstrate()", problem, shown_, self.domain, self.actions)
         if what is not None:
             raise PluginError(f"plug-in teacher {self.kind!r} returned a Demonstration from demonstrate() that "
                               f"cannot be used: {what}")
         return shown_
 
     def _answer(self, call: str, method: Callable[..., Any], *args: Any) -> Answer:
-        answer = call_plugin("teacher", self.kind, call, method, *args)
-        if isinstance(answer, (Yes, No)):
-            s = answer.seconds
-            if s is not None and (isinstance(s, bool) or not isinstance(s, (int, float)) or not math.isfinite(s)
-                                  or s < 0):
-                raise PluginError(f"plug-in teacher {self.kind!r} returned {shown(answer)} from {call}: seconds "
-                                  "must be None or a finite time of at least 0")
-            return answer
-        if isinstance(answer, Quit):
-            return self._quit(answer, call)
-        if isinstance(answer, Undo):
-            return answer
-        raise returned("teacher", self.kind, call, answer, ANSWERS)
+        return self._checked(call, call_plugin("teacher", self.kind, call, method, *args))
 
-    def _quit(self, quit_: Quit, call: str) -> Quit:
-        if not isinstance(quit_.reason, str) or not isinstance(quit_.said, bool):
-            raise PluginError(f"plug-in teacher {self.kind!r} returned {shown(quit_)} from {call}: a Quit's "
-                              "reason is a string and said is True or False")
-        return quit_
+    def _checked(self, call: str, answer: Any) -> Any:
+        """``answer``, which the plug-in returned from ``call``, if it is one (``_problem``)."""
+        what = call_plugin("teacher", self.kind, call, _problem, answer)
+        if what is not None:
+            raise PluginError(f"plug-in teacher {self.kind!r} returned {shown(answer)} from {call}{what}")
+        return answer
+
+
+def _problem(answer: object) -> str | None:
+    """What is wrong with ``answer`` as a teacher's reply (the end of a sentence), or ``None``."""
+    if isinstance(answer, (Yes, No)):
+        if isinstance(answer, Yes) == isinstance(answer, No) or answer.value is not isinstance(answer, Yes):
+            return ": a Yes's value is True and a No's False"
+        s = answer.seconds
+        if s is not None and (isinstance(s, bool) or not isinstance(s, (int, float)) or not math.isfinite(s) or s < 0):
+            return ": seconds must be None or a finite time of at least 0"
+        return None
+    if isinstance(answer, Quit):
+        if not isinstance(answer.reason, str) or not isinstance(answer.said, bool):
+            return ": a Quit's reason is a string and said is True or False"
+        return None
+    return None if isinstance(answer, Undo) else f", not {ANSWERS}"
 
 
 def plugin_teacher(name: str, factory: Callable[..., Any], task: Task, options: Options,

@@ -31,23 +31,31 @@ class PluginStrategy:
 
     def choose(self, candidates: list[Candidate], rng: np.random.Generator) -> list[Choice]:
         chosen = call_plugin("strategy", self.name, "choose()", self.strategy.choose, candidates, rng)
+        # comparing what it chose with the candidates may run its code (a Candidate subclass's __eq__)
+        what = call_plugin("strategy", self.name, "choose()", self._problem, chosen, candidates)
+        if what is not None:
+            raise what
+        return list(chosen)
+
+    def _problem(self, chosen: object, candidates: list[Candidate]) -> PluginError | None:
+        """What is wrong with ``chosen``, returned by ``choose(candidates)``, or ``None``."""
         if not isinstance(chosen, (list, tuple)):
-            raise returned("strategy", self.name, "choose()", chosen, "a list of Choice")
+            return returned("strategy", self.name, "choose()", chosen, "a list of Choice")
         actions = set()
         for choice in chosen:
             if not isinstance(choice, Choice):
-                raise returned("strategy", self.name, "choose()", choice, "a Choice (in its list)")
+                return returned("strategy", self.name, "choose()", choice, "a Choice (in its list)")
             if not any(choice.candidate == c for c in candidates):
-                raise PluginError(f"plug-in strategy {self.name!r} chose {shown(choice.candidate)}, which is not "
-                                  "one of the candidates choose() was given")
+                return PluginError(f"plug-in strategy {self.name!r} chose {shown(choice.candidate)}, which is not "
+                                   "one of the candidates choose() was given")
             if isinstance(choice.n_best, bool) or not isinstance(choice.n_best, int) or choice.n_best < 1:
-                raise PluginError(f"plug-in strategy {self.name!r} chose {shown(choice)}: n_best must be a whole "
-                                  "number of at least 1")
+                return PluginError(f"plug-in strategy {self.name!r} chose {shown(choice)}: n_best must be a whole "
+                                   "number of at least 1")
             if choice.candidate.action in actions:
-                raise PluginError(f"plug-in strategy {self.name!r} chose two questions for action "
-                                  f"{choice.candidate.action} in one execution (one per action at most)")
+                return PluginError(f"plug-in strategy {self.name!r} chose two questions for action "
+                                   f"{choice.candidate.action} in one execution (one per action at most)")
             actions.add(choice.candidate.action)
-        return list(chosen)
+        return None
 
     def wants_demonstration(self, converged: bool, demos_asked: int, options: Options) -> bool:
         wants = call_plugin("strategy", self.name, "wants_demonstration()", self.strategy.wants_demonstration,
