@@ -16,6 +16,8 @@ Strategies: ``not-choices`` returns strings, ``raiser`` raises, ``needs-args`` c
 arguments, ``exits`` calls ``sys.exit(0)`` in ``choose()``, ``asks-raises`` has an ``asks`` property
 that raises.
 ``chatty`` (a teacher and a strategy, in ``altl_misbehaving.chatty``) prints to stdout.
+``altl_misbehaving.demos`` holds the teachers whose demonstrations are wrong inside, ``.texts`` those
+whose words are not one line of text, ``.replies`` the plug-ins whose replies are wrong inside.
 """
 
 from __future__ import annotations
