@@ -207,7 +207,7 @@ def test_debug_shows_the_traceback_of_what_the_plug_in_raised(misbehaving, tmp_p
 def test_a_plug_in_teacher_that_quits_gets_no_advice_about_demonstrations(misbehaving, tmp_path):
     result = _altl(misbehaving, "evaluate", "sandwich", "--teacher", "quitter", "--trials", "2", cwd=tmp_path)
     assert result.returncode == 1
-    line = result.stderr.strip().splitlines()[-1]  # after "2 of 2 runs did not converge"
+    line = result.stderr.strip().splitlines()[-1]
     assert line.endswith("2 of 2 runs stopped because the simulated teacher did; the first, make-sandwich paper "
                          "trial 0: bored"), line
 

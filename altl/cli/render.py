@@ -19,11 +19,16 @@ __all__ = ["draw_table", "learned_table", "render_check", "render_show", "row_la
 def _ms(stats: dict[str, Any], digits: int = 1) -> str:
     if stats["mean"] is None:
         return "–"
-    return f"{stats['mean']:.{digits}f} ± {stats['sd']:.{digits}f}"
+    sd = "–" if stats["sd"] is None else f"{stats['sd']:.{digits}f}"  # one run: no sd
+    return f"{stats['mean']:.{digits}f} ± {sd}"
 
 
 def _mean(stats: dict[str, Any], digits: int = 1) -> str:
     return "–" if stats["mean"] is None else f"{stats['mean']:.{digits}f}"
+
+
+def _share(rate: float | None) -> str:
+    return "–" if rate is None else f"{rate:.0%}"
 
 
 def _condition(s: dict[str, Any]) -> str:
@@ -38,7 +43,8 @@ def summary_table(summary: Sequence[dict[str, Any]]) -> AtWidth:
     """The summary of an evaluation as tables, laid out for the width they are printed at.
 
     The first holds what a reader looks for first, one row per (task, strategy, noise, recovery,
-    assumed error): runs, the share correct and the teacher's answers (mean ± sd, every kind). The
+    assumed error): runs, how many of them the teacher stopped (when any row has such runs: every
+    figure is over the others), the share correct and the teacher's answers (mean ± sd, every kind). The
     second, keyed by the row number, holds the details: the share wrong (runs that ended claiming
     criteria other than the truth), the learner's mean confidence (``sure``), answers by kind,
     executions, the bits the criteria answers had to tell and bits per answer, seconds per run, and the learned
@@ -58,11 +64,14 @@ def _summary_tables(summary: Sequence[dict[str, Any]], width: int) -> list[Liter
     noisy = any(s["noise"] > 0 or s.get("teacher_error", 0.0) > 0 for s in summary)
     sure = any(s.get("confidence", {}).get("mean") is not None for s in summary)
     teachers = sorted({s.get("teacher", "oracle") for s in summary} - {"oracle"})  # a plug-in's, when not ours
-    title = "altl evaluate — summary (means over runs" + (f"; teacher {', '.join(teachers)})" if teachers else ")")
+    halted = any(s.get("stopped") for s in summary)  # runs ended from outside the learner, left out of the means
+    title = f"altl evaluate — summary (means over {'the runs not stopped' if halted else 'runs'}" + (
+        f"; teacher {', '.join(teachers)})" if teachers else ")")
     head = LiteralTable(title=title, title_justify="left",
                         box=box.SIMPLE_HEAD, pad_edge=False, padding=(0, 1, 0, 1), collapse_padding=True)
     rules = len({s["recovery"] for s in summary}) > 1  # noiseless rows of two rules are told apart by it too
-    columns = ["#", "task", "strategy"] + (["noise"] if noisy or rules else []) + ["runs", "correct", "answers"]
+    columns = ["#", "task", "strategy"] + (["noise"] if noisy or rules else []) + ["runs"] + (
+        ["stopped"] if halted else []) + ["correct", "answers"]
     for col in columns:  # a task's name may wrap between its words, nothing else
         head.add_column(col, justify="left" if col in ("task", "strategy", "noise") else "right",
                         no_wrap=col != "task")
@@ -79,13 +88,14 @@ def _summary_tables(summary: Sequence[dict[str, Any]], width: int) -> list[Liter
         conf = s.get("confidence", {}).get("mean")
         cells = {
             "#": str(k), "task": s["task"], "strategy": s["strategy"], "noise": _condition(s),
-            "runs": str(s["runs"]), "correct": f"{s['correct']:.0%}", "wrong": f"{s['wrong']:.0%}",
+            "runs": str(s["runs"]), "stopped": str(s.get("stopped", 0)),
+            "correct": _share(s["correct"]), "wrong": _share(s["wrong"]),
             "sure": "–" if conf is None else f"{conf:.0%}", "answers": _ms(a["total"]),
             "hellinger": _mean(s["hellinger"], 2),
             "loc ok": "–" if s["placement_accept"]["mean"] is None else f"{s['placement_accept']['mean']:.0%}",
             "label": _mean(a["label"]), "feature": _mean(a["feature"]), "demo": _mean(a["demo"]),
             "execs": _mean(s["executions"]), "bits": _mean(s["bound_bits"]),
-            "bits/ans": _mean(s["efficiency"], 2), "s/run": f"{s['seconds']['mean']:.3f}",
+            "bits/ans": _mean(s["efficiency"], 2), "s/run": _mean(s["seconds"], 3),
         }
         head.add_row(*[cells[c] for c in columns])
         for table, cols in zip(details, (more, located), strict=False):

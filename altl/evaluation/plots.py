@@ -14,7 +14,8 @@
 The format follows the file name (``.png``, ``.svg``, ``.pdf``); the numbers drawn are written beside
 the figure as CSV (``fig.png`` → ``fig.csv``), one row per plotted point: ``low``/``high`` is the band
 drawn (10–90 % of runs, or the Wilson interval of a share), ``ci_low``/``ci_high`` the 95 % interval
-of the plotted value, ``n`` the number of runs behind it.
+of the plotted value (empty under two runs, where it is undefined), ``n`` the number of runs behind it,
+``stopped`` the runs of the same condition left out because the teacher stopped them (as in the summary).
 """
 
 from __future__ import annotations
@@ -32,9 +33,13 @@ import numpy as np
 
 from altl.errors import AltlError, InputError
 from altl.evaluation.intervals import wilson
+from altl.evaluation.summary import stopped
 
 CSV_COLUMNS = ("panel", "task", "strategy", "recovery", "noise", "teacher_error", "x", "y", "low", "high", "n",
-               "ci_low", "ci_high")
+               "ci_low", "ci_high", "stopped")
+# Runs the teacher (or a signal) ended are left out of both panels, as of the summary's figures, and
+# counted: by (task, strategy, recovery, noise, assumed error).
+Halted = dict[tuple[str, str, str, float, float], int]
 _HATCHES = ("////", "\\\\\\\\", "....", "xxxx", "oo", "++")
 _LINES = ("-", "--", "-.", (0, (5, 1, 1, 1, 1, 1)))  # not ":", the dotted min_answers line
 
@@ -54,13 +59,13 @@ def _curve(run: dict[str, Any]) -> tuple[np.ndarray, np.ndarray]:
 def mean_interval(values: np.ndarray, floor: float = -np.inf) -> tuple[float, float]:
     """The 95 % interval of the mean of ``values`` (Student's t; NaN left out), cut at ``floor``, the least
     value the quantity can take: its mean cannot lie below it, so the cut interval holds the mean
-    whenever the whole one does. One value: itself."""
+    whenever the whole one does. Under two values it is undefined (the sd needs n − 1 ≥ 1): NaN, an
+    empty cell in the CSV and no bar in the figure."""
     from scipy.stats import t
 
     v = values[~np.isnan(values)]
     if v.size < 2:
-        m = float(v[0]) if v.size else float("nan")
-        return m, m
+        return float("nan"), float("nan")
     half = float(t.ppf(0.975, v.size - 1) * v.std(ddof=1) / np.sqrt(v.size))
     return max(float(v.mean()) - half, floor), float(v.mean()) + half
 
@@ -79,9 +84,12 @@ def _plain_log_ticks(ax: Any) -> None:
     ax.yaxis.set_minor_formatter(NullFormatter())
 
 
-def _answers_panel(ax: Any, runs: Sequence[dict[str, Any]], task: str, rows: list[tuple]) -> None:
+def _answers_panel(ax: Any, runs: Sequence[dict[str, Any]], task: str, rows: list[tuple], halted: Halted) -> None:
     from matplotlib.ticker import MaxNLocator
 
+    if not any(r["task"] == task for r in runs):
+        ax.set_title(f"{task}: every run was stopped by the teacher")
+        return
     first = min((r["noise"], r.get("teacher_error", 0.0)) for r in runs if r["task"] == task)
     # one curve per (strategy, recovery rule): the rules' runs at one condition are not pooled
     by_strategy: dict[tuple[str, str], list] = defaultdict(list)
@@ -108,7 +116,8 @@ def _answers_panel(ax: Any, runs: Sequence[dict[str, Any]], task: str, rows: lis
                        for a, v in curves])
         mean = np.nanmean(ys, axis=0)
         lo, hi = np.nanpercentile(ys, 10, axis=0), np.nanpercentile(ys, 90, axis=0)
-        label = f"{named} (n={len(curves)})"
+        left_out = halted.get((task, strategy, recovery, *first), 0)
+        label = f"{named} (n={len(curves)}" + (f", {left_out} stopped left out)" if left_out else ")")
         if top == 0:
             label += f": no questions, {np.mean(demos[(strategy, recovery)]):.0f} demonstrations"
         same = next((other for other, seen in drawn if np.array_equal(seen, mean)), None)
@@ -122,18 +131,19 @@ def _answers_panel(ax: Any, runs: Sequence[dict[str, Any]], task: str, rows: lis
         ax.fill_between(grid, lo, hi, step="post", facecolor="none", edgecolor=line.get_color(),
                         hatch=_HATCHES[k % len(_HATCHES)], linewidth=0.0, alpha=0.45)
         ci = np.array([mean_interval(ys[:, x], floor) for x in grid]).reshape(-1, 2)
-        yerr = np.array([mean - ci[:, 0], ci[:, 1] - mean]).clip(min=0.0)
+        yerr = np.nan_to_num(np.array([mean - ci[:, 0], ci[:, 1] - mean]), nan=0.0).clip(min=0.0)
         # Drawn mid-step (the value after x answers holds until the next answer), the last at its point.
         at = (np.minimum(grid + 0.5, top) if top else grid) + (k - (len(by_strategy) - 1) / 2) * spread
         ax.errorbar(at, mean, yerr=yerr, fmt="none", ecolor=line.get_color(), capsize=2, linewidth=0.8)
         for x, m, a, b, (c0, c1) in zip(grid, mean, lo, hi, ci, strict=True):
-            rows.append(("hypotheses", task, strategy, recovery, first[0], first[1], x, m, a, b, len(curves), c0, c1))
+            rows.append(("hypotheses", task, strategy, recovery, first[0], first[1], x, m, a, b, len(curves),
+                         *(("", "") if np.isnan(c0) else (c0, c1)), left_out))
         if fewest[(strategy, recovery)]:
             least, answers = np.array(fewest[(strategy, recovery)], dtype=float).T
             ax.axvline(least.mean(), color=line.get_color(), linestyle=":", linewidth=1.2)
             ratio = answers / least
             rows.append(("min_answers", task, strategy, recovery, first[0], first[1], least.mean(), answers.mean(),
-                         np.percentile(ratio, 10), np.percentile(ratio, 90), len(least), "", ""))
+                         np.percentile(ratio, 10), np.percentile(ratio, 90), len(least), "", "", left_out))
     ax.set_yscale("log")
     _plain_log_ticks(ax)
     # The curves are of one cell of the grid, its lowest: the title says which, when it is not plain.
@@ -151,7 +161,8 @@ def _answers_panel(ax: Any, runs: Sequence[dict[str, Any]], task: str, rows: lis
     ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.33), ncol=1, frameon=False)
 
 
-def _correct_panel(ax: Any, runs: Sequence[dict[str, Any]], rows: list[tuple]) -> None:
+def _correct_panel(ax: Any, runs: Sequence[dict[str, Any]], rows: list[tuple], halted: Halted,
+                   noises: list[float]) -> None:
     # Every recovery rule ran at every noise level, without noise too: each line holds its own runs.
     groups: dict[tuple, dict[float, list[bool]]] = defaultdict(lambda: defaultdict(list))
     for r in runs:
@@ -160,7 +171,6 @@ def _correct_panel(ax: Any, runs: Sequence[dict[str, Any]], rows: list[tuple]) -
     tasks = sorted({k[0] for k in groups})
     lines = sorted(groups)
     styles = ["-", "--", ":", "-."]
-    noises = sorted({r["noise"] for r in runs})
     dodge = 0.006 * ((noises[-1] - noises[0]) or 1.0)  # side by side, so the bars do not hide each other
     for k, (task, strategy, recovery, eps) in enumerate(lines):
         by_noise = groups[(task, strategy, recovery, eps)]
@@ -171,12 +181,14 @@ def _correct_panel(ax: Any, runs: Sequence[dict[str, Any]], rows: list[tuple]) -
         err = np.array([[y - lo for y, (lo, _) in zip(ys, bounds, strict=True)],
                         [hi - y for y, (_, hi) in zip(ys, bounds, strict=True)]]).clip(min=0.0)
         n_text = f"n={ns[0]}" if len(set(ns)) == 1 else f"n={min(ns)}–{max(ns)}"
+        left_out = [halted.get((task, strategy, recovery, x, eps), 0) for x in xs]
+        n_text += f", {sum(left_out)} stopped left out" if any(left_out) else ""
         label = f"{task}, {strategy}, {recovery}, assumed error {eps:g} ({n_text})"
         shift = (k - (len(lines) - 1) / 2) * dodge
         ax.errorbar([x + shift for x in xs], ys, yerr=err, marker="o", capsize=3,
                     linestyle=styles[tasks.index(task) % 4], label=label)
-        for x, y, (lo, hi), n in zip(xs, ys, bounds, ns, strict=True):
-            rows.append(("correct", task, strategy, recovery, x, eps, x, y, lo, hi, n, lo, hi))
+        for x, y, (lo, hi), n, out in zip(xs, ys, bounds, ns, left_out, strict=True):
+            rows.append(("correct", task, strategy, recovery, x, eps, x, y, lo, hi, n, lo, hi, out))
     ax.set_title("learned criteria correct vs. answer noise")
     ax.set_xlabel("probability a yes/no answer is flipped\nbars: 95 % Wilson intervals")
     ax.set_ylabel("share of runs correct")
@@ -221,8 +233,14 @@ def plot_runs(runs: Sequence[dict[str, Any]], path: Path) -> Plotted:
 
 def runs_figure(runs: Sequence[dict[str, Any]]) -> tuple[Any, list[tuple]]:
     """The figure for ``runs`` (a panel per task, and one across noise levels when there are
-    several), laid out, with the rows of the data behind it (``CSV_COLUMNS``)."""
+    several), laid out, with the rows of the data behind it (``CSV_COLUMNS``). Runs the teacher stopped
+    (``summary.stopped``) are left out of the panels, and counted in the legend and the ``stopped`` column."""
     plt = load_pyplot()
+    halted: Halted = defaultdict(int)
+    for r in runs:
+        if stopped(r):
+            halted[(r["task"], r["strategy"], r["recovery"], r["noise"], r.get("teacher_error", 0.0))] += 1
+    noises = sorted({r["noise"] for r in runs})
     tasks = sorted({r["task"] for r in runs})
     conditions = {(r["noise"], r.get("teacher_error", 0.0), r["recovery"]) for r in runs}
     several = len({c[:2] for c in conditions}) > 1
@@ -234,10 +252,11 @@ def runs_figure(runs: Sequence[dict[str, Any]]) -> tuple[Any, list[tuple]]:
                         squeeze=False, layout="constrained")
     fig, axes = grid[0], list(grid[1].flat)
     rows: list[tuple] = []
+    finished = [r for r in runs if not stopped(r)]
     for ax, task in zip(axes, tasks, strict=False):
-        _answers_panel(ax, runs, task, rows)
+        _answers_panel(ax, finished, task, rows, halted)
     if several:
-        _correct_panel(ax=axes[n_panels - 1], runs=runs, rows=rows)
+        _correct_panel(axes[n_panels - 1], finished, rows, halted, noises)
     for ax in axes[n_panels:]:
         ax.remove()
     return fig, rows

@@ -13,10 +13,12 @@ ANSWER_KINDS = ("demo", "label", "feature", "location", "total")
 
 
 def _stats(values: Iterable[float | None]) -> dict[str, float | None]:
+    """Mean, sample sd (n − 1: ``None`` for one value, where it is undefined) and max of the values
+    given (``None`` left out); all three ``None`` when none is given."""
     v = np.array([x for x in values if x is not None], dtype=float)
     if v.size == 0:
         return {"mean": None, "sd": None, "max": None}
-    return {"mean": float(v.mean()), "sd": float(v.std(ddof=1)) if v.size > 1 else 0.0, "max": float(v.max())}
+    return {"mean": float(v.mean()), "sd": float(v.std(ddof=1)) if v.size > 1 else None, "max": float(v.max())}
 
 
 def channel_capacity(eps: float) -> float:
@@ -31,31 +33,48 @@ def claimed(run: dict[str, Any]) -> bool:
     return run["stopped_by"] in ("converged", "confident")
 
 
+def stopped(run: dict[str, Any]) -> bool:
+    """The session was ended from outside the learner: by the teacher (who quit, or, simulated, could not
+    demonstrate the task) or, for a recorded session, by a signal. Such a run did not run its course."""
+    return run["stopped_by"].startswith(("teacher", "signal"))
+
+
+def _rate(runs: Sequence[dict[str, Any]], count: int) -> float | None:
+    return count / len(runs) if runs else None
+
+
 def summarize(runs: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
     """One row per (task, strategy, noise, assumed teacher error, recovery): rates, answers by
     kind, executions, the learner's confidence, the bounds (``min_answers``, and each run's criteria
-    answers over it as ``answers_over_min``), time."""
+    answers over it as ``answers_over_min``), time.
+
+    ``runs`` counts every run of the row and ``stopped`` those ended from outside the learner
+    (``stopped``); every rate and statistic is over the others, the runs that finished: a run the
+    teacher ended before its questions says nothing of how the learner asks, and its zero answers
+    would pull the means down. Where every run stopped, the rates are ``None``.
+    """
     groups: dict[tuple, list[dict[str, Any]]] = {}
     for r in runs:
         key = (r["task"], r["strategy"], r["noise"], r.get("teacher_error", 0.0), r["recovery"])
         groups.setdefault(key, []).append(r)
     out = []
-    for (task, strategy, noise, eps, recovery), rs in groups.items():
+    for (task, strategy, noise, eps, recovery), every in groups.items():
         capacity = channel_capacity(noise)
-        n = len(rs)
+        rs = [r for r in every if not stopped(r)]
         quality = [r["location_quality"] for r in rs if r.get("location_quality")]
         out.append(
             {
                 "task": task,
                 "strategy": strategy,
-                "teacher": ", ".join(sorted({str(r.get("teacher", "oracle")) for r in rs})),  # the simulated one
+                "teacher": ", ".join(sorted({str(r.get("teacher", "oracle")) for r in every})),  # the simulated one
                 "noise": noise,
                 "teacher_error": eps,
                 "recovery": recovery,
-                "runs": n,
-                "converged": sum(r["converged"] for r in rs) / n,
-                "correct": sum(r["correct"] for r in rs) / n,
-                "wrong": sum(claimed(r) and not r["correct"] for r in rs) / n,
+                "runs": len(every),
+                "stopped": len(every) - len(rs),
+                "converged": _rate(rs, sum(r["converged"] for r in rs)),
+                "correct": _rate(rs, sum(r["correct"] for r in rs)),
+                "wrong": _rate(rs, sum(claimed(r) and not r["correct"] for r in rs)),
                 "confidence": _stats(r.get("confidence") for r in rs),
                 "answers": {k: _stats(r["queries"][k] for r in rs) for k in ANSWER_KINDS},
                 "criteria_answers": _stats(r["queries"]["label"] + r["queries"]["feature"] for r in rs),

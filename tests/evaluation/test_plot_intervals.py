@@ -18,7 +18,7 @@ runner = CliRunner()
 def test_the_mean_interval_is_students_t():
     # 1, 2, 3: mean 2, sd 1, t(0.975, 2) = 4.302653 (published tables): 2 ± 2.48414.
     assert mean_interval(np.array([1.0, 2.0, 3.0])) == pytest.approx((2 - 2.48414, 2 + 2.48414), abs=1e-4)
-    assert mean_interval(np.array([5.0, np.nan])) == (5.0, 5.0)
+    assert np.isnan(mean_interval(np.array([5.0, np.nan]))).all()  # one value: no sd, no interval
 
 
 def test_plot_as_pdf_with_intervals_and_runs_in_the_data(tmp_path):

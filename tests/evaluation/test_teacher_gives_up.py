@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import csv
 import json
 from pathlib import Path
 
@@ -86,3 +87,63 @@ def test_with_redraw_set_the_advice_does_not_suggest_it_again(tmp_path: Path):
     assert "--set demo_objects=redraw" not in line
     assert "(demo_objects is already redraw (a demonstration the task file writes is still given as written); " \
            "altl validate warns of stacks the task allows that settle outside the expectations" in line
+
+
+# -- the summary of a batch with stopped runs ---------------------------------------------------
+def _write(tmp_path: Path, demonstrations: str = "", name: str = "task.yaml") -> Path:
+    (tmp_path / "dom.yaml").write_text(DOMAIN)
+    (tmp_path / name).write_text(TASK + demonstrations)
+    return tmp_path / name
+
+
+def test_the_summary_counts_the_stopped_runs_and_averages_the_others(tmp_path: Path):
+    task = _write(tmp_path)
+    result = runner.invoke(app, ["evaluate", str(task), "--trials", "6", "--json", str(tmp_path / "runs.json"),
+                                 "--plot", str(tmp_path / "fig.png")])
+    assert result.exit_code == 1, result.output  # some runs stopped: said, as before, in one line
+    assert "did not converge" not in result.output  # not a second time, as if the learner had failed
+    doc = json.loads((tmp_path / "runs.json").read_text())
+    finished = [r for r in doc["runs"] if r["stopped_by"] == "converged"]
+    assert 0 < len(finished) < 6 and all(r["stopped_by"].startswith("teacher: ") or r in finished for r in doc["runs"])
+    row = doc["summary"][0]
+    assert (row["runs"], row["stopped"]) == (6, 6 - len(finished))
+    # the stopped runs asked nothing: averaged in, they made the learner look cheaper and less often right
+    assert row["correct"] == sum(r["correct"] for r in finished) / len(finished) == 1.0
+    totals = [r["queries"]["total"] for r in finished]
+    assert row["answers"]["total"]["mean"] == sum(totals) / len(totals) > 0
+    assert row["answers"]["total"]["max"] == max(totals)
+    rows = list(csv.DictReader((tmp_path / "fig.csv").open()))  # the figure leaves them out and counts them too
+    assert rows and all(int(r["stopped"]) == 6 - len(finished) and int(r["n"]) == len(finished) for r in rows)
+
+    table = runner.invoke(app, ["evaluate", str(task), "--trials", "6"], env={"COLUMNS": "80"})
+    assert table.exit_code == 1
+    lines = table.stdout.splitlines()
+    assert "means over the runs not stopped" in lines[0]
+    header = next(line.split() for line in lines if " task " in line)
+    cells = next(line.split() for line in lines if "covered-tray" in line)
+    assert header[3:6] == ["runs", "stopped", "correct"] and cells[3:6] == ["6", str(6 - len(finished)), "100%"]
+
+
+def test_a_row_whose_runs_all_stopped_has_no_rates_and_one_finished_run_no_sd(tmp_path: Path):
+    task = _write(tmp_path, "demonstrations:\n  - [steel tray, steel lid]\n  - [clay tray, steel lid]\n")
+    result = runner.invoke(app, ["evaluate", str(task), "--trials", "2", "--demos", "2", "--json", "-"])
+    assert result.exit_code == 1
+    row = json.loads(result.stdout)["summary"][0]
+    assert (row["runs"], row["stopped"]) == (2, 2)
+    assert row["correct"] is row["converged"] is row["wrong"] is None
+    assert row["answers"]["total"] == {"mean": None, "sd": None, "max": None}
+    shown = runner.invoke(app, ["evaluate", str(task), "--trials", "2", "--demos", "2"], env={"COLUMNS": "80"})
+    cells = next(line.split() for line in shown.stdout.splitlines() if "covered-tray" in line)
+    assert cells[3:] == ["2", "2", "–", "–"]
+
+    # trials 0 and 1 of seed 0 stop, trial 2 finishes: its row's answers are one run's, with no sd
+    plain = _write(tmp_path, name="plain.yaml")  # another path: the runner keeps the tasks it loaded by path
+    shown = runner.invoke(app, ["evaluate", str(plain), "--trials", "3"], env={"COLUMNS": "80"})
+    cells = next(line.split() for line in shown.stdout.splitlines() if "covered-tray" in line)
+    assert cells[3:5] == ["3", "2"] and cells[-2:] == ["±", "–"], shown.stdout
+
+
+def test_a_batch_where_no_run_stopped_shows_no_stopped_column():
+    result = runner.invoke(app, ["evaluate", "coffee", "--trials", "2"], env={"COLUMNS": "80"})
+    assert result.exit_code == 0, result.output
+    assert "stopped" not in result.stdout and "means over runs" in result.stdout

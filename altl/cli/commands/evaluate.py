@@ -153,7 +153,7 @@ def _evaluate(tasks: list[str] | None, trials: int, seed: int, scene: str | None
     from altl.cli.table_two import table_two
     from altl.evaluation.plots import csv_path
     from altl.evaluation.runner import make_specs, planned_files
-    from altl.evaluation.summary import report
+    from altl.evaluation.summary import report, stopped
     from altl.files.recording import file_stem
     from altl.files.taskfile import bundled_task_paths, load_task, read_by, resolve_task
     from altl.learning.recovery import RECOVERY_RULES
@@ -254,8 +254,9 @@ def _evaluate(tasks: list[str] | None, trials: int, seed: int, scene: str | None
             messages.print(f"note: the plot's font has no glyph for {plotted.missing}; those characters of the "
                            "names are drawn as boxes", highlight=False, markup=False, style="yellow")
     # A learner that allows for errors stops when it is sure enough ("confident"), by design, with
-    # hypotheses left: only the runs that stopped otherwise, unsure, are worth a warning.
-    failed = sum(not r["converged"] and r["stopped_by"] != "confident" for r in runs)
+    # hypotheses left: only the runs that stopped otherwise, unsure, are worth a warning (those the
+    # teacher stopped are the line below's).
+    failed = sum(not r["converged"] and r["stopped_by"] != "confident" and not stopped(r) for r in runs)
     if failed and all(p == 0 for p in noises):
         messages.print(f"[yellow]{failed} of {len(runs)} runs did not converge[/]")
     gave_up = [r for r in runs if r["stopped_by"].startswith("teacher")]
