@@ -68,3 +68,26 @@ class Evidence:
         if self.cause == "demonstration":
             return space.with_demonstration(self.obj)
         return space.with_positive(self.obj) if self.answer else space.with_negative(self.obj)
+
+
+def evidence_words(pieces: Sequence[Evidence]) -> str:
+    """Pieces of one action's evidence, counted by kind in words: ``the earlier demonstration, 3 earlier
+    answers and the objects used in 9 earlier executions``. An answer is a label or feature answer
+    about the action; an execution that used an object for it (``update_threshold``) is counted apart,
+    and so is the usable-scene promise. ``the earlier evidence`` when there is none."""
+    demos = sum(e.cause == "demonstration" for e in pieces)
+    answers = sum(e.cause in ("label", "feature") for e in pieces)
+    executions = sum(e.cause == "execution" for e in pieces)
+    parts = []
+    if demos:
+        parts.append("the earlier demonstration" if demos == 1 else f"the {demos} earlier demonstrations")
+    if answers:
+        parts.append("an earlier answer" if answers == 1 else f"{answers} earlier answers")
+    if executions:
+        parts.append("the object used in an earlier execution" if executions == 1
+                     else f"the objects used in {executions} earlier executions")
+    if any(e.cause == "scene" for e in pieces):
+        parts.append("the promise that some object on the table can be used")
+    if not parts:
+        return "the earlier evidence"
+    return parts[0] if len(parts) == 1 else f"{', '.join(parts[:-1])} and {parts[-1]}"

@@ -17,7 +17,7 @@ from altl.core.evolve import evolve
 from altl.core.options import Options
 from altl.errors import ContradictionError
 from altl.learning.assignment import max_assignment
-from altl.learning.evidence import Evidence, Pairing, Update
+from altl.learning.evidence import Evidence, Pairing, Update, evidence_words
 from altl.learning.location import LocationModel
 from altl.learning.posterior import RankedHypotheses, map_hypothesis, map_probability, ranked
 from altl.learning.priors import CriteriaPrior
@@ -235,14 +235,7 @@ class Learner:
         else:
             new = f"the {thing} {'used' if evidence.answer else 'refused'} in the execution"
         earlier = self.evidence[action] if self.evidence else ()
-        demos = sum(e.cause == "demonstration" for e in earlier)
-        promised = any(e.cause == "scene" for e in earlier)
-        answers = len(earlier) - demos - promised
-        parts = [word if n == 1 else f"{n} {word}s" for n, word in ((demos, "earlier demonstration"),
-                                                                     (answers, "earlier answer")) if n]
-        if promised:
-            parts.append("the promise that some object on the table can be used")
-        return f"{new} conflicts with the {' and '.join(parts) or 'earlier evidence'}: no rule fits both"
+        return f"{new} conflicts with {evidence_words(earlier)}: no rule fits both"
 
     def _replaced(self, action: int, space: VersionSpace, evidence: Evidence) -> Learner:
         spaces = self.spaces[:action] + (space,) + self.spaces[action + 1 :]

@@ -89,12 +89,22 @@ def _applied(space: VersionSpace, evidence: list[Evidence]) -> tuple[VersionSpac
     return space, dropped
 
 
+def _counted(n: int, what: str) -> str:
+    return f"{n} {what}{'s' if n > 1 else ''}"
+
+
 def dropped_note(dropped: list[Evidence], evidence: Evidence) -> str:
-    """What a rebuild dropped, in words: the new evidence, earlier demonstrations, earlier answers."""
-    demos = sum(e.cause == "demonstration" and e is not evidence for e in dropped)
-    answers = sum(e.cause != "demonstration" and e is not evidence for e in dropped)
-    parts = [f"{n} earlier {what}{'s' if n > 1 else ''}" for n, what in ((demos, "demonstration"),
-                                                                       (answers, "answer")) if n]
+    """What a rebuild dropped, in words: the new evidence, earlier demonstrations, earlier label and
+    feature answers, the objects of earlier executions, the usable-scene promise."""
+    earlier = [e for e in dropped if e is not evidence]
+    demos = sum(e.cause == "demonstration" for e in earlier)
+    answers = sum(e.cause in ("label", "feature") for e in earlier)
+    executions = sum(e.cause == "execution" for e in earlier)
+    parts = [_counted(n, what) for n, what in ((demos, "earlier demonstration"), (answers, "earlier answer")) if n]
+    if executions:
+        parts.append(f"the object{'s' if executions > 1 else ''} of {_counted(executions, 'earlier execution')}")
+    if any(e.cause == "scene" for e in earlier):
+        parts.append("the promise that some object on the table can be used")
     if any(e is evidence for e in dropped):
         parts.insert(0, "the new answer, which conflicts with the demonstrations")
     return f"rebuilt, dropping {' and '.join(parts)}" if parts else "rebuilt, dropping nothing"

@@ -246,7 +246,7 @@ def _first_difference(recorded: Stream, produced: Stream, partial: bool = False)
             if mine is None or mine[0] != topic:
                 return (f"message {k + 1} differs: recorded {_describe(topic, payload)}, "
                         f"replayed {_describe(*mine) if mine else 'nothing'}")
-            fields = [f for f in payload if f not in WORDING and mine[1].get(f) != payload[f]]
+            fields = [f for f in payload if not _field_same(f, payload[f], mine[1].get(f))]
             return (f"message {k + 1} ({topic}) differs in {', '.join(fields)}: recorded "
                     f"{_describe(topic, payload, fields)}, replayed {_describe(topic, mine[1], fields)}")
     return None
@@ -255,13 +255,25 @@ def _first_difference(recorded: Stream, produced: Stream, partial: bool = False)
 # How a question is put in words, and the line said before one asked again, are not what the
 # learner did: not compared (which question came, and whether it came again, is).
 WORDING = ("text", "again")
+# Words of which only whether there are any is compared: an update's contradiction (that the update
+# met one is what the learner did; how its message counts the earlier evidence is wording, and files
+# recorded before executions were counted apart from answers say "12 earlier answers" for 3 and 9).
+SAID = ("contradiction",)
+
+
+def _field_same(key: str, recorded: Any, replayed: Any) -> bool:
+    if key in WORDING:
+        return True
+    if key in SAID:
+        return (recorded is None) == (replayed is None)
+    return bool(recorded == replayed)
 
 
 def _same(topic: str, payload: dict[str, Any], produced: tuple[str, dict[str, Any]]) -> bool:
     """Whether the replay produced the recorded message. A field the record does not have came in
     a later altl version (e.g. the posterior of an update): a file made before it has nothing to
     compare it with (a field it has as ``None`` is compared: see ``_as_recorded``)."""
-    return produced[0] == topic and all(produced[1].get(k) == v for k, v in payload.items() if k not in WORDING)
+    return produced[0] == topic and all(_field_same(k, v, produced[1].get(k)) for k, v in payload.items())
 
 
 def recorded_run(report: ReplayReport) -> dict[str, Any]:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import contextlib
 import itertools
+import json
 import math
 from dataclasses import replace
 
@@ -223,6 +224,34 @@ def test_observe_refuses_a_contradiction_and_names_the_action(one_demo, sandwich
     assert str(info.value) == ("action 2: the answer that the shape does not matter conflicts with the earlier "
                                "demonstration and 2 earlier answers: no rule fits both")
     assert learner.spaces[1].size == 1
+
+
+def test_a_contradiction_counts_the_answers_apart_from_the_objects_the_executions_used(one_demo, sandwich):
+    d = sandwich.domain
+    learner, _ = one_demo.observe(0, Evidence("feature", True, attribute=COLOR))  # green, then
+    for _ in range(2):  # the robot used the demonstrated object in two executions, and no one objected
+        learner, _ = learner.observe(0, Evidence("execution", True, obj=d.parse_object("small green rectangle")))
+    with pytest.raises(ContradictionError) as info:
+        learner.observe(0, Evidence("demonstration", True, obj=d.parse_object("large red circle")))
+    assert str(info.value) == ("action 1: this demonstration's large red circle conflicts with the earlier "
+                               "demonstration, an earlier answer and the objects used in 2 earlier executions: "
+                               "no rule fits both")
+
+
+def test_a_contradiction_in_a_run_gives_the_answers_about_its_action():
+    from typer.testing import CliRunner
+
+    from altl.cli.app import app
+
+    result = CliRunner().invoke(app, ["evaluate", "sandwich", "--scene", "random", "--noise", "0.1", "--recovery",
+                                      "verify", "--json", "-"])
+    run = json.loads(result.stdout)["runs"][0]
+    [said] = run["contradictions"]  # at the checking demonstration, for action 4
+    action = int(said.split(":")[0].removeprefix("action ")) - 1
+    asked = [e for e in run["trace"] if e["action"] == action and e["query"]["kind"] in ("label", "feature")]
+    total = run["queries"]["label"] + run["queries"]["feature"]
+    assert 0 < len(asked) < total
+    assert f" {len(asked)} earlier answers and the objects used in " in said, said  # the action's, not the run's
 
 
 def test_bound_bits_is_the_sum_of_log_sizes(one_demo):

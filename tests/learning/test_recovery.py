@@ -191,3 +191,17 @@ def test_rebuild_keeps_the_assumed_teacher_error_and_weighs_the_answers_again(sa
     assert recovered.evidence[0] == (soft_no, demo_b)
     weights = space.weights()
     assert space.size == 7 and abs(weights.sum() - 1) < 1e-12 and weights.max() > weights.min()
+
+
+def test_the_rebuild_note_counts_an_executions_object_apart_from_the_answers(sandwich):
+    d = sandwich.domain
+    color_yes = Evidence("feature", True, attribute=COLOR)
+    executed = Evidence("execution", True, obj=d.parse_object("small green circle"))
+    learner = _observed(sandwich, 0, Evidence("demonstration", True, obj=d.parse_object("small green rectangle")),
+                        color_yes, executed)
+    new = Evidence("demonstration", True, obj=d.parse_object("large red rectangle"))  # only {shape} fits both
+    with pytest.raises(ContradictionError):
+        learner.observe(0, new)
+    rebuilt = get_policy("rebuild").resolve(learner, 0, new, "it contradicts")
+    assert rebuilt.learner.spaces[0].hypotheses() == [Criteria.from_mapping(d, {"shape": "rectangle"})]
+    assert rebuilt.note == "it contradicts; rebuilt, dropping 1 earlier answer and the object of 1 earlier execution"

@@ -92,3 +92,41 @@ def test_a_session_message_without_its_recovery_rule_is_named_so(session, tmp_pa
     assert result.exit_code == 2
     [line] = [line for line in result.output.splitlines() if line.strip()] or [""]
     assert "recovery" in line and "'recovery'\"" not in line and "Traceback" not in result.output, result.output
+
+
+@pytest.fixture(scope="module")
+def contradicted(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """A session with one contradiction (trial 0 of seed 0: the checking demonstration of action 4)."""
+    root = tmp_path_factory.mktemp("noisy")
+    result = runner.invoke(app, ["evaluate", "sandwich", "--scene", "random", "--noise", "0.1", "--recovery", "verify",
+                                 "--record", str(root)])
+    assert result.exit_code == 0, result.output
+    [path] = root.glob("*.mcap")
+    return path
+
+
+def _contradiction(text):  # noqa: ANN001, ANN202 - what the update's contradiction becomes
+    def change(t: str, message: dict, k: int) -> dict:
+        if t == "/altl/update" and message.get("contradiction"):
+            return dict(message, contradiction=text(message["contradiction"]))
+        return message
+    return change
+
+
+def test_a_contradiction_worded_as_older_files_word_it_replays(contradicted, tmp_path):
+    # files recorded before executions were counted apart counted them among the answers
+    def older(said: str) -> str:
+        assert "3 earlier answers and the objects used in 9 earlier executions" in said
+        return said.replace("the earlier demonstration, 3 earlier answers and the objects used in 9 earlier executions",
+                            "the earlier demonstration and 12 earlier answers")
+
+    copy = _rewrite(contradicted, tmp_path / "older.mcap", _contradiction(older))
+    result = runner.invoke(app, ["replay", str(copy)])
+    assert result.exit_code == 0, result.output
+
+
+def test_an_update_that_met_no_contradiction_where_the_rerun_meets_one_is_a_difference(contradicted, tmp_path):
+    copy = _rewrite(contradicted, tmp_path / "none.mcap", _contradiction(lambda said: None))
+    result = runner.invoke(app, ["replay", str(copy)])
+    assert result.exit_code == 1, result.output
+    assert "differs in contradiction" in " ".join(result.output.split())
