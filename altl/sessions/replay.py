@@ -280,9 +280,13 @@ def recorded_run(report: ReplayReport) -> dict[str, Any]:
     """The replayed session as a run (the run JSON of ``evaluate --json``), with what its file records in
     place of what the replay measured: who taught (``teacher``, ``teacher_id``) and ``seconds``, the
     session's own time from its first message to its last (``SessionRecord.seconds``). The file does not
-    record the time spent in pymunk: ``physics_seconds`` is ``None``."""
+    record the time spent in pymunk: ``physics_seconds`` is ``None``. ``task_file`` is the name of the
+    task file the session was made from, as the file records it (the name without its folder; the task
+    itself is inlined in the file), ``None`` for a file that records none."""
     session = report.record.session
-    run = run_json(report.result)
+    task = session.get("task")
+    source = task.get("source") if isinstance(task, dict) else None
+    run = run_json(report.result, source if isinstance(source, str) else None)
     run.update(teacher=session.get("teacher"), teacher_id=session.get("teacher_id"),
                seconds=report.record.seconds, physics_seconds=None)
     return run

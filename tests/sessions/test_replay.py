@@ -47,6 +47,15 @@ def test_replayed_run_equals_the_evaluated_run(recorded, tmp_path):
             assert run[key] == original[key], key
 
 
+def test_a_replayed_run_names_the_task_file_its_session_records(recorded):
+    for path in recorded:
+        run = json.loads(runner.invoke(app, ["replay", str(path), "--json"]).stdout)
+        source = read_session(path).session["task"]["source"]
+        assert source in ("sandwich.yaml", "coffee.yaml") and run["task_file"] == source
+    committed = runner.invoke(app, ["replay", "sessions/paper-sandwich.mcap", "--json"])
+    assert json.loads(committed.stdout)["task_file"] == "sandwich.yaml"
+
+
 def _rewrite(src: Path, dst: Path, change) -> None:
     """Copy a session through mcap's own writer, letting ``change(topic, message)`` edit messages."""
     record = read_session(src)
