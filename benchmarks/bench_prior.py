@@ -17,16 +17,25 @@ learner's stop rule counts) with the answer probabilities of the posterior.
 Worlds: synthetic tasks (``_common.synthetic_domain``: 4 values per attribute) with truths of
 ``--terms`` attributes, and the bundled tasks with their own truths on random scenes.
 
+A teacher who errs: ``--noise P`` flips each answer with probability P (from a stream of its own,
+seeded by the world), and ``--teacher-error E`` is the error rate the learner assumes; it then stops
+when its confidence reaches ``--stop`` (``stop_confidence``, 0.965 by default) instead of at one
+hypothesis per action, and the table gives the share right beside the mean confidence. With E = 0
+an answer that contradicts the earlier ones is ignored (the ``none`` rule).
+
     python benchmarks/bench_prior.py [--quick] [--worlds N] [--terms 1-3] [--demos N] [--rules R,...]
+        [--learners L,...] [--sizes AxOxM,...] [--noise P] [--teacher-error E] [--stop S]
         [--no-bundled] [--json FILE]
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import sys
 import time
 from collections.abc import Callable, Sequence
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -37,6 +46,7 @@ from _common import print_table, synthetic_domain, truth, write_json  # noqa: E4
 
 from altl.core.domain import Action, Criteria, Expectation, SceneObject, Task  # noqa: E402
 from altl.core.options import Options  # noqa: E402
+from altl.errors import ContradictionError  # noqa: E402
 from altl.files.bundled import bundled_task_paths  # noqa: E402
 from altl.files.taskfile import load_task  # noqa: E402
 from altl.learning.learner import Evidence, Learner  # noqa: E402
@@ -128,10 +138,27 @@ def synthetic(n_actions: int, m: int, terms: tuple[int, int], rng: np.random.Gen
     return Task(name=f"synthetic-{n_actions}a-{m}m", domain=domain, actions=tuple(actions))
 
 
+@dataclass(frozen=True)
+class Teacher:
+    """How the answers are given: flipped with probability ``noise``; the error rate the learner assumes
+    (``teacher_error``) and its ``stop_confidence``; at most ``max_answers`` of them."""
+
+    noise: float = 0.0
+    teacher_error: float = 0.0
+    stop: float | None = None
+    max_answers: int = 2000
+
+
 def run(task: Task, scene: Sequence[SceneObject], demos: list[list[SceneObject]], learner_name: str,
-        rule: Rule, seed: int) -> dict:
-    """One learner on one world: criteria answers to convergence, min_answers, right or not."""
-    options = Options().with_overrides(LEARNERS[learner_name])
+        rule: Rule, seed: int, teacher: Teacher = Teacher()) -> dict:
+    """One learner on one world: criteria answers until it is done, min_answers, right or not, and
+    its confidence at the end."""
+    overrides: dict[str, object] = dict(LEARNERS[learner_name])
+    if teacher.teacher_error:
+        overrides["teacher_error"] = teacher.teacher_error
+        if teacher.stop is not None:
+            overrides["stop_confidence"] = teacher.stop
+    options = Options().with_overrides(overrides)
     learner = Learner.start(task, options)
     for demo in demos:
         for i, obj in enumerate(demo):
@@ -140,17 +167,21 @@ def run(task: Task, scene: Sequence[SceneObject], demos: list[list[SceneObject]]
         learner, _ = learner.with_scene(scene)
     fewest = min_answers(learner, [a.criteria for a in task.actions], scene)
     rng, by_id, answers = np.random.default_rng(seed), {o.id: o for o in scene}, 0
-    while not learner.converged:
+    flips = np.random.default_rng([seed, 1])  # the teacher's mistakes: a stream the rule never reads
+    while not learner.done and answers < teacher.max_answers:
         c = rule(learner, scene, rng)
         if c is None:
             break
         obj = by_id.get(c.object_id) if c.object_id is not None else None
         said = truth(task, c.action, c.kind, obj, c.attribute)
+        if teacher.noise and flips.random() < teacher.noise:
+            said = not said
         e = Evidence("label", said, obj=obj) if c.kind == "label" else Evidence("feature", said, attribute=c.attribute)
-        learner, _ = learner.observe(c.action, e)
         answers += 1
+        with contextlib.suppress(ContradictionError):  # only a trusting learner meets one: ignored
+            learner, _ = learner.observe(c.action, e)
     right = all(learner.learned_criteria(i) == a.criteria for i, a in enumerate(task.actions))
-    return {"answers": answers, "min_answers": fewest, "right": right}
+    return {"answers": answers, "min_answers": fewest, "right": right, "confidence": learner.confidence()}
 
 
 def worlds(kind: str, n: int, terms: tuple[int, int], n_demos: int):
@@ -176,12 +207,21 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--terms", default="1-3", help="attributes the synthetic truths constrain, LOW-HIGH")
     p.add_argument("--demos", type=int, default=2, help="demonstrations per action before the questions")
     p.add_argument("--rules", default="paper,random,lookahead,progress")
+    p.add_argument("--learners", default=",".join(LEARNERS), help="of " + ", ".join(LEARNERS))
+    p.add_argument("--sizes", help="synthetic worlds as ACTIONSxOBJECTSxATTRIBUTES,... (default: "
+                   + ", ".join("x".join(map(str, size)) for size in SIZES) + ")")
+    p.add_argument("--noise", type=float, default=0.0, help="probability that the teacher flips an answer")
+    p.add_argument("--teacher-error", type=float, default=0.0, help="the error rate the learner assumes")
+    p.add_argument("--stop", type=float, help="stop_confidence of a learner that assumes errors (default 0.965)")
     p.add_argument("--no-bundled", action="store_true", help="synthetic worlds only")
     p.add_argument("--json", help="write the rows here")
     args = p.parse_args(argv)
     lo, hi = (int(x) for x in args.terms.split("-"))
     n = 8 if args.quick else args.worlds
-    kinds = [f"synthetic:{a}x{o}x{m}" for a, o, m in (QUICK_SIZES if args.quick else SIZES)]
+    teacher = Teacher(args.noise, args.teacher_error, args.stop)
+    sizes = [tuple(int(x) for x in size.split("x")) for size in args.sizes.split(",")] if args.sizes else (
+        QUICK_SIZES if args.quick else SIZES)
+    kinds = [f"synthetic:{a}x{o}x{m}" for a, o, m in sizes]
     if not args.no_bundled:
         kinds += [str(path) for path in bundled_task_paths()]
     rows, table = [], []
@@ -189,9 +229,9 @@ def main(argv: list[str] | None = None) -> int:
         cases = list(worlds(kind, n, (lo, hi), args.demos))
         base = None
         for rule in args.rules.split(","):
-            for learner_name in LEARNERS:
+            for learner_name in args.learners.split(","):
                 t0 = time.perf_counter()
-                out = [run(task, scene, demos, learner_name, RULES[rule], seed)
+                out = [run(task, scene, demos, learner_name, RULES[rule], seed, teacher)
                        for seed, (task, scene, demos) in enumerate(cases)]
                 answers = float(np.mean([r["answers"] for r in out]))
                 fewest = float(np.mean([r["min_answers"] for r in out]))
@@ -200,16 +240,21 @@ def main(argv: list[str] | None = None) -> int:
                        "learner": learner_name, "worlds": len(out), "answers": answers, "min_answers": fewest,
                        "answers_over_min": answers / fewest, "vs_uniform_paper": answers / base,
                        "right": float(np.mean([r["right"] for r in out])),
+                       "confidence": float(np.mean([r["confidence"] for r in out])),
                        "below_min": sum(r["answers"] < r["min_answers"] for r in out),
                        "seconds": time.perf_counter() - t0}
                 rows.append(row)
                 table.append([row["world"], rule, learner_name, answers, fewest, row["answers_over_min"],
-                              row["vs_uniform_paper"], row["right"]])
+                              row["vs_uniform_paper"], row["right"], row["confidence"]])
                 print(f"{row['world']} {rule} {learner_name}: {answers:.2f} answers, min {fewest:.2f}",
                       file=sys.stderr, flush=True)
-    print_table(["world", "rule", "learner", "answers", "min_answers", "answers/min", "× uniform paper", "right"],
-                table, title=f"criteria answers to convergence (truths of {lo}-{hi} attributes, {args.demos} demos)")
-    write_json(args.json, {"terms": [lo, hi], "demos": args.demos, "rows": rows})
+    erring = f", noise {teacher.noise:g}, assumed error {teacher.teacher_error:g}" if (
+        teacher.noise or teacher.teacher_error) else ""
+    print_table(["world", "rule", "learner", "answers", "min_answers", "answers/min", "× uniform paper", "right",
+                 "mean confidence"], table,
+                title=f"criteria answers until done (truths of {lo}-{hi} attributes, {args.demos} demos{erring})")
+    write_json(args.json, {"terms": [lo, hi], "demos": args.demos, "noise": teacher.noise,
+                           "teacher_error": teacher.teacher_error, "stop": teacher.stop, "rows": rows})
     return 0
 
 
