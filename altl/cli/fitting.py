@@ -12,6 +12,8 @@ from __future__ import annotations
 
 import copy
 import dataclasses
+import functools
+import io
 from collections.abc import Callable, Iterable, Sequence
 
 from rich.cells import cell_len
@@ -165,3 +167,14 @@ def _open_bottom(part: RenderableType) -> bool:
     """Whether ``part`` is a table whose bottom edge is drawn (a line of box characters, not of spaces)."""
     edge = part.box if isinstance(part, Table) and part.show_edge else None
     return edge is not None and bool((edge.bottom_left + edge.bottom + edge.bottom_right).strip())
+
+
+def wrapped(text: Text, width: int) -> list[Text]:
+    """``text`` as the lines rich prints it in at ``width``, wrapped between words (a word longer
+    than the width is folded), so that what is drawn above a prompt can be counted in lines."""
+    return list(text.wrap(_measuring_console(), max(width, 1), justify="default", overflow="fold"))
+
+
+@functools.cache
+def _measuring_console() -> Console:
+    return Console(file=io.StringIO(), width=_WIDE, color_system=None)

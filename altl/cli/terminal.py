@@ -9,14 +9,17 @@ terminal the same lines are read from stdin; at the end of input the session is 
 
 from __future__ import annotations
 
+import os
 import re
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from typing import TYPE_CHECKING, Any
 
 from rich.console import Console
 from rich.markup import escape
+from rich.text import Text
 
+from altl.cli.looks import name
 from altl.cli.render import draw_table
 from altl.cli.steps import parse_step, step_help
 from altl.core.domain import DemoStep, SceneObject, Task
@@ -32,6 +35,10 @@ HELP = "y = yes, n = no, ? = explain, u = undo the last answer, q = quit (the se
 
 _NOT_UTF8 = re.compile("[\udc80-\udcff]")  # a byte that is not UTF-8, read with errors="surrogateescape"
 QUESTION_SHELF = 3  # rows of parked objects shown with a question; the demonstration steps show every row
+
+
+def _yes_no_prompt(question: str) -> str:
+    return f"{question} [dim]\\[y/n/?/u/q][/] "
 
 
 class _Ended(Exception):  # noqa: N818 - a signal inside this module, turned into ``Quit`` at its edge
@@ -110,7 +117,7 @@ class TerminalTeacher:
 
     def _read_yes_no(self, prompt: str, explain: str, allow_undo: bool) -> Answer:
         while True:
-            word = self._ask(f"{prompt} [dim]\\[y/n/?/u/q][/] ").lower()
+            word = self._ask(_yes_no_prompt(prompt)).lower()
             if word in ("y", "yes"):
                 return Yes()
             if word in ("n", "no"):
@@ -127,10 +134,21 @@ class TerminalTeacher:
 
     # -- the protocol ------------------------------------------------------------------------------
     def show(self, table: Table, highlight: int | None = None, caption: str | None = None,
-             parked_rows: int | None = None) -> None:
+             parked_rows: int | None = None, legend: str | None = None, picking: bool = True,
+             then: Sequence[str] = ()) -> None:
+        """Draw ``table``; on a terminal, in the lines left above what is printed ``then`` (markup)."""
         self.console.print(draw_table(self.task.domain, table.tiles(), table.parked, highlight=highlight,
-                                      caption=caption or self._whose, columns=self.console.width,
-                                      parked_rows=parked_rows))
+                                      legend=legend, caption=caption or self._whose, columns=self.console.width,
+                                      height=self.room(*then), parked_rows=parked_rows, picking=picking))
+
+    def room(self, *then: str) -> int | None:
+        """The lines a drawing may take so that the lines printed after it (``then``, markup) and it
+        fit the terminal; ``None`` when the output is no terminal (``LINES`` set: as if it were one)."""
+        if not (self.console.is_terminal or "LINES" in os.environ):
+            return None
+        options = self.console.options
+        after = sum(len(self.console.render_lines(Text.from_markup(t), options, pad=False)) for t in then if t)
+        return max(self.console.height - after, 1)
 
     def answer(self, question: Question) -> Answer:
         shown = self._now()  # the question is shown from here: the table first, then its words
@@ -145,12 +163,16 @@ class TerminalTeacher:
             if whose != "your demonstration" and not placed and action == len(tiles) < len(self.task.actions):
                 # it executes the task bottom up, and stops to ask at the first step it is unsure of
                 whose += f" so far (it stops to ask about {self.task.actions[action].label})"
-            # a question names its object in words: a long shelf is summed up, not to scroll the stack away
-            self.show(table, highlight=len(tiles) - 1 if placed else None, caption=whose, parked_rows=QUESTION_SHELF)
         again = getattr(question, "again", None)
+        prompt = f"[bold]{escape(question.text)}[/]"
+        if table is not None:
+            # a question names its object in words: a long shelf is summed up, not to scroll the stack away
+            self.show(table, highlight=len(tiles) - 1 if placed else None, caption=whose, parked_rows=QUESTION_SHELF,
+                      legend="here: the placement it asks about", picking=False,
+                      then=(f"[yellow]{escape(again)}[/]" if again else "", _yes_no_prompt(prompt)))
         if again:
             self.console.print(f"[yellow]{escape(again)}[/]", highlight=False)
-        return self._yes_no(f"[bold]{escape(question.text)}[/]", question.explain, shown=shown)
+        return self._yes_no(prompt, question.explain, shown=shown)
 
     def confirm_contradiction(self, message: str) -> Answer:
         shown = self._now()
@@ -175,23 +197,37 @@ class TerminalTeacher:
         except _Ended as e:
             return Quit(e.reason)
 
-    def _demonstrate(self, table: Table, index: int) -> Demonstration:
+    def intro(self, index: int) -> str:
+        """What the robot says (markup) as it asks for demonstration ``index`` (from 0)."""
         defaults = self.task.demonstrations[index] if index < len(self.task.demonstrations) else None
         offered = ("Enter takes the offered object in brackets ((new): not among the parked objects, a new one is "
                    "taken)" if defaults is not None else "The task file has no demonstration of its own to offer "
                    "for this one, so name every object")
-        self.console.print(
-            f"[bold]Please show me the whole task[/] (demonstration {index + 1}): one object per action, "
-            "bottom first — a scene id or a description, optionally '@ X' for the x offset in cm. "
-            f"[dim]{offered}; u takes the last step back, ? explains, q quits.[/]",
-            highlight=False,
-        )
+        return (f"[bold]Please show me the whole task[/] (demonstration {index + 1}): one object per action, "
+                "bottom first — a scene id or a description, optionally '@ X' for the x offset in cm. "
+                f"[dim]{offered}; u takes the last step back, ? explains, q quits.[/]")
+
+    def step_prompt(self, index: int, i: int) -> str:
+        """The prompt (markup) for step ``i`` (from 0) of demonstration ``index``, with the offered object."""
+        defaults = self.task.demonstrations[index] if index < len(self.task.demonstrations) else None
+        hint = ""
+        if defaults is not None:
+            default = defaults[i]
+            new = tuple(default.obj.codes) not in {tuple(o.codes) for o in self.scene}
+            text = self.task.domain.describe(default.obj) + (f" @ {default.at[0]:g}" if default.at else "")
+            hint = f" [dim]\\[{escape(text)}{' (new)' if new else ''}][/]"
+        return f"  {i + 1}/{len(self.task.actions)} {escape(self.task.actions[i].label)}{hint}: "
+
+    def _demonstrate(self, table: Table, index: int) -> Demonstration:
+        defaults = self.task.demonstrations[index] if index < len(self.task.demonstrations) else None
+        self.console.print(self.intro(index), highlight=False)
         before = list(table.placements)  # whatever was on the table before this demonstration
         placements: list[Placement] = []
         snapshots: list[TableSnapshot] = []
-        while len(placements) < len(self.task.actions):
+        n = len(self.task.actions)
+        while len(placements) < n:
             i = len(placements)
-            step = self._read_step(i, self.task.actions[i].label, defaults[i] if defaults is not None else None)
+            step = self._read_step(self.step_prompt(index, i), defaults[i] if defaults is not None else None)
             if step is None:  # take the last step back: rebuild the table without it
                 if not placements:
                     self.console.print("  Nothing to take back in this demonstration yet.", style="yellow")
@@ -203,26 +239,23 @@ class TerminalTeacher:
                     table.place(p.obj, p.commanded)
                 self.console.print(f"  Took back step {i}; {escape(self.task.actions[i - 1].label)} again.",
                                    style="cyan", highlight=False)
-                self.show(table, caption="your demonstration so far")
+                self.show(table, caption="your demonstration so far", then=(self.step_prompt(index, i - 1),))
                 continue
             obj, x = step
             placements.append(table.place(obj, (x, self.task.domain.surface_cm)))
             snapshots.append(TableSnapshot.of(table))
-            self.show(table, highlight=len(table.tiles()) - 1, caption="your demonstration")
+            self.show(table, highlight=len(table.tiles()) - 1, caption="your demonstration",
+                      legend=f"just placed for {self.task.actions[i].label}",
+                      then=(self.step_prompt(index, i + 1),) if i + 1 < n else ())
         self._demo_tiles = table.tiles()
         return Demonstration(table, tuple(placements), tuple(snapshots))
 
-    def _read_step(self, i: int, label: str, default: DemoStep | None) -> tuple[SceneObject, float] | None:
+    def _read_step(self, prompt: str, default: DemoStep | None) -> tuple[SceneObject, float] | None:
         """One step's object and x offset, or ``None`` when the person takes the last step back.
         ``default``: the task file's step, which Enter takes as it is (its words may not parse alone:
         a value two attributes share)."""
-        hint = ""
-        if default is not None:
-            new = tuple(default.obj.codes) not in {tuple(o.codes) for o in self.scene}
-            text = self.task.domain.describe(default.obj) + (f" @ {default.at[0]:g}" if default.at else "")
-            hint = f" [dim]\\[{escape(text)}{' (new)' if new else ''}][/]"
         while True:
-            line = self._ask(f"  {i + 1}/{len(self.task.actions)} {escape(label)}{hint}: ")
+            line = self._ask(prompt)
             word = line.lower()
             if word in ("q", "quit"):
                 raise _Ended("quit")
@@ -230,6 +263,8 @@ class TerminalTeacher:
                 return None
             if word in ("?", "h", "help"):
                 self.console.print(escape(step_help(*self._example())), style="cyan", highlight=False)
+                self.console.print(escape("Parked beside the stack: " + "; ".join(
+                    name(self.task.domain, obj) for obj in self.scene) + "."), style="cyan", highlight=False)
                 continue
             if not line and default is not None:
                 return default.obj, default.at[0] if default.at else 0.0

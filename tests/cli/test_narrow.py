@@ -188,7 +188,7 @@ def _shelf(text: str) -> list[str]:
 def test_show_draws_the_table_at_the_terminal_s_width_and_the_shelf_as_teach_does(width, tmp_path):
     shown = _run(width, "show", "coffee", drawing=True)
     surfaces = [line.rstrip() for line in shown.splitlines() if line.startswith("▔")]
-    assert len(surfaces[0]) == min(width, 80)  # the table top: as wide as the terminal, 80 at most
+    assert len(surfaces[0]) == width  # the table top: as wide as the terminal
     shelf = _shelf(shown)
     assert sorted(chip for row in shelf for chip in re.findall(r"[/\[|][^/\[\]|\\]+[\\\]|]", row)) == [
         "/2 small blue triangle\\", "[1 small green square]", "|3 large red rectangle|"]  # every object whole

@@ -144,7 +144,7 @@ def test_a_narrow_terminal_gets_a_view_as_narrow_and_the_stack_keeps_its_proport
                     for mark in "43")
     assert large / small == pytest.approx(12 / 8, abs=0.15)  # the tiles keep their proportions
     wide = _render(draw_table(sandwich.domain, table.tiles(), table.parked, columns=200), 200)
-    assert cell_len(next(line for line in wide.splitlines() if line.startswith("▔"))) == 80  # wider: as before
+    assert cell_len(next(line for line in wide.splitlines() if line.startswith("▔"))) == 200  # wider: as wide
 
 
 def test_labels_of_wide_characters_keep_the_tile_rows_and_shelves_aligned():
@@ -163,11 +163,11 @@ def test_labels_of_wide_characters_keep_the_tile_rows_and_shelves_aligned():
     assert cell_len(lines[chips + 1]) == cell_len(lines[chips])  # the shelf under the chips is as long
 
 
-def test_a_shelf_longer_than_its_rows_is_summed_up_in_one_line(sandwich):
+def test_a_shelf_longer_than_its_rows_is_drawn_as_ids(sandwich):
     shelf = Table(sandwich.domain, sandwich.scenes["paper"]).parked  # 4 objects: 2 rows at 80 columns, 4 at 30
     assert "|1 small blue rectangle|" in _render(draw_table(sandwich.domain, [], shelf, parked_rows=3), 80)
     narrow = _flat(_render(draw_table(sandwich.domain, [], shelf, columns=30, parked_rows=3), 30))
-    assert "parked beside the stack: 4 objects, ids 1, 2, 3, 4 (each demonstration step shows them all)" in narrow
+    assert "parked beside the stack (pick by id or description; ? describes them): |1| (2) (3) |4|" in narrow
     assert "small blue rectangle" not in narrow
     assert "|1 small blue rectangle|" in _render(draw_table(sandwich.domain, [], shelf, columns=30), 30)  # all rows
 
@@ -430,3 +430,61 @@ def test_the_validate_report_at_80_columns_keeps_each_point_whole_and_never_show
     assert not any(v.startswith("-0.00") for point in points for v in point)
     # lunch: 5·3·5·5·4·3⁷ − 1 conjunctions over its 12 attributes (k values: k + 1 choices each), grouped to be read
     assert "hypotheses per action: 3,280,499" in result.output
+
+
+# -- the drawing through altl show ---------------------------------------------------------------------
+
+def _books(folder: Path) -> Path:
+    """A task of books stacked on a table at 80 cm: an atlas (24 × 5 cm), a hardcover (14 × 3.5 cm) and a
+    paperback (10 × 2 cm), each mean where it settles."""
+    (folder / "books-domain.yaml").write_text(
+        "name: books\nattributes: {genre: [fiction, history, science], size: [paperback, hardcover, atlas], "
+        "cover: [red, blue]}\ntiles: {by: size, paperback: {width: 10, thickness: 2}, hardcover: {width: 14, "
+        "thickness: 3.5}, atlas: {width: 24, thickness: 5}}\ntable: {surface: 80}\n")
+    (folder / "books.yaml").write_text(
+        "name: shelve-books\ndomain: books-domain.yaml\nactions:\n"
+        "  - {label: base, criteria: {size: atlas}, expectations: {mean: [0, 82.47], std: [5, 2]}}\n"
+        "  - {label: middle, criteria: {genre: history, size: hardcover},\n"
+        "     expectations: {mean: [0, 86.7], std: [5, 2]}}\n"
+        "  - {label: top, criteria: {genre: fiction, size: paperback},\n"
+        "     expectations: {mean: [0, 89.43], std: [5, 2]}}\n")
+    return folder / "books.yaml"
+
+
+def _view(text: str) -> list[str]:
+    """The side view of ``altl show``: the lines from its heading to the surface."""
+    lines = text.splitlines()
+    start = next(k for k, line in enumerate(lines) if line.startswith("The goal stack")) + 1
+    return lines[start:next(k for k in range(start, len(lines)) if lines[k].startswith("▔"))]
+
+
+def test_tiles_thicker_than_blocks_are_drawn_in_adjacent_rows_from_the_table_top(tmp_path):
+    from typer.testing import CliRunner
+
+    from altl.cli.app import app
+
+    task = _books(tmp_path)
+    shown = CliRunner().invoke(app, ["show", str(task)], env={"COLUMNS": "80"})
+    assert shown.exit_code == 0, shown.output
+    view = _view(shown.stdout)
+    first = next(k for k, line in enumerate(view) if line.strip())
+    widths = [len(line.strip()) for line in view[first:]]  # the stack's rows, top first, to the table top
+    assert 0 not in widths  # no empty row inside the stack or under it
+    # at 0.5 cm a column: the paperback 20 columns wide, the hardcover 28, the atlas 48; a row a cm
+    assert widths[:2] == [20, 20] and widths[-5:] == [48] * 5  # the atlas whole, on the table line
+    assert widths[2:-5] in ([28] * 3, [28] * 4)  # the hardcover: 3.5 cm, between them, on the atlas
+
+
+def test_show_at_200_columns_draws_the_stack_that_wide_with_every_label_whole():
+    from typer.testing import CliRunner
+
+    from altl.cli.app import app
+
+    shown = CliRunner().invoke(app, ["show", "sandwich"], env={"COLUMNS": "200"})
+    assert shown.exit_code == 0, shown.output
+    view = _view(shown.stdout)
+    surface = next(line for line in shown.stdout.splitlines() if line.startswith("▔"))
+    assert cell_len(surface) == 200
+    for label in ("large blue rectangle", "small yellow triangle", "small red circle", "small green rectangle"):
+        assert any(label in line for line in view), label
+    assert "…" not in "".join(view)

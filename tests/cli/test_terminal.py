@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import io
+import re
 
 import pytest
 from rich.console import Console
@@ -256,7 +257,7 @@ def test_a_question_about_the_next_step_says_the_robot_stopped_there_to_ask(sand
     assert " ".join(out.getvalue().split()).count("stops to ask") == 1  # a step it placed: no such words
 
 
-def test_a_question_over_a_long_shelf_sums_the_shelf_up_and_a_demonstration_step_shows_it_all():
+def test_a_question_over_a_long_shelf_shows_the_ids_and_a_demonstration_step_shows_it_all():
     import numpy as np
 
     from altl.files.taskfile import load_task
@@ -273,7 +274,8 @@ def test_a_question_over_a_long_shelf_sums_the_shelf_up_and_a_demonstration_step
     teacher.table = Table(lunch.domain, scene)
     teacher.answer(LabelQuestion(action=0, text="Can I use object 3 for board?", obj=scene[2]))
     said = " ".join(out.getvalue().split())
-    assert "parked beside the stack: 12 objects, ids 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12" in said
+    chips = re.search(r"parked beside the stack: (.*?) Can I use", said)
+    assert chips and re.sub(r"[^\d ]", "", chips[1]).split() == [str(o.id) for o in scene]  # the ids alone
     assert "pick by id or description" not in said
     teacher.show(Table(lunch.domain, scene))  # as a demonstration step does
     assert "pick by id or description" in " ".join(out.getvalue().split())

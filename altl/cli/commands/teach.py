@@ -140,12 +140,17 @@ def _teach(task_name: str | None, scene: str | None, demos: int, seed: int, out_
             console.print(escape(f"Teaching {task.name} — {counted(len(task.actions), 'action')}, bottom of the "
                                  "stack first: " + ", ".join(a.label for a in task.actions)), style="bold",
                           highlight=False)
-            console.print(draw_table(task.domain, [], parked, columns=console.width))
+            solvable = ("solvable_scenes is on: the robot assumes every step can use some object on this table; if "
+                        "none can, it reports a contradiction." if options.solvable_scenes else "")
+            recording = f"recording to {path}"
+            # on a terminal the drawing leaves room for what follows it, down to the first step's prompt
+            then = [HELP, escape(solvable), escape(recording)] + ([teacher.intro(0), teacher.step_prompt(0, 0)]
+                                                                  if demos else [])
+            console.print(draw_table(task.domain, [], parked, columns=console.width, height=teacher.room(*then)))
             console.print(HELP, style="dim", highlight=False)
-            if options.solvable_scenes:
-                tell(console, "", "solvable_scenes is on: the robot assumes every step can use some object on this "
-                     "table; if none can, it reports a contradiction.")
-            say(console, "dim", f"recording to {path}")
+            if solvable:
+                tell(console, "", solvable)
+            say(console, "dim", recording)
             record = EventRecorder(emit)
 
             def listen(event: object) -> None:

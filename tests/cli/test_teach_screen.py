@@ -1,0 +1,100 @@
+"""What a person at ``altl teach`` sees on a screen of a given size, and the steps it refuses or picks.
+
+``LINES`` and ``COLUMNS`` give the screen's size as a terminal would (rich reads both); each test
+reads what ``altl teach`` printed, and the session file it wrote, back.
+"""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import pytest
+from rich.cells import cell_len
+from typer.testing import CliRunner
+
+from altl.cli.app import app
+
+runner = CliRunner()
+DEMOS = "\n" * 8  # Enter for every step of the task file's two demonstrations
+TILE = "█▓"
+LONE = re.compile(r"(circle\)|triangle\\|rectangle\||square\])")  # the end of a chip, alone on its line
+
+
+def _teach(tmp_path: Path, answers: str, *args: str, columns: int = 80, lines: int | None = 24):
+    out = tmp_path / "s.mcap"
+    env = {"COLUMNS": str(columns), **({"LINES": str(lines)} if lines else {})}
+    result = runner.invoke(app, ["teach", *args, "--out", str(out)], input=answers, env=env)
+    assert result.exit_code == 0, result.output
+    return result.stdout.splitlines(), out
+
+
+def _prompt_end(lines: list[str], start: int) -> int:
+    """The line a yes/no prompt that begins at ``start`` ends on (a long question wraps)."""
+    return next(k for k in range(start, len(lines)) if "[y/n/?/u/q]" in lines[k])
+
+
+def _drawing_start(lines: list[str], end: int) -> int:
+    """The first line of the drawing shown before line ``end``: the line after the prompt before it."""
+    before = max(k for k in range(end) if re.search(r"\[y/n/\?/u/q\]|^  \d+/\d+ .*: ", lines[k]))
+    return before + 1
+
+
+# -- the drawing fits the screen -----------------------------------------------------------------------
+
+def test_at_80x24_the_tile_asked_about_and_its_marker_are_on_the_screen_with_the_question(tmp_path):
+    lines, _ = _teach(tmp_path, DEMOS + "y\nq\n")
+    ask = next(k for k, line in enumerate(lines) if line.startswith("Can object 4 (large green rectangle) go here"))
+    end = _prompt_end(lines, ask)
+    start = _drawing_start(lines, ask)
+    assert end - start + 1 <= 24  # the drawing and the question it is shown for fit the screen
+    view = lines[start:next(k for k in range(start, end) if lines[k].startswith("▔"))]
+    assert "▼ here: the placement it asks about" in view[0]  # the marker on the drawing's first line ...
+    top = view[1:5]  # ... over the tile it asked about: its 4 rows (a large tile, 4 cm)
+    assert all(re.search(f"[{TILE}]{{10}}", line) for line in top) and "4" in "".join(top)
+    assert view[0].index("▼") in range(min(line.index(line.strip()[0]) for line in top),
+                                       max(len(line.rstrip()) for line in top))
+
+
+def test_at_80x24_every_step_of_a_lunch_demonstration_fits_with_its_prompt_and_no_chip_is_wrapped_alone(tmp_path):
+    lines, _ = _teach(tmp_path, "7\n10\n5\n?\nq\n", "lunch")
+    prompts = [k for k, line in enumerate(lines) if re.match(r"  [1-4]/4 ", line)]
+    assert len(prompts) == 5  # the four steps, and the fourth again after ?
+    first = next(k for k, line in enumerate(lines) if "▼ assembly spot (empty)" in line)
+    assert prompts[0] - first + 1 <= 24  # the empty table, its parked objects and what follows, to the prompt
+    for k in prompts[1:4]:  # after each step: the table as it stands, to the next prompt
+        assert k - _drawing_start(lines, k) + 1 <= 24, "\n".join(lines[_drawing_start(lines, k):k + 1])
+    shelf = [line for line in lines if line.startswith("parked beside the stack")]
+    # twelve objects of twelve values: one paragraph where it fits (after the first step), else ids alone
+    assert len(shelf) == 4 and sum("? describes them" in line for line in shelf) == 3
+    assert not any(LONE.fullmatch(line.strip()) for line in lines)  # no lone `triangle\`
+    described = " ".join(" ".join(lines[prompts[3]:prompts[4]]).split())  # ? at a step describes them
+    assert "Parked beside the stack: 1 " in described and "; 12 " in described
+
+
+def test_without_a_height_the_lunch_shelf_is_one_paragraph_on_one_table_line(tmp_path):
+    lines, _ = _teach(tmp_path, "q\n", "lunch", lines=None)  # not a terminal: nothing to fit
+    start = next(k for k, line in enumerate(lines) if line.startswith("parked beside the stack"))
+    end = next(k for k in range(start, len(lines)) if lines[k].startswith("▔"))
+    assert end - start - 1 <= 14  # twelve chips of 12 values packed as words, not a row and a table line each
+    assert not any(LONE.fullmatch(line.strip()) for line in lines[start:end])
+    assert all(cell_len(line) <= 80 for line in lines[start:end + 1])
+
+
+@pytest.mark.parametrize("columns", [100, 200])
+def test_teach_draws_the_table_at_the_terminal_s_width(tmp_path, columns):
+    lines, _ = _teach(tmp_path, "\nq\n", columns=columns, lines=None)
+    views = [k for k, line in enumerate(lines) if "▼" in line]
+    surfaces = [next(line for line in lines[k:] if line.startswith("▔")) for k in views]
+    assert len(surfaces) == 2 and {cell_len(s) for s in surfaces} == {columns}  # the empty table, the first step
+    assert any("large blue rectangle" in line and "█" in line for line in lines)  # its label whole in its box
+
+
+# -- the marker says what it marks ---------------------------------------------------------------------
+
+def test_the_marker_says_what_it_marks_each_time(tmp_path):
+    lines, _ = _teach(tmp_path, "1 @ -50\nq\n")
+    assert any(line.strip() == "▼ assembly spot (empty)" for line in lines)
+    marked = next(line for line in lines if "▼" in line and "assembly spot" not in line)
+    assert "▼ just placed for bread (bottom)" in marked
+    assert marked.index("▼") < 10  # over the tile at the far left
