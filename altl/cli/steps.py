@@ -5,6 +5,7 @@ in the domain's words (``large green rectangle``), optionally ``@ X`` for the x 
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable
 
 from altl.core.domain import SceneObject, Task
 from altl.errors import InputError
@@ -18,19 +19,21 @@ def step_help(example_id: int | None, example: str | None) -> str:
         "A step names the object you put down for this action: its scene id (the number on its tile, "
         f"e.g. {example_id}) or its description{described}. Add '@ X' to put it X cm right of the assembly "
         f"spot (negative: left; the whole tile must lie on the table, which ends {TABLE_HALF_WIDTH_CM:g} cm either "
-        f"side), e.g. '{example_id} @ 1.5'. Enter takes the "
+        f"side), e.g. '{example_id} @ 1.5'. A description "
+        "that one parked object fits takes that object; one that none fits, a new one. Enter takes the "
         "offered object in brackets; u takes the last step back; q ends the session (it is saved)."
     )
 
 
 def parse_step(task: Task, by_id: dict[int | None, SceneObject], line: str) -> tuple[SceneObject, float]:
     """``3``, ``large green rectangle`` or ``large green rectangle @ 1.5`` → (object, x in cm). The
-    offset follows the last ``@``; a line that is an object as a whole (a value ``a@b``) has none.
+    offset follows the last ``@``; a line that is an object as a whole (a value ``a@b``) has none. A
+    description that exactly one object of the scene (``by_id``) fits is that object, with its id.
 
     Raises:
-        InputError: no object, an ``@`` without a number of cm, an offset at
-            which the object's tile would overhang the table's end, an id not on the table, or a
-            description the domain does not know.
+        InputError: no object, an ``@`` without a number of cm, an offset at which the object's tile
+            would overhang the table's end, an id not on the table, a description the domain does not
+            know or that several objects of the scene fit.
     """
     text, sign, at = line.rpartition("@")
     if not sign:
@@ -57,6 +60,20 @@ def parse_step(task: Task, by_id: dict[int | None, SceneObject], line: str) -> t
     return obj, x
 
 
+def picked(scene: Iterable[SceneObject], obj: SceneObject) -> SceneObject:
+    """The object of the scene that ``obj`` describes, when exactly one fits (with its id); ``obj``
+    itself when none does (a new object of that description is taken).
+
+    Raises:
+        InputError: several objects of the scene fit: which one is meant takes its id.
+    """
+    fits = [o for o in scene if o.codes == obj.codes]
+    if len(fits) > 1:
+        raise InputError(f"objects {' and '.join(str(o.id) for o in fits)} on the table both fit that description: "
+                         "type the id of the one you mean")
+    return fits[0] if fits else obj
+
+
 def _offset(text: str) -> float:
     """The x offset in cm written after ``@``: finite, and on the table."""
     if not text.strip():
@@ -78,4 +95,4 @@ def _step_object(task: Task, by_id: dict[int | None, SceneObject], text: str) ->
         if obj is None:
             raise InputError(f"there is no object {text} on the table (ids: {', '.join(map(str, by_id))})")
         return obj
-    return task.domain.parse_object(text)
+    return picked(by_id.values(), task.domain.parse_object(text))

@@ -21,7 +21,7 @@ from rich.text import Text
 
 from altl.cli.looks import name
 from altl.cli.render import draw_table
-from altl.cli.steps import parse_step, step_help
+from altl.cli.steps import parse_step, picked, step_help
 from altl.core.domain import DemoStep, SceneObject, Task
 from altl.core.stops import check_stopped
 from altl.errors import InputError
@@ -213,9 +213,10 @@ class TerminalTeacher:
         hint = ""
         if defaults is not None:
             default = defaults[i]
-            new = tuple(default.obj.codes) not in {tuple(o.codes) for o in self.scene}
-            text = self.task.domain.describe(default.obj) + (f" @ {default.at[0]:g}" if default.at else "")
-            hint = f" [dim]\\[{escape(text)}{' (new)' if new else ''}][/]"
+            fits = [o for o in self.scene if o.codes == default.obj.codes]
+            text = (name(self.task.domain, fits[0]) if len(fits) == 1 else self.task.domain.describe(default.obj)
+                    ) + (f" @ {default.at[0]:g}" if default.at else "")
+            hint = f" [dim]\\[{escape(text)}{'' if fits else ' (new)'}][/]"
         return f"  {i + 1}/{len(self.task.actions)} {escape(self.task.actions[i].label)}{hint}: "
 
     def _demonstrate(self, table: Table, index: int) -> Demonstration:
@@ -266,9 +267,9 @@ class TerminalTeacher:
                 self.console.print(escape("Parked beside the stack: " + "; ".join(
                     name(self.task.domain, obj) for obj in self.scene) + "."), style="cyan", highlight=False)
                 continue
-            if not line and default is not None:
-                return default.obj, default.at[0] if default.at else 0.0
             try:
+                if not line and default is not None:  # the offered object, the parked one when one fits it
+                    return picked(self.scene, default.obj), default.at[0] if default.at else 0.0
                 return parse_step(self.task, self.by_id, line)
             except InputError as e:
                 oid, example = self._example()

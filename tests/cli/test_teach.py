@@ -205,8 +205,8 @@ def test_contradicting_demonstration_asks_to_keep_or_take_back(tmp_path):
     result, out = _teach(tmp_path, contradicting + "n\n" + "\n" * 4 + "q\n")
     assert result.exit_code == 0, result.output
     text = " ".join(result.output.split())
-    assert ("A contradiction: for bread (bottom), this demonstration's small red circle conflicts with the "
-            "earlier demonstration: no rule fits both.") in text  # the action's label, the object's words
+    assert ("A contradiction: for bread (bottom), this demonstration's small red circle (object 2) conflicts with "
+            "the earlier demonstration: no rule fits both.") in text  # the action's label, the object's words
     assert "(unnamed)" not in text and "action 1" not in text
     kinds = [a["kind"] for a in read_session(out).by_topic("/altl/answer")]
     assert kinds[:2] == ["contradiction", "undo"]
@@ -348,8 +348,8 @@ def test_replay_piped_at_80_columns_shows_placements_undos_and_contradictions(tm
     # each note names the table row of its iteration: the demonstration asked for, then the first question
     assert "Demo 2: a contradiction for bread (bottom), kept (the robot rebuilt that action)" in text
     assert "AL 1: the teacher took the last answer back (undo)" in text
-    assert ("contradiction kept: action 1: this demonstration's small red circle conflicts with the earlier "
-            "demonstration") in text
+    assert ("contradiction kept: action 1: this demonstration's small red circle (object 2) conflicts with the "
+            "earlier demonstration") in text
 
 
 def test_replay_piped_at_80_columns_shows_every_location_answer():

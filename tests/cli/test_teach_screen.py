@@ -14,6 +14,7 @@ from rich.cells import cell_len
 from typer.testing import CliRunner
 
 from altl.cli.app import app
+from altl.files.sessionfile import read_session
 
 runner = CliRunner()
 DEMOS = "\n" * 8  # Enter for every step of the task file's two demonstrations
@@ -98,3 +99,16 @@ def test_the_marker_says_what_it_marks_each_time(tmp_path):
     marked = next(line for line in lines if "▼" in line and "assembly spot" not in line)
     assert "▼ just placed for bread (bottom)" in marked
     assert marked.index("▼") < 10  # over the tile at the far left
+
+
+# -- steps refused, steps picked -----------------------------------------------------------------------
+
+
+def test_a_description_or_an_offer_one_parked_object_fits_picks_that_object(tmp_path):
+    # demonstration 1: Enter for each (its third step, small red circle, is object 2); demonstration 2:
+    # object 4 described in another order, then Enter for the rest
+    lines, out = _teach(tmp_path, "\n" * 4 + "green large rectangle\n" + "\n" * 3 + "q\n", lines=None)
+    demos = read_session(out).by_topic("/altl/demonstration")
+    ids = [[s["object"].get("id") for s in d["steps"]] for d in demos]
+    assert ids == [[None, None, 2, None], [4, None, None, None]]
+    assert any("3/4 meat [2 small red circle]:" in line for line in lines)  # the offer names the object it takes

@@ -34,10 +34,22 @@ def test_a_scene_id_picks_that_object_at_the_assembly_spot(sandwich, by_id):
     assert _words(sandwich, obj) == "small yellow circle"
 
 
-def test_a_description_names_an_object_without_an_id(sandwich, by_id):
-    obj, x = parse_step(sandwich, by_id, "large green rectangle")
-    assert _words(sandwich, obj) == "large green rectangle"
+def test_a_description_no_parked_object_fits_names_a_new_object_without_an_id(sandwich, by_id):
+    obj, x = parse_step(sandwich, by_id, "large red rectangle")
+    assert _words(sandwich, obj) == "large red rectangle"
     assert obj.id is None and x == 0.0
+
+
+@pytest.mark.parametrize("line", ["large green rectangle", "green large rectangle", "rectangle green large @ 2"])
+def test_a_description_one_parked_object_fits_picks_that_object(sandwich, by_id, line):
+    obj, _ = parse_step(sandwich, by_id, line)
+    assert obj is by_id[4]
+
+
+def test_a_description_two_parked_objects_fit_asks_for_the_id(sandwich, by_id):
+    twice = {**by_id, 5: by_id[4].with_id(5)}
+    with pytest.raises(InputError, match="objects 4 and 5 on the table both fit that description: type the id"):
+        parse_step(sandwich, twice, "large green rectangle")
 
 
 def test_a_description_may_give_the_values_in_any_order(sandwich, by_id):
@@ -175,15 +187,15 @@ def test_u_in_a_demonstration_takes_the_last_step_back_and_asks_it_again(sandwic
     table = Table(sandwich.domain, sandwich.scenes["paper"])
     demo = teacher.demonstrate(table, 0)
     assert isinstance(demo, Demonstration)
-    assert [p.obj.id for p in demo.placements] == [4, 3, None, None]
-    assert [t.obj.id for t in table.tiles()] == [4, 3, None, None]  # the taken-back 2 is off the table
+    assert [p.obj.id for p in demo.placements] == [4, 3, 2, None]  # Enter on small red circle: object 2
+    assert [t.obj.id for t in table.tiles()] == [4, 3, 2, None]  # the taken-back 2 is off the table
     assert len(demo.snapshots) == 4 and [t.obj.id for t in demo.snapshots[1].placed] == [4, 3]
     fresh = Table(sandwich.domain, sandwich.scenes["paper"])
     for p in demo.placements:  # what is on the table is what a table without the taken-back step has
         fresh.place(p.obj, p.commanded)
     assert [(t.x, t.z) for t in fresh.tiles()] == [(t.x, t.z) for t in table.tiles()]
     text = " ".join(out.getvalue().split())
-    assert "3/4 meat [small red circle]: Took back step 2; cheese again." in text  # u typed at step 3
+    assert "3/4 meat [2 small red circle]: Took back step 2; cheese again." in text  # u typed at step 3
     assert text.count("2/4 cheese") == 2  # asked, then asked again after the take-back
 
 
