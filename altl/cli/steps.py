@@ -5,7 +5,7 @@ in the domain's words (``large green rectangle``), optionally ``@ X`` for the x 
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable
+from collections.abc import Iterable, Sequence
 
 from altl.core.domain import SceneObject, Task
 from altl.errors import InputError
@@ -19,30 +19,31 @@ def step_help(example_id: int | None, example: str | None) -> str:
         "A step names the object you put down for this action: its scene id (the number on its tile, "
         f"e.g. {example_id}) or its description{described}. Add '@ X' to put it X cm right of the assembly "
         f"spot (negative: left; the whole tile must lie on the table, which ends {TABLE_HALF_WIDTH_CM:g} cm either "
-        f"side), e.g. '{example_id} @ 1.5'. A description "
+        f"side, and clear of the objects parked beside the stack), e.g. '{example_id} @ 1.5'. A description "
         "that one parked object fits takes that object; one that none fits, a new one. Enter takes the "
         "offered object in brackets; u takes the last step back; q ends the session (it is saved)."
     )
 
 
-def parse_step(task: Task, by_id: dict[int | None, SceneObject], line: str) -> tuple[SceneObject, float]:
+def parse_step(task: Task, by_id: dict[int | None, SceneObject], line: str,
+               parked: Sequence[tuple[SceneObject, float, float]] = ()) -> tuple[SceneObject, float]:
     """``3``, ``large green rectangle`` or ``large green rectangle @ 1.5`` → (object, x in cm). The
     offset follows the last ``@``; a line that is an object as a whole (a value ``a@b``) has none. A
     description that exactly one object of the scene (``by_id``) fits is that object, with its id.
 
     Raises:
         InputError: no object, an ``@`` without a number of cm, an offset at which the object's tile
-            would overhang the table's end, an id not on the table, a description the domain does not
-            know or that several objects of the scene fit.
+            would overhang the table's end or overlap the ``parked`` objects, an id not on the table, a
+            description the domain does not know or that several objects of the scene fit.
     """
     text, sign, at = line.rpartition("@")
     if not sign:
-        return _step_object(task, by_id, line.strip()), 0.0
+        return _clear(task, parked, _step_object(task, by_id, line.strip()), 0.0)
     try:
         x = _offset(at)
     except InputError as bad_offset:
         try:
-            return _step_object(task, by_id, line.strip()), 0.0
+            return _clear(task, parked, _step_object(task, by_id, line.strip()), 0.0)
         except InputError:
             raise bad_offset from None
     try:
@@ -57,7 +58,7 @@ def parse_step(task: Task, by_id: dict[int | None, SceneObject], line: str) -> t
         raise InputError(f"at {x:g} cm the {task.domain.describe(obj)} {where} (it is "
                          f"{task.domain.tile(obj).width_cm:g} cm wide): at most {room:g} cm either side of the "
                          "assembly spot")
-    return obj, x
+    return _clear(task, parked, obj, x)
 
 
 def picked(scene: Iterable[SceneObject], obj: SceneObject) -> SceneObject:
@@ -72,6 +73,37 @@ def picked(scene: Iterable[SceneObject], obj: SceneObject) -> SceneObject:
         raise InputError(f"objects {' and '.join(str(o.id) for o in fits)} on the table both fit that description: "
                          "type the id of the one you mean")
     return fits[0] if fits else obj
+
+
+def clear_of_parked(task: Task, parked: Sequence[tuple[SceneObject, float, float]], obj: SceneObject,
+                    x: float) -> None:
+    """Refuse a step whose tile, released at ``x``, would overlap the objects parked beside the stack
+    (on each side of the assembly spot, from the first parked object to the last).
+
+    Raises:
+        InputError: it would, naming the nearest x on the stack's side where it would not.
+    """
+    half = task.domain.tile(obj).width_cm / 2
+    for side in (1, -1):
+        spans = [(px - task.domain.tile(o).width_cm / 2, px + task.domain.tile(o).width_cm / 2)
+                 for o, px, _ in parked if (px > 0) == (side > 0)]
+        if not spans:
+            continue
+        lo, hi = min(a for a, _ in spans), max(b for _, b in spans)
+        if x - half < hi and x + half > lo:
+            limit = f"{_cm(lo - half)} or further left" if side > 0 else f"{_cm(hi + half)} or further right"
+            raise InputError(f"at {x:g} cm the {task.domain.describe(obj)} ({2 * half:g} cm wide) would overlap the "
+                             f"objects parked from {_cm(lo)} to {_cm(hi)}: put it at {limit}")
+
+
+def _cm(value: float) -> str:
+    return f"{round(value, 1) + 0.0:g} cm"
+
+
+def _clear(task: Task, parked: Sequence[tuple[SceneObject, float, float]], obj: SceneObject,
+           x: float) -> tuple[SceneObject, float]:
+    clear_of_parked(task, parked, obj, x)
+    return obj, x
 
 
 def _offset(text: str) -> float:

@@ -21,7 +21,7 @@ from rich.text import Text
 
 from altl.cli.looks import name
 from altl.cli.render import draw_table
-from altl.cli.steps import parse_step, picked, step_help
+from altl.cli.steps import clear_of_parked, parse_step, picked, step_help
 from altl.core.domain import DemoStep, SceneObject, Task
 from altl.core.stops import check_stopped
 from altl.errors import InputError
@@ -267,10 +267,14 @@ class TerminalTeacher:
                 self.console.print(escape("Parked beside the stack: " + "; ".join(
                     name(self.task.domain, obj) for obj in self.scene) + "."), style="cyan", highlight=False)
                 continue
+            parked = self.table.parked if self.table is not None else ()
             try:
                 if not line and default is not None:  # the offered object, the parked one when one fits it
-                    return picked(self.scene, default.obj), default.at[0] if default.at else 0.0
-                return parse_step(self.task, self.by_id, line)
+                    x = default.at[0] if default.at else 0.0
+                    obj = picked(self.scene, default.obj)
+                    clear_of_parked(self.task, parked, obj, x)
+                    return obj, x
+                return parse_step(self.task, self.by_id, line, parked)
             except InputError as e:
                 oid, example = self._example()
                 tries = f"'{oid}', '{example}' or '{example} @ 1.5'" if example else f"'{oid}' or '{oid} @ 1.5'"

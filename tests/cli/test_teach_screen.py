@@ -103,6 +103,25 @@ def test_the_marker_says_what_it_marks_each_time(tmp_path):
 
 # -- steps refused, steps picked -----------------------------------------------------------------------
 
+def test_a_step_that_would_overlap_the_parked_objects_is_refused_and_asked_again(tmp_path):
+    lines, out = _teach(tmp_path, "\n3 @ 31\n3 @ -31\n\n\nq\n")
+    said = " ".join(" ".join(lines).split())
+    assert ("at 31 cm the small yellow circle (8 cm wide) would overlap the objects parked from 30 cm to 72 cm: put "
+            "it at 26 cm or further left") in said
+    assert said.count("2/4 cheese") == 2  # asked again
+    steps = read_session(out).by_topic("/altl/demonstration")[0]["steps"]
+    assert [s["commanded"][0] for s in steps] == [0.0, -31.0, 0.0, 0.0]  # no step at 31 cm
+    def span(entity: dict) -> tuple[float, float]:  # metres
+        cube = entity["cubes"][0]
+        x, half = cube["pose"]["position"]["x"], cube["size"]["x"] / 2
+        return x - half, x + half
+
+    for message in read_session(out).by_topic("/altl/table"):  # the table as each step left it
+        placed = [span(e) for e in message["entities"] if e["id"].startswith("placed-")]
+        parked = [span(e) for e in message["entities"] if e["id"].startswith("parked-")]
+        assert placed and len(parked) == 4
+        assert all(b <= c or a >= d for a, b in placed for c, d in parked)  # no tile overlaps a parked object
+
 
 def test_a_description_or_an_offer_one_parked_object_fits_picks_that_object(tmp_path):
     # demonstration 1: Enter for each (its third step, small red circle, is object 2); demonstration 2:
