@@ -75,6 +75,7 @@ class TerminalTeacher:
         self.table_source: Callable[[], Table] | None = None  # the session's live table
         self._whose = "your demonstration"  # the caption of the drawings during a demonstration
         self._demo_tiles: list[Any] = []  # the table as the latest demonstration left it
+        self.why: str | None = None  # why the robot asks for the next demonstration, in its words
 
     # -- input -----------------------------------------------------------------------------------
     def _ask(self, prompt: str) -> str:
@@ -203,7 +204,8 @@ class TerminalTeacher:
         offered = ("Enter takes the offered object in brackets ((new): not among the parked objects, a new one is "
                    "taken)" if defaults is not None else "The task file has no demonstration of its own to offer "
                    "for this one, so name every object")
-        return (f"[bold]Please show me the whole task[/] (demonstration {index + 1}): one object per action, "
+        why = f". {escape(self.why)} One" if self.why else ": one"
+        return (f"[bold]Please show me the whole task[/] (demonstration {index + 1}){why} object per action, "
                 "bottom first — a scene id or a description, optionally '@ X' for the x offset in cm. "
                 f"[dim]{offered}; u takes the last step back, ? explains, q quits.[/]")
 
@@ -222,6 +224,7 @@ class TerminalTeacher:
     def _demonstrate(self, table: Table, index: int) -> Demonstration:
         defaults = self.task.demonstrations[index] if index < len(self.task.demonstrations) else None
         self.console.print(self.intro(index), highlight=False)
+        self.why = None  # said once, for the demonstration it was asked for
         before = list(table.placements)  # whatever was on the table before this demonstration
         placements: list[Placement] = []
         snapshots: list[TableSnapshot] = []

@@ -61,3 +61,12 @@ def explain_location(label: str, obj: SceneObject, settled: tuple[float, float],
             f"z = {_cm(settled[1])} (x = 0 is the assembly spot{table}). It aimed {deviation:.0%} of the way "
             f"from where it expects {label} to the edge of the places it would consider. Say y if {label} may "
             "end up there, n if not.")
+
+
+def demonstration_reason(confidence: float, threshold: float) -> str:
+    """Why the robot asks for the whole task again, in its own words (``confidence``: of its best
+    pairing of actions with objects; ``threshold``: the ``confidence_threshold`` it needs)."""
+    if confidence < threshold:
+        return (f"I am not sure which object goes with which action: the best pairing I can make is only "
+                f"{confidence:.0%} likely, and I need {threshold:.0%} (confidence_threshold).")
+    return "I would like to see the whole task again before I go on."

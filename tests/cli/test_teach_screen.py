@@ -131,3 +131,13 @@ def test_a_description_or_an_offer_one_parked_object_fits_picks_that_object(tmp_
     ids = [[s["object"].get("id") for s in d["steps"]] for d in demos]
     assert ids == [[None, None, 2, None], [4, None, None, None]]
     assert any("3/4 meat [2 small red circle]:" in line for line in lines)  # the offer names the object it takes
+
+
+# -- the robot's words ---------------------------------------------------------------------------------
+
+def test_the_request_for_a_second_demonstration_says_why(tmp_path):
+    lines, _ = _teach(tmp_path, "\n" * 4 + "q\n", lines=None)
+    said = " ".join(" ".join(lines).split())
+    assert ("Please show me the whole task (demonstration 2). I am not sure which object goes with which action: "
+            "the best pairing I can make is only 57% likely, and I need 70% (confidence_threshold). One object per "
+            "action") in said

@@ -97,10 +97,11 @@ def _teach(task_name: str | None, scene: str | None, demos: int, seed: int, out_
     from altl.files.recording import default_session_path, recorded_session
     from altl.files.taskfile import load_task, resolve_task
     from altl.learning.strategies import get_strategy
-    from altl.sessions.events import ModelUpdated, NothingTakenBack, Undone
+    from altl.sessions.events import DemonstrationAsked, ModelUpdated, NothingTakenBack, Undone
     from altl.sessions.loop import Session
     from altl.sessions.runs import SessionConfig
     from altl.sessions.wire import EventRecorder
+    from altl.teachers.wording import demonstration_reason
     from altl.world.scenes import default_scene, scene_objects
     from altl.world.table import Table
 
@@ -160,6 +161,8 @@ def _teach(task_name: str | None, scene: str | None, demos: int, seed: int, out_
                     tell(console, "yellow", f"took back: {took_back}" if took_back else "Nothing to take back yet.")
                 elif isinstance(event, ModelUpdated) and event.contradiction:  # what keeping it cost
                     tell(console, "yellow", f"kept: {event.contradiction.rpartition('; ')[2]}")
+                elif isinstance(event, DemonstrationAsked):  # the request says why
+                    teacher.why = demonstration_reason(event.confidence, options.confidence_threshold)
 
             session = Session(config, teacher, rngs, listen)
             teacher.table_source = lambda: session.table
