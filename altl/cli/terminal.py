@@ -131,7 +131,7 @@ class TerminalTeacher:
                 self.console.print(escape(explain or "No more to say about this one."), style="cyan", highlight=False)
                 self.console.print(HELP, style="dim")
                 continue
-            self.console.print(f"Please answer y or n ({HELP}).", style="yellow")
+            self.console.print(f"Please answer y or n: {HELP}.", style="yellow")
 
     # -- the protocol ------------------------------------------------------------------------------
     def show(self, table: Table, highlight: int | None = None, caption: str | None = None,
@@ -201,8 +201,8 @@ class TerminalTeacher:
     def intro(self, index: int) -> str:
         """What the robot says (markup) as it asks for demonstration ``index`` (from 0)."""
         defaults = self.task.demonstrations[index] if index < len(self.task.demonstrations) else None
-        offered = ("Enter takes the offered object in brackets ((new): not among the parked objects, a new one is "
-                   "taken)" if defaults is not None else "The task file has no demonstration of its own to offer "
+        offered = ("Enter takes the offered object in brackets: a parked one by its id, or a new one where marked "
+                   "(new)" if defaults is not None else "The task file has no demonstration of its own to offer "
                    "for this one, so name every object")
         why = f". {escape(self.why)} One" if self.why else ": one"
         return (f"[bold]Please show me the whole task[/] (demonstration {index + 1}){why} object per action, "

@@ -141,3 +141,11 @@ def test_the_request_for_a_second_demonstration_says_why(tmp_path):
     assert ("Please show me the whole task (demonstration 2). I am not sure which object goes with which action: "
             "the best pairing I can make is only 57% likely, and I need 70% (confidence_threshold). One object per "
             "action") in said
+
+
+def test_a_word_that_is_no_answer_is_told_the_answers_without_brackets_in_brackets(tmp_path):
+    lines, _ = _teach(tmp_path, DEMOS + "x\nq\n", lines=None)
+    said = " ".join(" ".join(lines).split())
+    told = re.search(r"Please answer y or n[^.]*\.", said)
+    assert told and told[0] == ("Please answer y or n: y = yes, n = no, ? = explain, u = undo the last answer, "
+                                "q = quit (the session is saved).")

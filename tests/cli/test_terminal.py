@@ -166,7 +166,7 @@ def test_a_demonstration_reprompts_after_an_invalid_step_and_uses_the_defaults(s
     text = " ".join(out.getvalue().split())  # the console wraps long lines at 80 columns
     assert "there is no object 9 on the table (ids: 1, 2, 3, 4). Try e.g. '1', 'small blue rectangle'" in text
     assert "1/4 bread (bottom) [large blue rectangle (new)]: " in text  # the default is offered ...
-    assert "(new): not among the parked objects" in text  # ... and said to be not on the table
+    assert "a parked one by its id, or a new one where marked (new)" in text  # ... and said to be not parked
     assert text.count("1/4 bread (bottom)") == 2  # asked again after the invalid step
     assert "4/4 bread (top) [small green rectangle (new)]: " in text
 
