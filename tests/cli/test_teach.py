@@ -347,7 +347,8 @@ def test_replay_piped_at_80_columns_shows_placements_undos_and_contradictions(tm
     assert "Placed" in shown.stdout
     # each note names the table row of its iteration: the demonstration asked for, then the first question
     assert "Demo 2: a contradiction for bread (bottom), kept (the robot rebuilt that action)" in text
-    assert "AL 1: the teacher took the last answer back (undo)" in text
+    # the answer it took back, by its words: four undos in a row are four lines that differ
+    assert "AL 1: the teacher took back 'yes' to Does the shape (circle) matter for bread (bottom)? (undo)" in text
     assert ("contradiction kept: action 1: this demonstration's small red circle (object 2) conflicts with the "
             "earlier demonstration") in text
 

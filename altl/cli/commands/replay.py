@@ -90,8 +90,11 @@ def answer_notes(record: SessionRecord, run: dict[str, Any]) -> list[str]:
 
     notes = []
     for a in record.by_topic("/altl/answer"):
-        if a["kind"] == "undo":
-            notes.append(f"{at(a['iteration'])}: the teacher took the last answer back (undo)")
+        if a["kind"] == "undo":  # what it took back, where the file can say (its schema has took_back)
+            took = a.get("took_back")
+            what = (f"took back {took}" if took else "took the last answer back"
+                    if "took_back" not in record.fields.get("/altl/answer", ()) else "had nothing to take back")
+            notes.append(f"{at(a['iteration'])}: the teacher {what} (undo)")
         elif a["kind"] == "empty-undo":
             notes.append(f"{at(a['iteration'])}: the teacher asked to take an answer back, but there was none")
         elif a["kind"] == "quit":
