@@ -192,5 +192,6 @@ def learned_table(result: Any) -> AtWidth:
             what = Phrases([*(p for h in shown[:-1] for p in (*h[:-1], f"{h[-1]} |")), *shown[-1]]) if shown \
                 else "(no example yet)"
         mean = Phrases([f"({point(loc.mean, 1)})"]) if loc.n else "–"
-        t.add_row(str(i + 1), action.label, what, percent(sure[i]) if crit is not None else "–", str(space.size), mean)
+        # sure: the probability of its most probable criteria, which with several left is one of them
+        t.add_row(str(i + 1), action.label, what, percent(sure[i]), str(space.size), mean)
     return AtWidth(lambda console, width: fit(console, t, width, keep=2))

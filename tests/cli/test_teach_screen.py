@@ -149,3 +149,11 @@ def test_a_word_that_is_no_answer_is_told_the_answers_without_brackets_in_bracke
     told = re.search(r"Please answer y or n[^.]*\.", said)
     assert told and told[0] == ("Please answer y or n: y = yes, n = no, ? = explain, u = undo the last answer, "
                                 "q = quit (the session is saved).")
+
+
+def test_what_the_robot_learned_says_how_sure_it_is_of_every_action(tmp_path):
+    lines, _ = _teach(tmp_path, "\n" * 4 + "q\n", lines=None, columns=120)  # one demonstration
+    rows = [line for line in lines if re.match(r"│ [1-4] ", line)]
+    assert len(rows) == 4
+    sure = [[c.strip() for c in row.split("│")][4] for row in rows]
+    assert sure == ["14.3%"] * 4  # 7 hypotheses left for each, each as likely
