@@ -143,15 +143,15 @@ def _teach(task_name: str | None, scene: str | None, demos: int, seed: int, out_
                           highlight=False)
             solvable = ("solvable_scenes is on: the robot assumes every step can use some object on this table; if "
                         "none can, it reports a contradiction." if options.solvable_scenes else "")
-            recording = f"recording to {path}"
+            where = f"recording to {path}"
             # on a terminal the drawing leaves room for what follows it, down to the first step's prompt
-            then = [HELP, escape(solvable), escape(recording)] + ([teacher.intro(0), teacher.step_prompt(0, 0)]
+            then = [HELP, escape(solvable), escape(where)] + ([teacher.intro(0), teacher.step_prompt(0, 0)]
                                                                   if demos else [])
             console.print(draw_table(task.domain, [], parked, columns=console.width, height=teacher.room(*then)))
             console.print(HELP, style="dim", highlight=False)
             if solvable:
                 tell(console, "", solvable)
-            say(console, "dim", recording)
+            say(console, "dim", where)
             record = EventRecorder(emit)
 
             def listen(event: object) -> None:
