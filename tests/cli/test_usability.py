@@ -188,8 +188,10 @@ def test_a_reader_that_stops_reading_ends_altl_quietly_with_the_code_of_sigpipe(
     import subprocess
     import sys
 
-    process = subprocess.Popen([sys.executable, "-m", "altl", "evaluate", "sandwich", "--trials", "300", "--csv", "-"],
-                               stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    # about 160 kB, more than a pipe holds (64 KiB): altl is still writing when the reader stops (300 runs'
+    # --csv, 54 kB, fit whole, and on a busy machine altl could finish first and exit 0)
+    process = subprocess.Popen([sys.executable, "-m", "altl", "evaluate", "sandwich", "--trials", "100",
+                                "--queries-csv", "-"], stdout=subprocess.PIPE, stderr=subprocess.PIPE)
     assert process.stdout is not None and process.stderr is not None
     process.stdout.read(10)
     process.stdout.close()  # as `| head -c 10` does

@@ -2,12 +2,9 @@
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 
 import pytest
-from mcap.reader import make_reader
-from mcap.writer import Writer
 from typer.testing import CliRunner
 
 from altl.cli.app import app
@@ -15,34 +12,9 @@ from altl.cli.app import app
 runner = CliRunner()
 
 
-@pytest.fixture(scope="module")
-def session(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    root = tmp_path_factory.mktemp("rec")
-    result = runner.invoke(app, ["evaluate", "sandwich", "--scene", "paper", "--seed", "2370", "--record", str(root)])
-    assert result.exit_code == 0, result.output
-    [path] = root.glob("*.mcap")
-    return path
-
-
-def _rewrite(src: Path, dst: Path, change, schema=lambda topic, schema: schema) -> Path:
-    """Copy ``src`` with its own schemas (``schema(topic, parsed)`` may edit one), ``change(topic, message, k)``
-    editing the k-th message of its topic."""
-    with src.open("rb") as f, dst.open("wb") as out:
-        reader, writer = make_reader(f), Writer(out)
-        writer.start()
-        channels: dict[int, int] = {}
-        seen: dict[str, int] = {}
-        for sch, channel, message in reader.iter_messages():
-            if channel.id not in channels:
-                data = json.dumps(schema(channel.topic, json.loads(sch.data))).encode()
-                channels[channel.id] = writer.register_channel(
-                    channel.topic, channel.message_encoding, writer.register_schema(sch.name, sch.encoding, data))
-            k = seen[channel.topic] = seen.get(channel.topic, 0) + 1
-            payload = change(channel.topic, json.loads(message.data), k)
-            writer.add_message(channels[channel.id], log_time=message.log_time, data=json.dumps(payload).encode(),
-                               publish_time=message.publish_time, sequence=message.sequence)
-        writer.finish()
-    return dst
+@pytest.fixture
+def session(paper_session: Path) -> Path:
+    return paper_session
 
 
 def _without(topic: str, field: str, nth: int = 1):
@@ -55,8 +27,8 @@ def _without(topic: str, field: str, nth: int = 1):
     return change
 
 
-def test_the_copy_with_nothing_changed_replays(session, tmp_path):
-    copy = _rewrite(session, tmp_path / "same.mcap", lambda t, m, k: m)
+def test_the_copy_with_nothing_changed_replays(session, tmp_path, rewrite):
+    copy = rewrite(session, tmp_path / "same.mcap", lambda t, m, k: m)
     result = runner.invoke(app, ["replay", str(copy)])
     assert result.exit_code == 0, result.output
 
@@ -65,29 +37,29 @@ def test_the_copy_with_nothing_changed_replays(session, tmp_path):
     ("/altl/query", "object"), ("/altl/query", "info_gain"), ("/altl/query", "n_best"),
     ("/altl/query", "feature"), ("/altl/answer", "settled"), ("/altl/answer", "action"),
 ])
-def test_a_value_left_out_of_one_message_is_a_difference(session, tmp_path, topic, field):
-    bad = _rewrite(session, tmp_path / "cut.mcap", _without(topic, field))
+def test_a_value_left_out_of_one_message_is_a_difference(session, tmp_path, rewrite, topic, field):
+    bad = rewrite(session, tmp_path / "cut.mcap", _without(topic, field))
     result = runner.invoke(app, ["replay", str(bad)])
     assert result.exit_code == 1, result.output
     said = " ".join(result.output.split())
     assert "differs" in said and f"recorded {topic}" in said and f"'{field}': None" in said, said
 
 
-def test_a_field_the_schema_does_not_declare_is_not_compared(session, tmp_path):
+def test_a_field_the_schema_does_not_declare_is_not_compared(session, tmp_path, rewrite):
     # as a file of an altl version before n_best existed: neither its schema nor its messages have it
     def no_n_best(topic: str, schema: dict) -> dict:
         if topic == "/altl/query":
             schema = dict(schema, properties={k: v for k, v in schema["properties"].items() if k != "n_best"})
         return schema
 
-    older = _rewrite(session, tmp_path / "older.mcap",
+    older = rewrite(session, tmp_path / "older.mcap",
                      lambda t, m, k: {key: v for key, v in m.items() if key != "n_best"}, no_n_best)
     result = runner.invoke(app, ["replay", str(older)])
     assert result.exit_code == 0, result.output
 
 
-def test_a_session_message_without_its_recovery_rule_is_named_so(session, tmp_path):
-    bad = _rewrite(session, tmp_path / "norule.mcap", _without("/altl/session", "recovery"))
+def test_a_session_message_without_its_recovery_rule_is_named_so(session, tmp_path, rewrite):
+    bad = rewrite(session, tmp_path / "norule.mcap", _without("/altl/session", "recovery"))
     result = runner.invoke(app, ["replay", str(bad)])
     assert result.exit_code == 2
     [line] = [line for line in result.output.splitlines() if line.strip()] or [""]
@@ -113,20 +85,20 @@ def _contradiction(text):  # noqa: ANN001, ANN202 - what the update's contradict
     return change
 
 
-def test_a_contradiction_worded_as_older_files_word_it_replays(contradicted, tmp_path):
+def test_a_contradiction_worded_as_older_files_word_it_replays(contradicted, tmp_path, rewrite):
     # files recorded before executions were counted apart counted them among the answers
     def older(said: str) -> str:
         assert "3 earlier answers and the objects used in 9 earlier executions" in said
         return said.replace("the earlier demonstration, 3 earlier answers and the objects used in 9 earlier executions",
                             "the earlier demonstration and 12 earlier answers")
 
-    copy = _rewrite(contradicted, tmp_path / "older.mcap", _contradiction(older))
+    copy = rewrite(contradicted, tmp_path / "older.mcap", _contradiction(older))
     result = runner.invoke(app, ["replay", str(copy)])
     assert result.exit_code == 0, result.output
 
 
-def test_an_update_that_met_no_contradiction_where_the_rerun_meets_one_is_a_difference(contradicted, tmp_path):
-    copy = _rewrite(contradicted, tmp_path / "none.mcap", _contradiction(lambda said: None))
+def test_an_update_that_met_no_contradiction_where_the_rerun_meets_one_is_a_difference(contradicted, tmp_path, rewrite):
+    copy = rewrite(contradicted, tmp_path / "none.mcap", _contradiction(lambda said: None))
     result = runner.invoke(app, ["replay", str(copy)])
     assert result.exit_code == 1, result.output
     assert "differs in contradiction" in " ".join(result.output.split())

@@ -8,13 +8,10 @@ older file is a real recording with that topic's channel and messages removed th
 
 from __future__ import annotations
 
-import json
-from collections.abc import Callable
 from pathlib import Path
 
 import pytest
 from mcap.reader import make_reader
-from mcap.writer import Writer
 from typer.testing import CliRunner
 
 from altl.cli.app import app
@@ -25,13 +22,9 @@ LATER = "/altl/iteration"
 ALWAYS = frozenset({"/altl/demonstration", "/altl/query", "/altl/answer", "/altl/update"})
 
 
-@pytest.fixture(scope="module")
-def session(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    root = tmp_path_factory.mktemp("rec")
-    result = runner.invoke(app, ["evaluate", "sandwich", "--scene", "paper", "--seed", "2370", "--record", str(root)])
-    assert result.exit_code == 0, result.output
-    [path] = root.glob("*.mcap")
-    return path
+@pytest.fixture
+def session(paper_session: Path) -> Path:
+    return paper_session
 
 
 @pytest.fixture
@@ -41,30 +34,6 @@ def later_topic(monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.setattr(replay_module, "IN_EVERY_VERSION", ALWAYS, raising=False)
 
 
-def _copy(src: Path, dst: Path, keep: Callable[[str], bool] = lambda topic: True,
-          change: Callable[[str, dict, int], dict] = lambda topic, message, k: message) -> Path:
-    """``src`` rewritten to ``dst`` with only the channels (and messages) of the topics ``keep`` keeps,
-    ``change(topic, message, k)`` editing the k-th message of its topic."""
-    with src.open("rb") as f, dst.open("wb") as out:
-        reader, writer = make_reader(f), Writer(out)
-        writer.start()
-        channels: dict[int, int] = {}
-        seen: dict[str, int] = {}
-        for schema, channel, message in reader.iter_messages():
-            if not keep(channel.topic):
-                continue
-            if channel.id not in channels:
-                channels[channel.id] = writer.register_channel(
-                    channel.topic, channel.message_encoding,
-                    writer.register_schema(schema.name, schema.encoding, schema.data))
-            k = seen[channel.topic] = seen.get(channel.topic, 0) + 1
-            payload = change(channel.topic, json.loads(message.data), k)
-            writer.add_message(channels[channel.id], log_time=message.log_time, data=json.dumps(payload).encode(),
-                               publish_time=message.publish_time, sequence=message.sequence)
-        writer.finish()
-    return dst
-
-
 def _topics(path: Path) -> set[str]:
     with path.open("rb") as f:
         summary = make_reader(f).get_summary()
@@ -72,27 +41,27 @@ def _topics(path: Path) -> set[str]:
     return {c.topic for c in summary.channels.values()}
 
 
-def test_a_file_made_before_a_compared_topic_existed_still_replays(session, tmp_path, later_topic):
-    older = _copy(session, tmp_path / "older.mcap", keep=lambda topic: topic != LATER)
+def test_a_file_made_before_a_compared_topic_existed_still_replays(session, tmp_path, rewrite, later_topic):
+    older = rewrite(session, tmp_path / "older.mcap", keep=lambda topic: topic != LATER)
     assert LATER not in _topics(older) and "/altl/query" in _topics(older)
     result = runner.invoke(app, ["replay", str(older)])
     assert result.exit_code == 0, result.output
 
 
-def test_a_later_topic_is_compared_in_a_file_that_has_it(session, tmp_path, later_topic):
+def test_a_later_topic_is_compared_in_a_file_that_has_it(session, tmp_path, rewrite, later_topic):
     def other_v(topic: str, message: dict, k: int) -> dict:
         return dict(message, V=message["V"] + 1) if topic == LATER and k == 2 else message
 
-    changed = _copy(session, tmp_path / "changed.mcap", change=other_v)
+    changed = rewrite(session, tmp_path / "changed.mcap", change=other_v)
     result = runner.invoke(app, ["replay", str(changed)])
     assert result.exit_code == 1, result.output
     said = " ".join(result.output.split())
     assert f"({LATER}) differs in V" in said, said
 
 
-def test_a_topic_every_version_wrote_is_compared_even_where_the_file_lacks_it(session, tmp_path):
+def test_a_topic_every_version_wrote_is_compared_even_where_the_file_lacks_it(session, tmp_path, rewrite):
     # without the simulation /altl/iteration is one of those: a file without it did not come from altl as it is
-    cut = _copy(session, tmp_path / "cut.mcap", keep=lambda topic: topic != LATER)
+    cut = rewrite(session, tmp_path / "cut.mcap", keep=lambda topic: topic != LATER)
     result = runner.invoke(app, ["replay", str(cut)])
     assert result.exit_code == 1, result.output
     assert f"replayed {LATER}" in " ".join(result.output.split()), result.output
