@@ -26,19 +26,21 @@ def evaluate(*args: str) -> subprocess.CompletedProcess[str]:
 # trial's session file, the trial file TAKEN names is made, as another program would. The batch has
 # checked every name by then; the last trial starts after the first (two workers take the first two
 # trials), so it meets the file, and so does the first trial when TAKEN is its own.
-APPEARS = """
+APPEARS = r"""
 import os
+import re
 import sys
 from pathlib import Path
 
 made = []
 
 def _hook(event, args):
-    if event == "open" and isinstance(args[0], str) and args[0].endswith("-t0000.mcap") and "x" in str(args[1]):
+    # the first session file a process creates, whichever trial it is, makes the one of TAKEN first
+    if event == "open" and isinstance(args[0], str) and args[0].endswith(".mcap") and "x" in str(args[1]):
         if made:
             return
         made.append(args[0])
-        taken = Path(args[0]).with_name(Path(args[0]).name.replace("-t0000", os.environ["TAKEN"]))
+        taken = Path(re.sub(r"-t\d{4}[.]mcap$", os.environ["TAKEN"] + ".mcap", args[0]))
         try:
             with open(taken, "xb") as f:
                 f.write(b"not ours")
@@ -89,8 +91,8 @@ def test_a_session_file_that_appears_after_the_check_keeps_the_finished_runs(tmp
     assert result.returncode == 2, result.stderr
     doc = json.loads(out.read_text())
     kept = doc["runs"]
-    # one worker ran the first two trials before the last; of two, the other may still run the second
-    assert doc["partial"] is True and [r["trial"] for r in kept] in ([[0, 1]] if workers == "1" else [[0], [1], [0, 1]])
+    # the runs before the trial that failed, as one worker runs them, whatever the workers
+    assert doc["partial"] is True and [r["trial"] for r in kept] == [0, 1]
     assert result.stderr.strip().splitlines()[-1] == (
         f"altl: error: {taken}: already exists; altl never overwrites a session file; "
         f"{len(kept)} of 3 runs finished and are kept"), result.stderr
