@@ -22,10 +22,10 @@ def evaluate(*args: str) -> subprocess.CompletedProcess[str]:
                           capture_output=True, text=True, timeout=120, stdin=subprocess.DEVNULL)
 
 
-# Run in each altl process (the main one and every worker): just before the batch creates the first
-# trial's session file, the trial file TAKEN names is made, as another program would. The batch has
-# checked every name by then; the last trial starts after the first (two workers take the first two
-# trials), so it meets the file, and so does the first trial when TAKEN is its own.
+# Run in each altl process (the main one and every worker): just before a process creates its first
+# session file, whichever trial's, the trial file TAKEN names is made, as another program would. The
+# batch has checked every name by then, so that trial meets the file whatever order the workers take
+# the trials in (and when the first file a process creates is TAKEN's own, it meets it at once).
 APPEARS = r"""
 import os
 import re
