@@ -4,6 +4,7 @@ older versions wrote them; one simulated session with every message it emits."""
 from __future__ import annotations
 
 import json
+import os
 import signal
 from pathlib import Path
 
@@ -24,6 +25,11 @@ TASKS = Path(__file__).resolve().parent.parent / "tasks"
 # background job rightly does. Caught here, SIGINT is reset to its default in each child at exec.
 if signal.getsignal(signal.SIGINT) == signal.SIG_IGN:
     signal.signal(signal.SIGINT, signal.default_int_handler)
+
+# altl reads LINES and COLUMNS as a terminal's size, and a runner may export them (pytest-xdist's
+# workers have LINES=24): the tests say what size they mean, so each runs the same wherever it runs.
+for _size in ("LINES", "COLUMNS"):
+    os.environ.pop(_size, None)
 
 
 @pytest.fixture(scope="session")

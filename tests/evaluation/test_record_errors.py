@@ -87,7 +87,8 @@ def test_a_session_file_that_appears_after_the_check_keeps_the_finished_runs(tmp
     result = subprocess.run(
         [sys.executable, "-m", "altl", "evaluate", "coffee", "--trials", "3", "--record", str(record),
          "--workers", workers, "--json", str(out)], cwd=ROOT, capture_output=True, text=True, timeout=120,
-        stdin=subprocess.DEVNULL, env={**os.environ, "PYTHONPATH": str(tmp_path), "TAKEN": "-t0002"})
+        stdin=subprocess.DEVNULL,
+        env={**os.environ, "PYTHONPATH": str(tmp_path), "TAKEN": "-t0002", "COLUMNS": "1000"})  # no path wrapped
     assert result.returncode == 2, result.stderr
     doc = json.loads(out.read_text())
     kept = doc["runs"]
