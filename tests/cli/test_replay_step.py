@@ -95,3 +95,20 @@ def test_ctrl_c_ends_the_line_before_altl_ends(stepping):
     after = stepping.text.rsplit(PROMPT.decode(), 1)[1]
     assert after.endswith("\n"), repr(after)  # the shell's prompt starts a line of its own
     assert "Traceback" not in stepping.text
+
+
+def test_a_ctrl_c_a_finalizer_dropped_ends_the_walk_before_its_next_prompt_waits(monkeypatch):
+    # Python runs a handler inside a finalizer too (pymunk frees bodies in garbage-collection
+    # callbacks), where its KeyboardInterrupt is dropped: the prompt then waited on for ever
+    import io
+    import signal
+
+    from rich.console import Console
+
+    from altl.cli.commands.replay import _next_row
+    from altl.core import stops
+
+    monkeypatch.setattr(stops, "_PENDING", [signal.SIGINT])  # as the handler records a stop it raises
+    monkeypatch.setattr("sys.stdin", io.StringIO("\n"))  # Enter, were it read
+    with pytest.raises(KeyboardInterrupt):
+        _next_row(Console(file=io.StringIO()))
