@@ -104,14 +104,20 @@ def loaded_factory(kind: str, name: str, load: Callable[[], object], field: str)
 def shown(value: object) -> str:
     """``value`` as a plug-in's mistake is quoted: its repr as one line (``one_line``), cut to 60
     characters (a plug-in's ``__repr__`` that raises is named instead)."""
+    text, failed = _plugin_text(repr, value)
+    return one_line(text if failed is None else f"a {_type(value)} whose repr() raised {_type(failed)}", 60)
+
+
+def _plugin_text(render: Callable[[Any], str], value: object) -> tuple[str, BaseException | None]:
+    """``render(value)``, which runs the plug-in's ``__repr__`` or ``__str__`` (its printing sent to
+    stderr), and ``None``; or ``""`` and what it raised (a stop from outside goes on stopping)."""
     try:
         with _printing_to_stderr():
-            text = repr(value)
+            return render(value), None
     except BaseException as e:
         if signalled(e):
             raise
-        text = f"a {_type(value)} whose repr() raised {_type(e)}"
-    return one_line(text, 60)
+        return "", e
 
 
 def call_plugin(kind: str, name: str, call: str, method: Callable[..., Any], *args: Any) -> Any:
@@ -159,14 +165,8 @@ def _said(error: BaseException) -> str:
     as the call that raises it. Its ``__str__`` is the plug-in's code: one that raises is named instead."""
     if isinstance(error, SystemExit):
         return f"sys.exit({shown(error.code)})"
-    try:
-        with _printing_to_stderr():
-            text = str(error)
-    except BaseException as e:
-        if signalled(e):
-            raise
-        return f"its str() raised {_type(e)}"
-    return one_line(text)
+    text, failed = _plugin_text(str, error)
+    return one_line(text) if failed is None else f"its str() raised {_type(failed)}"
 
 
 def _type(value: object) -> str:
