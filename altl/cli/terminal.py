@@ -3,14 +3,15 @@
 Answers are ``y``/``n``; ``?`` explains the question, ``u`` takes the last answer back, ``q`` ends
 the session (it is saved). A demonstration is one line per action: a scene id (``3``) or a
 description in the domain's words (``large green rectangle`` in the blocks), optionally ``@ X`` for
-the x offset in cm. Without a
-terminal the same lines are read from stdin; at the end of input the session is saved and stops.
+the x offset in cm. Without a terminal the same lines are read from stdin; at the end of input the
+session is saved and stops.
 """
 
 from __future__ import annotations
 
 import os
 import re
+import sys
 import time
 from collections.abc import Callable, Sequence
 from typing import TYPE_CHECKING, Any
@@ -23,7 +24,7 @@ from altl.cli.looks import name
 from altl.cli.render import draw_table
 from altl.cli.steps import clear_of_parked, parse_step, picked, step_help
 from altl.core.domain import DemoStep, SceneObject, Task
-from altl.core.stops import check_stopped
+from altl.core.stops import check_stopped, wait_for_input
 from altl.errors import InputError
 from altl.teachers import Answer, Demonstration, No, Question, Quit, TableSnapshot, Undo, Yes, reply
 
@@ -83,6 +84,8 @@ class TerminalTeacher:
             check_stopped()  # a Ctrl-C dropped while the robot worked ends the session before the next prompt
             self.console.print(prompt, end="", markup=True, highlight=False)
             try:
+                if self._read is input:
+                    wait_for_input(sys.stdin)  # a Ctrl-C dropped while the prompt was printed
                 line = self._read()
             except EOFError:
                 self.console.print()

@@ -112,3 +112,34 @@ def test_a_ctrl_c_a_finalizer_dropped_ends_the_walk_before_its_next_prompt_waits
     monkeypatch.setattr("sys.stdin", io.StringIO("\n"))  # Enter, were it read
     with pytest.raises(KeyboardInterrupt):
         _next_row(Console(file=io.StringIO()))
+
+
+def test_a_ctrl_c_dropped_while_the_prompt_is_printed_ends_the_wait(monkeypatch):
+    # The race the check before the prompt leaves: the handler runs in a finalizer while the prompt
+    # itself is printed, after that check and before the read blocks
+    import io
+    import signal
+    import threading
+
+    from rich.console import Console
+
+    from altl.cli.commands.replay import _next_row
+    from altl.core import stops
+
+    class Printing(Console):
+        def print(self, *args, **kwargs):
+            super().print(*args, **kwargs)
+            stops._PENDING[:] = [signal.SIGINT]  # as the dropped handler leaves it
+
+    read, write = os.pipe()
+    monkeypatch.setattr(stops, "_PENDING", [])
+    monkeypatch.setattr("sys.stdin", os.fdopen(read))
+    late = threading.Timer(3, os.write, (write, b"\n"))  # Enter, long after: the walk must not wait for it
+    late.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            _next_row(Printing(file=io.StringIO()))
+    finally:
+        late.cancel()
+        os.close(write)
+

@@ -9,7 +9,7 @@ import time
 
 import pytest
 
-from altl.core.stops import Stopped, catching_stops, raise_stopped, signalled
+from altl.core.stops import Stopped, catching_stops, raise_stopped, signalled, wait_for_input
 from altl.files.taskfile import load_task, resolve_task
 from altl.world.table import Table
 
@@ -87,3 +87,16 @@ def test_a_keyboard_interrupt_some_code_raised_itself_is_told_from_a_real_ctrl_c
         assert signalled(KeyboardInterrupt())
     finally:
         signal.signal(signal.SIGINT, before)
+
+
+@pytest.mark.parametrize("written", [b"\n", b""], ids=["a line", "the end"])
+def test_the_wait_for_input_ends_when_there_is_something_to_read(written):
+    read, write = os.pipe()
+    os.write(write, written)
+    if not written:
+        os.close(write)  # the end of input (Ctrl-D) is something to read too
+    with os.fdopen(read) as stream:
+        wait_for_input(stream)
+        assert stream.readline() == written.decode()
+    if written:
+        os.close(write)

@@ -10,7 +10,7 @@ from typing import TYPE_CHECKING, Annotated, Any
 import typer
 
 from altl.cli.output import counted, err, fail, out, say
-from altl.core.stops import check_stopped
+from altl.core.stops import check_stopped, wait_for_input
 from altl.core.text import QUIT_SHOWN, one_line
 from altl.errors import AltlError, InputError
 
@@ -132,7 +132,9 @@ def _next_row(console: Console) -> str:
     there, the rest of the replay still checked. Ctrl-C ends the line it was pressed on, then altl."""
     try:
         check_stopped()  # a Ctrl-C that a finalizer dropped while the row was drawn: input() would wait on
-        return console.input("[dim]Enter for the next row, q to stop[/] ").strip().lower()
+        console.print("[dim]Enter for the next row, q to stop[/] ", end="")
+        wait_for_input(sys.stdin)  # and one dropped while the prompt was printed
+        return input().strip().lower()
     except EOFError:
         console.print()
         return "q"
