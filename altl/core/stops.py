@@ -89,12 +89,15 @@ def check_stopped() -> None:
 
 
 def wait_for_input(stream: Any) -> None:
-    """Wait until ``stream`` (standard input) has a line or its end to read, raising a recorded stop
-    meanwhile. A stop dropped between the last safe point and a blocking read (a prompt being
-    printed can run a finalizer) would otherwise leave the read waiting for ever. A stream with no
-    file descriptor returns at once."""
+    """Wait until the terminal ``stream`` (standard input) has a line or its end to read, raising a
+    recorded stop meanwhile. A stop dropped between the last safe point and a blocking read (a prompt
+    being printed can run a finalizer) would otherwise leave the read waiting for ever. Anything but
+    a terminal returns at once: a pipe's lines may already wait in Python's buffer, where select does
+    not see them, while a terminal gives a read one line at a time."""
     try:
         fd = stream.fileno()
+        if not stream.isatty():
+            return
     except (AttributeError, OSError, ValueError):
         return
     while True:

@@ -131,15 +131,16 @@ def test_a_ctrl_c_dropped_while_the_prompt_is_printed_ends_the_wait(monkeypatch)
             super().print(*args, **kwargs)
             stops._PENDING[:] = [signal.SIGINT]  # as the dropped handler leaves it
 
-    read, write = os.pipe()
+    master, slave = pty.openpty()  # a terminal: what the person types
     monkeypatch.setattr(stops, "_PENDING", [])
-    monkeypatch.setattr("sys.stdin", os.fdopen(read))
-    late = threading.Timer(3, os.write, (write, b"\n"))  # Enter, long after: the walk must not wait for it
+    monkeypatch.setattr("sys.stdin", os.fdopen(slave))
+    late = threading.Timer(3, os.write, (master, b"\n"))  # Enter, long after: the walk must not wait for it
     late.start()
     try:
         with pytest.raises(KeyboardInterrupt):
             _next_row(Printing(file=io.StringIO()))
     finally:
         late.cancel()
-        os.close(write)
+        sys.stdin.close()
+        os.close(master)
 
