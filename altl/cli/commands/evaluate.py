@@ -23,7 +23,7 @@ from altl.cli.arguments import (
     split_list,
     teacher_error_option,
 )
-from altl.cli.output import err, fail, out
+from altl.cli.output import counted, err, fail, out
 from altl.cli.writable import (
     STDOUT,
     Made,
@@ -234,8 +234,8 @@ def _evaluate(tasks: list[str] | None, trials: int, seed: int, scene: str | None
             console.print(summary_table(doc["summary"]))
     if json_file not in (None, STDOUT):
         Path(json_file).write_text(json.dumps(doc, indent=1) + "\n")
-        kind = "finished runs (partial)" if stop else "runs"
-        messages.print(f"wrote {len(runs)} {kind} to {json_file}", highlight=False, markup=False)
+        kind = f"{counted(len(runs), 'finished run')} (partial)" if stop else counted(len(runs), "run")
+        messages.print(f"wrote {kind} to {json_file}", highlight=False, markup=False)
     if tables.runs is not None or tables.queries is not None:
         from altl.evaluation.tables import write_run_tables
 
