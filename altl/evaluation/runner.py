@@ -6,6 +6,7 @@ can run in any process (``--workers``) or on a cluster and still give the same r
 
 from __future__ import annotations
 
+import os
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field, replace
 from pathlib import Path
@@ -44,15 +45,28 @@ class TrialSpec:
     teacher: str = "oracle"  # the simulated teacher, by name (altl.teachers.registry): built-in or plug-in
 
 
-_TASKS: dict[str, Task] = {}
+_TASKS: dict[str, tuple[list[Path], object, Task]] = {}  # by path: the files read, as they were, and the task
+
+
+def _stamp(paths: list[Path]) -> object:
+    """What tells an edited file: each one's inode, size and modification time (``None``: one is unreadable)."""
+    try:
+        return [(s.st_dev, s.st_ino, s.st_size, s.st_mtime_ns) for s in map(os.stat, paths)]
+    except (OSError, ValueError):
+        return None
 
 
 def _task(path: str) -> Task:
-    from altl.files.taskfile import load_task
+    """The task file at ``path``, read once per process while neither it nor its domain file changes: a
+    notebook's next batch after an edit reads the edit."""
+    from altl.files.taskfile import load_task, read_by
 
-    if path not in _TASKS:
-        _TASKS[path] = load_task(Path(path))
-    return _TASKS[path]
+    cached = _TASKS.get(path)
+    if cached is None or cached[1] is None or _stamp(cached[0]) != cached[1]:
+        paths = read_by(path)
+        stamp = _stamp(paths)  # before reading: an edit made meanwhile is read next time
+        _TASKS[path] = paths, stamp, load_task(Path(path))
+    return _TASKS[path][2]
 
 
 def build_config(spec: TrialSpec, task: Task) -> tuple[SessionConfig, Rngs]:
