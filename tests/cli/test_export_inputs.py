@@ -1,4 +1,5 @@
-"""``altl export`` refuses a session file given twice, however it is written: its row would count twice."""
+"""``altl export`` refuses a session file given twice, however it is written, and leaves out a copy of one: its
+row would count twice."""
 
 from __future__ import annotations
 
@@ -46,8 +47,21 @@ def test_a_link_to_a_file_given_is_the_same_file(folder):
     assert not (folder / "out.csv").exists()
 
 
-def test_two_copies_of_one_session_are_two_files(folder):
-    shutil.copy(folder / "a" / "X.mcap", folder / "a" / "Y.mcap")  # the same session, run twice: two rows
+def test_a_copy_of_a_session_file_is_left_out_and_named(folder):
+    shutil.copy(folder / "a" / "X.mcap", folder / "a" / "Y.mcap")  # a backup beside it: one session, one row
     result = runner.invoke(app, ["export", "a/X.mcap", "a/Y.mcap", "--csv", "out.csv"])
     assert result.exit_code == 0, result.output
-    assert "wrote 2 sessions" in result.output
+    assert "a/Y.mcap: left out: the same bytes as a/X.mcap, a copy of that session" in " ".join(result.output.split())
+    assert "wrote 1 session" in result.output
+    assert len((folder / "out.csv").read_text().splitlines()) == 2  # the header and one row
+
+
+def test_two_sessions_recorded_alike_are_two_rows(folder):
+    # Recorded twice with the same seed, a session has the same messages but other clock readings
+    for name in ("b", "c"):
+        made = runner.invoke(app, ["evaluate", "coffee", "--trials", "1", "--record", name])
+        assert made.exit_code == 0, made.output
+    files = [str(next((folder / name).glob("*.mcap"))) for name in ("b", "c")]
+    result = runner.invoke(app, ["export", *files, "--csv", "out.csv"])
+    assert result.exit_code == 0, result.output
+    assert "wrote 2 sessions" in result.output and "left out" not in result.output

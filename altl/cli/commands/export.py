@@ -26,7 +26,8 @@ def export(
     """Turn recorded sessions into the tables of altl evaluate --csv/--queries-csv, with who taught
     (teacher, teacher_id) and how long each answer took. Each file is replayed; a cut-off file gives
     what was recorded before the cut (and is said to be read only in part), a file that cannot be
-    read or replayed is named and left out (exit 1). A file given twice is refused.
+    read or replayed is named and left out (exit 1). A file given twice is refused; a copy of a file
+    given (the same bytes: another session's clock readings differ) is named and left out.
     """
     try:
         refuse_repeats([identity(f) for f in session_files], session_files, "SESSION.mcap")
@@ -47,8 +48,14 @@ def _export(paths: list[Path], csv_file: Path | None, queries_csv: Path | None) 
     runs_csv, questions_csv = table_target(csv_file, "--csv"), table_target(queries_csv, "--queries-csv")
     messages = err()
     read: list[SessionRun] = []
-    failed = 0
+    failed, seen = 0, dict[str, Path]()
     for path in paths:
+        digest = _digest(path)
+        if digest in seen:  # a session's run gives other clock readings: the same bytes are a copy
+            say(messages, "yellow", f"{path}: left out: the same bytes as {seen[digest]}, a copy of that session")
+            continue
+        if digest is not None:
+            seen[digest] = path
         try:
             session = read_session_run(path)
         except AltlError as e:
@@ -65,3 +72,17 @@ def _export(paths: list[Path], csv_file: Path | None, queries_csv: Path | None) 
     if queries_csv is not None:
         say(messages, "", f"wrote the questions of {n} to {shown_target(queries_csv)}")
     return failed
+
+
+def _digest(path: Path) -> str | None:
+    """The SHA-256 of the file at ``path``; ``None`` when it cannot be read (reading it says why)."""
+    import hashlib
+
+    digest = hashlib.sha256()
+    try:
+        with path.open("rb") as f:
+            for chunk in iter(lambda: f.read(1 << 20), b""):
+                digest.update(chunk)
+        return digest.hexdigest()
+    except (OSError, ValueError):
+        return None
