@@ -12,6 +12,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from altl.core.version import written_by_newer
 from altl.evaluation.tables import AnswerKey, answer_times
 from altl.sessions.replay import check, recorded_run, replay
 
@@ -27,11 +28,14 @@ class SessionRun:
         times: the response time in seconds of each answer that stands, by (iteration, kind,
             action); empty for sessions recorded without a clock (simulated teachers, older files).
         note: how the file ends, in words (``the file is complete: …`` or why it is cut off).
+        newer: ``written by altl X, newer than this altl (Y)`` when a later altl wrote the file (what it
+            added is not compared, nor in the run), else ``None``.
     """
 
     run: dict[str, Any]
     times: dict[AnswerKey, float]
     note: str
+    newer: str | None = None
 
     @property
     def complete(self) -> bool:
@@ -52,4 +56,5 @@ def read_session_run(path: str | Path) -> SessionRun:
     run = recorded_run(report)
     run["session_file"] = str(path)
     run["complete"] = record.complete
-    return SessionRun(run, answer_times(record.by_topic("/altl/answer")), record.end_note)
+    return SessionRun(run, answer_times(record.by_topic("/altl/answer")), record.end_note,
+                      written_by_newer(record.session.get("altl_version")))

@@ -60,6 +60,18 @@ def test_a_file_of_a_later_altl_that_replays_says_which_altl_wrote_it(tmp_path):
             "version knows of is compared; upgrade altl") in result.stderr
 
 
+def test_export_says_which_altl_wrote_a_later_file(tmp_path):
+    # it exported silently: the row holds only what this version knows of
+    path = _edited(tmp_path, lambda s: s.update(altl_version=NEWER))
+    result = runner.invoke(app, ["export", str(path), "--csv", str(tmp_path / "out.csv")])
+    assert result.exit_code == 0, result.output
+    assert (f"{path}: written by altl {NEWER}, newer than this altl ({__version__}): its row holds what this "
+            "version knows of; upgrade altl") in " ".join(result.stderr.split())
+    ours = runner.invoke(app, ["export", str(SANDWICH), "--csv", str(tmp_path / "ours.csv")])
+    assert ours.exit_code == 0 and "newer" not in ours.stderr
+
+
+
 def test_an_option_of_a_later_altl_is_not_called_malformed(tmp_path):
     path = _edited(tmp_path, lambda s: (s.update(altl_version=NEWER), s["options"].update(future_option=1)))
     result = runner.invoke(app, ["replay", str(path)])

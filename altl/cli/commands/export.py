@@ -64,6 +64,9 @@ def _export(paths: list[Path], csv_file: Path | None, queries_csv: Path | None) 
             continue
         if not session.complete:
             say(messages, "yellow", f"{path}: read only in part: {session.note}")
+        if session.newer:
+            say(messages, "yellow", f"{path}: {session.newer}: its row holds what this version knows of; upgrade "
+                "altl to export it in full")
         read.append(session)
     write_run_tables([s.run for s in read], runs_csv, questions_csv, [s.times for s in read])
     n = counted(len(read), "session")
