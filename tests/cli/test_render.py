@@ -488,3 +488,15 @@ def test_show_at_200_columns_draws_the_stack_that_wide_with_every_label_whole():
     for label in ("large blue rectangle", "small yellow triangle", "small red circle", "small green rectangle"):
         assert any(label in line for line in view), label
     assert "…" not in "".join(view)
+
+
+def test_titles_notes_and_the_learned_table_are_not_padded_to_the_table_width():
+    # rich pads a left-justified title or caption with spaces to the table's width: a file or a
+    # copy of the output had lines ending in tens of spaces
+    report = replay(SESSIONS / "paper-sandwich.mcap")
+    shown = _render(table_two(run_json(report.result), title="the paper's sandwich", notes=["a note of the replay"]),
+                    120)
+    lines = shown.splitlines()
+    assert lines[0] == "the paper's sandwich"
+    assert lines[-1] == "a note of the replay"
+    assert _render(learned_table(report.result), 120).splitlines()[0] == "What the robot learned"
