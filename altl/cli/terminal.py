@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import os
 import re
-import sys
 import time
 from collections.abc import Callable, Sequence
 from typing import TYPE_CHECKING, Any
@@ -23,8 +22,9 @@ from rich.text import Text
 from altl.cli.looks import name
 from altl.cli.render import draw_table
 from altl.cli.steps import clear_of_parked, parse_step, picked, step_help
+from altl.cli.typed import TYPED_AHEAD, discard_typed_ahead, typed_line
 from altl.core.domain import DemoStep, SceneObject, Task
-from altl.core.stops import check_stopped, wait_for_input
+from altl.core.stops import check_stopped
 from altl.errors import InputError
 from altl.teachers import Answer, Demonstration, No, Question, Quit, TableSnapshot, Undo, Yes, reply
 
@@ -82,11 +82,11 @@ class TerminalTeacher:
     def _ask(self, prompt: str) -> str:
         while True:
             check_stopped()  # a Ctrl-C dropped while the robot worked ends the session before the next prompt
+            if self._read is input and discard_typed_ahead():  # an answer replies to a question seen
+                self.console.print(TYPED_AHEAD, style="yellow", highlight=False)
             self.console.print(prompt, end="", markup=True, highlight=False)
             try:
-                if self._read is input:
-                    wait_for_input(sys.stdin)  # a Ctrl-C dropped while the prompt was printed
-                line = self._read()
+                line = typed_line(self._read)  # a Ctrl-C dropped while the prompt was printed ends it too
             except EOFError:
                 self.console.print()
                 raise _Ended("end of input") from None

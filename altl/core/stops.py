@@ -16,7 +16,6 @@ That record also tells a stop from outside from a ``KeyboardInterrupt`` some cod
 
 from __future__ import annotations
 
-import select
 import signal
 import sys
 import threading
@@ -86,27 +85,6 @@ def check_stopped() -> None:
     """At a safe point: raise again a stop whose exception Python dropped (see the module's docstring)."""
     if _PENDING:
         raise _stop(_PENDING[0])
-
-
-def wait_for_input(stream: Any) -> None:
-    """Wait until the terminal ``stream`` (standard input) has a line or its end to read, raising a
-    recorded stop meanwhile. A stop dropped between the last safe point and a blocking read (a prompt
-    being printed can run a finalizer) would otherwise leave the read waiting for ever. Anything but
-    a terminal returns at once: a pipe's lines may already wait in Python's buffer, where select does
-    not see them, while a terminal gives a read one line at a time."""
-    try:
-        fd = stream.fileno()
-        if not stream.isatty():
-            return
-    except (AttributeError, OSError, ValueError):
-        return
-    while True:
-        check_stopped()
-        try:
-            if select.select([fd], [], [], 0.1)[0]:
-                return
-        except (OSError, ValueError):  # not a descriptor select takes: the read itself will tell
-            return
 
 
 def _quiet(unraisable: Any) -> None:

@@ -5,9 +5,15 @@ from __future__ import annotations
 
 import io
 import json
+import os
+import pty
+import re
+import select
 import shutil
 import subprocess
 import sys
+import time
+from collections.abc import Callable
 from pathlib import Path
 
 import pandas as pd
@@ -52,27 +58,47 @@ def _teach(tmp_path: Path, answers: str, *args: str) -> Path:
     return out
 
 
-def _teach_at_a_terminal(tmp_path: Path, lines: list[str], *args: str) -> Path:
-    """``altl teach`` with its stdin a real terminal (a pseudo-terminal), answered line by line."""
-    import os
-    import pty
-    import time
+_ESCAPE = re.compile(r"\x1b\[[0-9;?]*[A-Za-z]")  # a terminal's colours and cursor moves
 
+
+def _teach_at_a_terminal(tmp_path: Path, lines: list[str], *args: str) -> Path:
+    return _terminal_session(tmp_path, lines, *args)[0]
+
+
+def _terminal_session(tmp_path: Path, lines: list[str], *args: str) -> tuple[Path, str]:
+    """``altl teach`` at a real terminal (a pseudo-terminal), each of ``lines`` typed once its prompt is
+    up, as a person types (a line holding a newline is typed in one burst); the file and the screen."""
     out = tmp_path / "s.mcap"
-    main, child = pty.openpty()
+    keyboard, child = pty.openpty()
     process = subprocess.Popen([sys.executable, "-m", "altl", "teach", *args, "--out", str(out)], stdin=child,
-                               stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                               env={**os.environ, "COLUMNS": "100"})
+                               stdout=child, stderr=child, env={**os.environ, "COLUMNS": "100"})
     os.close(child)
+    screen = b""
+
+    def prompts() -> int:  # a question ends "[y/n/?/u/q] ", a demonstration step "]: "
+        text = _ESCAPE.sub("", screen.decode(errors="replace"))
+        return text.count("[y/n/?/u/q] ") + text.count("]: ")
+
+    def read(until: Callable[[], bool]) -> None:
+        nonlocal screen
+        end = time.monotonic() + 60
+        while not until() and time.monotonic() < end:
+            if select.select([keyboard], [], [], 0.2)[0]:
+                try:
+                    chunk = os.read(keyboard, 65536)
+                except OSError:  # the program ended: the terminal is closed
+                    return
+                screen += chunk
     try:
-        for line in lines:
-            time.sleep(0.3)  # as a person: each line after the prompt is up
-            os.write(main, line.encode() + b"\n")
-        process.wait(timeout=120)
+        for k, line in enumerate(lines):
+            read(lambda k=k: prompts() > k)
+            os.write(keyboard, line.encode() + b"\n")
+        read(lambda: process.poll() is not None)
+        process.wait(timeout=60)
     finally:
         process.kill()
-        os.close(main)
-    return out
+        os.close(keyboard)
+    return out, _ESCAPE.sub("", screen.decode(errors="replace"))
 
 
 def test_teach_at_a_terminal_records_the_teacher_id_and_every_answers_time_and_still_replays(tmp_path):
@@ -83,6 +109,17 @@ def test_teach_at_a_terminal_records_the_teacher_id_and_every_answers_time_and_s
     assert len(answers) == 2 and all(a["seconds"] > 0 for a in answers)
     result = runner.invoke(app, ["replay", str(out)])
     assert result.exit_code == 0, result.output  # the person's clock is not compared
+
+
+
+def test_at_a_terminal_an_answer_typed_ahead_does_not_answer_the_next_question(tmp_path):
+    # "y" and "n" in one burst at the first question: the "n" answered the next one, which the
+    # participant never saw, in 0.003 s
+    out, screen = _terminal_session(tmp_path, [""] * 8 + ["y\nn", "q"], "--teacher-id", "P07")
+    answers = [a for a in read_session(out).by_topic("/altl/answer") if a["kind"] != "demo"]
+    assert [a["kind"] for a in answers] == ["label", "quit"], answers
+    assert answers[0]["answer"] is True
+    assert "(what was typed before this prompt appeared is left out: answer here)" in screen
 
 
 def test_answers_read_from_a_script_are_not_timed(tmp_path):

@@ -9,7 +9,7 @@ import time
 
 import pytest
 
-from altl.core.stops import Stopped, catching_stops, raise_stopped, signalled, wait_for_input
+from altl.core.stops import Stopped, catching_stops, raise_stopped, signalled
 from altl.files.taskfile import load_task, resolve_task
 from altl.world.table import Table
 
@@ -87,27 +87,3 @@ def test_a_keyboard_interrupt_some_code_raised_itself_is_told_from_a_real_ctrl_c
         assert signalled(KeyboardInterrupt())
     finally:
         signal.signal(signal.SIGINT, before)
-
-
-@pytest.mark.parametrize("typed", [b"\n", b"\x04"], ids=["a line", "ctrl-d"])
-def test_the_wait_for_input_ends_when_the_terminal_has_something_to_read(typed):
-    import pty
-
-    master, slave = pty.openpty()
-    os.write(master, typed)  # the end of input (Ctrl-D) is something to read too
-    with os.fdopen(slave) as terminal:
-        wait_for_input(terminal)
-        assert terminal.readline() == ("\n" if typed == b"\n" else "")
-    os.close(master)
-
-
-def test_the_wait_for_input_raises_a_recorded_stop_while_the_terminal_has_nothing(monkeypatch):
-    import pty
-
-    from altl.core import stops
-
-    master, slave = pty.openpty()
-    monkeypatch.setattr(stops, "_PENDING", [signal.SIGINT])  # as a handler a finalizer ran leaves it
-    with os.fdopen(slave) as terminal, pytest.raises(KeyboardInterrupt):
-        wait_for_input(terminal)
-    os.close(master)

@@ -10,7 +10,8 @@ from typing import TYPE_CHECKING, Annotated, Any
 import typer
 
 from altl.cli.output import counted, err, fail, out, say
-from altl.core.stops import check_stopped, wait_for_input
+from altl.cli.typed import typed_line
+from altl.core.stops import check_stopped
 from altl.core.text import QUIT_SHOWN, one_line
 from altl.errors import AltlError, InputError
 
@@ -133,8 +134,7 @@ def _next_row(console: Console) -> str:
     try:
         check_stopped()  # a Ctrl-C that a finalizer dropped while the row was drawn: input() would wait on
         console.print("[dim]Enter for the next row, q to stop[/] ", end="")
-        wait_for_input(sys.stdin)  # and one dropped while the prompt was printed
-        return input().strip().lower()
+        return typed_line().strip().lower()  # and one dropped while the prompt was printed
     except EOFError:
         console.print()
         return "q"

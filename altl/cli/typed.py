@@ -1,0 +1,65 @@
+"""What a person types at a prompt: a line typed before the prompt was shown is not taken as its
+answer, and a stop never leaves the prompt waiting.
+
+A terminal gives a read one line at a time, so what was typed ahead (a second ``y`` while the robot
+worked, a paste of several lines) still waits in the terminal when the next prompt is printed. In a
+study every recorded answer must reply to a question the person saw, timed from when they saw it: so
+that input is dropped, and the person told. Lines read from a pipe or a file (a script) are all
+taken, in order.
+"""
+
+from __future__ import annotations
+
+import select
+import sys
+import termios
+from collections.abc import Callable
+from typing import Any
+
+from altl.core.stops import check_stopped
+
+TYPED_AHEAD = "  (what was typed before this prompt appeared is left out: answer here)"
+
+
+def discard_typed_ahead(stream: Any = None) -> bool:
+    """Drop what was typed at the terminal ``stream`` (standard input) before now; whether a whole
+    line was waiting. Anything but a terminal is left as it is (False)."""
+    stream = sys.stdin if stream is None else stream
+    try:
+        fd = stream.fileno()
+        if not stream.isatty():
+            return False
+        waiting = bool(select.select([fd], [], [], 0)[0])
+        termios.tcflush(fd, termios.TCIFLUSH)
+        return waiting
+    except (AttributeError, OSError, ValueError, termios.error):
+        return False
+
+
+def wait_for_input(stream: Any = None) -> None:
+    """Wait until the terminal ``stream`` (standard input) has a line or its end to read, raising a
+    recorded stop meanwhile. A stop dropped between the last safe point and a blocking read (a prompt
+    being printed can run a finalizer) would otherwise leave the read waiting for ever. Anything but
+    a terminal returns at once: a pipe's lines may already wait in Python's buffer, where select does
+    not see them, while a terminal gives a read one line at a time."""
+    stream = sys.stdin if stream is None else stream
+    try:
+        fd = stream.fileno()
+        if not stream.isatty():
+            return
+    except (AttributeError, OSError, ValueError):
+        return
+    while True:
+        check_stopped()
+        try:
+            if select.select([fd], [], [], 0.1)[0]:
+                return
+        except (OSError, ValueError):  # not a descriptor select takes: the read itself will tell
+            return
+
+
+def typed_line(read: Callable[[], str] = input) -> str:
+    """The next line ``read`` gives; from standard input (``input``), once it is there or a stop is."""
+    if read is input:
+        wait_for_input()
+    return read()

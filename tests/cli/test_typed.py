@@ -1,0 +1,56 @@
+"""A prompt's line: what was typed before the prompt is left out at a terminal (never from a script),
+and a stop recorded while the prompt waits ends the wait. On a real pseudo-terminal."""
+
+from __future__ import annotations
+
+import os
+import pty
+import signal
+
+import pytest
+
+from altl.cli.typed import discard_typed_ahead, wait_for_input
+from altl.core import stops
+
+
+@pytest.fixture
+def terminal():
+    """``(keyboard, stdin)``: bytes written to the first are typed at the terminal the second reads."""
+    keyboard, slave = pty.openpty()
+    with os.fdopen(slave) as stdin:
+        yield keyboard, stdin
+    os.close(keyboard)
+
+
+def test_lines_typed_ahead_at_a_terminal_are_left_out(terminal):
+    keyboard, stdin = terminal
+    os.write(keyboard, b"y\nn\n")  # two answers in one burst
+    assert stdin.readline() == "y\n"  # the question on screen takes the first
+    assert discard_typed_ahead(stdin)  # the next question is shown: the "n" was not typed for it
+    os.write(keyboard, b"q\n")
+    assert stdin.readline() == "q\n"
+    assert not discard_typed_ahead(stdin)  # nothing waiting
+
+
+def test_a_script_piped_in_keeps_every_line():
+    read, write = os.pipe()
+    os.write(write, b"y\nn\n")
+    os.close(write)
+    with os.fdopen(read) as script:
+        assert script.readline() == "y\n"
+        assert not discard_typed_ahead(script)
+        assert script.readline() == "n\n"
+
+
+@pytest.mark.parametrize("typed", [b"\n", b"\x04"], ids=["a line", "ctrl-d"])
+def test_the_wait_for_input_ends_when_the_terminal_has_something_to_read(terminal, typed):
+    keyboard, stdin = terminal
+    os.write(keyboard, typed)  # the end of input (Ctrl-D) is something to read too
+    wait_for_input(stdin)
+    assert stdin.readline() == ("\n" if typed == b"\n" else "")
+
+
+def test_the_wait_for_input_raises_a_recorded_stop_while_the_terminal_has_nothing(terminal, monkeypatch):
+    monkeypatch.setattr(stops, "_PENDING", [signal.SIGINT])  # as a handler a finalizer ran leaves it
+    with pytest.raises(KeyboardInterrupt):
+        wait_for_input(terminal[1])
