@@ -125,6 +125,24 @@ def writable_file(path: Path, what: str) -> Path:
     return path
 
 
+def own_beside(path: Path, header: str, what: str) -> None:
+    """Refuse a file at ``path`` that an option writes without naming it (a figure's data beside it)
+    when one is there that does not start with ``header``: someone's table, not altl's data from the
+    same command run before, which is written over."""
+    from altl.files.bundled import is_path
+
+    if not is_path(path, "file"):
+        return
+    try:
+        with path.open(encoding="utf-8", errors="replace") as f:
+            first = f.readline().rstrip("\r\n")
+    except OSError:
+        return
+    if first != header:
+        raise InputError(f"{str(path)!r} exists, and is not the data of an altl figure; the figure's data is "
+                         "written beside it under that name (move the file, or name the figure otherwise)", field=what)
+
+
 def _is_session_file(path: Path) -> bool:
     """Whether ``path`` is an existing file that starts as an MCAP session file does."""
     from altl.files.bundled import is_path

@@ -134,3 +134,22 @@ def test_an_output_beside_the_records_is_still_written(tmp_path):
     result = runner.invoke(app, ["evaluate", "sandwich", "--record", str(folder), "--json", str(folder / "runs.json")])
     assert result.exit_code == 0, result.output
     assert sorted(p.suffix for p in folder.iterdir()) == [".json", ".mcap"]
+
+
+def test_a_plot_does_not_write_its_data_over_a_table_of_someone_elses(tmp_path):
+    # --plot study.png wrote study.csv beside it, over the study's exported table, without a word
+    table = tmp_path / "study.csv"
+    table.write_text("run,task,teacher_id\n0,make-sandwich,P01\n")
+    result = runner.invoke(app, ["evaluate", "sandwich", "--trials", "2", "--plot", str(tmp_path / "study.png")])
+    assert result.exit_code == 2
+    assert (f"--plot: '{table}' exists, and is not the data of an altl figure; the figure's data is written beside "
+            "it under that name") in " ".join(result.output.split())
+    assert table.read_text() == "run,task,teacher_id\n0,make-sandwich,P01\n" and not (tmp_path / "study.png").exists()
+
+
+def test_a_plot_made_again_writes_over_its_own_data(tmp_path):
+    figure = tmp_path / "fig.png"
+    for _ in range(2):
+        result = runner.invoke(app, ["evaluate", "sandwich", "--trials", "2", "--plot", str(figure)])
+        assert result.exit_code == 0, result.output
+    assert (tmp_path / "fig.csv").read_text().startswith("panel,task,strategy")

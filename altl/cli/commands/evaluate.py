@@ -29,6 +29,7 @@ from altl.cli.writable import (
     Made,
     check_outputs,
     not_stdout,
+    own_beside,
     shown_target,
     table_target,
     writable_file,
@@ -151,7 +152,7 @@ def _evaluate(tasks: list[str] | None, trials: int, seed: int, scene: str | None
               teacher: str = "oracle") -> None:
     from altl.cli.render import summary_table
     from altl.cli.table_two import table_two
-    from altl.evaluation.plots import csv_path
+    from altl.evaluation.plots import CSV_COLUMNS, csv_path
     from altl.evaluation.runner import make_specs, planned_files
     from altl.evaluation.summary import report, stopped
     from altl.files.recording import file_stem
@@ -208,6 +209,7 @@ def _evaluate(tasks: list[str] | None, trials: int, seed: int, scene: str | None
         writable_file(Path(json_file), "--json")
     if plot is not None:
         writable_file(plot, "--plot")
+        own_beside(csv_path(plot), ",".join(CSV_COLUMNS), "--plot")
     runs_csv, queries_csv = table_target(tables.runs, "--csv"), table_target(tables.queries, "--queries-csv")
     if record is not None:
         writable_folder(record, "--record")
