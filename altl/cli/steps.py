@@ -12,16 +12,23 @@ from altl.errors import InputError
 from altl.world.physics import TABLE_HALF_WIDTH_CM
 
 
-def step_help(example_id: int | None, example: str | None) -> str:
-    """What a demonstration step may be, with an object of the task's own scene as the example."""
+class PlaceRefused(InputError):
+    """The object is one of the scene's, but its tile cannot go where the step puts it (off the table,
+    over the parked objects): the message says where it can."""
+
+
+def step_help(example_id: int | None, example: str | None, offered: bool = True) -> str:
+    """What a demonstration step may be, with an object of the task's own scene as the example; what
+    Enter does when the step ``offered`` an object."""
     described = f" (e.g. {example}, values in any order)" if example else " (its values, in any order)"
+    enter = " Enter takes the offered object in brackets;" if offered else ""
     return (
         "A step names the object you put down for this action: its scene id (the number on its tile, "
         f"e.g. {example_id}) or its description{described}. Add '@ X' to put it X cm right of the assembly "
         f"spot (negative: left; the whole tile must lie on the table, which ends {TABLE_HALF_WIDTH_CM:g} cm either "
         f"side, and clear of the objects parked beside the stack), e.g. '{example_id} @ 1.5'. A description "
-        "that one parked object fits takes that object; one that none fits, a new one. Enter takes the "
-        "offered object in brackets; u takes the last step back; q ends the session (it is saved)."
+        f"that one parked object fits takes that object; one that none fits, a new one.{enter} u takes the "
+        "last step back; q ends the session (it is saved)."
     )
 
 
@@ -55,7 +62,7 @@ def parse_step(task: Task, by_id: dict[int | None, SceneObject], line: str,
     room = TABLE_HALF_WIDTH_CM - task.domain.tile(obj).width_cm / 2  # the whole tile must lie on the table
     if abs(x) > room:
         where = "is off the table" if abs(x) > TABLE_HALF_WIDTH_CM else "would overhang the table's end"
-        raise InputError(f"at {x:g} cm the {task.domain.describe(obj)} {where} (it is "
+        raise PlaceRefused(f"at {x:g} cm the {task.domain.describe(obj)} {where} (it is "
                          f"{task.domain.tile(obj).width_cm:g} cm wide): at most {room:g} cm either side of the "
                          "assembly spot")
     return _clear(task, parked, obj, x)
@@ -92,7 +99,7 @@ def clear_of_parked(task: Task, parked: Sequence[tuple[SceneObject, float, float
         lo, hi = min(a for a, _ in spans), max(b for _, b in spans)
         if x - half < hi and x + half > lo:
             limit = f"{_cm(lo - half)} or further left" if side > 0 else f"{_cm(hi + half)} or further right"
-            raise InputError(f"at {x:g} cm the {task.domain.describe(obj)} ({2 * half:g} cm wide) would overlap the "
+            raise PlaceRefused(f"at {x:g} cm the {task.domain.describe(obj)} ({2 * half:g} cm wide) would overlap the "
                              f"objects parked from {_cm(lo)} to {_cm(hi)}: put it at {limit}")
 
 

@@ -21,7 +21,7 @@ from rich.text import Text
 
 from altl.cli.looks import name
 from altl.cli.render import draw_table
-from altl.cli.steps import clear_of_parked, parse_step, picked, step_help
+from altl.cli.steps import PlaceRefused, clear_of_parked, parse_step, picked, step_help
 from altl.cli.typed import TYPED_AHEAD, discard_typed_ahead, typed_line
 from altl.core.domain import DemoStep, SceneObject, Task
 from altl.core.stops import check_stopped
@@ -269,9 +269,9 @@ class TerminalTeacher:
             if word in ("u", "undo"):
                 return None
             if word in ("?", "h", "help"):
-                self.console.print(escape(step_help(*self._example())), style="cyan", highlight=False)
-                self.console.print(escape("Parked beside the stack: " + "; ".join(
-                    name(self.task.domain, obj) for obj in self.scene) + "."), style="cyan", highlight=False)
+                shelf = "; ".join(name(self.task.domain, obj) for obj in self.scene)
+                self.console.print(escape(f"{step_help(*self._example(), default is not None)}\nParked beside the "
+                                          f"stack: {shelf}."), style="cyan", highlight=False)
                 continue
             parked = self.table.parked if self.table is not None else ()
             try:
@@ -281,10 +281,11 @@ class TerminalTeacher:
                     clear_of_parked(self.task, parked, obj, x)
                     return obj, x
                 return parse_step(self.task, self.by_id, line, parked)
-            except InputError as e:
+            except InputError as e:  # a place refused says where it can go; other words get an example
                 oid, example = self._example()
                 tries = f"'{oid}', '{example}' or '{example} @ 1.5'" if example else f"'{oid}' or '{oid} @ 1.5'"
-                self.console.print(escape(f"  {e.message}. Try e.g. {tries}."), style="yellow", highlight=False)
+                tries = "" if isinstance(e, PlaceRefused) else f" Try e.g. {tries}."
+                self.console.print(escape(f"  {e.message}.{tries}"), style="yellow", highlight=False)
 
     def _example(self) -> tuple[int | None, str | None]:
         """A parked object's id and a description of one that reads back as that object (in a domain

@@ -501,6 +501,17 @@ def test_a_demonstration_the_task_file_has_none_for_offers_nothing_and_says_so(t
     assert "The task file has no demonstration of its own to offer for this one" in third
 
 
+
+def test_help_at_a_step_that_offers_nothing_does_not_speak_of_an_offer(tmp_path):
+    result, _ = _teach(tmp_path, DEMOS + "?\nq\n", "--strategy", "passive")  # the third offers nothing
+    assert result.exit_code == 0, result.output
+    first, third = (" ".join(part.split()) for part in result.output.split("(demonstration ")[1:4:2])
+    (tmp_path / "first").mkdir()
+    offered, asked = _teach(tmp_path / "first", "?\nq\n")[0], third.split("1/4", 1)[1]  # the first offers one
+    assert "Enter takes the offered object in brackets;" in " ".join(offered.output.split())
+    assert "A step names the object" in asked and "Enter takes" not in asked
+
+
 def test_a_line_that_is_not_utf8_is_named_by_its_bytes_and_asked_again(tmp_path):
     # bytes straight from the terminal or a script, through a real process's stdin, strict decoding too
     out = tmp_path / "u.mcap"

@@ -107,7 +107,8 @@ def test_a_step_that_would_overlap_the_parked_objects_is_refused_and_asked_again
     lines, out = _teach(tmp_path, "\n3 @ 31\n3 @ -31\n\n\nq\n")
     said = " ".join(" ".join(lines).split())
     assert ("at 31 cm the small yellow circle (8 cm wide) would overlap the objects parked from 30 cm to 72 cm: put "
-            "it at 26 cm or further left") in said
+            "it at 26 cm or further left.") in said
+    assert "Try e.g." not in said  # the object was fine: the message says where it can go, no other object
     assert said.count("2/4 cheese") == 2  # asked again
     steps = read_session(out).by_topic("/altl/demonstration")[0]["steps"]
     assert [s["commanded"][0] for s in steps] == [0.0, -31.0, 0.0, 0.0]  # no step at 31 cm
