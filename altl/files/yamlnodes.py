@@ -230,7 +230,8 @@ def read_yaml(path: Path) -> YamlDoc:
     try:
         return YamlDoc(path).load(data.decode("utf-8-sig"))
     except UnicodeDecodeError as e:
-        raise InputError(f"not UTF-8 text (byte 0x{data[e.start]:02x})",
+        session = ": a session file (MCAP), which altl replay reads" if data.startswith(b"\x89MCAP") else ""
+        raise InputError(f"not UTF-8 text (byte 0x{data[e.start]:02x}){session}",
                          where=f"{path}:{_line_column(data, e.start)}") from None
 
 

@@ -98,3 +98,11 @@ def test_a_session_file_output_of_dash_is_refused_not_made_a_file_named_dash(tmp
     assert result.exit_code == 2
     assert result.output.startswith(f"altl: error: {says}") and result.output.count("\n") == 1, result.output
     assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("command", ["show", "validate", "evaluate"])
+def test_a_session_file_given_as_a_task_is_named_as_one(command):
+    # it said only "not UTF-8 text (byte 0x89)"
+    result = runner.invoke(app, [command, str(SESSIONS / "paper-sandwich.mcap")])
+    assert result.exit_code == 2
+    assert result.output.strip().endswith("not UTF-8 text (byte 0x89): a session file (MCAP), which altl replay reads")
