@@ -22,7 +22,7 @@ from rich.text import Text
 from altl.cli.looks import name
 from altl.cli.render import draw_table
 from altl.cli.steps import PlaceRefused, clear_of_parked, parse_step, picked, step_help
-from altl.cli.typed import TYPED_AHEAD, discard_typed_ahead, typed_line
+from altl.cli.typed import TYPED_AHEAD, TooLong, discard_typed_ahead, typed_line
 from altl.core.domain import DemoStep, SceneObject, Task
 from altl.core.stops import check_stopped
 from altl.errors import InputError
@@ -34,6 +34,7 @@ if TYPE_CHECKING:
 HELP = "y = yes, n = no, ? = explain, u = undo the last answer, q = quit (the session is saved)"
 
 
+_WORDS: dict[str, Answer] = {"y": Yes(), "yes": Yes(), "n": No(), "no": No(), "q": Quit("quit"), "quit": Quit("quit")}
 _NOT_UTF8 = re.compile("[\udc80-\udcff]")  # a byte that is not UTF-8, read with errors="surrogateescape"
 QUESTION_SHELF = 3  # rows of parked objects shown with a question; the demonstration steps show every row
 
@@ -70,7 +71,7 @@ class TerminalTeacher:
         self.scene = scene
         self.by_id = {o.id: o for o in scene}
         self.console = console
-        self._read = read or input
+        self._read = read  # None: standard input
         self.echo = echo
         self.table: Table | None = None
         self.table_source: Callable[[], Table] | None = None  # the session's live table
@@ -82,7 +83,7 @@ class TerminalTeacher:
     def _ask(self, prompt: str) -> str:
         while True:
             check_stopped()  # a Ctrl-C dropped while the robot worked ends the session before the next prompt
-            if self._read is input and discard_typed_ahead():  # an answer replies to a question seen
+            if self._read is None and discard_typed_ahead():  # an answer replies to a question seen
                 self.console.print(TYPED_AHEAD, style="yellow", highlight=False)
             self.console.print(prompt, end="", markup=True, highlight=False)
             try:
@@ -90,11 +91,13 @@ class TerminalTeacher:
             except EOFError:
                 self.console.print()
                 raise _Ended("end of input") from None
+            except TooLong as e:
+                self.console.print(f"\n  {e}", style="yellow", highlight=False)
+                continue
             except KeyboardInterrupt:
                 self.console.print()
                 raise
-            # Bytes that are not UTF-8 arrive as surrogate escapes (teach reads stdin so): they are
-            # named as bytes, and the line asked again, never shown as '\udcff' or taken as a word.
+            # Bytes not UTF-8 arrive as surrogate escapes (stdin is read so): named, asked again, never taken as words
             bad = _NOT_UTF8.search(line)
             if self.echo:
                 shown = line.encode(errors="surrogateescape").decode(errors="replace") if bad else line
@@ -122,12 +125,9 @@ class TerminalTeacher:
     def _read_yes_no(self, prompt: str, explain: str, allow_undo: bool) -> Answer:
         while True:
             word = self._ask(_yes_no_prompt(prompt)).lower()
-            if word in ("y", "yes"):
-                return Yes()
-            if word in ("n", "no"):
-                return No()
-            if word in ("q", "quit"):
-                return Quit("quit")
+            said = _WORDS.get(word)
+            if said is not None:
+                return said
             if word in ("u", "undo") and allow_undo:
                 return Undo()
             if word in ("?", "h", "help"):

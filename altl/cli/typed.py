@@ -18,6 +18,7 @@ from typing import Any
 
 from altl.core.stops import check_stopped
 
+MAX_LINE, _MAX_SKIPPED = 10_000, 1 << 20  # characters of one line; read past a longer one
 TYPED_AHEAD = "  (what was typed before this prompt appeared is left out: answer here)"
 
 
@@ -58,8 +59,31 @@ def wait_for_input(stream: Any = None) -> None:
             return
 
 
-def typed_line(read: Callable[[], str] = input) -> str:
-    """The next line ``read`` gives; from standard input (``input``), once it is there or a stop is."""
-    if read is input:
-        wait_for_input()
-    return read()
+def typed_line(read: Callable[[], str] | None = None) -> str:
+    """The next line ``read`` gives, or (``None``) standard input's, once it is there or a stop is:
+    ``EOFError`` at its end. A line is what was typed, whole (Ctrl-D after some text hands that text
+    on, as ``cat`` takes it; ``input()`` dropped its last character), and at most ``MAX_LINE``
+    characters: a longer one (a paste gone wrong, a binary file) is read past, never held, and
+    ``TooLong``."""
+    if read is not None:
+        return read()
+    wait_for_input()
+    line = sys.stdin.readline(MAX_LINE + 1)
+    if not line:
+        raise EOFError
+    if len(line) > MAX_LINE and not line.endswith("\n"):
+        for _ in range(_MAX_SKIPPED // MAX_LINE):  # the rest of it, a part at a time
+            rest = sys.stdin.readline(MAX_LINE)
+            if not rest:
+                raise EOFError
+            if rest.endswith("\n"):
+                raise TooLong(f"a line of more than {MAX_LINE:,} characters; type it again")
+        raise EOFError  # no end of line in a mebibyte: no person typed this
+    if not line.endswith("\n") and sys.stdin.isatty():  # ended by Ctrl-D: what follows starts a line of its own
+        sys.stdout.write("\n")
+        sys.stdout.flush()
+    return line.removesuffix("\n")
+
+
+class TooLong(Exception):  # noqa: N818 - what the person is told, as a message
+    """A line longer than a person types."""

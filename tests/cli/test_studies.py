@@ -67,7 +67,8 @@ def _teach_at_a_terminal(tmp_path: Path, lines: list[str], *args: str) -> Path:
 
 def _terminal_session(tmp_path: Path, lines: list[str], *args: str) -> tuple[Path, str]:
     """``altl teach`` at a real terminal (a pseudo-terminal), each of ``lines`` typed once its prompt is
-    up, as a person types (a line holding a newline is typed in one burst); the file and the screen."""
+    up, as a person types (a line holding a newline is typed in one burst, one ending in Ctrl-D ends so);
+    the file and the screen."""
     out = tmp_path / "s.mcap"
     keyboard, child = pty.openpty()
     process = subprocess.Popen([sys.executable, "-m", "altl", "teach", *args, "--out", str(out)], stdin=child,
@@ -92,7 +93,7 @@ def _terminal_session(tmp_path: Path, lines: list[str], *args: str) -> tuple[Pat
     try:
         for k, line in enumerate(lines):
             read(lambda k=k: prompts() > k)
-            os.write(keyboard, line.encode() + b"\n")
+            os.write(keyboard, line.encode() + (b"" if line.endswith("\x04") else b"\n"))  # Ctrl-D ends it
         read(lambda: process.poll() is not None)
         process.wait(timeout=60)
     finally:
@@ -120,6 +121,15 @@ def test_at_a_terminal_an_answer_typed_ahead_does_not_answer_the_next_question(t
     assert [a["kind"] for a in answers] == ["label", "quit"], answers
     assert answers[0]["answer"] is True
     assert "(what was typed before this prompt appeared is left out: answer here)" in screen
+
+
+
+def test_at_a_terminal_ctrl_d_after_a_step_typed_hands_on_the_whole_step(tmp_path):
+    # Ctrl-D twice after "4 @ 12": input() dropped the last character, and the tile went down at x = 1
+    out, screen = _terminal_session(tmp_path, ["4 @ 12\x04\x04"] + [""] * 7 + ["q"])
+    steps = read_session(out).by_topic("/altl/demonstration")[0]["steps"]
+    assert [s["commanded"][0] for s in steps] == [12.0, 0.0, 0.0, 0.0]
+    assert "[large blue rectangle (new)]: 4 @ 12\r\n" in screen  # what follows starts a line of its own
 
 
 def test_answers_read_from_a_script_are_not_timed(tmp_path):

@@ -9,7 +9,7 @@ import signal
 
 import pytest
 
-from altl.cli.typed import discard_typed_ahead, wait_for_input
+from altl.cli.typed import MAX_LINE, TooLong, discard_typed_ahead, typed_line, wait_for_input
 from altl.core import stops
 
 
@@ -54,3 +54,16 @@ def test_the_wait_for_input_raises_a_recorded_stop_while_the_terminal_has_nothin
     monkeypatch.setattr(stops, "_PENDING", [signal.SIGINT])  # as a handler a finalizer ran leaves it
     with pytest.raises(KeyboardInterrupt):
         wait_for_input(terminal[1])
+
+
+def test_a_line_longer_than_a_person_types_is_read_past_and_never_held(tmp_path, monkeypatch):
+    script = tmp_path / "script.txt"
+    script.write_text("x" * (5 * MAX_LINE) + "\ny\n" + "z" * (3 << 20))  # a paste gone wrong; a line without end
+    with script.open() as stdin:
+        monkeypatch.setattr("sys.stdin", stdin)
+        with pytest.raises(TooLong, match="a line of more than 10,000 characters; type it again"):
+            typed_line()
+        assert typed_line() == "y"  # the line after it
+        with pytest.raises(EOFError):  # no end of line in a mebibyte: the input ends there
+            typed_line()
+        assert stdin.tell() < (2 << 20) + 6 * MAX_LINE  # read past a part at a time, not to the end
