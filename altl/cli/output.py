@@ -17,6 +17,7 @@ from rich.console import Console
 from rich.markup import escape
 from rich.table import Table
 
+from altl.core.text import CONTROL, escaped
 from altl.errors import AltlError, PluginError
 
 BROKEN_PIPE = 128 + 13  # the shell's code for a process ended by SIGPIPE
@@ -73,8 +74,9 @@ def point(xz: Sequence[float], digits: int, sep: str = ", ") -> str:
 
 
 def error_line(error: AltlError | str) -> str:
-    """The one line an error is printed as (markup already escaped)."""
-    return f"[bold red]altl: error:[/] {escape(str(error))}"
+    """The one line an error is printed as (markup already escaped, and every control character: a
+    path with a newline in it stays on the line)."""
+    return f"[bold red]altl: error:[/] {escape(CONTROL.sub(escaped, str(error)))}"
 
 
 def debugging() -> bool:

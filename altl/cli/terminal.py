@@ -24,7 +24,7 @@ from altl.cli.render import draw_table
 from altl.cli.steps import PlaceRefused, clear_of_parked, parse_step, picked, step_help
 from altl.cli.typed import TYPED_AHEAD, TooLong, discard_typed_ahead, typed_line
 from altl.core.domain import DemoStep, SceneObject, Task
-from altl.core.stops import check_stopped
+from altl.core.stops import Stopped, check_stopped
 from altl.errors import InputError
 from altl.teachers import Answer, Demonstration, No, Question, Quit, TableSnapshot, Undo, Yes, reply
 
@@ -94,7 +94,7 @@ class TerminalTeacher:
             except TooLong as e:
                 self.console.print(f"\n  {e}", style="yellow", highlight=False)
                 continue
-            except KeyboardInterrupt:
+            except (KeyboardInterrupt, Stopped):  # the note on what stopped it starts a line
                 self.console.print()
                 raise
             # Bytes not UTF-8 arrive as surrogate escapes (stdin is read so): named, asked again, never taken as words

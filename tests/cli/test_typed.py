@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import os
 import pty
+import select
 import signal
 
 import pytest
@@ -67,3 +68,36 @@ def test_a_line_longer_than_a_person_types_is_read_past_and_never_held(tmp_path,
         with pytest.raises(EOFError):  # no end of line in a mebibyte: the input ends there
             typed_line()
         assert stdin.tell() < (2 << 20) + 6 * MAX_LINE  # read past a part at a time, not to the end
+
+
+@pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGHUP], ids=["SIGTERM", "SIGHUP"])
+def test_a_stop_at_a_prompt_is_told_on_a_line_of_its_own(tmp_path, sig):
+    # it was printed after the open prompt: "3/4 meat [large red circle (new)]: terminated …"
+    import re
+    import subprocess
+    import sys
+    import time
+
+    keyboard, child = pty.openpty()
+    process = subprocess.Popen([sys.executable, "-m", "altl", "teach", "--out", str(tmp_path / "s.mcap")],
+                               stdin=child, stdout=child, stderr=child, env={**os.environ, "COLUMNS": "100"})
+    os.close(child)
+    screen, end = b"", time.monotonic() + 60
+    try:
+        while time.monotonic() < end:
+            if b"1/4 bread" in screen and screen.rstrip().endswith(b":"):  # the prompt is up
+                process.send_signal(sig)
+                break
+            if select.select([keyboard], [], [], 0.2)[0]:
+                screen += os.read(keyboard, 65536)
+        while process.poll() is None or select.select([keyboard], [], [], 0.2)[0]:
+            try:
+                screen += os.read(keyboard, 65536)
+            except OSError:
+                break
+    finally:
+        process.kill()
+        os.close(keyboard)
+    lines = re.sub(r"\x1b\[[0-9;?]*[A-Za-z]", "", screen.decode(errors="replace")).splitlines()
+    told = [line for line in lines if "the session so far is saved" in line]
+    assert told and told[0].startswith(("terminated (SIGTERM)", "hung up (SIGHUP)")), lines[-5:]

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -106,3 +107,18 @@ def test_a_session_file_given_as_a_task_is_named_as_one(command):
     result = runner.invoke(app, [command, str(SESSIONS / "paper-sandwich.mcap")])
     assert result.exit_code == 2
     assert result.output.strip().endswith("not UTF-8 text (byte 0x89): a session file (MCAP), which altl replay reads")
+
+
+def test_an_error_about_a_path_with_a_newline_in_it_is_one_line(tmp_path):
+    folder = tmp_path / "odd\nfolder"
+    (folder / "domains").mkdir(parents=True)
+    tasks = SESSIONS.parent / "tasks"
+    (folder / "sandwich.yaml").write_text((tasks / "sandwich.yaml").read_text().replace("{shape: rectangle}",
+                                                                                        "{shape: rectangl}", 1))
+    (folder / "domains" / "blocks.yaml").write_text((tasks / "domains" / "blocks.yaml").read_text())
+    result = subprocess.run([sys.executable, "-m", "altl", "validate", str(folder / "sandwich.yaml")],
+                            capture_output=True, text=True, env={**os.environ, "COLUMNS": "1000"})
+    assert result.returncode == 2
+    assert result.stderr.splitlines() == [f"altl: error: {tmp_path}/odd\\nfolder/sandwich.yaml:11:23: "
+                                          "actions[0].criteria.shape: 'rectangl' is not a value of shape (circle, "
+                                          "triangle, rectangle, square)"]

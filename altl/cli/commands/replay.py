@@ -11,7 +11,7 @@ import typer
 
 from altl.cli.output import counted, err, fail, out, say
 from altl.cli.typed import typed_line
-from altl.core.stops import check_stopped
+from altl.core.stops import Stopped, check_stopped
 from altl.core.text import QUIT_SHOWN, one_line
 from altl.errors import AltlError, InputError
 
@@ -138,7 +138,7 @@ def _next_row(console: Console) -> str:
     except EOFError:
         console.print()
         return "q"
-    except KeyboardInterrupt:
+    except (KeyboardInterrupt, Stopped):
         console.print()  # the shell's prompt on a line of its own, not after the ^C
         raise
 
