@@ -85,8 +85,8 @@ class TerminalTeacher:
             check_stopped()  # a Ctrl-C dropped while the robot worked ends the session before the next prompt
             if self._read is None and discard_typed_ahead():  # an answer replies to a question seen
                 self.console.print(TYPED_AHEAD, style="yellow", highlight=False)
-            self.console.print(prompt, end="", markup=True, highlight=False)
-            try:
+            try:  # a stop from the prompt on is told on a line of its own
+                self.console.print(prompt, end="", markup=True, highlight=False)
                 line = typed_line(self._read)  # a Ctrl-C dropped while the prompt was printed ends it too
             except EOFError:
                 self.console.print()
@@ -94,7 +94,7 @@ class TerminalTeacher:
             except TooLong as e:
                 self.console.print(f"\n  {e}", style="yellow", highlight=False)
                 continue
-            except (KeyboardInterrupt, Stopped):  # the note on what stopped it starts a line
+            except (KeyboardInterrupt, Stopped):
                 self.console.print()
                 raise
             # Bytes not UTF-8 arrive as surrogate escapes (stdin is read so): named, asked again, never taken as words

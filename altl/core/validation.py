@@ -5,7 +5,7 @@ from __future__ import annotations
 from collections.abc import Iterable
 from typing import Annotated, NamedTuple
 
-from pydantic import AfterValidator, Field, Strict, ValidationError
+from pydantic import Field, Strict, ValidationError, ValidatorFunctionWrapHandler, WrapValidator
 from pydantic_core import ErrorDetails, InitErrorDetails, PydanticCustomError
 
 Loc = tuple[str | int, ...]
@@ -43,18 +43,21 @@ def shown(value: object) -> str:
         return "nothing" if value is None else str(value).lower()
     if isinstance(value, list | tuple | dict):
         return "a mapping" if isinstance(value, dict) else "a list"
-    return brief(repr(value))
+    written = getattr(value, "text", None)  # a number read from YAML keeps how it was written: 1e3, not 1000.0
+    return brief(written if isinstance(value, int | float) and isinstance(written, str) and written else repr(value))
 
 
-def within(low: float, high: float, above: bool = False, below: bool = False) -> AfterValidator:
-    """A check that a number is from ``low`` to ``high``, excluding ``low`` when ``above``, ``high`` when ``below``."""
-    def check(x: float) -> float:
+def within(low: float, high: float, above: bool = False, below: bool = False) -> WrapValidator:
+    """A check that a number is from ``low`` to ``high``, excluding ``low`` when ``above``, ``high`` when
+    ``below``; a value out of range is quoted as it was written (``1e3``, ``2``)."""
+    def check(value: object, number: ValidatorFunctionWrapHandler) -> float:
+        x = number(value)
         if (x > low if above else x >= low) and (x < high if below else x <= high):
-            return x
+            return float(x)
         bounds = (f"{'above' if above else 'at least'} {low:g} and {'below' if below else 'at most'} {high:g}"
                   if above or below else f"between {low:g} and {high:g}")
-        raise ValueError(f"must be {bounds}, got {shown(x)}")
-    return AfterValidator(check)
+        raise ValueError(f"must be {bounds}, got {shown(value)}")
+    return WrapValidator(check)
 
 
 def field_name(loc: Loc) -> str:

@@ -75,6 +75,7 @@ _SCALARS = {_T + tag: (re.compile(f"^(?:{regexp})$"), words) for tag, regexp, wo
     ("int", r"[-+]?(?:0|[1-9][0-9]{0,3999})", "a whole number in decimal"),
     ("float", r"[-+]?(?:(?:\.[0-9]+|[0-9]+\.[0-9]*)(?:[eE][-+]?[0-9]+)?|[0-9]+[eE][-+]?[0-9]+)"
               r"|[-+]?\.(?:inf|Inf|INF)|\.(?:nan|NaN|NAN)", "a number"), ("null", r"~|null|Null|NULL|", "null"))}
+_WHOLE = re.compile(r"[-+]?[0-9]{1,4000}$")  # a number too when tagged !!float (YAML 1.2): untagged, a whole one
 for _tag, (_regexp, _) in _SCALARS.items():
     StrictLoader.add_implicit_resolver(_tag, _regexp, None)
 
@@ -128,7 +129,8 @@ class YamlDoc:
             if node.tag not in _TAGS or isinstance(node, ScalarNode) and _SURROGATE.search(node.value):
                 raise self.fail(node, loc, f"unsupported YAML tag {brief(node.tag)}" if node.tag not in _TAGS
                                 else "not valid text (a lone surrogate escape)")
-            if node.tag in _SCALARS and not _SCALARS[node.tag][0].match(node.value):  # written with its tag
+            if node.tag in _SCALARS and not (_SCALARS[node.tag][0].match(node.value)  # written with its tag
+                                             or node.tag == _T + "float" and _WHOLE.match(node.value)):
                 raise self.fail(node, loc, f"!!{node.tag.removeprefix(_T)} {brief(repr(node.value))}: not "
                                 f"{_SCALARS[node.tag][1]}")
             for k, knode, _ in _children(node) if isinstance(node, MappingNode) else ():

@@ -36,10 +36,10 @@ def test_random_scenes_default_to_one_object_per_action(tmp_path):
         ("confidence_threshold=1.5", "--set confidence_threshold: must be between 0 and 1, got 1.5"),
         ("scene_objects=-1", "--set scene_objects: must be at least 0, got -1"),
         ("max_iterations=0", "--set max_iterations: must be at least 1, got 0"),
-        ("accept_radius=0", "--set accept_radius: must be above 0 and at most 100, got 0.0"),
+        ("accept_radius=0", "--set accept_radius: must be above 0 and at most 100, got 0"),
         ("allow_empty=yes", "--set allow_empty: expected true or false, got 'yes'"),
         ("location_prior_std=[1]", "--set location_prior_std: expected a list of two numbers [x, z], got 1 items"),
-        ("location_prior_std=[1e-9,1e-9]", "--set location_prior_std[0]: must be between 0.01 and 100, got 1e-09"),
+        ("location_prior_std=[1e-9,1e-9]", "--set location_prior_std[0]: must be between 0.01 and 100, got 1e-9"),
         ("location_prior_std=[1,0.001]", "--set location_prior_std[1]: must be between 0.01 and 100, got 0.001"),
         ("confidence=0.5", "--set confidence: unknown option (expected confidence_threshold, "),
         ("=0.5", "--set: expected NAME=VALUE, got '=0.5'"),
@@ -78,7 +78,7 @@ def test_a_location_floor_below_a_tenth_of_a_millimetre_is_refused_where_it_is_w
     for extra in ([], ["--set", "location_query=ray"]):
         result = runner.invoke(app, ["evaluate", "sandwich", "--set", "location_prior_std=[1e-9,1e-9]", *extra])
         assert result.exit_code == 2, result.output
-        assert "must be between 0.01 and 100, got 1e-09" in result.output
+        assert "must be between 0.01 and 100, got 1e-9" in result.output
         assert "internal error" not in result.output
     task = tmp_path / "tiny.yaml"
     blocks = (ROOT / "tasks" / "domains" / "blocks.yaml").as_posix()
@@ -89,7 +89,7 @@ def test_a_location_floor_below_a_tenth_of_a_millimetre_is_refused_where_it_is_w
         result = runner.invoke(app, [command, str(task)])
         assert result.exit_code == 2, result.output
         assert result.output.strip() == (f"altl: error: {task}:3:32: options.location_prior_std[0]: "
-                                         "must be between 0.01 and 100, got 1e-10")
+                                         "must be between 0.01 and 100, got 1.0e-10")  # as written
 
 
 def test_the_smallest_location_floor_runs_with_random_scenes_and_a_weighing_learner(tmp_path):
@@ -116,3 +116,14 @@ def test_teacher_error_given_twice_with_one_value_runs_with_it(tmp_path):
                                  "--json", str(out)])
     assert result.exit_code == 0, result.output
     assert [run["teacher_error"] for run in json.loads(out.read_text())["runs"]] == [0.1]
+
+
+@pytest.mark.parametrize(("value", "said"), [
+    ("max_iterations=1e3", "--set max_iterations: expected a whole number, got 1e3"),
+    ("confidence_threshold=1e3", "--set confidence_threshold: must be between 0 and 1, got 1e3"),
+    ("confidence_threshold=2", "--set confidence_threshold: must be between 0 and 1, got 2"),
+])
+def test_a_bad_number_is_quoted_as_it_was_written(value, said):
+    # it was quoted as Python's float: "got 1000.0", "got 2.0"
+    result = runner.invoke(app, ["evaluate", "--set", value])
+    assert result.exit_code == 2 and result.output.strip() == f"altl: error: {said}"

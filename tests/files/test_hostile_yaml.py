@@ -78,7 +78,7 @@ def test_a_tile_1e308_cm_thick_is_refused_at_its_line(tmp_path):
     domain = BLOCKS.replace("thickness: 3.0", "thickness: 1e308")
     path = _task(tmp_path, SANDWICH, domain)
     error = _error(load_task, path)
-    assert error.field == "tiles.small.thickness" and error.message == "must be between 0.1 and 100, got 1e+308"
+    assert error.field == "tiles.small.thickness" and error.message == "must be between 0.1 and 100, got 1e308"
     assert error.where.startswith(str(tmp_path / "domains" / "blocks.yaml") + ":")
     result = subprocess.run([sys.executable, "-m", "altl", "evaluate", str(path), "--trials", "1"],
                             capture_output=True, text=True, timeout=60)
@@ -255,3 +255,12 @@ def test_null_is_the_word_as_a_key_and_said_so_as_a_value(tmp_path):
     domain.write_text(text.replace("[PHRASE]", ""))  # left out, it is nothing still, as before
     said = CliRunner().invoke(app, ["validate", str(domain)]).output
     assert "phrase: expected a list, got nothing" in said and "quote" not in said, said
+
+
+def test_a_whole_number_tagged_float_is_a_number_and_untagged_017_stays_text(tmp_path):
+    # "!!float 1" was refused as "not a number", though YAML 1.2 reads it as 1.0
+    from altl.files.yamlnodes import YamlDoc
+
+    data = YamlDoc(tmp_path / "x.yaml").load("a: !!float 1\nb: !!float -017\nc: 017\nd: 1\n").data
+    assert data == {"a": 1.0, "b": -17.0, "c": "017", "d": 1}
+    assert [type(v).__name__ for v in data.values()] == ["WrittenFloat", "WrittenFloat", "str", "WrittenInt"]

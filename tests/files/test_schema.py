@@ -76,7 +76,7 @@ def test_a_malformed_recorded_task_names_the_field():
     ("overrides", "field", "message"),
     [
         ({"update_threshold": -0.1}, "options.update_threshold", "must be between 0 and 1, got -0.1"),
-        ({"distance_threshold": 0}, "options.distance_threshold", "must be above 0 and at most 100, got 0.0"),
+        ({"distance_threshold": 0}, "options.distance_threshold", "must be above 0 and at most 100, got 0"),
         ({"max_demo_queries": True}, "options.max_demo_queries", "expected a whole number, got true"),
         ({"confidence_threshold": "high"}, "options.confidence_threshold", "expected a number, got 'high'"),
         ({"location_prior_std": [1.0, 0.0]}, "options.location_prior_std[1]",

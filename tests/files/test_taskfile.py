@@ -402,7 +402,7 @@ def test_zero_std(tmp_path):
         "std: [5.0, 0]}\n  - label: top",
         "std: [5.0, 0]",
         "actions[0].expectations.std[1]",
-        r"must be above 0.01 and at most 100, got 0.0",
+        r"must be above 0.01 and at most 100, got 0",
     )
 
 
@@ -657,7 +657,7 @@ def test_zero_tile_thickness(tmp_path):
         "thickness: 0",
         "thickness: 0",
         "tiles.small.thickness",
-        "must be between 0.1 and 100, got 0.0",
+        "must be between 0.1 and 100, got 0",
     )
 
 
