@@ -4,7 +4,7 @@ in the domain's words (``large green rectangle``), optionally ``@ X`` for the x 
 
 from __future__ import annotations
 
-import math
+import re
 from collections.abc import Iterable, Sequence
 
 from altl.core.domain import SceneObject, Task
@@ -117,13 +117,10 @@ def _offset(text: str) -> float:
     """The x offset in cm written after ``@``: finite, and on the table."""
     if not text.strip():
         raise InputError("'@' needs the x offset in cm after it (e.g. '@ 1.5')")
-    try:
-        x = float(text)
-    except ValueError:
-        raise InputError(f"{text.strip()!r} is not a number of cm") from None
-    if math.isnan(x):
+    if not re.fullmatch(r"\s*[-+]?(?:(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:e[-+]?[0-9]+)?|inf(?:inity)?)\s*", text,
+                        re.IGNORECASE):  # as float() reads it, but 1_000 or ٣
         raise InputError(f"{text.strip()!r} is not a number of cm")
-    return x  # on the table or not is the object's: its width decides (parse_step)
+    return float(text)  # on the table or not is the object's: its width decides (parse_step)
 
 
 def _step_object(task: Task, by_id: dict[int | None, SceneObject], text: str) -> SceneObject:

@@ -89,6 +89,8 @@ def test_spaces_around_the_parts_do_not_matter(sandwich, by_id):
     ("9", "there is no object 9 on the table (ids: 1, 2, 3, 4)"),
     ("0", "there is no object 0 on the table (ids: 1, 2, 3, 4)"),
     ("3 @ abc", "'abc' is not a number of cm"),
+    ("3 @ 1_000", "'1_000' is not a number of cm"),  # Python's float() reads both
+    ("3 @ \u0663", "'\u0663' is not a number of cm"),
     ("3 @ 1 @ 2", "one '@ X' at most, after the object"),
     ("3 @ 500.5", "at 500.5 cm the small yellow circle is off the table (it is 8 cm wide): at most 496 cm either "
                   "side of the assembly spot"),
