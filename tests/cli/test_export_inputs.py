@@ -3,6 +3,7 @@ row would count twice."""
 
 from __future__ import annotations
 
+import csv
 import os
 import shutil
 from pathlib import Path
@@ -65,3 +66,17 @@ def test_two_sessions_recorded_alike_are_two_rows(folder):
     result = runner.invoke(app, ["export", *files, "--csv", "out.csv"])
     assert result.exit_code == 0, result.output
     assert "wrote 2 sessions" in result.output and "left out" not in result.output
+
+
+def test_a_folder_is_its_session_files_in_name_order(folder):
+    shutil.copy(SESSIONS / "paper-sandwich.mcap", folder / "a" / "W.mcap")
+    result = runner.invoke(app, ["export", "a", "--csv", "out.csv"])
+    assert result.exit_code == 0, result.output
+    with open(folder / "out.csv", newline="") as f:
+        assert [row["session_file"] for row in csv.DictReader(f)] == ["a/W.mcap", "a/X.mcap"]
+    again = runner.invoke(app, ["export", "a", "a/X.mcap", "--csv", "out.csv"])  # a file of it given too
+    assert again.exit_code == 2 and "a/X.mcap is given twice" in again.output
+    (folder / "empty").mkdir()
+    empty = runner.invoke(app, ["export", "empty"])
+    assert empty.exit_code == 2
+    assert empty.output == "altl: error: empty: a folder with no session files (*.mcap) in it\n"

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 from typing import Annotated
 
@@ -10,13 +11,13 @@ import typer
 from altl.cli.arguments import QueriesCsvOption, file_option, refuse_repeats
 from altl.cli.output import counted, err, fail, say
 from altl.cli.writable import check_outputs, identity, shown_target, table_target
-from altl.errors import AltlError
+from altl.errors import AltlError, InputError
 
 
 def export(
     session_files: Annotated[  # as typed: Path would write ./a.mcap as a.mcap
-        list[str], typer.Argument(metavar="SESSION.mcap", help="Recorded session files (cut-off ones too).",
-                                   show_default=False)
+        list[str], typer.Argument(metavar="SESSION.mcap", help="Recorded session files (cut-off ones too), or "
+                                   "folders of them (their *.mcap files, in name order).", show_default=False)
     ],
     csv_file: Annotated[Path | None, file_option(
         "--csv", "Write one row per session as CSV to FILE ('-' for stdout, where it goes when neither "
@@ -30,6 +31,7 @@ def export(
     given (the same bytes: another session's clock readings differ) is named and left out.
     """
     try:
+        session_files = _in_folders(session_files)
         refuse_repeats([identity(f) for f in session_files], session_files, "SESSION.mcap")
         failed = _export([Path(f) for f in session_files], csv_file, queries_csv)
     except AltlError as e:
@@ -89,3 +91,17 @@ def _digest(path: Path) -> str | None:
         return digest.hexdigest()
     except (OSError, ValueError):
         return None
+
+
+def _in_folders(given: list[str]) -> list[str]:
+    """``given``, each folder in it replaced by its ``*.mcap`` files in name order (``InputError`` if none)."""
+    files: list[str] = []
+    for name in given:
+        if not os.path.isdir(name):
+            files.append(name)
+            continue
+        found = sorted(f for f in os.listdir(name) if f.endswith(".mcap"))
+        if not found:
+            raise InputError("a folder with no session files (*.mcap) in it", where=name)
+        files += [os.path.join(name, f) for f in found]
+    return files
