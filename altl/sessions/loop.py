@@ -130,7 +130,7 @@ class Session(Executing):
         self._saved.append(evolve(self.state, rng=self.rng.bit_generator.state))
         self._set(iteration=self.state.iteration + 1, answers=0, given=())
         s, learner = self.state, self.state.learner
-        pairing = learner.pairing(self.scene)
+        pairing = learner.pairing(self.scene)  # what decides the iteration first; its events after IterationStarted
         V = learner.total_size
         wants_demo = (
             learner.needs_demonstration

@@ -67,7 +67,7 @@ def evaluate(
     ] = None,
     recovery: Annotated[
         str, typer.Option(help="What the learner does on a contradiction: {recovery_rules} "
-                          "(comma-separated to compare; see docs/evaluate.md).")
+                          "(comma-separated to compare; see docs/method.md).")
     ] = "rebuild",
     demos: Annotated[int, count_option(0, MAX_DEMOS, "Demonstrations before active learning starts.")] = 1,
     workers: Annotated[int, count_option(1, MAX_WORKERS, "Worker processes.")] = 1,
