@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import select
 import sys
-import termios
 from collections.abc import Callable
 from typing import Any
 
@@ -26,6 +25,10 @@ def discard_typed_ahead(stream: Any = None) -> bool:
     """Drop what was typed at the terminal ``stream`` (standard input) before now; whether a whole
     line was waiting. Anything but a terminal is left as it is (False)."""
     stream = sys.stdin if stream is None else stream
+    try:
+        import termios  # POSIX: elsewhere nothing is dropped
+    except ImportError:
+        return False
     try:
         fd = stream.fileno()
         if not stream.isatty():
