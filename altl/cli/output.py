@@ -102,9 +102,12 @@ def fail(error: AltlError, then: str = "") -> NoReturn:
 
 class LiteralTable(Table):
     """A rich table whose text (title, caption, cells) is shown as written, never read as markup: a
-    task named ``[red]odd[/]`` or a label ``[/]base`` is printed as such, not styled or a crash."""
+    task named ``[red]odd[/]`` or a label ``[/]base`` is printed as such, not styled or a crash. Its
+    title and caption start at the left, and are not padded with spaces to the table's width (as
+    rich's ``left`` pads them, so that every line of a file or a copy ended in tens of spaces)."""
 
     def __init__(self, *headers: Any, title: Any = None, **kw: Any) -> None:
+        kw = {"title_justify": "default", "caption_justify": "default", **kw}
         super().__init__(*headers, title=escape(title) if isinstance(title, str) else title, **kw)
 
     def add_row(self, *cells: Any, **kw: Any) -> None:

@@ -67,8 +67,7 @@ def _summary_tables(summary: Sequence[dict[str, Any]], width: int) -> list[Liter
     halted = any(s.get("stopped") for s in summary)  # runs ended from outside the learner, left out of the means
     title = f"altl evaluate — summary (means over {'the runs not stopped' if halted else 'runs'}" + (
         f"; teacher {', '.join(teachers)})" if teachers else ")")
-    head = LiteralTable(title=title, title_justify="default",
-                        box=box.SIMPLE_HEAD, pad_edge=False, padding=(0, 1, 0, 1), collapse_padding=True)
+    head = LiteralTable(title=title, box=box.SIMPLE_HEAD, pad_edge=False, padding=(0, 1, 0, 1), collapse_padding=True)
     rules = len({s["recovery"] for s in summary}) > 1  # noiseless rows of two rules are told apart by it too
     columns = ["#", "task", "strategy"] + (["noise"] if noisy or rules else []) + ["runs"] + (
         ["stopped"] if halted else []) + ["correct", "answers"]
@@ -106,8 +105,7 @@ def _summary_tables(summary: Sequence[dict[str, Any]], width: int) -> list[Liter
 def _plain_table(title: str, columns: Sequence[str]) -> LiteralTable:
     from rich import box
 
-    t = LiteralTable(title=title, title_justify="default", box=box.SIMPLE_HEAD, pad_edge=False,
-                  padding=(0, 1, 0, 1), collapse_padding=True)
+    t = LiteralTable(title=title, box=box.SIMPLE_HEAD, pad_edge=False, padding=(0, 1, 0, 1), collapse_padding=True)
     for col in columns:
         t.add_column(col, justify="right", no_wrap=True)
     return t
@@ -128,7 +126,7 @@ def render_check(report: Any) -> LiteralTable | Text:
         head.append(f"  {fact}\n")
     if not report.stack:
         return head
-    t = LiteralTable(title=head, title_justify="default")
+    t = LiteralTable(title=head)
     for col in ("action", "object", "expected (x, z)", "settled (x, z)", "distance (std)"):
         t.add_column(col, no_wrap="x, z" in col)  # a point is read whole: the names wrap instead
     for s in report.stack:
@@ -136,7 +134,7 @@ def render_check(report: Any) -> LiteralTable | Text:
         t.add_row(s.label, s.object_text, f"({point(s.expected, 2)})", f"({point(s.settled, 2)})",
                   s.shown_distance(2, 1.0), style=style)
     if report.warnings:
-        t.set_caption("\n".join(f"warning: {w}" for w in report.warnings), justify="default", style="yellow")
+        t.set_caption("\n".join(f"warning: {w}" for w in report.warnings), style="yellow")
     return t
 
 
@@ -156,7 +154,7 @@ def render_show(task_name: str | None, scene: str | None, seed: int) -> AtWidth:
     table = Table(task.domain, objects)
     for action, obj in zip(task.actions, canonical_objects(task), strict=True):
         table.place(obj, action.expectation.mean)
-    t = LiteralTable(title=f"{task.name}: actions in execution order (bottom first)", title_justify="default")
+    t = LiteralTable(title=f"{task.name}: actions in execution order (bottom first)")
     for col in ("#", "label", "criteria (ground truth)", "location mean (x, z) cm", "std (cm)"):
         t.add_column(col)
     for k, a in enumerate(task.actions):
@@ -173,7 +171,7 @@ def learned_table(result: Any) -> AtWidth:
     """What the robot knows at the end of a session, per action, laid out for the width it is printed
     at: a heading wraps between its words, a criterion, a probability and a point never."""
     task, learner = result.config.task, result.learner
-    t = LiteralTable(title="What the robot learned", title_justify="default")
+    t = LiteralTable(title="What the robot learned")
     for col in ("#", "action", "criteria", "sure", "hypotheses left", "location mean (x, z) cm"):
         t.add_column(col, no_wrap=col in ("#", "sure"))
     sure = learner.map_probabilities()

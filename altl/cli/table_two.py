@@ -87,7 +87,7 @@ def table_two(run: dict[str, Any], *, title: str | None = None, notes: Sequence[
 def _layout(run: dict[str, Any], title: str | None, notes: Sequence[str], compact: bool,
             short_place: bool) -> LiteralTable:
     t = LiteralTable(title=title or f"{run['task']} — {run['strategy']}{_settings(run)}, scene {run['scene']}, "
-                     f"seed {run['seed']}, trial {run['trial']}", title_justify="default")
+                     f"seed {run['seed']}, trial {run['trial']}")
     columns: list[tuple[str, dict[str, Any]]] = [
         ("Iter" if compact else "Iteration", {"no_wrap": True}),
         ("|V|", {"justify": "right", "min_width": 3}),
@@ -130,5 +130,5 @@ def _layout(run: dict[str, Any], title: str | None, notes: Sequence[str], compac
     if compact and any(e["query"] is not None and e["query"]["kind"] == "demo" for e in run["trace"]):
         caption.insert(0, "* asked for by the robot (a demonstration query)")
     if caption:
-        t.set_caption("\n".join(caption), justify="default")
+        t.set_caption("\n".join(caption))
     return t
