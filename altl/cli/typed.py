@@ -21,22 +21,30 @@ MAX_LINE, _MAX_SKIPPED = 10_000, 1 << 20  # characters of one line; read past a 
 TYPED_AHEAD = "  (what was typed before this prompt appeared is left out: answer here)"
 
 
+def _terminal(stream: Any = None) -> int | None:
+    """The file descriptor of ``stream`` (standard input) when it is a terminal, else ``None``."""
+    stream = sys.stdin if stream is None else stream
+    try:
+        return int(stream.fileno()) if stream.isatty() else None
+    except (AttributeError, OSError, ValueError):
+        return None
+
+
 def discard_typed_ahead(stream: Any = None) -> bool:
     """Drop what was typed at the terminal ``stream`` (standard input) before now; whether a whole
     line was waiting. Anything but a terminal is left as it is (False)."""
-    stream = sys.stdin if stream is None else stream
     try:
         import termios  # POSIX: elsewhere nothing is dropped
     except ImportError:
         return False
+    fd = _terminal(stream)
+    if fd is None:
+        return False
     try:
-        fd = stream.fileno()
-        if not stream.isatty():
-            return False
         waiting = bool(select.select([fd], [], [], 0)[0])
         termios.tcflush(fd, termios.TCIFLUSH)
         return waiting
-    except (AttributeError, OSError, ValueError, termios.error):
+    except (OSError, ValueError, termios.error):
         return False
 
 
@@ -46,14 +54,8 @@ def wait_for_input(stream: Any = None) -> None:
     being printed can run a finalizer) would otherwise leave the read waiting for ever. Anything but
     a terminal returns at once: a pipe's lines may already wait in Python's buffer, where select does
     not see them, while a terminal gives a read one line at a time."""
-    stream = sys.stdin if stream is None else stream
-    try:
-        fd = stream.fileno()
-        if not stream.isatty():
-            return
-    except (AttributeError, OSError, ValueError):
-        return
-    while True:
+    fd = _terminal(stream)
+    while fd is not None:
         check_stopped()
         try:
             if select.select([fd], [], [], 0.1)[0]:
@@ -82,7 +84,7 @@ def typed_line(read: Callable[[], str] | None = None) -> str:
             if rest.endswith("\n"):
                 raise TooLong(f"a line of more than {MAX_LINE:,} characters; type it again")
         raise EOFError  # no end of line in a mebibyte: no person typed this
-    if not line.endswith("\n") and sys.stdin.isatty():  # ended by Ctrl-D: what follows starts a line of its own
+    if not line.endswith("\n") and _terminal() is not None:  # ended by Ctrl-D: what follows starts a line of its own
         sys.stdout.write("\n")
         sys.stdout.flush()
     return line.removesuffix("\n")
