@@ -129,32 +129,31 @@ def own_beside(path: Path, header: str, what: str) -> None:
     """Refuse a file at ``path`` that an option writes without naming it (a figure's data beside it)
     when one is there that does not start with ``header``: someone's table, not altl's data from the
     same command run before, which is written over."""
-    from altl.files.bundled import is_path
-
-    if not is_path(path, "file"):
-        return
-    try:
-        with path.open(encoding="utf-8", errors="replace") as f:
-            first = f.readline().rstrip("\r\n")
-    except OSError:
-        return
-    if first != header:
+    head = _head(path, len(header) + 2)  # the header and its line's end
+    if head is not None and head.rstrip(b"\r\n") != header.encode():
         raise InputError(f"{str(path)!r} exists, and is not the data of an altl figure; the figure's data is "
                          "written beside it under that name (move the file, or name the figure otherwise)", field=what)
 
 
 def _is_session_file(path: Path) -> bool:
     """Whether ``path`` is an existing file that starts as an MCAP session file does."""
-    from altl.files.bundled import is_path
     from altl.files.sessionfile import MAGIC
 
-    if not is_path(path, "file"):  # a FIFO is a fine output, and opening it to read would wait for a writer
-        return False
+    return _head(path, len(MAGIC)) == MAGIC
+
+
+def _head(path: Path, n: int) -> bytes | None:
+    """The first ``n`` bytes of the regular file at ``path``; ``None`` when there is none to read (a
+    FIFO is a fine output, and opening it to read would wait for a writer)."""
+    from altl.files.bundled import is_path
+
+    if not is_path(path, "file"):
+        return None
     try:
         with path.open("rb") as f:
-            return f.read(len(MAGIC)) == MAGIC
+            return f.read(n)
     except OSError:
-        return False
+        return None
 
 
 def writable_folder(path: Path, what: str) -> Path:
