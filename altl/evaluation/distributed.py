@@ -57,8 +57,10 @@ def run_on_dask(
         # pure=False: two identical specs are two trials, never one cached result
         futures = client.map(partial(_unless_stopped, run_trial, stop.name), list(specs), pure=False)
         index = {f.key: k for k, f in enumerate(futures)}
+        handled: set[int] = set()  # the trials whose end this loop has taken in
         for fut in as_completed(futures):
             k = index[fut.key]
+            handled.add(k)
             if failed and k > failed[0]:
                 continue  # one worker would not have run it
             if fut.status == "error" and isinstance(fut.exception(), KilledWorker):
@@ -70,7 +72,7 @@ def run_on_dask(
                 failed = (k, _on_worker(e))
             else:
                 advance(run)
-            if failed and all(f.done() for f in futures if index[f.key] < failed[0]):
+            if failed and handled.issuperset(range(failed[0])):  # done is not enough: taken in, a run or an error
                 break
         done = not failed
     finally:

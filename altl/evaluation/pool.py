@@ -96,8 +96,10 @@ def run_in_pool(function: Callable[[Spec], Run], specs: Sequence[Spec], workers:
     failed: tuple[int, AltlError] | None = None  # the first trial, in spec order, known to have failed
     try:
         futures = {pool.submit(function, s): k for k, s in enumerate(specs)}
+        handled: set[int] = set()  # the trials whose end this loop has taken in
         for future in as_completed(futures):
             k = futures[future]
+            handled.add(k)
             if failed and k > failed[0]:
                 continue  # one worker would not have run it
             try:
@@ -114,7 +116,7 @@ def run_in_pool(function: Callable[[Spec], Run], specs: Sequence[Spec], workers:
                         later.cancel()
             else:
                 advance(run)
-            if failed and all(f.done() for f, j in futures.items() if j < failed[0]):
+            if failed and handled.issuperset(range(failed[0])):  # done is not enough: taken in, a run or an error
                 break
         if failed:
             raise keep_before(*failed, runs)
