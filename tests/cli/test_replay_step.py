@@ -5,6 +5,7 @@ from __future__ import annotations
 import fcntl
 import os
 import pty
+import re
 import select
 import subprocess
 import sys
@@ -22,7 +23,7 @@ PROMPT = b"Enter for the next row, q to stop"
 class Terminal:
     """``python -m altl ARGS`` with a pseudo-terminal as its controlling terminal, stdin, stdout and stderr."""
 
-    def __init__(self, *args: str) -> None:
+    def __init__(self, *args: str, lines: int = 24) -> None:
         self.master, slave = pty.openpty()
 
         def controlling() -> None:  # in the child, after setsid: keys like Ctrl-C signal it, as a terminal's do
@@ -30,7 +31,7 @@ class Terminal:
 
         self.process = subprocess.Popen([sys.executable, "-m", "altl", *args], cwd=ROOT, stdin=slave, stdout=slave,
                                         stderr=slave, start_new_session=True, preexec_fn=controlling,
-                                        env={**os.environ, "COLUMNS": "80", "LINES": "24"})
+                                        env={**os.environ, "COLUMNS": "80", "LINES": str(lines)})
         os.close(slave)
         self.output = b""
 
@@ -88,6 +89,62 @@ def test_q_or_ctrl_d_ends_the_walk_and_the_replay_still_checks_the_file(stepping
     assert "replay matches the record (60 messages compared)" in stepping.text
 
 
+def _frames(text: str) -> list[list[str]]:
+    """The screens a walk drew, each as its lines without styles (a screen starts where it is cleared)."""
+    plain = re.sub(r"\x1b\[[0-9;?]*[A-Za-z]", "", text.replace("\x1b[2J", "\f"))
+    return [frame.splitlines() for frame in plain.split("\f")[1:]]
+
+
+def _walk_to_the_end(terminal: Terminal) -> list[list[str]]:
+    """Enter at every prompt to the walk's end; the screens it drew."""
+    prompts, end = 0, time.monotonic() + 120
+    while True:
+        while terminal.output.count(PROMPT) == prompts and b"replay matches" not in terminal.output:
+            assert time.monotonic() < end, terminal.text
+            if select.select([terminal.master], [], [], 0.5)[0]:
+                terminal.output += os.read(terminal.master, 65536)
+        if b"replay matches" in terminal.output:
+            break
+        prompts += 1
+        terminal.press(b"\r")
+    assert terminal.finish() == 0, terminal.text
+    return _frames(terminal.text)
+
+
+def test_every_row_is_shown_under_the_same_header_at_the_same_width_within_the_screen(stepping):
+    frames = _walk_to_the_end(stepping)
+    steps, end = frames[:-1], frames[-1]
+    assert len(steps) == 8  # the demonstration asked for, AL 1 to AL 7; AL 8 is shown in the whole table at the end
+    header = next(line for line in end if "Iter" in line)
+    for k, frame in enumerate(steps):
+        assert len(frame) <= 24, "\n".join(frame)  # the prompt's line included: nothing scrolls off
+        assert header in frame, "\n".join(frame)  # the columns keep their widths as rows are added
+        newest = "Demo 2*" if k == 0 else f"AL {k}"
+        assert any(line.startswith(f"│ {newest} ") for line in frame), "\n".join(frame)
+    assert "… " in steps[-1][0] and "rows above" in steps[-1][0]  # the earliest rows left the window
+    assert all(any(line.startswith(f"│ {name} ") for line in end) for name in ("Demo 1", "AL 1", "AL 8"))
+
+
+def test_a_note_is_shown_with_the_row_of_its_iteration(tmp_path):
+    from typer.testing import CliRunner
+
+    from altl.cli.app import app
+
+    session = tmp_path / "s.mcap"  # the first answer given, taken back (u), given again; then quit
+    taught = CliRunner().invoke(app, ["teach", "--out", str(session)], input="\n" * 8 + "y\nu\nn\ny\ny\nq\n")
+    assert taught.exit_code == 0, taught.output
+    terminal = Terminal("replay", str(session), "--step", lines=60)
+    try:
+        frames = _walk_to_the_end(terminal)
+    finally:
+        if terminal.process.poll() is None:
+            terminal.process.kill()
+    note = "AL 1: the teacher took back"
+    shown = [k for k, frame in enumerate(frames) if any(note in line for line in frame)]
+    first_al1 = next(k for k, frame in enumerate(frames) if any(line.startswith("│ AL 1 ") for line in frame))
+    assert shown and shown[0] == first_al1 and shown[-1] == len(frames) - 1, shown
+
+
 def test_ctrl_c_ends_the_line_before_altl_ends(stepping):
     stepping.read_until(PROMPT)
     stepping.press(b"\x03")
@@ -105,7 +162,7 @@ def test_a_ctrl_c_a_finalizer_dropped_ends_the_walk_before_its_next_prompt_waits
 
     from rich.console import Console
 
-    from altl.cli.commands.replay import _next_row
+    from altl.cli.stepping import _next_row
     from altl.core import stops
 
     monkeypatch.setattr(stops, "_PENDING", [signal.SIGINT])  # as the handler records a stop it raises
@@ -123,7 +180,7 @@ def test_a_ctrl_c_dropped_while_the_prompt_is_printed_ends_the_wait(monkeypatch)
 
     from rich.console import Console
 
-    from altl.cli.commands.replay import _next_row
+    from altl.cli.stepping import _next_row
     from altl.core import stops
 
     class Printing(Console):

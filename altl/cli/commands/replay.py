@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 import sys
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, Any
@@ -10,14 +11,10 @@ from typing import TYPE_CHECKING, Annotated, Any
 import typer
 
 from altl.cli.output import counted, err, fail, out, say
-from altl.cli.typed import typed_line
-from altl.core.stops import Stopped, check_stopped
 from altl.core.text import QUIT_SHOWN, one_line
 from altl.errors import AltlError, InputError
 
 if TYPE_CHECKING:
-    from rich.console import Console
-
     from altl.files.sessionfile import SessionRecord
 
 
@@ -39,6 +36,7 @@ def replay(
 
 
 def _replay(path: Path, json_out: bool, step: bool) -> None:
+    from altl.cli.stepping import walk
     from altl.cli.table_two import table_two
     from altl.cli.terminal import TerminalTeacher
     from altl.sessions.replay import check, recorded_run
@@ -66,19 +64,20 @@ def _replay(path: Path, json_out: bool, step: bool) -> None:
         title = f"{path} — {task}, {strategy}, scene {scene}, seed {run['seed']}, {taught}"
         notes = answer_notes(report.record, run)
         if step and sys.stdin is not None and sys.stdin.isatty():
-            _walk(run, title, notes)
+            walk(run, title, notes)
         else:  # --step without a terminal to step in: the whole table at once
-            console.print(table_two(run, title=title, notes=notes))
+            console.print(table_two(run, title=title, notes=[text for _, text in notes]))
     for note in report.notes:
         say(messages, "yellow", f"note: {note}")
     check(report)
     say(messages, "green", f"replay matches the record ({counted(report.compared, 'message')} compared)")
 
 
-def answer_notes(record: SessionRecord, run: dict[str, Any]) -> list[str]:
+def answer_notes(record: SessionRecord, run: dict[str, Any]) -> list[tuple[float, str]]:
     """The undos, quits and contradictions of a session, and a stop by a signal, one line each with the
     table row of its iteration (Table II has no row for them: an undone answer is gone, and a
-    contradiction is not a query)."""
+    contradiction is not a query), as ``(iteration, line)``; what is told of the whole session
+    comes last, at an infinite iteration."""
     from altl.cli.table_two import row_labels
 
     labels = [a["label"] for a in record.session["task"]["actions"]]
@@ -90,57 +89,30 @@ def answer_notes(record: SessionRecord, run: dict[str, Any]) -> list[str]:
         before = [name for i, name in rows if i < iteration]
         return same[0] if same else f"after {before[-1]}" if before else "before the first question"
 
-    notes = []
+    notes: list[tuple[float, str]] = []
     for a in record.by_topic("/altl/answer"):
         if a["kind"] == "undo":  # what it took back, where the file can say (its schema has took_back)
             took = a.get("took_back")
             what = (f"took back {took}" if took else "took the last answer back"
                     if "took_back" not in record.fields.get("/altl/answer", ()) else "had nothing to take back")
-            notes.append(f"{at(a['iteration'])}: the teacher {what} (undo)")
+            said = f"the teacher {what} (undo)"
         elif a["kind"] == "empty-undo":
-            notes.append(f"{at(a['iteration'])}: the teacher asked to take an answer back, but there was none")
-        elif a["kind"] == "quit":
-            said = one_line(str(a.get("reason") or "quit"), QUIT_SHOWN)  # a plug-in's words, kept whole in the file
-            notes.append(f"{at(a['iteration'])}: the teacher ended the session ({said})")
+            said = "the teacher asked to take an answer back, but there was none"
+        elif a["kind"] == "quit":  # a plug-in's words, kept whole in the file
+            said = f"the teacher ended the session ({one_line(str(a.get('reason') or 'quit'), QUIT_SHOWN)})"
         elif a["kind"] == "contradiction":
             action = a.get("action")
             what = labels[action] if action is not None and 0 <= action < len(labels) else "an action"
-            notes.append(f"{at(a['iteration'])}: a contradiction for {what}, "
-                         f"{'kept (the robot rebuilt that action)' if a['answer'] else 'taken back'}")
+            said = (f"a contradiction for {what}, "
+                    f"{'kept (the robot rebuilt that action)' if a['answer'] else 'taken back'}")
+        else:
+            continue
+        notes.append((a["iteration"], f"{at(a['iteration'])}: {said}"))
     if record.stopped:  # after the last row: the stop came before the next answer
         last = max((e["iteration"] for e in run["trace"]), default=0)
-        notes.append(f"{at(last + 1)}: the session was stopped: {one_line(str(record.stopped))}; nothing after it "
-                     "was recorded")
-    notes += [f"contradiction kept: {c}" for c in run.get("contradictions", [])]
-    return notes
-
-
-def _walk(run: dict[str, Any], title: str, notes: list[str]) -> None:
-    from altl.cli.table_two import table_two
-
-    console = out()
-    n = len(run["trace"])
-    for k in range(1, n + 1):
-        part = dict(run, trace=run["trace"][:k])
-        console.clear()
-        console.print(table_two(part, title=title, notes=notes if k == n else ()))
-        if k < n and _next_row(console) == "q":
-            return
-
-
-def _next_row(console: Console) -> str:
-    """The person's word after a row: Enter for the next, ``q`` (or Ctrl-D, the end of input) to stop
-    there, the rest of the replay still checked. Ctrl-C ends the line it was pressed on, then altl."""
-    try:
-        check_stopped()  # a Ctrl-C that a finalizer dropped while the row was drawn: input() would wait on
-        console.print("[dim]Enter for the next row, q to stop[/] ", end="")
-        return typed_line().strip().lower()  # and one dropped while the prompt was printed
-    except EOFError:
-        console.print()
-        return "q"
-    except (KeyboardInterrupt, Stopped):
-        console.print()  # the shell's prompt on a line of its own, not after the ^C
-        raise
+        notes.append((last + 1, f"{at(last + 1)}: the session was stopped: {one_line(str(record.stopped))}; "
+                      "nothing after it was recorded"))
+    return notes + [(math.inf, f"contradiction kept: {c}") for c in run.get("contradictions", [])]
 
 
 def recover(
