@@ -4,14 +4,20 @@ from __future__ import annotations
 
 import os
 from pathlib import Path
-from typing import Annotated
+from typing import TYPE_CHECKING, Annotated
 
 import typer
 
 from altl.cli.arguments import QueriesCsvOption, file_option, refuse_repeats
 from altl.cli.output import counted, err, fail, say
 from altl.cli.writable import check_outputs, identity, shown_target, table_target
+from altl.core.text import one_line
 from altl.errors import AltlError, InputError
+
+if TYPE_CHECKING:
+    from rich.console import Console
+
+    from altl.evaluation.studies import SessionRun
 
 
 def export(
@@ -41,7 +47,7 @@ def export(
 
 
 def _export(paths: list[Path], csv_file: Path | None, queries_csv: Path | None) -> int:
-    from altl.evaluation.studies import SessionRun, read_session_run
+    from altl.evaluation.studies import read_session_run
     from altl.evaluation.tables import write_run_tables
 
     if csv_file is None and queries_csv is None:  # the sessions table, to be read or piped
@@ -70,6 +76,7 @@ def _export(paths: list[Path], csv_file: Path | None, queries_csv: Path | None) 
             say(messages, "yellow", f"{path}: {session.newer}: its row holds what this version knows of; upgrade "
                 "altl to export it in full")
         read.append(session)
+    _same_condition(messages, read)
     write_run_tables([s.run for s in read], runs_csv, questions_csv, [s.times for s in read])
     n = counted(len(read), "session")
     if csv_file is not None:
@@ -77,6 +84,26 @@ def _export(paths: list[Path], csv_file: Path | None, queries_csv: Path | None) 
     if queries_csv is not None:
         say(messages, "", f"wrote the questions of {n} to {shown_target(queries_csv)}")
     return failed
+
+
+def _same_condition(messages: Console, sessions: list[SessionRun]) -> None:
+    """A note for each session whose teacher taught another of them in the same condition: its row and
+    the other's differ in nothing but the file (a session taught again after a stop, or an id given to
+    two people?). Both rows stay: only the study knows which one counts."""
+    from altl.evaluation.tables import RUN_KEYS
+
+    first: dict[tuple[object, ...], SessionRun] = {}
+    for session in sessions:
+        run = session.run
+        if not run.get("teacher_id"):
+            continue
+        key = tuple(run.get(k) for k in RUN_KEYS if k not in ("trial", "run"))
+        if key in first:
+            say(messages, "yellow", f"{run['session_file']}: the same teacher_id ({one_line(str(run['teacher_id']))})"
+                f" and condition (task, strategy, scene, seed and settings) as {first[key].run['session_file']}: "
+                "both rows are kept; drop the one that does not count")
+        else:
+            first[key] = session
 
 
 def _digest(path: Path) -> str | None:
