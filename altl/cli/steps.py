@@ -68,15 +68,16 @@ def parse_step(task: Task, by_id: dict[int | None, SceneObject], line: str,
     return _clear(task, parked, obj, x)
 
 
-def picked(scene: Iterable[SceneObject], obj: SceneObject) -> SceneObject:
+def picked(scene: Iterable[SceneObject], obj: SceneObject, first: bool = False) -> SceneObject:
     """The object of the scene that ``obj`` describes, when exactly one fits (with its id); ``obj``
-    itself when none does (a new object of that description is taken).
+    itself when none does (a new object of that description is taken). With ``first``, of several
+    that fit the first (the task file's own step, offered: any of them is the object it names).
 
     Raises:
-        InputError: several objects of the scene fit: which one is meant takes its id.
+        InputError: several objects of the scene fit (and not ``first``): which one is meant takes its id.
     """
     fits = [o for o in scene if o.codes == obj.codes]
-    if len(fits) > 1:
+    if len(fits) > 1 and not first:
         raise InputError(f"objects {' and '.join(str(o.id) for o in fits)} on the table both fit that description: "
                          "type the id of the one you mean")
     return fits[0] if fits else obj

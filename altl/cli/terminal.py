@@ -217,11 +217,9 @@ class TerminalTeacher:
         defaults = self.task.demonstrations[index] if index < len(self.task.demonstrations) else None
         hint = ""
         if defaults is not None:
-            default = defaults[i]
-            fits = [o for o in self.scene if o.codes == default.obj.codes]
-            text = (name(self.task.domain, fits[0]) if len(fits) == 1 else self.task.domain.describe(default.obj)
-                    ) + (f" @ {default.at[0]:g}" if default.at else "")
-            hint = f" [dim]\\[{escape(text)}{'' if fits else ' (new)'}][/]"
+            obj, at = picked(self.scene, defaults[i].obj, first=True), defaults[i].at  # the one Enter takes
+            text = name(self.task.domain, obj) + (f" @ {at[0]:g}" if at else "")
+            hint = f" [dim]\\[{escape(text)}{'' if obj.id is not None else ' (new)'}][/]"
         return f"  {i + 1}/{len(self.task.actions)} {escape(self.task.actions[i].label)}{hint}: "
 
     def _demonstrate(self, table: Table, index: int) -> Demonstration:
@@ -277,7 +275,7 @@ class TerminalTeacher:
             try:
                 if not line and default is not None:  # the offered object, the parked one when one fits it
                     x = default.at[0] if default.at else 0.0
-                    obj = picked(self.scene, default.obj)
+                    obj = picked(self.scene, default.obj, first=True)
                     clear_of_parked(self.task, parked, obj, x)
                     return obj, x
                 return parse_step(self.task, self.by_id, line, parked)

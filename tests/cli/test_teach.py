@@ -527,3 +527,29 @@ def test_a_line_that_is_not_utf8_is_named_by_its_bytes_and_asked_again(tmp_path)
         assert "\\udc" not in said and "not a value of any attribute" not in said
         answered = [a for a in read_session(out).by_topic("/altl/answer") if a["kind"] != "quit"]
         assert len(answered) == 1 and answered[0]["answer"] is True  # the bad line was no answer
+
+
+def test_enter_takes_the_offer_when_several_parked_objects_fit_it(tmp_path):
+    # Two parked objects alike: the task file's step names either, so Enter takes the first, by its id
+    (tmp_path / "d.yaml").write_text("name: one\nattributes: {color: [red, blue]}\n"
+                                     "tiles: {by: color, red: {width: 4, thickness: 1},"
+                                     " blue: {width: 4, thickness: 1}}\n"
+                                     "table: {surface: 0}\n")
+    (tmp_path / "t.yaml").write_text("name: t\ndomain: d.yaml\nactions:\n- label: first\n  criteria: {color: red}\n"
+                                     "  expectations: {mean: [0, 1], std: [1, 0.5]}\n"
+                                     "demonstrations:\n- [{color: red, at: [0, 1]}]\n- [{color: red, at: [0.5, 1]}]\n"
+                                     "scenes:\n  s: [{id: 1, color: red}, {id: 2, color: red}, {id: 3, color: blue}]\n")
+    out = tmp_path / "s.mcap"
+    result = runner.invoke(app, ["teach", str(tmp_path / "t.yaml"), "--scene", "s", "--out", str(out)],
+                           input="\n\nq\n", env={"COLUMNS": "100"})
+    assert result.exit_code == 0, result.output
+    assert "1/1 first [1 red @ 0]:" in result.output and "both fit that description" not in result.output
+    assert "your demonstration, bottom first: 1 red" in result.output
+
+
+def test_a_session_quit_before_any_example_says_so_rather_than_not_yet_sure(tmp_path):
+    result, _ = _teach(tmp_path, "\nq\n")  # one step of the first demonstration, then quit: no example
+    assert result.exit_code == 0, result.output
+    text = " ".join(result.output.split())
+    assert "It has seen no example yet of: bread (bottom), cheese, meat, bread (top)." in text
+    assert "not yet sure" not in text

@@ -214,8 +214,13 @@ def summary_lines(result: SessionResult) -> list[str]:
         lines.append("It has a best guess of which objects every action takes.")
     elif not open_criteria:
         lines.append("It is sure which objects every action takes.")
-    else:
-        lines.append(f"It is not yet sure which objects these take: {', '.join(open_criteria)}.")
+    else:  # an action with no example yet: the table's "sure" may still be high, with few criteria possible
+        unseen = [a.label for i, a in enumerate(task.actions) if not learner.spaces[i].has_positive]
+        unsure = [label for label in open_criteria if label not in unseen]
+        if unsure:
+            lines.append(f"It is not yet sure which objects these take: {', '.join(unsure)}.")
+        if unseen:
+            lines.append(f"It has seen no example yet of: {', '.join(unseen)}.")
     differ = [(a, learned) for i, a in enumerate(task.actions)
               if (learned := learner.learned_criteria(i)) is not None and learned != a.criteria]
     if differ:  # the task file's criteria are what the simulated teacher answers by: a person may mean others
