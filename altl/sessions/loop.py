@@ -94,7 +94,7 @@ class Session(Executing):
             raise e.within(f"{self.task.name}, trial {self.config.trial}") from e.__cause__
         self._emit(ev.SessionStopped(self.state.iteration, stopped_by))
         return self.state.trace.result(self.config, self.learner, stopped_by, time.perf_counter() - t0,
-                                       self.physics_s)
+                                       self.physics_s, self.teacher.kind, teacher_id_of(self.teacher))
 
     def _run(self) -> str:
         for _ in range(self.config.demos):

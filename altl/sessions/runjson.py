@@ -97,6 +97,8 @@ def run_json(result: SessionResult, task_path: str | None = None) -> dict[str, A
         "location_quality": location_quality(result),
         "seconds": result.seconds,
         "physics_seconds": result.physics_seconds,
+        "teacher": result.teacher,
+        "teacher_id": result.teacher_id,
     }
 
 

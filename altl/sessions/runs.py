@@ -91,6 +91,8 @@ class SessionResult:
     contradictions: list[str] = field(default_factory=list)
     seconds: float = 0.0
     physics_seconds: float = 0.0
+    teacher: str = "oracle"  # the teacher's kind, as the session file records it
+    teacher_id: str | None = None  # who taught, when the teacher says (a person's id)
 
     @property
     def converged(self) -> bool:

@@ -155,7 +155,7 @@ class Trace:
         return evolve(self, rows=(*self.rows, entry), pending=None)
 
     def result(self, config: SessionConfig, learner: Learner, stopped_by: str, seconds: float,
-               physics_seconds: float) -> SessionResult:
+               physics_seconds: float, teacher: str, teacher_id: str | None) -> SessionResult:
         """The finished session."""
         queries = self.queries
         return SessionResult(
@@ -171,4 +171,6 @@ class Trace:
             contradictions=list(self.contradictions),
             seconds=seconds,
             physics_seconds=physics_seconds,
+            teacher=teacher,
+            teacher_id=teacher_id,
         )

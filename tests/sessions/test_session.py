@@ -102,3 +102,25 @@ def test_noisy_teacher_never_crashes_and_contradictions_are_recorded(sandwich, c
             assert len(run_json(result)["contradictions"]) == len(result.contradictions)
             recorded += len(result.contradictions)
     assert recorded > 0
+
+
+def test_the_run_of_a_session_names_its_own_teacher_and_teacher_id(sandwich):
+    # A teacher passed to Session directly, not through the batch runner: its run says who taught
+    from altl.core.options import task_options
+    from altl.core.rngs import make_rngs
+    from altl.evaluation.summary import summarize
+    from altl.sessions.loop import Session
+    from altl.sessions.runs import SessionConfig
+    from altl.teachers import OracleTeacher
+    from altl.world.scenes import scene_objects
+
+    class Participant(OracleTeacher):
+        kind = "participant"
+        teacher_id = "P07"
+
+    options, rngs = task_options(sandwich), make_rngs(0)
+    name, objects = scene_objects(sandwich, "paper", rngs.scene, options.scene_objects)
+    config = SessionConfig(sandwich, name, objects, options, strategy="paper", seed=0)
+    run = run_json(Session(config, Participant(sandwich, options, rngs.teacher), rngs).run())
+    assert (run["teacher"], run["teacher_id"]) == ("participant", "P07")
+    assert summarize([run])[0]["teacher"] == "participant"
