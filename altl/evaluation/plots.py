@@ -31,7 +31,7 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from altl.errors import AltlError, InputError
+from altl.errors import AltlError, InputError, OutputError
 from altl.evaluation.intervals import wilson
 from altl.evaluation.summary import stopped
 
@@ -211,23 +211,31 @@ class Plotted(NamedTuple):
 
 
 def plot_runs(runs: Sequence[dict[str, Any]], path: Path) -> Plotted:
-    """Write the figure for ``runs`` to ``path`` and its data beside it."""
+    """Write the figure for ``runs`` to ``path`` and its data beside it (``OutputError`` if either cannot be)."""
+    check_plot_file(path)  # a suffix matplotlib does not write: an InputError
+    if not runs:
+        raise InputError("no runs to plot")
     plt = load_pyplot()
     with warnings.catch_warnings(record=True) as caught:  # matplotlib warns of each missing glyph, as it lays out
         warnings.simplefilter("always")
         fig, rows = runs_figure(runs)
-        fig.savefig(path, dpi=120, bbox_inches="tight")
-    plt.close(fig)
+        try:
+            fig.savefig(path, dpi=120, bbox_inches="tight")
+        except OSError as e:
+            raise OutputError.of(e) from None
+        finally:
+            plt.close(fig)
     glyphs = [(w, re.match(r"Glyph (\d+) .*missing from font", str(w.message))) for w in caught]
     for w, glyph in glyphs:
         if glyph is None:  # any other warning is shown as it would have been
             warnings.showwarning(w.message, w.category, w.filename, w.lineno)
     missing = "".join(dict.fromkeys(chr(int(g[1])) for _, g in glyphs if g))
     data = csv_path(path)
-    with open(data, "w", newline="") as f:
-        writer = csv.writer(f)
-        writer.writerow(CSV_COLUMNS)
-        writer.writerows(rows)
+    try:
+        with open(data, "w", newline="") as f:
+            csv.writer(f).writerows([CSV_COLUMNS, *rows])
+    except OSError as e:
+        raise OutputError.of(e) from None
     return Plotted(data, missing)
 
 

@@ -19,6 +19,8 @@ from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import IO, Any
 
+from altl.errors import OutputError
+
 # The columns that say which run a row belongs to, first in both tables; with ``session_file``
 # (next to them in the question table) they tell every run of a table apart.
 RUN_KEYS = ("task", "strategy", "teacher", "teacher_id", "criteria_prior", "noise", "teacher_error", "recovery",
@@ -160,13 +162,18 @@ def write_csv(path: Target, columns: Sequence[str], rows: Iterable[Mapping[str, 
     """Write ``rows`` under the header ``columns`` to ``path`` (a file, or an open stream); return the
     number of rows."""
     n = 0
-    with (open(path, "w", newline="", encoding="utf-8") if isinstance(path, Path)
-          else contextlib.nullcontext(path)) as f:
-        writer = csv.writer(f)
-        writer.writerow(columns)
-        for row in rows:
-            writer.writerow([_cell(row.get(c)) for c in columns])
-            n += 1
+    try:
+        with (open(path, "w", newline="", encoding="utf-8") if isinstance(path, Path)
+              else contextlib.nullcontext(path)) as f:
+            writer = csv.writer(f)
+            writer.writerow(columns)
+            for row in rows:
+                writer.writerow([_cell(row.get(c)) for c in columns])
+                n += 1
+    except OSError as e:
+        if not isinstance(path, Path):  # a stream of the caller's (stdout: a closed pipe is theirs to tell)
+            raise
+        raise OutputError.of(e) from None
     return n
 
 

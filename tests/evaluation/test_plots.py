@@ -98,3 +98,22 @@ def test_names_the_font_cannot_draw_are_one_note_not_a_python_warning(tmp_path):
     assert "Warning" not in result.stderr and "plots.py" not in result.stderr
     assert "note: the plot's font has no glyph for 三明治" in " ".join(result.stderr.split())
     assert (tmp_path / "p.png").stat().st_size > 1000
+
+
+def test_the_library_says_what_it_cannot_plot_or_write_as_altl_errors(tmp_path):
+    # Called from a notebook, not through evaluate's checks before the first trial
+    from altl.errors import InputError, OutputError
+    from altl.evaluation.plots import plot_runs
+    from altl.evaluation.tables import write_run_tables
+
+    runs = run_trials(make_specs([str(TASKS / "coffee.yaml")], ["paper"], [0.0], trials=1, seed=0, scene="random",
+                                 demos=1))
+    with pytest.raises(InputError, match="no runs to plot"):
+        plot_runs([], tmp_path / "none.png")
+    with pytest.raises(InputError, match="the suffix names no picture format"):
+        plot_runs(runs, tmp_path / "fig.xyz")
+    for write in (lambda: plot_runs(runs, tmp_path / "gone" / "fig.png"),
+                  lambda: write_run_tables(runs, tmp_path / "gone" / "runs.csv", None)):
+        with pytest.raises(OutputError, match=r"gone/\w+\.\w+: cannot write: No such file or directory"):
+            write()
+    assert not list(tmp_path.iterdir())
