@@ -12,6 +12,7 @@ from __future__ import annotations
 import contextlib
 import os
 import signal
+import sys
 from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import Future, ProcessPoolExecutor, as_completed
 from concurrent.futures.process import BrokenProcessPool
@@ -38,6 +39,16 @@ class TrialsStopped(AltlError):
         self.runs = runs
         self.exit_code = exit_code
         super().__init__(message)
+
+
+def _script_hint() -> str:
+    """Why a worker may die started from a script of the user's: each worker imports the script that
+    started it (``spawn``), which then runs its trials again, unless they are run under the guard."""
+    started_by = getattr(sys.modules.get("__main__"), "__file__", None)  # a notebook's has none
+    if started_by is None or os.path.basename(started_by) in ("altl", "__main__.py"):
+        return ""
+    return (", or it could not start: a script that runs trials in worker processes runs them under "
+            "if __name__ == '__main__':, as each worker imports the script")
 
 
 def stopped(why: str, runs: Sequence[Run | None], exit_code: int, sep: str = ": ") -> TrialsStopped:
@@ -107,8 +118,8 @@ def run_in_pool(function: Callable[[Spec], Run], specs: Sequence[Spec], workers:
             except BrokenProcessPool:
                 lost = [describe(specs[k]) for k, r in enumerate(runs) if r is None]
                 shown = "; ".join(lost[:3]) + (f" and {len(lost) - 3} more" if len(lost) > 3 else "")
-                raise stopped(f"a worker process died (killed?), losing the unfinished runs ({shown})",
-                              runs, 1) from None
+                raise stopped(f"a worker process died (killed?{_script_hint()}), losing the unfinished runs "
+                              f"({shown})", runs, 1) from None
             except AltlError as e:
                 failed = (k, e)
                 for later, j in futures.items():

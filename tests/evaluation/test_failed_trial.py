@@ -73,3 +73,22 @@ def test_a_dask_cluster_keeps_exactly_those_runs_and_files(wide_task, tmp_path, 
     assert _strip(stop.runs) == _strip(serial.runs)
     assert files == serial_files
     assert str(stop) == str(serial)
+
+
+def test_workers_started_from_a_script_without_the_main_guard_are_named_as_the_likely_cause(tmp_path):
+    # Each worker imports the script that started it (spawn): unguarded, it starts workers of its own and dies
+    import subprocess
+    import sys
+
+    script = tmp_path / "study.py"
+    script.write_text("from altl.evaluation.runner import make_specs, run_trials\n"
+                      f"specs = make_specs([{str(TASKS / 'coffee.yaml')!r}], ['paper'], [0.0], trials=2, seed=0, "
+                      "scene=None, demos=1)\nrun_trials(specs, workers=2)\n")
+    proc = subprocess.run([sys.executable, str(script)], cwd=tmp_path, capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 1
+    assert ("a worker process died (killed?, or it could not start: a script that runs trials in worker processes "
+            "runs them under if __name__ == '__main__':, as each worker imports the script)") in proc.stderr
+    guarded = script.read_text().replace("specs =", "if __name__ == '__main__':\n    specs =").replace(
+        "\nrun_trials", "\n    run_trials")
+    script.write_text(guarded)
+    assert subprocess.run([sys.executable, str(script)], cwd=tmp_path, timeout=300).returncode == 0
