@@ -212,6 +212,10 @@ def run_trials(specs: Sequence[TrialSpec], workers: int = 1, progress: Progress 
     files of the trials not kept are removed.
     """
     progress = progress or Progress()
+    if workers < 1:
+        raise InputError(f"needs at least 1 worker, got {workers}", field="workers")
+    if workers > 1 or dask_address is not None:
+        _seen_elsewhere(specs)
     files = planned_files(specs)
     check_free(files)
     runs: list[dict[str, Any] | None] = [None] * len(specs)
@@ -231,6 +235,20 @@ def run_trials(specs: Sequence[TrialSpec], workers: int = 1, progress: Progress 
         remove_unkept(files, runs, started, foreign)
         raise
     return [r for r in runs if r is not None]
+
+
+def _seen_elsewhere(specs: Sequence[TrialSpec]) -> None:
+    """``InputError`` when a spec's strategy or teacher was registered in this process only
+    (``register_strategy``, ``register_teacher``): a worker process or a Dask worker does not know it."""
+    from altl.learning import strategies
+    from altl.teachers import registry
+
+    for spec in specs:
+        for kind, name, known, built_in in (("strategy", spec.strategy, strategies.STRATEGIES, strategies.BUILT_IN),
+                                            ("teacher", spec.teacher, registry.TEACHERS, registry.BUILT_IN)):
+            if name in known and name not in built_in:
+                raise InputError(f"the {kind} {name!r} is registered in this process (register_{kind}), which worker "
+                                 "processes do not see: run it with one worker, or install it as a plug-in")
 
 
 def _run_all(specs: Sequence[TrialSpec], workers: int, progress: Progress, dask_address: str | None,

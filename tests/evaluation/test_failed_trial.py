@@ -92,3 +92,29 @@ def test_workers_started_from_a_script_without_the_main_guard_are_named_as_the_l
         "\nrun_trials", "\n    run_trials")
     script.write_text(guarded)
     assert subprocess.run([sys.executable, str(script)], cwd=tmp_path, timeout=300).returncode == 0
+
+
+@pytest.mark.parametrize("kind", ["strategy", "teacher"])
+def test_a_plug_in_registered_in_this_process_is_refused_for_workers_before_any_trial(monkeypatch, tmp_path, kind):
+    from altl.errors import InputError
+    from altl.learning import strategies
+    from altl.teachers import registry
+
+    known = strategies.STRATEGIES if kind == "strategy" else registry.TEACHERS
+    monkeypatch.setitem(known, "mine", known["random" if kind == "strategy" else "oracle"])  # as register_* adds it
+    chosen = {"strategy": "mine"} if kind == "strategy" else {"teacher": "mine"}
+    specs = make_specs([str(TASKS / "coffee.yaml")], [chosen.get("strategy", "paper")], [0.0], trials=2, seed=0,
+                       scene=None, demos=1, record_dir=str(tmp_path / "rec"), teacher=chosen.get("teacher", "oracle"))
+    with pytest.raises(InputError, match=f"the {kind} 'mine' is registered in this process \\(register_{kind}\\), "
+                       "which worker processes do not see: run it with one worker"):
+        run_trials(specs, workers=2)
+    assert not (tmp_path / "rec").exists()
+    assert len(run_trials(specs)) == 2  # in this process it is known
+
+
+def test_fewer_than_one_worker_is_refused():
+    from altl.errors import InputError
+
+    specs = make_specs([str(TASKS / "coffee.yaml")], ["paper"], [0.0], trials=1, seed=0, scene=None, demos=1)
+    with pytest.raises(InputError, match="workers: needs at least 1 worker, got 0"):
+        run_trials(specs, workers=0)
