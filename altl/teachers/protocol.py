@@ -14,6 +14,8 @@ from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, ClassVar, Protocol
 
 from altl.core.domain import SceneObject
+from altl.core.text import has_control
+from altl.errors import InputError
 
 if TYPE_CHECKING:
     from altl.core.tiles import TileState
@@ -219,5 +221,10 @@ class Teacher(Protocol):
 
 
 def teacher_id_of(teacher: Teacher) -> str | None:
-    """``teacher``'s optional ``teacher_id`` (see ``Teacher``), ``None`` if it has none."""
-    return getattr(teacher, "teacher_id", None)
+    """``teacher``'s optional ``teacher_id`` (see ``Teacher``), ``None`` if it has none; ``InputError``
+    if it is not a non-empty string of one line."""
+    found = getattr(teacher, "teacher_id", None)
+    if found is not None and not (isinstance(found, str) and found.strip() and not has_control(found)):
+        raise InputError(f"a teacher's teacher_id is None or a non-empty string without control characters, got "
+                         f"{found!r:.80}")
+    return found

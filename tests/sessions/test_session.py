@@ -124,3 +124,25 @@ def test_the_run_of_a_session_names_its_own_teacher_and_teacher_id(sandwich):
     run = run_json(Session(config, Participant(sandwich, options, rngs.teacher), rngs).run())
     assert (run["teacher"], run["teacher_id"]) == ("participant", "P07")
     assert summarize([run])[0]["teacher"] == "participant"
+
+
+@pytest.mark.parametrize("teacher_id", ["", "  ", "P\n07", 7])
+def test_a_teacher_id_that_is_not_one_line_of_text_is_refused_before_the_session(sandwich, teacher_id):
+    from altl.core.options import task_options
+    from altl.core.rngs import make_rngs
+    from altl.errors import InputError
+    from altl.sessions.loop import Session
+    from altl.sessions.runs import SessionConfig
+    from altl.teachers import OracleTeacher
+    from altl.world.scenes import scene_objects
+
+    options, rngs = task_options(sandwich), make_rngs(0)
+    name, objects = scene_objects(sandwich, "paper", rngs.scene, options.scene_objects)
+    teacher = OracleTeacher(sandwich, options, rngs.teacher)
+    teacher.teacher_id = teacher_id  # type: ignore[attr-defined]
+    events = []
+    session = Session(SessionConfig(sandwich, name, objects, options, strategy="paper", seed=0), teacher, rngs,
+                      events.append)
+    with pytest.raises(InputError, match="teacher_id is None or a non-empty string without control characters"):
+        session.run()
+    assert events == []  # nothing recorded of a session that cannot say who taught
