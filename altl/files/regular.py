@@ -46,8 +46,10 @@ def read_regular(path: str | Path, limit: int) -> bytes:
             raise NotRegular(kind(info.st_mode))
         if info.st_size > limit:
             raise TooLarge
-        with os.fdopen(os.dup(fd), "rb") as f:
-            data = f.read(limit + 1)
+        with os.fdopen(os.dup(fd), "rb") as f:  # read(n) takes n bytes of memory first: ask for what the file has
+            data = f.read(info.st_size + 1)
+            while info.st_size < len(data) <= limit and (more := f.read(min(1 << 20, limit + 1 - len(data)))):
+                data += more  # it grew since fstat
     finally:
         os.close(fd)
     if len(data) > limit:  # it grew while being read
