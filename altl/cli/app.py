@@ -140,8 +140,19 @@ def _file_id(file: int | str) -> tuple[int, int] | None:
     return found.st_dev, found.st_ino
 
 
+def _encodable() -> None:
+    """Standard output and error in an encoding without every character (``LANG=en_US.ISO-8859-1``, a
+    ``PYTHONIOENCODING=ascii``) print a ``?`` for a character they lack (a dash, a box's line) instead of
+    ending altl with ``UnicodeEncodeError``; rich then draws its tables with ASCII lines."""
+    for stream in (sys.stdout, sys.stderr):
+        encoding = getattr(stream, "encoding", None) or "utf-8"
+        if not encoding.lower().replace("-", "").startswith("utf") and hasattr(stream, "reconfigure"):
+            stream.reconfigure(errors="replace")
+
+
 def main() -> None:
     """The console-script entry point: a bug prints one line (the traceback with --debug), exit 1."""
+    _encodable()
     if sys.stdout is None:  # started with stdout closed (>&-): results would vanish, or crash on the first print
         err().print(error_line("standard output is closed; results are written there (reopen it, or redirect it "
                                "to a file)"), highlight=False, soft_wrap=True)

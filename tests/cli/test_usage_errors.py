@@ -122,3 +122,18 @@ def test_an_error_about_a_path_with_a_newline_in_it_is_one_line(tmp_path):
     assert result.stderr.splitlines() == [f"altl: error: {tmp_path}/odd\\nfolder/sandwich.yaml:11:23: "
                                           "actions[0].criteria.shape: 'rectangl' is not a value of shape (circle, "
                                           "triangle, rectangle, square)"]
+
+
+@pytest.mark.parametrize("encoding", ["ascii", "latin-1"])
+def test_an_output_encoding_without_unicode_prints_what_it_can_instead_of_an_internal_error(tmp_path, encoding):
+    # A terminal in a legacy locale: a dash or a box's line it cannot encode is shown as '?'
+    env = {**os.environ, "PYTHONIOENCODING": encoding, "COLUMNS": "80"}
+    for args in (["validate", "tasks/sandwich.yaml"], ["evaluate", "coffee"],
+                 ["teach", "--out", str(tmp_path / f"{encoding}.mcap")]):
+        proc = subprocess.run([sys.executable, "-m", "altl", *args], cwd=SESSIONS.parent, env=env, capture_output=True,
+                              stdin=subprocess.DEVNULL, timeout=300)
+        assert proc.returncode == 0, proc.stderr
+        assert b"internal error" not in proc.stderr and b"Traceback" not in proc.stderr
+        text = proc.stdout.decode(encoding)
+        assert ("task 'make-sandwich'" if args[0] == "validate" else "serve-coffee" if args[0] == "evaluate"
+                else "Saved to") in text + proc.stderr.decode(encoding)
