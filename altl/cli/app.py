@@ -141,13 +141,15 @@ def _file_id(file: int | str) -> tuple[int, int] | None:
 
 
 def _encodable() -> None:
-    """Standard output and error in an encoding without every character (``LANG=en_US.ISO-8859-1``, a
-    ``PYTHONIOENCODING=ascii``) print a ``?`` for a character they lack (a dash, a box's line) instead of
-    ending altl with ``UnicodeEncodeError``; rich then draws its tables with ASCII lines."""
+    """Standard output and error print what they cannot encode instead of ending altl with
+    ``UnicodeEncodeError``: in an encoding without every character (``LANG=en_US.ISO-8859-1``,
+    ``PYTHONIOENCODING=ascii``) a ``?`` for one it lacks (a dash, a box's line: rich then draws its tables
+    with ASCII lines); in UTF-8 a byte of a file name that is not UTF-8 as its escape (``\\udcff``)."""
     for stream in (sys.stdout, sys.stderr):
         encoding = getattr(stream, "encoding", None) or "utf-8"
-        if not encoding.lower().replace("-", "").startswith("utf") and hasattr(stream, "reconfigure"):
-            stream.reconfigure(errors="replace")
+        if hasattr(stream, "reconfigure"):
+            stream.reconfigure(errors="backslashreplace" if encoding.lower().replace("-", "").startswith("utf")
+                               else "replace")
 
 
 def main() -> None:

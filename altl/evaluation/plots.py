@@ -232,7 +232,7 @@ def plot_runs(runs: Sequence[dict[str, Any]], path: Path) -> Plotted:
     missing = "".join(dict.fromkeys(chr(int(g[1])) for _, g in glyphs if g))
     data = csv_path(path)
     try:
-        with open(data, "w", newline="") as f:
+        with open(data, "w", newline="", encoding="utf-8", errors="backslashreplace") as f:
             csv.writer(f).writerows([CSV_COLUMNS, *rows])
     except OSError as e:
         raise OutputError.of(e) from None

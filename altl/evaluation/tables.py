@@ -163,7 +163,8 @@ def write_csv(path: Target, columns: Sequence[str], rows: Iterable[Mapping[str, 
     number of rows."""
     n = 0
     try:
-        with (open(path, "w", newline="", encoding="utf-8") if isinstance(path, Path)
+        # a file name that is not UTF-8 (a session_file) as its escape, "b\\udcffad", as in the run JSON
+        with (open(path, "w", newline="", encoding="utf-8", errors="backslashreplace") if isinstance(path, Path)
               else contextlib.nullcontext(path)) as f:
             writer = csv.writer(f)
             writer.writerow(columns)

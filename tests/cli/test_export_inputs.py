@@ -80,3 +80,19 @@ def test_a_folder_is_its_session_files_in_name_order(folder):
     empty = runner.invoke(app, ["export", "empty"])
     assert empty.exit_code == 2
     assert empty.output == "altl: error: empty: a folder with no session files (*.mcap) in it\n"
+
+
+def test_a_session_in_a_folder_whose_name_is_not_utf8_is_exported_with_the_name_escaped(tmp_path):
+    # The table is written after the work: a byte the name cannot encode must not lose it (it crashed there)
+    import subprocess
+    import sys
+
+    folder = os.path.join(os.fsencode(tmp_path), b"b\xffad")
+    os.mkdir(folder)
+    shutil.copy(SESSIONS / "paper-coffee.mcap", os.path.join(folder, b"s.mcap"))
+    table = tmp_path / "e.csv"
+    proc = subprocess.run([sys.executable, "-m", "altl", "export", os.path.join(folder, b"s.mcap"), "--csv",
+                           str(table)], capture_output=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr
+    rows = list(csv.DictReader(table.open(encoding="utf-8")))
+    assert len(rows) == 1 and rows[0]["session_file"] == f"{tmp_path}/b\\udcffad/s.mcap"

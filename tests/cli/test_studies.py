@@ -154,8 +154,9 @@ def test_a_teacher_id_with_a_control_character_is_refused(tmp_path, teacher_id):
     assert not (tmp_path / "s.mcap").exists()
 
 
-def test_replay_shows_a_recorded_teacher_id_escaped(sandwich, tmp_path):
+def test_replay_shows_a_recorded_teacher_id_escaped(sandwich, tmp_path, monkeypatch):
     # a file from elsewhere (written by another program, or an altl that took any --teacher-id) may hold one
+    monkeypatch.setattr("altl.sessions.loop.teacher_id_of", lambda teacher: getattr(teacher, "teacher_id", None))
     from altl.core.options import task_options
     from altl.core.rngs import make_rngs
     from altl.files.recording import recorded_session
