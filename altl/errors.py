@@ -82,11 +82,6 @@ class OutputError(AltlError):
     """A file altl was writing could not be written: the system refused (a full disk, a folder that is
     gone, no permission). Exit 1: the input is fine, the place to write is not."""
 
-    @classmethod
-    def of(cls, error: OSError) -> OutputError:
-        """The error for ``error``, naming its file when the system does."""
-        return cls(f"{f'{error.filename}: ' if error.filename else ''}cannot write: {error.strerror or error}")
-
 
 class SessionFileExists(SessionFileError):
     """A session file altl was to create exists already (altl never overwrites one); ``path`` names it."""

@@ -31,9 +31,10 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from altl.errors import AltlError, InputError, OutputError
+from altl.errors import AltlError, InputError
 from altl.evaluation.intervals import wilson
 from altl.evaluation.summary import stopped
+from altl.files.replacing import replacing
 
 CSV_COLUMNS = ("panel", "task", "strategy", "recovery", "noise", "teacher_error", "x", "y", "low", "high", "n",
                "ci_low", "ci_high", "stopped")
@@ -216,26 +217,22 @@ def plot_runs(runs: Sequence[dict[str, Any]], path: Path) -> Plotted:
     if not runs:
         raise InputError("no runs to plot")
     plt = load_pyplot()
-    with warnings.catch_warnings(record=True) as caught:  # matplotlib warns of each missing glyph, as it lays out
-        warnings.simplefilter("always")
+    data = csv_path(path)
+    # the figure and its data are both written, then both put in place: a failure leaves the earlier pair
+    with replacing(path) as figure, replacing(data) as table, warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")  # matplotlib warns of each missing glyph, as it lays out
         fig, rows = runs_figure(runs)
         try:
-            fig.savefig(path, dpi=120, bbox_inches="tight")
-        except OSError as e:
-            raise OutputError.of(e) from None
+            fig.savefig(figure, dpi=120, bbox_inches="tight")
         finally:
             plt.close(fig)
+        with open(table, "w", newline="", encoding="utf-8", errors="backslashreplace") as f:
+            csv.writer(f).writerows([CSV_COLUMNS, *rows])
     glyphs = [(w, re.match(r"Glyph (\d+) .*missing from font", str(w.message))) for w in caught]
     for w, glyph in glyphs:
         if glyph is None:  # any other warning is shown as it would have been
             warnings.showwarning(w.message, w.category, w.filename, w.lineno)
     missing = "".join(dict.fromkeys(chr(int(g[1])) for _, g in glyphs if g))
-    data = csv_path(path)
-    try:
-        with open(data, "w", newline="", encoding="utf-8", errors="backslashreplace") as f:
-            csv.writer(f).writerows([CSV_COLUMNS, *rows])
-    except OSError as e:
-        raise OutputError.of(e) from None
     return Plotted(data, missing)
 
 

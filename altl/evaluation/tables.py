@@ -19,7 +19,7 @@ from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import IO, Any
 
-from altl.errors import OutputError
+from altl.files.replacing import replacing
 
 # The columns that say which run a row belongs to, first in both tables; with ``session_file``
 # (next to them in the question table) they tell every run of a table apart.
@@ -162,19 +162,15 @@ def write_csv(path: Target, columns: Sequence[str], rows: Iterable[Mapping[str, 
     """Write ``rows`` under the header ``columns`` to ``path`` (a file, or an open stream); return the
     number of rows."""
     n = 0
-    try:
+    with contextlib.ExitStack() as files:  # a file is written whole or not at all (its earlier content kept)
         # a file name that is not UTF-8 (a session_file) as its escape, "b\\udcffad", as in the run JSON
-        with (open(path, "w", newline="", encoding="utf-8", errors="backslashreplace") if isinstance(path, Path)
-              else contextlib.nullcontext(path)) as f:
-            writer = csv.writer(f)
-            writer.writerow(columns)
-            for row in rows:
-                writer.writerow([_cell(row.get(c)) for c in columns])
-                n += 1
-    except OSError as e:
-        if not isinstance(path, Path):  # a stream of the caller's (stdout: a closed pipe is theirs to tell)
-            raise
-        raise OutputError.of(e) from None
+        f = (files.enter_context(open(files.enter_context(replacing(path)), "w", newline="", encoding="utf-8",
+                                      errors="backslashreplace")) if isinstance(path, Path) else path)
+        writer = csv.writer(f)
+        writer.writerow(columns)
+        for row in rows:
+            writer.writerow([_cell(row.get(c)) for c in columns])
+            n += 1
     return n
 
 

@@ -176,7 +176,8 @@ def test_a_full_disk_or_a_closed_stdout_is_one_line_not_an_internal_error():
 
     full = subprocess.run([sys.executable, "-m", "altl", "evaluate", "sandwich", "--trials", "1", "--csv", "/dev/full"],
                           capture_output=True, text=True, timeout=120)
-    assert full.returncode == 1 and full.stderr.strip() == "altl: error: cannot write: No space left on device"
+    assert full.returncode == 1
+    assert full.stderr.strip() == "altl: error: /dev/full: cannot write: No space left on device"
     closed = subprocess.run([sys.executable, "-m", "altl", "evaluate", "sandwich", "--trials", "1"],
                             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, timeout=120,
                             preexec_fn=lambda: os.close(1))

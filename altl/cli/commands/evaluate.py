@@ -235,7 +235,10 @@ def _evaluate(tasks: list[str] | None, trials: int, seed: int, scene: str | None
         else:
             console.print(summary_table(doc["summary"]))
     if json_file not in (None, STDOUT):
-        Path(json_file).write_text(json.dumps(doc, indent=1) + "\n")
+        from altl.files.replacing import replacing
+
+        with replacing(json_file) as part:  # an earlier file stays whole if this one cannot be written
+            part.write_text(json.dumps(doc, indent=1) + "\n")
         kind = f"{counted(len(runs), 'finished run')} (partial)" if stop else counted(len(runs), "run")
         messages.print(f"wrote {kind} to {json_file}", highlight=False, markup=False)
     if tables.runs is not None or tables.queries is not None:

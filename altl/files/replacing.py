@@ -1,0 +1,58 @@
+"""An output file written whole or not at all: a table, a figure, a batch's JSON.
+
+The file is written under a temporary name beside it and renamed over it once complete, so a write
+that fails (a full disk, a file-size limit, a stop) leaves the earlier file as it was, or no file,
+never a cut-off one; the failure names the file. What is not a regular file (a FIFO, a device,
+``/dev/stdout``) is written in place, as it has no earlier content to keep.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import secrets
+import stat
+from collections.abc import Iterator
+from pathlib import Path
+
+from altl.errors import OutputError
+
+
+@contextlib.contextmanager
+def replacing(path: str | Path) -> Iterator[Path]:
+    """The path to write ``path``'s new content to; ``OutputError`` naming ``path`` if it cannot be
+    written. A link is followed: the file it points to is replaced, the link kept."""
+    target = Path(os.path.realpath(path))
+    try:
+        mode = os.stat(target).st_mode
+    except OSError:
+        mode = None  # a new file (or one the write will say why it cannot make)
+    if mode is not None and not stat.S_ISREG(mode):
+        with _named(path):
+            yield Path(path)
+        return
+    part = target.with_name(f".{target.stem}.{secrets.token_hex(4)}.part{target.suffix}")  # a suffix says the format
+    try:  # made with the mode a new file gets (the umask applies); an existing file's is kept
+        os.close(os.open(part, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666))
+        if mode is not None:
+            os.chmod(part, stat.S_IMODE(mode))
+    except OSError:  # no room for a second file beside it (a folder one may write files in, not make them)
+        with _named(path):
+            yield Path(path)
+        return
+    try:
+        with _named(path):
+            yield part
+            os.replace(part, target)
+    finally:
+        with contextlib.suppress(OSError):
+            os.unlink(part)  # gone when renamed; else what was written of the new content
+
+
+@contextlib.contextmanager
+def _named(path: str | Path) -> Iterator[None]:
+    """An ``OSError`` inside as an ``OutputError`` naming ``path`` (a failed write names no file)."""
+    try:
+        yield
+    except OSError as e:
+        raise OutputError(f"{path}: cannot write: {e.strerror or e}") from None
