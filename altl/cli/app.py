@@ -6,6 +6,7 @@ or a replay diverged (or altl itself failed), 2 bad usage or an invalid input fi
 
 from __future__ import annotations
 
+import errno
 import os
 import sys
 import traceback
@@ -152,6 +153,24 @@ def _encodable() -> None:
                                else "replace")
 
 
+def _cwd_exists() -> bool:
+    try:
+        os.getcwd()  # "." itself still stats: a deleted folder lives on while it is a process's current one
+    except OSError:
+        return False
+    return True
+
+
+def _refused(e: OSError) -> str:
+    """What the system refused, in words: a write, or what no write explains (a folder deleted from
+    under altl, too few file descriptors to start the workers)."""
+    if e.filename is None and e.errno == errno.ENOENT and not _cwd_exists():
+        return "the current folder no longer exists (it was deleted or moved): change to one that does"
+    if e.errno == errno.EMFILE:
+        return f"too many open files for the limit of this process ({e.strerror}; ulimit -n raises it)"
+    return f"{f'{e.filename}: ' if e.filename else ''}cannot write: {e.strerror or e}"
+
+
 def main() -> None:
     """The console-script entry point: a bug prints one line (the traceback with --debug), exit 1."""
     _encodable()
@@ -177,9 +196,8 @@ def main() -> None:
         if e.code == 1 and (type(sys.stdout).__name__ == "PacifyFlushWrapper" or silenced):
             sys.exit(BROKEN_PIPE)
         raise
-    except OSError as e:  # the system refused a write (a full disk, a closed pipe): no bug, and nothing to debug
-        where = f"{e.filename}: " if e.filename else ""
-        err().print(error_line(f"{where}cannot write: {e.strerror or e}"), highlight=False, soft_wrap=True)
+    except OSError as e:  # the system refused (a full disk, a closed pipe): no bug, and nothing to debug
+        err().print(error_line(_refused(e)), highlight=False, soft_wrap=True)
         sys.exit(1)
     except Exception as e:  # not an input error: those are handled by each command
         if debugging():

@@ -216,3 +216,24 @@ def test_help_read_by_a_reader_that_stops_ends_with_the_code_of_sigpipe(args):
     assert process.returncode == 128 + signal.SIGPIPE and process.stderr == ""
     whole = subprocess.run([sys.executable, "-m", "altl", *args], capture_output=True, text=True, timeout=60)
     assert whole.returncode == 0 and "Usage" in whole.stdout  # read to its end, help is a success
+
+
+def test_a_deleted_current_folder_or_too_few_file_descriptors_are_named_not_called_a_write(tmp_path):
+    import resource
+    import subprocess
+    import sys
+
+    gone = tmp_path / "gone"
+    gone.mkdir()
+    deleted = subprocess.run([sys.executable, "-m", "altl", "evaluate", "sandwich", "--trials", "2", "--workers", "2"],
+                             cwd=gone, preexec_fn=lambda: os.rmdir(gone), capture_output=True, text=True, timeout=300,
+                             env={**os.environ, "PYTHONPATH": str(Path(__file__).resolve().parents[2])})
+    assert deleted.returncode == 1
+    assert deleted.stderr == ("altl: error: the current folder no longer exists (it was deleted or moved): change to "
+                              "one that does\n")
+    few = subprocess.run([sys.executable, "-m", "altl", "evaluate", "sandwich", "--trials", "4", "--workers", "2"],
+                         capture_output=True, text=True, timeout=300,
+                         preexec_fn=lambda: resource.setrlimit(resource.RLIMIT_NOFILE, (14, 14)))
+    assert few.returncode == 1
+    assert few.stderr.endswith("altl: error: too many open files for the limit of this process (Too many open files; "
+                               "ulimit -n raises it)\n"), few.stderr
