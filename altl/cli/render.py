@@ -117,7 +117,7 @@ def criteria_phrases(text: str) -> Phrases:
     return Phrases([*(f"{p}," for p in parts[:-1]), parts[-1]])
 
 
-def render_check(report: Any) -> LiteralTable | Text:
+def render_check(report: Any) -> AtWidth | Text:
     """``altl validate``'s report of one file."""
     head = Text()
     head.append("ok ", style="bold green")
@@ -135,7 +135,7 @@ def render_check(report: Any) -> LiteralTable | Text:
                   s.shown_distance(2, 1.0), style=style)
     if report.warnings:
         t.set_caption("\n".join(f"warning: {w}" for w in report.warnings), style="yellow")
-    return t
+    return AtWidth(lambda console, width: fit(console, t, width))  # narrow: the last columns in a further table
 
 
 def render_show(task_name: str | None, scene: str | None, seed: int) -> AtWidth:

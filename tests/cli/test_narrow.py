@@ -220,3 +220,14 @@ def test_what_the_robot_learned_keeps_its_headings_and_values_whole(tmp_path, wi
     assert all(len(lines) == 1 and re.fullmatch(r"\(-?\d+\.\d, -?\d+\.\d\)", lines[0]) for lines in means.values())
     features = re.compile(r"\w+: \w+(,| \|)?( \w+: \w+(,| \|)?)*")  # each feature with its value on one line
     assert all(features.fullmatch(line) for lines in _column(tables, "criteria").values() for line in lines), tables
+
+
+@pytest.mark.parametrize("width", [40, 60])
+def test_validate_keeps_every_column_of_its_stack_moving_those_that_do_not_fit(width):
+    # rich alone narrowed the action, object and distance columns to nothing at 40 columns
+    text = _run(width, "validate", "tasks/sandwich.yaml")
+    headings = " ".join(" ".join(header) for header, _ in _boxed_tables(text))
+    for heading in ("action", "object", "expected (x, z)", "settled (x, z)", "distance"):
+        assert heading in headings, text
+    cells = {" ".join(cell) for _, rows in _boxed_tables(text) for row in rows for cell in row}
+    assert {"meat", "small red circle", "(0.00, 29.40)", "0.00"} <= cells, text
