@@ -47,9 +47,12 @@ class Stopped(BaseException):
 
 def stop_reason(error: BaseException) -> str | None:
     """What stopped the program, in words, when ``error`` is a stop: ``interrupted (Ctrl-C)`` (SIGINT),
-    ``terminated (SIGTERM)``, ``hung up (SIGHUP)``; ``None`` for any other exception."""
+    ``terminated (SIGTERM)``, ``hung up (SIGHUP)``, ``output closed (SIGPIPE)`` (the reader of its
+    output stopped reading: it ends as a Unix tool ends on SIGPIPE); ``None`` for any other exception."""
     if isinstance(error, KeyboardInterrupt):
         return "interrupted (Ctrl-C)"
+    if isinstance(error, SystemExit) and error.code == 128 + signal.SIGPIPE:
+        return "output closed (SIGPIPE)"
     return error.why if isinstance(error, Stopped) else None
 
 

@@ -35,8 +35,9 @@ def claimed(run: dict[str, Any]) -> bool:
 
 def stopped(run: dict[str, Any]) -> bool:
     """The session was ended from outside the learner: by the teacher (who quit, or, simulated, could not
-    demonstrate the task) or, for a recorded session, by a signal. Such a run did not run its course."""
-    return run["stopped_by"].startswith(("teacher", "signal"))
+    demonstrate the task) or, for a recorded session, by a signal or an error. Such a run did not run
+    its course."""
+    return run["stopped_by"].startswith(("teacher", "signal", "error"))
 
 
 def _rate(runs: Sequence[dict[str, Any]], count: int) -> float | None:

@@ -129,14 +129,14 @@ class Recorder:
         else:
             self.close(quiet=True)
 
-    def close(self, *, quiet: bool = False, stopped: str | None = None) -> None:
+    def close(self, *, quiet: bool = False, stopped: str | None = None, by: str = "signal") -> None:
         """Finish the file (summary, footer, magic); calling it again does nothing.
 
         Args:
             quiet: ignore a failure to finish (used while another error is already on its way:
                 that one is reported, and every message flushed before it stays readable).
-            stopped: the session was stopped by a signal, this one in words: recorded as the
-                metadata record ``STOPPED``.
+            stopped: the session was stopped by a signal (``by``: ``signal``) or ended by an error
+                (``by``: ``error``), in words: recorded as the metadata record ``STOPPED``.
 
         Raises:
             SessionFileError: the file could not be finished (a full disk, a file-size limit).
@@ -146,7 +146,7 @@ class Recorder:
         self._closed = True
         try:
             if stopped is not None:
-                self._guard(lambda: self._writer.add_metadata(STOPPED, {"why": stopped}))
+                self._guard(lambda: self._writer.add_metadata(STOPPED, {"why": stopped, "by": by}))
             self._guard(self._writer.finish)
             self._guard(self._stream.flush)
         except SessionFileError:
@@ -163,8 +163,8 @@ class Recorder:
 
 @contextmanager
 def recorded_session(path: str | Path) -> Iterator[Emit]:
-    """Record to a new file at ``path``; the file is finished however the block ends (Ctrl-C too: a stop
-    by a signal is recorded, ``STOPPED``).
+    """Record to a new file at ``path``; the file is finished however the block ends: a stop by a
+    signal (Ctrl-C too) and an error that ended the session are recorded, ``STOPPED``.
 
     Raises:
         SessionFileError: ``path`` exists or cannot be created.
@@ -183,8 +183,10 @@ def recorded_session(path: str | Path) -> Iterator[Emit]:
     except BaseException as e:
         if recorder.messages == 0:
             recorder.abandon()  # stopped before the session began: no file is left that holds none
-        else:
-            recorder.close(stopped=stop_reason(e))
+        elif stop_reason(e) is not None or not isinstance(e, Exception):
+            recorder.close(stopped=stop_reason(e))  # another SystemExit: an exit, not a stop
+        else:  # a teacher that raised, a plug-in's mistake: the record does not end for the teacher
+            recorder.close(stopped=f"{type(e).__name__}: {e}"[:600], by="error")
         raise
     recorder.close()
 

@@ -67,8 +67,9 @@ class SessionRecord:
             when it is damaged and its statistics are lost too, so the loss cannot be counted.
         seconds: the session's own time as recorded, from the log time of its first readable message
             to that of its last (the clock of the process that recorded it; a person's thinking included).
-        stopped: when a signal stopped the session (its ``altl_stopped`` record), which, in words:
-            ``interrupted (Ctrl-C)``, ``terminated (SIGTERM)``, ``hung up (SIGHUP)``; else ``None``.
+        stopped: when a signal stopped the session or an error ended it (its ``altl_stopped``
+            record), which, in words: ``interrupted (Ctrl-C)``, ``terminated (SIGTERM)``, ``hung up
+            (SIGHUP)``, ``output closed (SIGPIPE)``, or the error (``RuntimeError: …``); else ``None``.
         fields: by topic, the fields its JSON schema declares: those the altl version that wrote the
             file knew, so that a declared field a message lacks was ``None`` (the writer leaves ``None``
             out). A topic whose schema is missing or unreadable is absent.
@@ -83,6 +84,7 @@ class SessionRecord:
     seconds: float = 0.0
     stopped: str | None = None
     fields: dict[str, frozenset[str]] = field(default_factory=dict)
+    stopped_by: str = "signal"  # what ``stopped`` is: a ``signal`` or an ``error``
 
     @property
     def session(self) -> dict[str, Any]:
@@ -167,13 +169,14 @@ def read_session(source: str | Path | BinaryIO) -> SessionRecord:
         note = (f"{whole if found.complete else note}{',' if found.complete else ';'} recovered (altl recover) "
                 f"from {source_name}, which was read in part: {problem or 'cut off or damaged'}")
     stops = [m.metadata for m in found.metadata if m.name == STOPPED]
-    stopped = (stops[0].get("why") or "by a signal")[:200] if stops else None
+    stopped = (stops[0].get("why") or "by a signal")[:600] if stops else None
+    by = "error" if stops and stops[0].get("by") == "error" else "signal"  # a record that does not say: older
     if stopped:
-        note = f"{note}; the session was stopped: {stopped}"
+        note = f"{note}; the session was {'ended by an error' if by == 'error' else 'stopped'}: {stopped}"
     times = [m.log_time for m in found.messages]  # max - min: a file made elsewhere need not keep them in order
     seconds = (max(times) - min(times)) / 1e9
     return SessionRecord(name, messages, found.complete and not recovered, note, damaged, lost, seconds, stopped,
-                         _declared(found))
+                         _declared(found), by)
 
 
 def _recorded_version(data: bytes) -> object:

@@ -4,8 +4,8 @@ The learner is rebuilt from ``/altl/session`` alone (the task definition is inli
 recorded demonstrations are placed again on a fresh table and the recorded answers are given in
 order, by a teacher of the recorded kind. The rerun's events, in the form the recorder writes them,
 must equal the recorded demonstration, query, answer, update and iteration messages one for one;
-the first difference is a ``ReplayDivergence``. A session that a signal stopped (Ctrl-C) ends where its
-record does, and says so: ``stopped_by`` is ``signal: <which>``.
+the first difference is a ``ReplayDivergence``. A session that a signal stopped (Ctrl-C) or an error
+ended ends where its record does, and says so: ``stopped_by`` is ``signal: <which>`` or ``error: <it>``.
 """
 
 from __future__ import annotations
@@ -119,8 +119,8 @@ def replay(path: str | Path) -> ReplayReport:
     recorded = [(t, _compared_fields(t, _as_recorded(record, t, m))) for t, m in record.messages if t in topics]
     try:
         result = Session(config, teacher, make_rngs(config.seed, config.trial), collect).run()
-        if teacher.ran_out and record.stopped:  # the record ends there because a signal stopped the session
-            result.stopped_by = f"signal: {record.stopped}"
+        if teacher.ran_out and record.stopped:  # the record ends there because a signal or an error stopped it
+            result.stopped_by = f"{record.stopped_by}: {record.stopped}"
     except ReplayDivergence as e:
         # The learner asked something the record does not answer: the first differing message
         # (usually an update just before) says more than the mismatch itself.

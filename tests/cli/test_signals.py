@@ -338,3 +338,18 @@ def test_teach_stopped_before_anything_is_recorded_says_so(tmp_path):
     assert result.exit_code == 130
     assert "interrupted; nothing was recorded" in result.output and "saved in" not in result.output
     assert not out.exists()
+
+
+def test_teach_whose_reader_stops_reading_says_where_the_session_is_and_records_why(tmp_path):
+    # altl teach < answers | head: the screen's reader goes away mid-session (SIGPIPE's exit, as a Unix tool)
+    out = tmp_path / "s.mcap"
+    answers = tmp_path / "answers.txt"
+    answers.write_text("\n" * 8 + "y\n" * 30)
+    shell = f"{sys.executable} -m altl teach --out {out} < {answers} | head -300 > /dev/null; exit ${{PIPESTATUS[0]}}"
+    proc = subprocess.run(["bash", "-c", shell], cwd=ROOT, capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 141, proc.stderr
+    assert proc.stderr == f"output closed (SIGPIPE); the session so far is saved in {out}\n"
+    replayed = CliRunner().invoke(app, ["replay", str(out), "--json"])
+    assert replayed.exit_code == 0, replayed.output
+    run = json.loads(replayed.stdout)
+    assert run["stopped_by"] == "signal: output closed (SIGPIPE)" and run["queries"]["total"] > 0

@@ -183,3 +183,42 @@ def test_a_difference_names_the_field_that_differs(recorded, tmp_path):
     assert result.exit_code == 1
     line = " ".join(result.output.split())
     assert "(/altl/answer) differs in settled: recorded /altl/answer {'settled': [" in line, line
+
+
+def test_a_session_a_teacher_ended_by_raising_says_so_and_not_that_the_teacher_stopped(sandwich, tmp_path):
+    # A notebook's own teacher raised on its third answer: the file is finished, and records why it ends
+    from mcap.reader import make_reader
+
+    from altl.core.options import task_options
+    from altl.core.rngs import make_rngs
+    from altl.evaluation.studies import read_session_run
+    from altl.files.recording import recorded_session
+    from altl.sessions.loop import Session
+    from altl.sessions.runs import SessionConfig
+    from altl.sessions.wire import EventRecorder
+    from altl.teachers import OracleTeacher
+
+    class Raising(OracleTeacher):
+        answered = 0
+
+        def answer(self, question):
+            self.answered += 1
+            if self.answered == 3:
+                raise RuntimeError("lost the connection to the robot")
+            return super().answer(question)
+
+    options, rngs = task_options(sandwich), make_rngs(0)
+    config = SessionConfig(sandwich, "paper", sandwich.scenes["paper"], options, seed=0)
+    path = tmp_path / "s.mcap"
+    with pytest.raises(RuntimeError), recorded_session(path) as emit:
+        Session(config, Raising(sandwich, options, rngs.teacher), rngs, EventRecorder(emit)).run()
+    with path.open("rb") as f:
+        [stop] = [m for m in make_reader(f).iter_metadata() if m.name == "altl_stopped"]
+    assert stop.metadata == {"why": "RuntimeError: lost the connection to the robot", "by": "error"}
+    back = read_session_run(path)
+    assert back.complete and back.run["stopped_by"] == "error: RuntimeError: lost the connection to the robot"
+    assert back.note.endswith("; the session was ended by an error: RuntimeError: lost the connection to the robot")
+    shown = CliRunner().invoke(app, ["replay", str(path)], env={"COLUMNS": "200"})
+    assert shown.exit_code == 0, shown.output
+    assert "the session was ended by an error: RuntimeError: lost the connection to the robot; nothing after" in \
+        shown.output

@@ -110,7 +110,8 @@ def answer_notes(record: SessionRecord, run: dict[str, Any]) -> list[tuple[float
         notes.append((a["iteration"], f"{at(a['iteration'])}: {said}"))
     if record.stopped:  # after the last row: the stop came before the next answer
         last = max((e["iteration"] for e in run["trace"]), default=0)
-        notes.append((last + 1, f"{at(last + 1)}: the session was stopped: {one_line(str(record.stopped))}; "
+        how = "ended by an error" if record.stopped_by == "error" else "stopped"
+        notes.append((last + 1, f"{at(last + 1)}: the session was {how}: {one_line(str(record.stopped))}; "
                       "nothing after it was recorded"))
     return notes + [(math.inf, f"contradiction kept: {c}") for c in run.get("contradictions", [])]
 

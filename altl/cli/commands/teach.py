@@ -24,7 +24,7 @@ from altl.cli.arguments import (
 from altl.cli.output import counted, err, fail, out, percent, say, tell
 from altl.cli.writable import not_stdout
 from altl.core.limits import MAX_DEMOS
-from altl.core.stops import STOPPING, Stopped, catching_stops, raise_stopped
+from altl.core.stops import STOPPING, Stopped, catching_stops, raise_stopped, stop_reason
 from altl.core.text import has_control
 from altl.core.validation import shown
 from altl.errors import AltlError, InputError
@@ -174,6 +174,11 @@ def _teach(task_name: str | None, scene: str | None, demos: int, seed: int, out_
         kept = f"the session so far is saved in {path}" if path.exists() else "nothing was recorded"
         say(err(), "", f"{why}; {kept}")
         raise typer.Exit(code=code) from None
+    except SystemExit as e:  # the reader of the screen stopped reading (| head): said where the work is
+        if stop_reason(e) is not None:
+            say(err(), "", f"{stop_reason(e)}; " + (f"the session so far is saved in {path}" if path.exists()
+                                                   else "nothing was recorded"))
+        raise
     except AltlError as e:  # a plug-in's mistake, a full disk: the file holds what came before, finished
         if recording and path.exists():
             fail(e, then=f"the session so far is saved in {path}")
