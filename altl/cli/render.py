@@ -74,7 +74,8 @@ def _summary_tables(summary: Sequence[dict[str, Any]], width: int) -> list[Liter
     for col in columns:  # a task's name may wrap between its words, nothing else
         head.add_column(col, justify="left" if col in ("task", "strategy", "noise") else "right",
                         no_wrap=col != "task")
-    more = ["#"] + (["wrong"] if noisy else []) + (["sure"] if sure else [])
+    wrong = noisy or any(s["wrong"] for s in summary)  # without noise too: a learner that trusts its own picks
+    more = ["#"] + (["wrong"] if wrong else []) + (["sure"] if sure else [])
     more += ["label", "feature", "demo", "execs", "bits", "bits/ans", "s/run"]
     located = ["#", "hellinger", "loc ok"]
     if width >= 110:  # one details table fits; below that, the location models get their own

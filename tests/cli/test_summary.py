@@ -33,3 +33,23 @@ def test_two_recovery_rules_without_noise_are_told_apart_in_the_headline():
     assert result.exit_code == 0, result.output
     rows = [line.split() for line in result.stdout.splitlines() if "make-sandwich" in line]
     assert [row[3:5] for row in rows] == [["0", "2"], ["0", "verify"]]  # the noise column: 0, and 0 verify
+
+
+def test_runs_that_ended_sure_and_wrong_without_noise_are_shown_in_the_wrong_column(tmp_path):
+    # A learner that takes its own picks as examples (update_threshold below 1) can learn the wrong criteria
+    # from a perfect teacher: the summary must show it, as it does under noise
+    import json
+
+    out = tmp_path / "runs.json"
+    result = CliRunner().invoke(app, ["evaluate", "lunch", "--scene", "random", "--trials", "4", "--set",
+                                          "update_threshold=0.3", "--json", str(out)], env={"COLUMNS": "100"})
+    assert result.exit_code == 0, result.output
+    runs = json.loads(out.read_text())["runs"]
+    wrong = sum(r["converged"] and not r["correct"] for r in runs)
+    assert wrong, "this seed's runs must include one that converged on the wrong criteria"
+    header = next(line for line in result.stdout.splitlines() if " wrong " in line)
+    row = result.stdout.splitlines()[result.stdout.splitlines().index(header) + 2].split()
+    assert row[header.split().index("wrong")] == f"{100 * wrong / len(runs):.0f}%"
+    clean = CliRunner().invoke(app, ["evaluate", "lunch", "--scene", "random", "--trials", "4"],
+                               env={"COLUMNS": "100"})
+    assert clean.exit_code == 0 and " wrong " not in clean.stdout  # the default learner's runs are all right
