@@ -131,5 +131,9 @@ def file_option(flag: str | None, help: str, metavar: str = "FILE") -> Any:
     return typer.Option(*([flag] if flag else []), metavar=metavar, help=help)
 
 
+PlotOption = Annotated[Path | None, file_option(
+    "--plot", "Plot |V| against answers (and correctness against noise) as PNG, SVG, PDF (any format "
+    "matplotlib writes) by the file name, with the data beside it as CSV; needs the extra altl\\[plot].")]
+
 QueriesCsvOption = Annotated[Path | None, file_option(
     "--queries-csv", "Write one row per question as CSV to FILE ('-' for stdout).")]

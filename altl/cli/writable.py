@@ -10,10 +10,10 @@ from __future__ import annotations
 import os
 import sys
 import tempfile
-from collections.abc import Callable, Collection, Iterable
+from collections.abc import Callable, Collection, Iterable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import IO
+from typing import IO, Any
 
 from altl.errors import InputError
 
@@ -123,6 +123,28 @@ def writable_file(path: Path, what: str) -> Path:
         raise InputError(f"{str(path)!r} is a session file, and altl never overwrites one; give another name",
                          field=what)
     return path
+
+
+def writable_plot(plot: Path) -> None:
+    """``--plot``'s figure and the data beside it can be written, in a format matplotlib writes (found
+    before any work, not after it)."""
+    from altl.evaluation.plots import CSV_COLUMNS, check_plot_file, csv_path
+
+    writable_file(plot, "--plot")
+    own_beside(csv_path(plot), ",".join(CSV_COLUMNS), "--plot")
+    check_plot_file(plot)
+
+
+def write_plot(runs: Sequence[dict[str, Any]], plot: Path) -> None:
+    """Plot ``runs`` to ``plot`` (checked by ``writable_plot``) and say what was written."""
+    from altl.cli.output import err, say
+    from altl.evaluation.plots import plot_runs
+
+    plotted = plot_runs(runs, plot)
+    say(err(), "", f"wrote {plot} and the data behind it, {plotted.data}")
+    if plotted.missing:
+        say(err(), "yellow", f"note: the plot's font has no glyph for {plotted.missing}; those characters of the "
+            "names are drawn as boxes")
 
 
 def own_beside(path: Path, header: str, what: str) -> None:

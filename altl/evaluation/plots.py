@@ -194,6 +194,8 @@ def _correct_panel(ax: Any, runs: Sequence[dict[str, Any]], rows: list[tuple], h
     ax.set_xlabel("probability a yes/no answer is flipped\nbars: 95 % Wilson intervals")
     ax.set_ylabel("share of runs correct")
     ax.set_ylim(-0.02, 1.02)
+    if len(noises) == 1:  # its one tick, not ticks of ±0.006 around it (the bars' dodge)
+        ax.set_xticks(noises)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.33), ncol=1, frameon=False)
 

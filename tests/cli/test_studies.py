@@ -370,3 +370,21 @@ def test_export_notes_a_teacher_who_taught_the_same_condition_twice_and_keeps_bo
             f"settings) as {made['1-P07']}: both rows are kept") in text
     assert text.count("the same teacher_id") == 1  # another strategy is another condition, another id another person
     assert "wrote 4 sessions" in text and len(table.read_text().splitlines()) == 5
+
+
+def test_export_plots_the_sessions_as_evaluate_plots_runs(tmp_path):
+    import csv
+
+    pytest.importorskip("matplotlib")
+    made = [_teach(tmp_path / name, "\n" * 8 + "y\n" * 40, "--teacher-id", name) for name in ("P1", "P2")]
+    figure = tmp_path / "study.png"
+    result = runner.invoke(app, ["export", *map(str, made), "--plot", str(figure)])
+    assert result.exit_code == 0, result.output
+    assert f"wrote {figure} and the data behind it, {tmp_path / 'study.csv'}" in " ".join(result.output.split())
+    assert figure.read_bytes().startswith(b"\x89PNG")
+    with open(tmp_path / "study.csv", newline="") as f:
+        rows = list(csv.DictReader(f))
+    assert {r["task"] for r in rows} == {"make-sandwich"} and {r["n"] for r in rows if r["x"] == "0"} == {"2"}
+    assert not (tmp_path / "sessions.csv").exists() and "wrote 2 sessions to stdout" not in result.output
+    bad = runner.invoke(app, ["export", *map(str, made), "--plot", str(tmp_path / "study.xyz")])
+    assert bad.exit_code == 2 and "the suffix names no picture format" in bad.output

@@ -11,6 +11,7 @@ from typing import Annotated, Any
 import typer
 
 from altl.cli.arguments import (
+    PlotOption,
     QueriesCsvOption,
     SetOption,
     count_option,
@@ -29,11 +30,12 @@ from altl.cli.writable import (
     Made,
     check_outputs,
     not_stdout,
-    own_beside,
     shown_target,
     table_target,
     writable_file,
     writable_folder,
+    writable_plot,
+    write_plot,
 )
 from altl.core.limits import MAX_DEMOS, MAX_TRIALS, MAX_WORKERS
 from altl.core.text import QUIT_SHOWN, one_line
@@ -81,11 +83,7 @@ def evaluate(
     record: Annotated[
         Path | None, file_option(None, "Record every run as an MCAP session in DIR.", metavar="DIR")
     ] = None,
-    plot: Annotated[
-        Path | None, file_option(None, "Plot |V| against answers (and correctness against noise) as PNG, SVG, "
-                                 "PDF (any format matplotlib writes) by the file name, with the data beside "
-                                 "it as CSV; needs the extra altl\\[plot].")
-    ] = None,
+    plot: PlotOption = None,
     csv_file: Annotated[
         Path | None, file_option("--csv", "Write one row per run as CSV to FILE ('-' for stdout; columns: "
                                  "docs/evaluate.md).")
@@ -111,13 +109,9 @@ class Tables:
     queries: Path | None = None
 
 
-def _check_extras(plot: Path | None, dask_address: str | None) -> None:
-    """A missing optional extra, or a plot format it cannot write, is found before the first trial,
-    not after the last."""
-    if plot is not None:
-        from altl.evaluation.plots import check_plot_file
-
-        check_plot_file(plot)
+def _check_dask(dask_address: str | None) -> None:
+    """A missing optional extra is found before the first trial, not after the last (the plot's, as
+    ``--plot`` is checked)."""
     if dask_address is not None:
         if not dask_address.strip():
             raise InputError("needs the scheduler's address, e.g. tcp://127.0.0.1:8786", field="--dask")
@@ -152,7 +146,7 @@ def _evaluate(tasks: list[str] | None, trials: int, seed: int, scene: str | None
               teacher: str = "oracle") -> None:
     from altl.cli.render import summary_table
     from altl.cli.table_two import table_two
-    from altl.evaluation.plots import CSV_COLUMNS, csv_path
+    from altl.evaluation.plots import csv_path
     from altl.evaluation.runner import make_specs, planned_files
     from altl.evaluation.summary import report, stopped
     from altl.files.recording import file_stem
@@ -208,12 +202,11 @@ def _evaluate(tasks: list[str] | None, trials: int, seed: int, scene: str | None
     if json_file not in (None, STDOUT):
         writable_file(Path(json_file), "--json")
     if plot is not None:
-        writable_file(plot, "--plot")
-        own_beside(csv_path(plot), ",".join(CSV_COLUMNS), "--plot")
+        writable_plot(plot)
     runs_csv, queries_csv = table_target(tables.runs, "--csv"), table_target(tables.queries, "--queries-csv")
     if record is not None:
         writable_folder(record, "--record")
-    _check_extras(plot, dask)
+    _check_dask(dask)
     from altl.evaluation.runner import TrialsStopped
 
     stop: TrialsStopped | None = None
@@ -251,13 +244,7 @@ def _evaluate(tasks: list[str] | None, trials: int, seed: int, scene: str | None
     if stop is not None:
         raise stop
     if plot is not None:
-        from altl.evaluation.plots import plot_runs
-
-        plotted = plot_runs(runs, plot)
-        messages.print(f"wrote {plot} and the data behind it, {plotted.data}", highlight=False, markup=False)
-        if plotted.missing:
-            messages.print(f"note: the plot's font has no glyph for {plotted.missing}; those characters of the "
-                           "names are drawn as boxes", highlight=False, markup=False, style="yellow")
+        write_plot(runs, plot)
     # A learner that allows for errors stops when it is sure enough ("confident"), by design, with
     # hypotheses left: only the runs that stopped otherwise, unsure, are worth a warning (those the
     # teacher stopped are the line below's).

@@ -8,9 +8,9 @@ from typing import TYPE_CHECKING, Annotated
 
 import typer
 
-from altl.cli.arguments import QueriesCsvOption, file_option, refuse_repeats
+from altl.cli.arguments import PlotOption, QueriesCsvOption, file_option, refuse_repeats
 from altl.cli.output import counted, err, fail, say
-from altl.cli.writable import check_outputs, identity, shown_target, table_target
+from altl.cli.writable import check_outputs, identity, shown_target, table_target, writable_plot, write_plot
 from altl.core.text import one_line
 from altl.errors import AltlError, InputError
 
@@ -29,30 +29,38 @@ def export(
         "--csv", "Write one row per session as CSV to FILE ('-' for stdout, where it goes when neither "
         "--csv nor --queries-csv is given).")] = None,
     queries_csv: QueriesCsvOption = None,
+    plot: PlotOption = None,
 ) -> None:
     """Turn recorded sessions into the tables of altl evaluate --csv/--queries-csv, with who taught
     (teacher, teacher_id) and how long each answer took. Each file is replayed; a cut-off file gives
     what was recorded before the cut (and is said to be read only in part), a file that cannot be
     read or replayed is named and left out (exit 1). A file given twice is refused; a copy of a file
-    given (the same bytes: another session's clock readings differ) is named and left out.
+    given (the same bytes: another session's clock readings differ) is named and left out. --plot
+    draws the sessions as altl evaluate --plot draws runs (those that did not run their course are
+    left out of its panels and counted in its legend).
     """
     try:
         session_files = _in_folders(session_files)
         refuse_repeats([identity(f) for f in session_files], session_files, "SESSION.mcap")
-        failed = _export([Path(f) for f in session_files], csv_file, queries_csv)
+        failed = _export([Path(f) for f in session_files], csv_file, queries_csv, plot)
     except AltlError as e:
         fail(e)
     if failed:
         raise typer.Exit(code=1)
 
 
-def _export(paths: list[Path], csv_file: Path | None, queries_csv: Path | None) -> int:
+def _export(paths: list[Path], csv_file: Path | None, queries_csv: Path | None, plot: Path | None) -> int:
+    from altl.evaluation.plots import csv_path
     from altl.evaluation.studies import read_session_run
     from altl.evaluation.tables import write_run_tables
 
-    if csv_file is None and queries_csv is None:  # the sessions table, to be read or piped
+    if csv_file is None and queries_csv is None and plot is None:  # the sessions table, to be read or piped
         csv_file = Path("-")
-    check_outputs({"--csv": csv_file, "--queries-csv": queries_csv}, pipes=("--csv", "--queries-csv"), inputs=paths)
+    check_outputs({"--csv": csv_file, "--queries-csv": queries_csv, "--plot": plot,
+                   "--plot's data": None if plot is None else csv_path(plot)}, pipes=("--csv", "--queries-csv"),
+                  inputs=paths)
+    if plot is not None:
+        writable_plot(plot)
     runs_csv, questions_csv = table_target(csv_file, "--csv"), table_target(queries_csv, "--queries-csv")
     messages = err()
     read: list[SessionRun] = []
@@ -83,6 +91,8 @@ def _export(paths: list[Path], csv_file: Path | None, queries_csv: Path | None) 
         say(messages, "", f"wrote {n} to {shown_target(csv_file)}")
     if queries_csv is not None:
         say(messages, "", f"wrote the questions of {n} to {shown_target(queries_csv)}")
+    if plot is not None and read:
+        write_plot([s.run for s in read], plot)
     return failed
 
 
