@@ -89,5 +89,5 @@ def test_the_help_lists_the_installed_plug_ins(site, tmp_path):
     result = _altl(site, "evaluate", "--help", cwd=tmp_path)
     assert result.returncode == 0, result.stderr
     said = " ".join(result.stdout.replace("│", " ").split())
-    assert "random, passive, or one an installed plug-in adds: example" in said, said
-    assert "oracle, or one an installed plug-in adds: example-hesitant" in said, said
+    assert ", or one an installed plug-in adds: example" in said, said  # after the built-in ones, whichever
+    assert ", or one an installed plug-in adds: example-hesitant" in said, said

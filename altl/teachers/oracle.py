@@ -9,12 +9,12 @@ import numpy as np
 from altl.core.domain import Expectation, SceneObject, Task
 from altl.core.options import Options
 from altl.teachers.protocol import (
+    Answer,
     Demonstration,
     FeatureQuestion,
     LabelQuestion,
     Question,
     Quit,
-    Reply,
     TableSnapshot,
     Yes,
     reply,
@@ -76,10 +76,10 @@ class OracleTeacher:
         settled = question.placement.settled
         return bool(action.expectation.mahalanobis(settled) <= self.options.accept_radius)
 
-    def answer(self, question: Question) -> Reply:
+    def answer(self, question: Question) -> Answer:  # a subclass may also answer Undo or Quit
         return reply(self.truth(question))
 
-    def confirm_contradiction(self, message: str) -> Reply:
+    def confirm_contradiction(self, message: str) -> Answer:
         return Yes()  # a simulated teacher stands by its answer; the learner's recovery rule applies
 
     def demo_objects(self, index: int) -> list[tuple[SceneObject, tuple[float, float] | None]]:

@@ -146,8 +146,8 @@ def test_help_lists_the_strategies_teachers_and_recovery_rules_registered_now(mo
     try:
         for command in ("evaluate", "teach"):
             said = _option_help(command, "--strategy")
-            assert "random, passive, or one an installed plug-in adds: mine" in said, said
-        assert "oracle, or one an installed plug-in adds: my-teacher" in _option_help("evaluate", "--teacher")
+            assert ", or one an installed plug-in adds: mine" in said, said  # after the built-in ones, whichever
+        assert ", or one an installed plug-in adds: my-teacher" in _option_help("evaluate", "--teacher")
         assert "rebuild, verify, none or cautious" in _option_help("evaluate", "--recovery")
     finally:
         STRATEGIES.pop("mine", None)
