@@ -27,7 +27,9 @@ def step_help(example_id: int | None, example: str | None, offered: bool = True)
         f"e.g. {example_id}) or its description{described}. Add '@ X' to put it X cm right of the assembly "
         f"spot (negative: left; the whole tile must lie on the table, which ends {TABLE_HALF_WIDTH_CM:g} cm either "
         f"side, and clear of the objects parked beside the stack), e.g. '{example_id} @ 1.5'. A description "
-        f"that one parked object fits takes that object; one that none fits, a new one.{enter} u takes the "
+        f"that one parked object fits takes that object (some of its values will do when no other parked "
+        f"object has them all); "
+        f"one that none fits, a new one.{enter} u takes the "
         "last step back; q ends the session (it is saved)."
     )
 
@@ -132,4 +134,17 @@ def _step_object(task: Task, by_id: dict[int | None, SceneObject], text: str) ->
         if obj is None:
             raise InputError(f"there is no object {text} on the table (ids: {', '.join(map(str, by_id))})")
         return obj
-    return picked(by_id.values(), task.domain.parse_object(text))
+    domain = task.domain
+    values = domain.read_values(text)
+    if len(values) == len(domain.names):
+        return picked(by_id.values(), domain.make_object(values))
+    # some values left out: the parked object that has the others, if only one has them
+    fits = [o for o in by_id.values() if all(domain.object_values(o)[a] == v for a, v in values.items())]
+    if len(fits) == 1:
+        return fits[0]
+    left = [a for a in domain.names if a not in values]
+    missing = " and ".join([", ".join(left[:-1]), left[-1]] if len(left) > 1 else left)
+    if fits:
+        raise InputError(f"objects {' and '.join(str(o.id) for o in fits)} on the table are {text!r}: type the id of "
+                         f"the one you mean, or its {missing} too")
+    raise InputError(f"no object on the table is {text!r}, and a new object needs its {missing} too")

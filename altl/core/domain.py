@@ -116,9 +116,14 @@ class Domain:
         return SceneObject(codes=codes, id=id)
 
     def parse_object(self, text: str, id: int | None = None) -> SceneObject:
-        """Read ``"small blue rectangle"``: every attribute's value once, in any order. A value that
-        several attributes share is read as the one the other words leave it (``red dark``: ``dark``
-        is only a shade, so ``red`` is the colour); it is ambiguous only when no reading is forced."""
+        """Read ``"small blue rectangle"``: every attribute's value once, in any order (``read_values``)."""
+        return self.make_object(self.read_values(text), id=id)
+
+    def read_values(self, text: str) -> dict[str, str]:
+        """``{attribute: value}`` of the words of ``text``, each a value of one attribute, at most one
+        per attribute (not necessarily every one). A value that several attributes share is read as
+        the one the other words leave it (``red dark``: ``dark`` is only a shade, so ``red`` is the
+        colour); it is ambiguous only when no reading is forced."""
         words = text.split()
         owners = [[a for a, values in self.attributes if word in values] for word in words]
         for word, its in zip(words, owners, strict=True):
@@ -143,7 +148,7 @@ class Domain:
                 word = words[pending[0]]
                 left = [a for a in owners[pending[0]] if a not in found]
                 raise InputError(f"{word!r} is ambiguous: a value of {' and '.join(left)}")
-        return self.make_object(found, id=id)
+        return found
 
     def object_values(self, obj: SceneObject) -> dict[str, str]:
         return {a: values[c] for (a, values), c in zip(self.attributes, obj.codes, strict=True)}

@@ -103,7 +103,11 @@ def test_spaces_around_the_parts_do_not_matter(sandwich, by_id):
     ("3 @ -497", "at -497 cm the small yellow circle would overhang the table's end (it is 8 cm wide): at most "
                  "496 cm either side of the assembly spot"),
     ("purple circle", "'purple' is not a value of any attribute"),
-    ("large rectangle", "object lacks color"),
+    ("large circle", "no object on the table is 'large circle', and a new object needs its color too"),
+    ("small circle", "objects 2 and 3 on the table are 'small circle': type the id of the one you mean, or its "
+                     "color too"),
+    ("circle", "objects 2 and 3 on the table are 'circle': type the id of the one you mean, or its color and size "
+               "too"),
     ("large small red circle", "size given twice (large, small)"),
     ("-3", "'-3' is not a value of any attribute"),
 ])
@@ -111,6 +115,12 @@ def test_invalid_steps_say_what_is_wrong(sandwich, by_id, line, message):
     with pytest.raises(InputError) as caught:
         parse_step(sandwich, by_id, line)
     assert caught.value.message == message
+
+
+@pytest.mark.parametrize("line", ["large rectangle", "green", "rectangle large @ 1"])
+def test_some_values_of_one_parked_object_take_that_object(sandwich, by_id, line):
+    obj, _ = parse_step(sandwich, by_id, line)
+    assert obj is by_id[4]  # the large green rectangle: no other parked object is large, or green
 
 
 def test_a_step_can_go_wherever_a_task_file_may_expect_it_on_the_table(sandwich, by_id):
