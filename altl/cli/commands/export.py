@@ -26,8 +26,8 @@ def export(
                                    "folders of them (their *.mcap files, in name order).", show_default=False)
     ],
     csv_file: Annotated[Path | None, file_option(
-        "--csv", "Write one row per session as CSV to FILE ('-' for stdout, where it goes when neither "
-        "--csv nor --queries-csv is given).")] = None,
+        "--csv", "Write one row per session as CSV to FILE ('-' for stdout, where it goes when no other "
+        "output is given).")] = None,
     queries_csv: QueriesCsvOption = None,
     plot: PlotOption = None,
 ) -> None:
