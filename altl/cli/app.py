@@ -25,6 +25,7 @@ from altl.cli.commands.teach import teach
 from altl.cli.help_names import NamedHelp
 from altl.cli.output import BROKEN_PIPE, DEBUG_ENV, debugging, err, error_line
 from altl.cli.plugins import warn_shadowed_plugins
+from altl.cli.streams import prepared
 from altl.core.stops import Stopped, check_stopped
 from altl.core.version import __version__
 
@@ -141,18 +142,6 @@ def _file_id(file: int | str) -> tuple[int, int] | None:
     return found.st_dev, found.st_ino
 
 
-def _encodable() -> None:
-    """Standard output and error print what they cannot encode instead of ending altl with
-    ``UnicodeEncodeError``: in an encoding without every character (``LANG=en_US.ISO-8859-1``,
-    ``PYTHONIOENCODING=ascii``) a ``?`` for one it lacks (a dash, a box's line: rich then draws its tables
-    with ASCII lines); in UTF-8 a byte of a file name that is not UTF-8 as its escape (``\\udcff``)."""
-    for stream in (sys.stdout, sys.stderr):
-        encoding = getattr(stream, "encoding", None) or "utf-8"
-        if hasattr(stream, "reconfigure"):
-            stream.reconfigure(errors="backslashreplace" if encoding.lower().replace("-", "").startswith("utf")
-                               else "replace")
-
-
 def _cwd_exists() -> bool:
     try:
         os.getcwd()  # "." itself still stats: a deleted folder lives on while it is a process's current one
@@ -171,9 +160,23 @@ def _refused(e: OSError) -> str:
     return f"{f'{e.filename}: ' if e.filename else ''}cannot write: {e.strerror or e}"
 
 
+def _flushed() -> None:
+    """Standard output written to its end before a command's success is its exit status: what is
+    still buffered may meet a full disk, a file-size limit or a reader gone (then the exit is quiet,
+    with SIGPIPE's code). What is left is dropped, so that Python's own last flush finds nothing."""
+    try:
+        sys.stdout.flush()
+    except OSError as e:
+        os.dup2(os.open(os.devnull, os.O_WRONLY), 1)
+        if isinstance(e, BrokenPipeError):
+            sys.exit(BROKEN_PIPE)
+        err().print(error_line(_refused(e)), highlight=False, soft_wrap=True)
+        sys.exit(1)
+
+
 def main() -> None:
     """The console-script entry point: a bug prints one line (the traceback with --debug), exit 1."""
-    _encodable()
+    prepared()
     if sys.stdout is None:  # started with stdout closed (>&-): results would vanish, or crash on the first print
         err().print(error_line("standard output is closed; results are written there (reopen it, or redirect it "
                                "to a file)"), highlight=False, soft_wrap=True)
@@ -195,9 +198,13 @@ def main() -> None:
         silenced = _file_id(1) != stdout and _file_id(1) == _file_id(os.devnull)
         if e.code == 1 and (type(sys.stdout).__name__ == "PacifyFlushWrapper" or silenced):
             sys.exit(BROKEN_PIPE)
+        if e.code in (0, None):
+            _flushed()
         raise
     except OSError as e:  # the system refused (a full disk, a closed pipe): no bug, and nothing to debug
         err().print(error_line(_refused(e)), highlight=False, soft_wrap=True)
+        if e.filename == "standard output":  # what is still buffered for it would only fail again at exit
+            os.dup2(os.open(os.devnull, os.O_WRONLY), 1)
         sys.exit(1)
     except Exception as e:  # not an input error: those are handled by each command
         if debugging():

@@ -237,3 +237,22 @@ def test_a_deleted_current_folder_or_too_few_file_descriptors_are_named_not_call
     assert few.returncode == 1
     assert few.stderr.endswith("altl: error: too many open files for the limit of this process (Too many open files; "
                                "ulimit -n raises it)\n"), few.stderr
+
+
+@pytest.mark.parametrize("args", [["--scene", "paper", "--json", "-"], ["--scene", "random", "--trials", "20"]],
+                         ids=["json", "table"])
+def test_standard_output_cut_off_by_a_file_size_limit_is_an_error_not_a_success(tmp_path, args):
+    # Python's buffered writer took the short write a limit allows as the whole: exit 0, the JSON cut off
+    import resource
+    import subprocess
+    import sys
+
+    def limited() -> None:
+        resource.setrlimit(resource.RLIMIT_FSIZE, (1024, 1024))
+
+    with open(tmp_path / "out", "wb") as out:
+        proc = subprocess.run([sys.executable, "-m", "altl", "evaluate", "sandwich", *args], stdout=out,
+                              stderr=subprocess.PIPE, text=True, timeout=300, preexec_fn=limited)
+    assert proc.returncode == 1
+    assert proc.stderr.endswith("altl: error: standard output: cannot write: File too large\n"), proc.stderr
+    assert "Exception ignored" not in proc.stderr and "Traceback" not in proc.stderr
