@@ -7,7 +7,10 @@ nothing for root or a read-only mount). ``-`` means standard output, where an op
 
 from __future__ import annotations
 
+import contextlib
+import errno
 import os
+import stat
 import sys
 import tempfile
 from collections.abc import Callable, Collection, Iterable, Sequence
@@ -18,6 +21,13 @@ from typing import IO, Any
 from altl.errors import InputError
 
 STDOUT = "-"  # as a file name: standard output
+_STDOUT_NAMES = (STDOUT, "/dev/stdout", "/dev/fd/1", "/proc/self/fd/1")  # what names it: written as '-' is
+
+
+def is_stdout(path: Path | str | None) -> bool:
+    """Whether ``path`` names standard output: ``-``, or ``/dev/stdout`` and its aliases (opened as a
+    file it would be emptied, or replaced, under the shell's ``>>``)."""
+    return path is not None and str(path) in _STDOUT_NAMES
 
 
 def identity(path: Path | str) -> object:
@@ -40,7 +50,7 @@ def check_outputs(outputs: dict[str, Path | str | None], pipes: Collection[str] 
     that ``made`` plans (``--record``'s sessions), written before the outputs. Files are compared as
     what they are, through links too (``identity``). Whether one writes to stdout; else an
     ``InputError`` naming the option."""
-    piped = [what for what in pipes if str(outputs.get(what)) == STDOUT]
+    piped = [what for what in pipes if is_stdout(outputs.get(what))]
     if len(piped) > 1:
         raise InputError(f"only one output can be '-' (stdout), not {' and '.join(piped)}", field=piped[1])
     read = {identity(given) for given in inputs}
@@ -82,18 +92,18 @@ class Made:
 def not_stdout(path: Path | str | None, what: str, why: str, noun: str = "file") -> None:
     """An ``InputError`` naming the option ``what`` when ``path`` is ``-``: a session file (or a
     folder of them) is no stream; ``why`` says what stdout cannot be for it."""
-    if path is not None and str(path) == STDOUT:
+    if is_stdout(path):
         raise InputError(f"{why}; give a {noun} name (./- for a {noun} named '-')", field=what)
 
 
 def shown_target(path: Path | str) -> str:
     """``path`` as a message names it: ``stdout`` for ``-``."""
-    return "stdout" if str(path) == STDOUT else str(path)
+    return "stdout" if is_stdout(path) else str(path)
 
 
 def table_target(path: Path | None, what: str) -> Path | IO[str] | None:
     """Where a table option (``--csv``, ``--queries-csv``) writes: ``path`` checked, or stdout for ``-``."""
-    if path is None or str(path) != STDOUT:
+    if path is None or not is_stdout(path):
         return path if path is None else writable_file(path, what)
     return sys.stdout
 
@@ -114,6 +124,8 @@ def _probe(folder: Path, what: str) -> None:
 def writable_file(path: Path, what: str) -> Path:
     """``path`` as a file that can be written (its folder created); ``what`` names the option."""
     path = Path(path)
+    if _loop(path):
+        raise InputError(f"{str(path)!r} is a loop of symbolic links; give a file name", field=what)
     if path.is_dir():
         raise InputError(f"{str(path)!r} is a folder; give a file name", field=what)
     _probe(path.parent if str(path.parent) else Path("."), what)
@@ -125,12 +137,27 @@ def writable_file(path: Path, what: str) -> Path:
     return path
 
 
+def _loop(path: Path) -> bool:
+    """Whether ``path`` is a symbolic link that leads back to itself (nothing can be written there)."""
+    try:
+        os.stat(path)
+    except OSError as e:
+        return e.errno == errno.ELOOP
+    except ValueError:
+        return False
+    return False
+
+
 def writable_plot(plot: Path) -> None:
     """``--plot``'s figure and the data beside it can be written, in a format matplotlib writes (found
     before any work, not after it)."""
     from altl.evaluation.plots import CSV_COLUMNS, check_plot_file, csv_path
 
     writable_file(plot, "--plot")
+    with contextlib.suppress(OSError):  # a figure is written whole and in one piece: to a file
+        if not stat.S_ISREG(os.stat(plot).st_mode):
+            raise InputError(f"{str(plot)!r} is not a regular file (a FIFO, a device); a figure is written to a "
+                             "file", field="--plot")
     own_beside(csv_path(plot), ",".join(CSV_COLUMNS), "--plot")
     check_plot_file(plot)
 

@@ -14,8 +14,9 @@ from __future__ import annotations
 
 import contextlib
 import csv
+import io
 import statistics
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Iterable, Iterator, Mapping, Sequence
 from pathlib import Path
 from typing import IO, Any
 
@@ -165,13 +166,31 @@ def write_csv(path: Target, columns: Sequence[str], rows: Iterable[Mapping[str, 
     with contextlib.ExitStack() as files:  # a file is written whole or not at all (its earlier content kept)
         # a file name that is not UTF-8 (a session_file) as its escape, "b\\udcffad", as in the run JSON
         f = (files.enter_context(open(files.enter_context(replacing(path)), "w", newline="", encoding="utf-8",
-                                      errors="backslashreplace")) if isinstance(path, Path) else path)
+                                      errors="backslashreplace")) if isinstance(path, Path)
+             else files.enter_context(_utf8(path)))
         writer = csv.writer(f)
         writer.writerow(columns)
         for row in rows:
             writer.writerow([_cell(row.get(c)) for c in columns])
             n += 1
     return n
+
+
+@contextlib.contextmanager
+def _utf8(stream: IO[str]) -> Iterator[IO[str]]:
+    """``stream`` (stdout) written in UTF-8, as a file is, whatever its own encoding: a table is data,
+    which a terminal's ASCII would turn to ``?``."""
+    buffer = getattr(stream, "buffer", None)
+    if buffer is None or str(getattr(stream, "encoding", "")).lower().replace("-", "") == "utf8":
+        yield stream
+        return
+    stream.flush()
+    wrapper = io.TextIOWrapper(buffer, encoding="utf-8", errors="backslashreplace", newline="")
+    try:
+        yield wrapper
+    finally:
+        wrapper.flush()
+        wrapper.detach()  # the stream keeps its buffer
 
 
 def write_run_tables(runs: Sequence[Mapping[str, Any]], runs_csv: Target | None, queries_csv: Target | None,

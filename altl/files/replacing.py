@@ -9,6 +9,7 @@ never a cut-off one; the failure names the file. What is not a regular file (a F
 from __future__ import annotations
 
 import contextlib
+import errno
 import os
 import secrets
 import stat
@@ -16,6 +17,7 @@ from collections.abc import Iterator
 from pathlib import Path
 
 from altl.errors import OutputError
+from altl.files.salvage import MAGIC
 
 
 @contextlib.contextmanager
@@ -25,9 +27,14 @@ def replacing(path: str | Path) -> Iterator[Path]:
     target = Path(os.path.realpath(path))
     try:
         mode = os.stat(target).st_mode
-    except OSError:
+    except OSError as e:
+        if e.errno == errno.ELOOP:  # a loop of links is no place to write, nor one to put a file in
+            raise OutputError(f"{path}: cannot write: a loop of symbolic links") from None
         mode = None  # a new file (or one the write will say why it cannot make)
-    if mode is not None and not stat.S_ISREG(mode):
+    if mode is not None and stat.S_ISREG(mode) and _is_session_file(target):
+        raise OutputError(f"{path}: is a session file, and altl never overwrites one; give another name")
+    if mode is not None and not stat.S_ISREG(mode) or str(path).startswith(("/dev/", "/proc/")):
+        # a FIFO, a device, a descriptor (/dev/stderr: renamed over, the file it points to would be lost)
         with _named(path):
             yield Path(path)
         return
@@ -47,6 +54,15 @@ def replacing(path: str | Path) -> Iterator[Path]:
     finally:
         with contextlib.suppress(OSError):
             os.unlink(part)  # gone when renamed; else what was written of the new content
+
+
+def _is_session_file(path: Path) -> bool:
+    """Whether the file at ``path`` starts as an MCAP session file does."""
+    try:
+        with path.open("rb") as f:
+            return f.read(len(MAGIC)) == MAGIC
+    except OSError:
+        return False
 
 
 @contextlib.contextmanager

@@ -153,3 +153,54 @@ def test_a_plot_made_again_writes_over_its_own_data(tmp_path):
         result = runner.invoke(app, ["evaluate", "sandwich", "--trials", "2", "--plot", str(figure)])
         assert result.exit_code == 0, result.output
     assert (tmp_path / "fig.csv").read_text().startswith("panel,task,strategy")
+
+
+@pytest.mark.parametrize("args", [["teach", "--out", "loop.mcap"], ["export", str(SESSIONS / "paper-coffee.mcap"),
+                                                                     "--queries-csv", "loop.mcap"],
+                                  ["evaluate", "coffee", "--json", "loop.mcap"]], ids=["teach", "export", "evaluate"])
+def test_a_loop_of_symbolic_links_as_an_output_is_refused_and_left_as_it_is(tmp_path, monkeypatch, args):
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "loop.mcap").symlink_to("other.mcap")
+    (tmp_path / "other.mcap").symlink_to("loop.mcap")
+    result = runner.invoke(app, args, input="")
+    assert result.exit_code == 2, result.output
+    assert "'loop.mcap' is a loop of symbolic links; give a file name" in result.output
+    assert (tmp_path / "loop.mcap").is_symlink() and (tmp_path / "other.mcap").is_symlink()
+
+
+def test_a_figure_onto_a_fifo_is_refused_before_any_work(tmp_path):
+    import os
+
+    os.mkfifo(tmp_path / "fig.png")
+    result = runner.invoke(app, ["evaluate", "coffee", "--plot", str(tmp_path / "fig.png")])
+    assert result.exit_code == 2
+    assert "is not a regular file (a FIFO, a device); a figure is written to a file" in result.output
+
+
+def test_dev_stdout_is_standard_output_so_what_the_shell_appended_to_stays(tmp_path):
+    # Opened as a file, /dev/stdout was replaced (renamed over): what >> had kept there was lost
+    import subprocess
+    import sys
+
+    out = tmp_path / "log.txt"
+    out.write_text("earlier\n")
+    with out.open("a") as f:
+        proc = subprocess.run([sys.executable, "-m", "altl", "evaluate", "coffee", "--csv", "/dev/stdout"], stdout=f,
+                              stderr=subprocess.PIPE, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr
+    text = out.read_text()
+    assert text.startswith("earlier\n") and "task,strategy" in text and "serve-coffee" in text
+    both = runner.invoke(app, ["evaluate", "coffee", "--json", "-", "--csv", "/dev/stdout"])
+    assert both.exit_code == 2 and "only one output can be '-' (stdout), not --json and --csv" in both.output
+
+
+def test_the_library_does_not_write_a_table_over_a_session_file(tmp_path):
+    from altl.errors import OutputError
+    from altl.evaluation.tables import write_run_tables
+
+    victim = tmp_path / "s.mcap"
+    shutil.copy(SESSIONS / "paper-coffee.mcap", victim)
+    before = victim.read_bytes()
+    with pytest.raises(OutputError, match="is a session file, and altl never overwrites one"):
+        write_run_tables([], victim, None)
+    assert victim.read_bytes() == before

@@ -137,3 +137,17 @@ def test_an_output_encoding_without_unicode_prints_what_it_can_instead_of_an_int
         text = proc.stdout.decode(encoding)
         assert ("task 'make-sandwich'" if args[0] == "validate" else "serve-coffee" if args[0] == "evaluate"
                 else "Saved to") in text + proc.stderr.decode(encoding)
+
+
+def test_a_table_on_stdout_is_utf8_data_whatever_the_terminals_encoding(tmp_path):
+    # The look of a screen may fall back to '?', a table's data may not: it reads as a file of it would
+    import shutil
+
+    shutil.copytree(SESSIONS.parent / "tasks" / "domains", tmp_path / "domains")
+    task = tmp_path / "kase.yaml"
+    task.write_text((SESSIONS.parent / "tasks" / "sandwich.yaml").read_text(encoding="utf-8").replace(
+        "name: make-sandwich", "name: käse-brot"), encoding="utf-8")
+    proc = subprocess.run([sys.executable, "-m", "altl", "evaluate", str(task), "--scene", "paper", "--csv", "-"],
+                          env={**os.environ, "PYTHONIOENCODING": "ascii"}, capture_output=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout.decode("utf-8").splitlines()[1].startswith("käse-brot,paper,oracle,")

@@ -26,9 +26,9 @@ from altl.cli.arguments import (
 )
 from altl.cli.output import counted, err, fail, out
 from altl.cli.writable import (
-    STDOUT,
     Made,
     check_outputs,
+    is_stdout,
     not_stdout,
     shown_target,
     table_target,
@@ -199,7 +199,7 @@ def _evaluate(tasks: list[str] | None, trials: int, seed: int, scene: str | None
                           pipes=("--json", "--csv", "--queries-csv"), inputs=[f for p in paths for f in read_by(p)],
                           made=None if record is None else Made("--record", record,
                                                                  lambda: filter(None, planned_files(specs))))
-    if json_file not in (None, STDOUT):
+    if json_file is not None and not is_stdout(json_file):
         writable_file(Path(json_file), "--json")
     if plot is not None:
         writable_plot(plot)
@@ -218,7 +218,7 @@ def _evaluate(tasks: list[str] | None, trials: int, seed: int, scene: str | None
     if stop is not None:
         doc["partial"] = True
     messages, nothing = err(), stop is not None and not runs  # nothing finished: no table to show
-    if json_file == STDOUT:  # stopped before any run finished too: the partial document, with no runs
+    if is_stdout(json_file):  # stopped before any run finished too: the partial document, with no runs
         sys.stdout.write(json.dumps(doc, indent=1) + "\n")
     elif not piped and not nothing:  # a table on stdout is written below, alone
         console = out()
@@ -227,7 +227,7 @@ def _evaluate(tasks: list[str] | None, trials: int, seed: int, scene: str | None
                 console.print(table_two(run))
         else:
             console.print(summary_table(doc["summary"]))
-    if json_file not in (None, STDOUT):
+    if json_file is not None and not is_stdout(json_file):
         from altl.files.replacing import replacing
 
         with replacing(json_file) as part:  # an earlier file stays whole if this one cannot be written

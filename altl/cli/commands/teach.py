@@ -118,7 +118,10 @@ def _teach(task_name: str | None, scene: str | None, demos: int, seed: int, out_
     scene_name, objects = scene_objects(task, scene or default_scene(task), rngs.scene, options.scene_objects)
     get_strategy(strategy)  # an unknown name is refused before anything is shown
     config = SessionConfig(task, scene_name, objects, options, strategy=strategy, seed=seed, demos=demos)
-    path = (out_file or default_session_path(task.name)).resolve()
+    try:
+        path = (out_file or default_session_path(task.name)).resolve()
+    except (OSError, RuntimeError):  # a loop of symbolic links (RuntimeError before Python 3.13)
+        raise InputError(f"{str(out_file)!r} is a loop of symbolic links; give a file name", field="--out") from None
     if sys.stdin is None:  # started with stdin closed (<&-): no answers will come, end at once
         sys.stdin = open(os.devnull)  # noqa: SIM115 - stays open for the life of the process
     if isinstance(sys.stdin, io.TextIOWrapper):  # bytes that are not UTF-8 reach the prompt, which names them
