@@ -24,7 +24,7 @@ from importlib.metadata import entry_points
 from typing import Any
 
 from altl.core.stops import signalled
-from altl.core.text import one_line
+from altl.core.text import has_control, one_line
 from altl.errors import InputError, PluginError
 
 
@@ -189,3 +189,11 @@ def _qualname(factory: object) -> str:
 def returned(kind: str, name: str, call: str, value: object, expected: str) -> PluginError:
     """The ``PluginError`` for a plug-in whose ``call`` returned ``value``, which is not ``expected``."""
     return PluginError(f"plug-in {kind} {name!r} returned {shown(value)} from {call}, not {expected}")
+
+
+def registrable(kind: str, name: object, factory: object) -> None:
+    """``InputError`` unless ``name`` is a non-empty string of one line and ``factory`` can be called:
+    what ``register_strategy`` and ``register_teacher`` take (a name is recorded and listed)."""
+    if not (isinstance(name, str) and name.strip() and not has_control(name)) or not callable(factory):
+        raise InputError(f"register_{kind} takes a name (a non-empty string of one line) and a factory, got "
+                         f"{name!r:.60} and {factory!r:.60}")

@@ -183,9 +183,9 @@ def recorded_session(path: str | Path) -> Iterator[Emit]:
     except BaseException as e:
         if recorder.messages == 0:
             recorder.abandon()  # stopped before the session began: no file is left that holds none
-        elif stop_reason(e) is not None or not isinstance(e, Exception):
-            recorder.close(stopped=stop_reason(e))  # another SystemExit: an exit, not a stop
-        else:  # a teacher that raised, a plug-in's mistake: the record does not end for the teacher
+        elif stop_reason(e) is not None:
+            recorder.close(stopped=stop_reason(e))
+        else:  # a teacher that raised (SystemExit too), a plug-in's mistake: the record does not end for the teacher
             recorder.close(stopped=f"{type(e).__name__}: {e}"[:600], by="error")
         raise
     recorder.close()

@@ -10,12 +10,14 @@ from typing import Any
 import numpy as np
 
 from altl.core.options import Options
-from altl.errors import ContradictionError
+from altl.core.plugins import shown
+from altl.errors import ContradictionError, PluginError
 from altl.learning.learner import Evidence, Update
 from altl.learning.recovery import RecoveryPolicy
 from altl.sessions import events as ev
 from altl.sessions.state import Given, LoopState, taken_back, undo_target
 from altl.teachers import Question, Quit, Teacher, Undo, Yes
+from altl.teachers.protocol import reply_problem
 
 
 class Answering:
@@ -34,14 +36,22 @@ class Answering:
     _emit: Callable[[Any], None]
 
     # -- answers, updates, contradictions ------------------------------------------------------------
+    def _checked(self, call: str, reply: Any) -> Any:
+        """``reply``, which the teacher returned from ``call``, if it is one: any teacher's, as the
+        session file must hold only what it reads back (a ``seconds`` of -3 made it unreadable)."""
+        what = reply_problem(reply)
+        if what is not None:
+            raise PluginError(f"teacher {self.teacher.kind!r} returned {shown(reply)} from {call}{what}")
+        return reply
+
     def _answer(self, question: Question, settled: tuple[float, float] | None = None) -> bool | Undo | Quit:
         repeated, seconds = bool(self._again), None
         if repeated:
             value = self._again.pop(0).answer  # given before the answer an undo took back: given again
         else:
-            answer = self.teacher.answer(question)
+            answer = self._checked("answer()", self.teacher.answer(question))
             while isinstance(answer, Undo) and self._nothing_to_take_back():
-                answer = self.teacher.answer(question)
+                answer = self._checked("answer()", self.teacher.answer(question))
             if isinstance(answer, (Undo, Quit)):
                 return answer
             value, seconds = answer.value, answer.seconds
@@ -65,9 +75,9 @@ class Answering:
         if repeated:
             kept = self._again.pop(0).answer
         else:
-            keep = self.teacher.confirm_contradiction(message)
+            keep = self._checked("confirm_contradiction()", self.teacher.confirm_contradiction(message))
             while isinstance(keep, Undo) and self._nothing_to_take_back():
-                keep = self.teacher.confirm_contradiction(message)
+                keep = self._checked("confirm_contradiction()", self.teacher.confirm_contradiction(message))
             if isinstance(keep, (Undo, Quit)):
                 return keep
             kept, seconds = isinstance(keep, Yes), keep.seconds

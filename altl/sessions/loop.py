@@ -13,6 +13,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from altl.core.evolve import evolve
+from altl.core.plugins import shown as shown_value
 from altl.core.rngs import Rngs
 from altl.core.stops import check_stopped
 from altl.errors import AltlError, PluginError
@@ -23,7 +24,8 @@ from altl.sessions import events as ev
 from altl.sessions.executing import Executing
 from altl.sessions.runs import SessionConfig, SessionResult
 from altl.sessions.state import Given, LoopState
-from altl.teachers import Quit, Teacher, Undo, teacher_id_of
+from altl.teachers import Demonstration, Quit, Teacher, Undo, teacher_id_of
+from altl.teachers.protocol import kind_of
 
 Listener = Callable[[ev.Event], None]
 
@@ -87,7 +89,7 @@ class Session(Executing):
             PluginError: a plug-in teacher or strategy misbehaved; it says in which task and trial.
         """
         t0 = time.perf_counter()
-        self._emit(ev.SessionStarted(self.config, self.teacher.kind, teacher_id_of(self.teacher)))
+        self._emit(ev.SessionStarted(self.config, kind_of(self.teacher), teacher_id_of(self.teacher)))
         try:
             stopped_by = self._run()
         except PluginError as e:
@@ -181,7 +183,10 @@ class Session(Executing):
         shown = self.teacher.demonstrate(self.table, s.demos_given)
         self.physics_s += time.perf_counter() - t
         if isinstance(shown, Quit):
-            return shown
+            return self._checked("demonstrate()", shown)
+        if not isinstance(shown, Demonstration):  # a teacher of a program's own, called as it is
+            raise PluginError(f"teacher {self.teacher.kind!r} returned {shown_value(shown)} from demonstrate(), not "
+                              "a Demonstration or Quit")
         if len(shown.placements) != len(self.task.actions):
             raise AltlError(
                 f"a demonstration has {len(shown.placements)} steps, the task has {len(self.task.actions)}"

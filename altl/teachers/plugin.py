@@ -9,7 +9,6 @@ naming it and the call, not a failure somewhere in the loop. The built-in oracle
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable
 from typing import TYPE_CHECKING, Any
 
@@ -20,12 +19,11 @@ from altl.core.options import Options
 from altl.core.plugins import call_plugin, make_plugin, plugin_attribute, returned, shown
 from altl.core.text import has_control
 from altl.errors import PluginError
-from altl.teachers.protocol import Answer, Demonstration, No, Question, Quit, Teacher, Undo, Yes
+from altl.teachers.protocol import Answer, Demonstration, Question, Quit, Teacher, reply_problem
 
 if TYPE_CHECKING:
     from altl.world.table import Table
 
-ANSWERS = "Yes/No/Undo/Quit"
 METHODS = ("answer", "demonstrate", "confirm_contradiction")
 
 
@@ -68,27 +66,11 @@ class PluginTeacher:
         return self._checked(call, call_plugin("teacher", self.kind, call, method, *args))
 
     def _checked(self, call: str, answer: Any) -> Any:
-        """``answer``, which the plug-in returned from ``call``, if it is one (``_problem``)."""
-        what = call_plugin("teacher", self.kind, call, _problem, answer)
+        """``answer``, which the plug-in returned from ``call``, if it is one (``reply_problem``)."""
+        what = call_plugin("teacher", self.kind, call, reply_problem, answer)
         if what is not None:
             raise PluginError(f"plug-in teacher {self.kind!r} returned {shown(answer)} from {call}{what}")
         return answer
-
-
-def _problem(answer: object) -> str | None:
-    """What is wrong with ``answer`` as a teacher's reply (the end of a sentence), or ``None``."""
-    if isinstance(answer, (Yes, No)):
-        if isinstance(answer, Yes) == isinstance(answer, No) or answer.value is not isinstance(answer, Yes):
-            return ": a Yes's value is True and a No's False"
-        s = answer.seconds
-        if s is not None and (isinstance(s, bool) or not isinstance(s, (int, float)) or not math.isfinite(s) or s < 0):
-            return ": seconds must be None or a finite time of at least 0"
-        return None
-    if isinstance(answer, Quit):
-        if not isinstance(answer.reason, str) or not isinstance(answer.said, bool):
-            return ": a Quit's reason is a string and said is True or False"
-        return None
-    return None if isinstance(answer, Undo) else f", not {ANSWERS}"
 
 
 def plugin_teacher(name: str, factory: Callable[..., Any], task: Task, options: Options,

@@ -9,6 +9,7 @@ prints and reads).
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, ClassVar, Protocol
@@ -218,6 +219,34 @@ class Teacher(Protocol):
         """An answer contradicts earlier ones: keep it (``Yes``, the learner recovers), take it back
         (``No``) or end the session (``Quit``)."""
         ...
+
+
+ANSWERS = "Yes/No/Undo/Quit"
+
+
+def reply_problem(answer: object) -> str | None:
+    """What is wrong with ``answer`` as a teacher's reply (the end of a sentence), or ``None``."""
+    if isinstance(answer, (Yes, No)):
+        if isinstance(answer, Yes) == isinstance(answer, No) or answer.value is not isinstance(answer, Yes):
+            return ": a Yes's value is True and a No's False"
+        s = answer.seconds
+        if s is not None and (isinstance(s, bool) or not isinstance(s, (int, float)) or not math.isfinite(s) or s < 0):
+            return ": seconds must be None or a finite time of at least 0"
+        return None
+    if isinstance(answer, Quit):
+        if not isinstance(answer.reason, str) or not isinstance(answer.said, bool):
+            return ": a Quit's reason is a string and said is True or False"
+        return None
+    return None if isinstance(answer, Undo) else f", not {ANSWERS}"
+
+
+def kind_of(teacher: Teacher) -> str:
+    """``teacher``'s ``kind``; ``InputError`` if it is not a non-empty string of one line (the session
+    file records it, and a file that cannot say who taught is not read back)."""
+    kind = getattr(teacher, "kind", None)
+    if not (isinstance(kind, str) and kind.strip() and not has_control(kind)):
+        raise InputError(f"a teacher's kind is a non-empty string without control characters, got {kind!r:.80}")
+    return kind
 
 
 def teacher_id_of(teacher: Teacher) -> str | None:

@@ -21,7 +21,7 @@ import numpy as np
 
 from altl.core.domain import Task
 from altl.core.options import Options
-from altl.core.plugins import loaded_factory, shadowed, usable
+from altl.core.plugins import loaded_factory, registrable, shadowed, usable
 from altl.errors import InputError
 from altl.teachers.oracle import OracleTeacher
 from altl.teachers.plugin import plugin_teacher
@@ -84,6 +84,7 @@ def register_teacher(name: str, factory: TeacherFactory) -> None:
     Raises:
         InputError: ``name`` is already taken.
     """
+    registrable("teacher", name, factory)
     if name in TEACHERS:
         raise InputError(f"there is already a teacher called {name!r}", field="--teacher")
     TEACHERS[name] = factory

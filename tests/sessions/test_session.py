@@ -146,3 +146,98 @@ def test_a_teacher_id_that_is_not_one_line_of_text_is_refused_before_the_session
     with pytest.raises(InputError, match="teacher_id is None or a non-empty string without control characters"):
         session.run()
     assert events == []  # nothing recorded of a session that cannot say who taught
+
+
+def _direct_session(sandwich, teacher_class, path):
+    """A session of ``teacher_class`` passed to Session directly, recorded to ``path``; what it raised."""
+    from altl.core.options import task_options
+    from altl.core.rngs import make_rngs
+    from altl.files.recording import recorded_session
+    from altl.sessions.loop import Session
+    from altl.sessions.runs import SessionConfig
+    from altl.sessions.wire import EventRecorder
+
+    options, rngs = task_options(sandwich), make_rngs(0)
+    config = SessionConfig(sandwich, "paper", sandwich.scenes["paper"], options, seed=0)
+    try:
+        with recorded_session(path) as emit:
+            Session(config, teacher_class(sandwich, options, rngs.teacher), rngs, EventRecorder(emit)).run()
+    except BaseException as e:  # noqa: BLE001 - what the session raised is the test's to look at
+        return e
+    return None
+
+
+@pytest.mark.parametrize(("reply", "said"), [
+    (lambda a: type(a)(seconds=-3.0), "returned Yes(seconds=-3.0) from answer(): seconds must be None or a finite "
+                                      "time of at least 0"),
+    (lambda a: "yes", "returned 'yes' from answer(), not Yes/No/Undo/Quit"),
+])
+def test_a_direct_teachers_bad_reply_is_refused_and_its_session_file_stays_readable(sandwich, tmp_path, reply, said):
+    # The reply went into the file unchecked, and no altl tool could read the file back
+    from altl.errors import PluginError
+    from altl.evaluation.studies import read_session_run
+    from altl.teachers import OracleTeacher
+
+    class Careless(OracleTeacher):
+        kind = "careless"
+
+        def answer(self, question):
+            return reply(super().answer(question))
+
+    raised = _direct_session(sandwich, Careless, tmp_path / "s.mcap")
+    assert isinstance(raised, PluginError) and f"teacher 'careless' {said}" in str(raised)
+    back = read_session_run(tmp_path / "s.mcap")
+    assert back.run["stopped_by"].startswith(f"error: PluginError: teacher 'careless' {said}")
+
+
+def test_a_direct_teacher_that_exits_is_recorded_as_ended_by_an_error(sandwich, tmp_path):
+    from altl.evaluation.studies import read_session_run
+    from altl.teachers import OracleTeacher
+
+    class Exiting(OracleTeacher):
+        kind = "exiting"
+
+        def answer(self, question):
+            raise SystemExit(0)
+
+    assert isinstance(_direct_session(sandwich, Exiting, tmp_path / "s.mcap"), SystemExit)
+    assert read_session_run(tmp_path / "s.mcap").run["stopped_by"] == "error: SystemExit: 0"
+
+
+@pytest.mark.parametrize("kind", [7, "", "a\nb"])
+def test_a_teacher_kind_that_is_not_one_line_of_text_is_refused_before_anything_is_recorded(sandwich, tmp_path, kind):
+    from altl.errors import InputError
+    from altl.teachers import OracleTeacher
+
+    odd = type("Odd", (OracleTeacher,), {"kind": kind})
+    raised = _direct_session(sandwich, odd, tmp_path / "s.mcap")
+    assert isinstance(raised, InputError) and "a teacher's kind is a non-empty string" in str(raised)
+    assert not (tmp_path / "s.mcap").exists()
+
+
+@pytest.mark.parametrize("noise", [float("nan"), -1.0, 1.5])
+def test_noise_outside_zero_to_one_is_refused_by_the_session_and_the_batch(sandwich, noise):
+    from altl.errors import InputError
+    from altl.sessions.runs import SessionConfig
+
+    with pytest.raises(InputError, match="is not a probability in \\[0, 1\\]"):
+        SessionConfig(sandwich, "paper", sandwich.scenes["paper"], _options(sandwich), seed=0, noise=noise)
+    with pytest.raises(InputError, match="is not a probability in \\[0, 1\\]"):
+        run_trial(spec("sandwich", noise=noise))
+
+
+def _options(task):
+    from altl.core.options import task_options
+
+    return task_options(task)
+
+
+@pytest.mark.parametrize(("name", "factory"), [(5, object), ("a\nb", object), ("", object), ("mine", 42)])
+def test_registering_a_strategy_or_teacher_takes_a_name_of_one_line_and_a_factory(name, factory):
+    from altl.errors import InputError
+    from altl.learning.strategies import register_strategy
+    from altl.teachers.registry import register_teacher
+
+    for register in (register_strategy, register_teacher):
+        with pytest.raises(InputError, match="takes a name \\(a non-empty string of one line\\) and a factory"):
+            register(name, factory)

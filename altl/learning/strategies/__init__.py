@@ -15,7 +15,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
-from altl.core.plugins import loaded_factory, shadowed, usable
+from altl.core.plugins import loaded_factory, registrable, shadowed, usable
 from altl.errors import InputError
 from altl.learning.strategies.base import Choice, Strategy, pick_best
 from altl.learning.strategies.one_kind import FeatureOnlyStrategy, LabelOnlyStrategy
@@ -67,6 +67,7 @@ def register_strategy(name: str, factory: Callable[[], Strategy]) -> None:
     Raises:
         InputError: ``name`` is taken by a built-in strategy or an earlier registration.
     """
+    registrable("strategy", name, factory)
     if name in STRATEGIES:
         raise InputError(f"there is already a strategy called {name!r}", field="--strategy")
     STRATEGIES[name] = factory
