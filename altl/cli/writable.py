@@ -151,7 +151,7 @@ def _loop(path: Path) -> bool:
 def writable_plot(plot: Path) -> None:
     """``--plot``'s figure and the data beside it can be written, in a format matplotlib writes (found
     before any work, not after it)."""
-    from altl.evaluation.plots import CSV_COLUMNS, check_plot_file, csv_path
+    from altl.evaluation.figure_files import CSV_COLUMNS, check_plot_file, csv_path
 
     writable_file(plot, "--plot")
     with contextlib.suppress(OSError):  # a figure is written whole and in one piece: to a file

@@ -22,22 +22,21 @@ from __future__ import annotations
 
 import csv
 import re
-import shutil
 import warnings
 from collections import defaultdict
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any, NamedTuple
+from typing import Any
 
 import numpy as np
 
-from altl.errors import AltlError, InputError
+from altl.errors import InputError
+from altl.evaluation.figure_files import CSV_COLUMNS, Plotted, check_plot_file, csv_path, load_pyplot
 from altl.evaluation.intervals import wilson
 from altl.evaluation.summary import stopped
 from altl.files.replacing import replacing
 
-CSV_COLUMNS = ("panel", "task", "strategy", "recovery", "noise", "teacher_error", "x", "y", "low", "high", "n",
-               "ci_low", "ci_high", "stopped")
+__all__ = ["CSV_COLUMNS", "Plotted", "check_plot_file", "csv_path", "load_pyplot", "plot_runs", "runs_figure"]
 # Runs the teacher (or a signal) ended are left out of both panels, as of the summary's figures, and
 # counted: by (task, strategy, recovery, noise, assumed error).
 Halted = dict[tuple[str, str, str, float, float], int]
@@ -89,7 +88,7 @@ def _answers_panel(ax: Any, runs: Sequence[dict[str, Any]], task: str, rows: lis
     from matplotlib.ticker import MaxNLocator
 
     if not any(r["task"] == task for r in runs):
-        ax.set_title(f"{task}: every run was stopped by the teacher")
+        ax.set_title(f"{task}: every run was stopped (by its teacher, a signal or an error)")
         return
     first = min((r["noise"], r.get("teacher_error", 0.0)) for r in runs if r["task"] == task)
     # one curve per (strategy, recovery rule): the rules' runs at one condition are not pooled
@@ -190,6 +189,10 @@ def _correct_panel(ax: Any, runs: Sequence[dict[str, Any]], rows: list[tuple], h
                     linestyle=styles[tasks.index(task) % 4], label=label)
         for x, y, (lo, hi), n, out in zip(xs, ys, bounds, ns, left_out, strict=True):
             rows.append(("correct", task, strategy, recovery, x, eps, x, y, lo, hi, n, lo, hi, out))
+    for (task, strategy, recovery, noise, eps), out in sorted(halted.items()):  # a line of stopped runs alone
+        if (task, strategy, recovery, eps) not in groups:
+            ax.plot([], [], marker="o", linestyle="none", label=f"{task}, {strategy}, {recovery}, assumed error "
+                    f"{eps:g} (noise {noise:g}: n=0, {out} stopped left out)")
     ax.set_title("learned criteria correct vs. answer noise")
     ax.set_xlabel("probability a yes/no answer is flipped\nbars: 95 % Wilson intervals")
     ax.set_ylabel("share of runs correct")
@@ -198,19 +201,6 @@ def _correct_panel(ax: Any, runs: Sequence[dict[str, Any]], rows: list[tuple], h
         ax.set_xticks(noises)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.33), ncol=1, frameon=False)
-
-
-def csv_path(path: Path) -> Path:
-    """Where the data behind the figure at ``path`` is written."""
-    return Path(path).with_suffix(".csv")
-
-
-class Plotted(NamedTuple):
-    """What ``plot_runs`` wrote: the CSV beside the figure, and the characters of the names that the
-    font has no glyph for (drawn as boxes: a task named in a script DejaVu Sans lacks)."""
-
-    data: Path
-    missing: str
 
 
 def plot_runs(runs: Sequence[dict[str, Any]], path: Path) -> Plotted:
@@ -267,33 +257,3 @@ def runs_figure(runs: Sequence[dict[str, Any]]) -> tuple[Any, list[tuple]]:
     for ax in axes[n_panels:]:
         ax.remove()
     return fig, rows
-
-
-def check_plot_file(path: Path) -> None:
-    """That matplotlib writes the picture format ``path``'s suffix names, else an ``InputError`` (found
-    before the first trial, not after the last); an ``AltlError`` when matplotlib is missing."""
-    load_pyplot()
-    import matplotlib
-    from matplotlib.backend_bases import FigureCanvasBase
-
-    formats = set(FigureCanvasBase.get_supported_filetypes())
-    tex = matplotlib.rcParams["pgf.texsystem"]
-    if not shutil.which(tex):  # pgf is written through LaTeX: without it, savefig fails after the last trial
-        formats.discard("pgf")
-    suffix = path.suffix.lower().lstrip(".")
-    if suffix not in formats:
-        why = (f"matplotlib writes .pgf through {tex}, which is not installed" if suffix == "pgf" else
-               "the suffix names no picture format matplotlib writes")
-        raise InputError(f"{str(path)!r}: {why} (give one of {', '.join(sorted(formats))})", field="--plot")
-
-
-def load_pyplot() -> Any:
-    """matplotlib's pyplot on the file-only backend, or an ``AltlError`` naming the extra to install."""
-    try:
-        import matplotlib
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-    except ImportError:
-        raise AltlError("--plot needs matplotlib: python -m pip install 'altl[plot]'") from None
-    return plt

@@ -117,3 +117,28 @@ def test_the_library_says_what_it_cannot_plot_or_write_as_altl_errors(tmp_path):
         with pytest.raises(OutputError, match=r"gone/\w+\.\w+: cannot write: No such file or directory"):
             write()
     assert not list(tmp_path.iterdir())
+
+
+def test_a_condition_whose_runs_were_all_stopped_is_still_named_in_the_legend():
+    # A study where the one session of a condition was stopped: it vanished from the figure
+    from altl.evaluation.plots import load_pyplot, runs_figure
+
+    specs = make_specs([str(TASKS / "coffee.yaml")], ["paper"], [0.0], trials=2, seed=3, scene="random", demos=1,
+                       teacher_errors=(None, 0.1))
+    runs = run_trials(specs)
+    for r in runs:
+        if r["teacher_error"] == 0.1:
+            r["stopped_by"] = "signal: interrupted (Ctrl-C)"
+    fig, rows = runs_figure(runs)
+    try:
+        legend = [t.get_text() for t in fig.axes[-1].get_legend().get_texts()]
+        assert any("assumed error 0.1" in t and "n=0, 2 stopped left out" in t for t in legend), legend
+        assert not any(r[0] == "correct" and r[5] == 0.1 for r in rows)  # nothing drawn for it, so no data row
+    finally:
+        load_pyplot().close(fig)
+    stopped_only = runs_figure([r for r in runs if r["teacher_error"] == 0.1])[0]
+    try:
+        assert stopped_only.axes[0].get_title() == "serve-coffee: every run was stopped (by its teacher, a signal or " \
+                                                   "an error)"
+    finally:
+        load_pyplot().close(stopped_only)

@@ -146,7 +146,7 @@ def _evaluate(tasks: list[str] | None, trials: int, seed: int, scene: str | None
               teacher: str = "oracle") -> None:
     from altl.cli.render import summary_table
     from altl.cli.table_two import table_two
-    from altl.evaluation.plots import csv_path
+    from altl.evaluation.figure_files import csv_path
     from altl.evaluation.runner import make_specs, planned_files
     from altl.evaluation.summary import report, stopped
     from altl.files.recording import file_stem

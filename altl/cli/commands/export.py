@@ -50,7 +50,7 @@ def export(
 
 
 def _export(paths: list[Path], csv_file: Path | None, queries_csv: Path | None, plot: Path | None) -> int:
-    from altl.evaluation.plots import csv_path
+    from altl.evaluation.figure_files import csv_path
     from altl.evaluation.studies import read_session_run
     from altl.evaluation.tables import write_run_tables
 
