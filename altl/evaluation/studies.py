@@ -36,6 +36,7 @@ class SessionRun:
     times: dict[AnswerKey, float]
     note: str
     newer: str | None = None
+    started: float = 0.0  # when the session was recorded: its first message's log time (seconds since the epoch)
 
     @property
     def complete(self) -> bool:
@@ -57,4 +58,4 @@ def read_session_run(path: str | Path) -> SessionRun:
     run["session_file"] = str(path)
     run["complete"] = record.complete
     return SessionRun(run, answer_times(record.by_topic("/altl/answer")), record.end_note,
-                      written_by_newer(record.session.get("altl_version")))
+                      written_by_newer(record.session.get("altl_version")), record.started)

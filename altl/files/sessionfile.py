@@ -85,6 +85,7 @@ class SessionRecord:
     stopped: str | None = None
     fields: dict[str, frozenset[str]] = field(default_factory=dict)
     stopped_by: str = "signal"  # what ``stopped`` is: a ``signal`` or an ``error``
+    started: float = 0.0  # the log time of its first readable message, in seconds since the epoch
 
     @property
     def session(self) -> dict[str, Any]:
@@ -176,7 +177,7 @@ def read_session(source: str | Path | BinaryIO) -> SessionRecord:
     times = [m.log_time for m in found.messages]  # max - min: a file made elsewhere need not keep them in order
     seconds = (max(times) - min(times)) / 1e9
     return SessionRecord(name, messages, found.complete and not recovered, note, damaged, lost, seconds, stopped,
-                         _declared(found), by)
+                         _declared(found), by, min(times) / 1e9 if times else 0.0)
 
 
 def _recorded_version(data: bytes) -> object:

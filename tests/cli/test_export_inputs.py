@@ -52,7 +52,8 @@ def test_a_copy_of_a_session_file_is_left_out_and_named(folder):
     shutil.copy(folder / "a" / "X.mcap", folder / "a" / "Y.mcap")  # a backup beside it: one session, one row
     result = runner.invoke(app, ["export", "a/X.mcap", "a/Y.mcap", "--csv", "out.csv"])
     assert result.exit_code == 0, result.output
-    assert "a/Y.mcap: left out: the same bytes as a/X.mcap, a copy of that session" in " ".join(result.output.split())
+    assert ("a/Y.mcap: left out: the same bytes as a/X.mcap, which is kept: one session, counted once"
+            in " ".join(result.output.split()))
     assert "wrote 1 session" in result.output
     assert len((folder / "out.csv").read_text().splitlines()) == 2  # the header and one row
 

@@ -356,9 +356,10 @@ def test_a_session_made_with_a_strategy_not_installed_is_left_out_naming_it_and_
 def test_export_notes_a_teacher_who_taught_the_same_condition_twice_and_keeps_both_rows(tmp_path):
     answers = "\n" * 8 + "y\nq\n"  # both demonstrations, one answer, quit
     made = {}
-    for name, args in {"1-P07": ["--teacher-id", "P07"], "2-P07": ["--teacher-id", "P07"],
-                       "3-P07-random": ["--teacher-id", "P07", "--strategy", "random"],
-                       "4-P08": ["--teacher-id", "P08"]}.items():  # named in the order export reads them
+    # taught in this order, named so that export reads the second P07 first: the note goes by the recording
+    for name, args in {"b-P07": ["--teacher-id", "P07"], "a-P07": ["--teacher-id", "P07"],
+                       "c-P07-random": ["--teacher-id", "P07", "--strategy", "random"],
+                       "d-P08": ["--teacher-id", "P08"]}.items():
         made[name] = tmp_path / f"{name}.mcap"
         taught = runner.invoke(app, ["teach", *args, "--out", str(made[name])], input=answers)
         assert taught.exit_code == 0, taught.output
@@ -366,8 +367,8 @@ def test_export_notes_a_teacher_who_taught_the_same_condition_twice_and_keeps_bo
     result = runner.invoke(app, ["export", str(tmp_path), "--csv", str(table)])
     assert result.exit_code == 0, result.output
     text = " ".join(result.output.split())
-    assert (f"{made['2-P07']}: the same teacher_id (P07) and condition (task, strategy, scene, seed and "
-            f"settings) as {made['1-P07']}: both rows are kept") in text
+    assert (f"{made['a-P07']}: the same teacher_id (P07) and condition (task, strategy, scene, seed and "
+            f"settings) as {made['b-P07']}, recorded before it: both rows are kept") in text
     assert text.count("the same teacher_id") == 1  # another strategy is another condition, another id another person
     assert "wrote 4 sessions" in text and len(table.read_text().splitlines()) == 5
 

@@ -68,7 +68,8 @@ def _export(paths: list[Path], csv_file: Path | None, queries_csv: Path | None, 
     for path in paths:
         digest = _digest(path)
         if digest in seen:  # a session's run gives other clock readings: the same bytes are a copy
-            say(messages, "yellow", f"{path}: left out: the same bytes as {seen[digest]}, a copy of that session")
+            say(messages, "yellow", f"{path}: left out: the same bytes as {seen[digest]}, which is kept: one "
+                "session, counted once")
             continue
         if digest is not None:
             seen[digest] = path
@@ -103,15 +104,15 @@ def _same_condition(messages: Console, sessions: list[SessionRun]) -> None:
     from altl.evaluation.tables import RUN_KEYS
 
     first: dict[tuple[object, ...], SessionRun] = {}
-    for session in sessions:
+    for session in sorted(sessions, key=lambda s: s.started):  # recorded first, whatever the file names
         run = session.run
         if not run.get("teacher_id"):
             continue
         key = tuple(run.get(k) for k in RUN_KEYS if k not in ("trial", "run"))
         if key in first:
             say(messages, "yellow", f"{run['session_file']}: the same teacher_id ({one_line(str(run['teacher_id']))})"
-                f" and condition (task, strategy, scene, seed and settings) as {first[key].run['session_file']}: "
-                "both rows are kept; drop the one that does not count")
+                f" and condition (task, strategy, scene, seed and settings) as {first[key].run['session_file']}, "
+                "recorded before it: both rows are kept; drop the one that does not count")
         else:
             first[key] = session
 
