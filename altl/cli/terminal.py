@@ -67,6 +67,7 @@ class TerminalTeacher:
                  clock: Callable[[], float] | None = time.monotonic) -> None:
         self.task = task
         self.teacher_id = teacher_id
+        self.placed = 0  # the steps of the demonstration under way: not recorded until it is whole
         self.clock = clock
         self.scene = scene
         self.by_id = {o.id: o for o in scene}
@@ -231,7 +232,7 @@ class TerminalTeacher:
         snapshots: list[TableSnapshot] = []
         n = len(self.task.actions)
         while len(placements) < n:
-            i = len(placements)
+            i = self.placed = len(placements)
             step = self._read_step(self.step_prompt(index, i), defaults[i] if defaults is not None else None)
             if step is None:  # take the last step back: rebuild the table without it
                 if not placements:
@@ -252,7 +253,7 @@ class TerminalTeacher:
             self.show(table, highlight=len(table.tiles()) - 1, caption="your demonstration",
                       legend=f"just placed for {self.task.actions[i].label}",
                       then=(self.step_prompt(index, i + 1),) if i + 1 < n else ())
-        self._demo_tiles = table.tiles()
+        self._demo_tiles, self.placed = table.tiles(), 0
         return Demonstration(table, tuple(placements), tuple(snapshots))
 
     def _read_step(self, prompt: str, default: DemoStep | None) -> tuple[SceneObject, float] | None:

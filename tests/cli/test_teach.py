@@ -553,3 +553,27 @@ def test_a_session_quit_before_any_example_says_so_rather_than_not_yet_sure(tmp_
     text = " ".join(result.output.split())
     assert "It has seen no example yet of: bread (bottom), cheese, meat, bread (top)." in text
     assert "not yet sure" not in text
+
+
+def test_a_session_quit_midway_through_a_demonstration_says_its_steps_are_not_kept(tmp_path):
+    result, out = _teach(tmp_path, "\n" * 4 + "\n" + "q\n")  # the first demonstration, one step of the second
+    assert result.exit_code == 0, result.output
+    text = " ".join(result.output.split())
+    assert "The demonstration under way, 1 of 4 steps, is not kept: a demonstration is recorded whole." in text
+    finished, _ = _teach(tmp_path / "whole", DEMOS + "q\n")
+    assert "demonstration under way" not in finished.output  # quit at a question: nothing was left midway
+
+
+def test_ctrl_c_midway_through_a_demonstration_says_its_steps_are_not_kept(tmp_path):
+    out = tmp_path / "s.mcap"
+    process = subprocess.Popen([sys.executable, "-m", "altl", "teach", "--out", str(out)], stdin=subprocess.PIPE,
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                               cwd=Path(__file__).resolve().parents[2])
+    process.stdin.write("4\n3\n")  # two steps of the first demonstration; it waits for the third
+    process.stdin.flush()
+    time.sleep(3)
+    process.send_signal(signal.SIGINT)
+    _, err = process.communicate(timeout=60)
+    assert process.returncode == 130, err
+    assert (f"interrupted; the session so far is saved in {out} (the demonstration under way, 2 of 4 steps, is "
+            "not kept: a demonstration is recorded whole)") in " ".join(err.split())

@@ -30,6 +30,7 @@ from altl.core.validation import shown
 from altl.errors import AltlError, InputError
 
 if TYPE_CHECKING:
+    from altl.cli.terminal import TerminalTeacher
     from altl.sessions.runs import SessionResult
 
 
@@ -175,7 +176,8 @@ def _teach(task_name: str | None, scene: str | None, demos: int, seed: int, out_
         why, code = (e.why, e.exit_code) if isinstance(e, Stopped) else ("interrupted", 130)
         # a file stopped before its first message is removed: there is no session to speak of
         kept = f"the session so far is saved in {path}" if path.exists() else "nothing was recorded"
-        say(err(), "", f"{why}; {kept}")
+        left = _unfinished(teacher, len(task.actions))
+        say(err(), "", f"{why}; {kept}" + (f" ({left})" if left else ""))
         raise typer.Exit(code=code) from None
     except SystemExit as e:  # the reader of the screen stopped reading (| head): said where the work is
         if stop_reason(e) is not None:
@@ -189,8 +191,16 @@ def _teach(task_name: str | None, scene: str | None, demos: int, seed: int, out_
     console.print(learned_table(result))
     for line in summary_lines(result):
         tell(console, "", line)
+    if left := _unfinished(teacher, len(task.actions)):
+        tell(console, "", f"{left[0].upper()}{left[1:]}.")
     say(console, "", f"Saved to {path}")
     say(console, "", f"Replay it: altl replay {path}")  # a line of its own: a long path wraps, not the command
+
+
+def _unfinished(teacher: TerminalTeacher, steps: int) -> str:
+    """What became of a demonstration left midway, in words (``""`` when none was)."""
+    return (f"the demonstration under way, {teacher.placed} of {steps} steps, is not kept: a demonstration is "
+            "recorded whole" if teacher.placed else "")
 
 
 def summary_lines(result: SessionResult) -> list[str]:
