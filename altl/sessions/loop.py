@@ -25,6 +25,7 @@ from altl.sessions.executing import Executing
 from altl.sessions.runs import SessionConfig, SessionResult
 from altl.sessions.state import Given, LoopState
 from altl.teachers import Demonstration, Quit, Teacher, Undo, teacher_id_of
+from altl.teachers.demo_check import problem as demo_problem
 from altl.teachers.protocol import kind_of
 
 Listener = Callable[[ev.Event], None]
@@ -184,9 +185,13 @@ class Session(Executing):
         self.physics_s += time.perf_counter() - t
         if isinstance(shown, Quit):
             return self._checked("demonstrate()", shown)
-        if not isinstance(shown, Demonstration):  # a teacher of a program's own, called as it is
+        if not isinstance(shown, Demonstration):  # any teacher's: a program's own is called as it is
             raise PluginError(f"teacher {self.teacher.kind!r} returned {shown_value(shown)} from demonstrate(), not "
                               "a Demonstration or Quit")
+        wrong = demo_problem(shown, self.task.domain, len(self.task.actions))  # a NaN point, an object unknown
+        if wrong is not None:
+            raise PluginError(f"teacher {self.teacher.kind!r} returned a Demonstration from demonstrate() that "
+                              f"cannot be used: {wrong}")
         if len(shown.placements) != len(self.task.actions):
             raise AltlError(
                 f"a demonstration has {len(shown.placements)} steps, the task has {len(self.task.actions)}"

@@ -241,3 +241,22 @@ def test_registering_a_strategy_or_teacher_takes_a_name_of_one_line_and_a_factor
     for register in (register_strategy, register_teacher):
         with pytest.raises(InputError, match="takes a name \\(a non-empty string of one line\\) and a factory"):
             register(name, factory)
+
+
+@pytest.mark.parametrize(("change", "said"), [
+    (lambda demo: None, "returned None from demonstrate(), not a Demonstration or Quit"),
+    (lambda demo: type(demo)(demo.table, demo.placements[:1], demo.snapshots[:1]),
+     "returned a Demonstration from demonstrate() that cannot be used: "),
+])
+def test_a_direct_teachers_unusable_demonstration_is_refused(sandwich, tmp_path, change, said):
+    from altl.errors import PluginError
+    from altl.teachers import OracleTeacher
+
+    class Sloppy(OracleTeacher):
+        kind = "sloppy"
+
+        def demonstrate(self, table, index):
+            return change(super().demonstrate(table, index))
+
+    raised = _direct_session(sandwich, Sloppy, tmp_path / "s.mcap")
+    assert isinstance(raised, PluginError) and f"teacher 'sloppy' {said}" in str(raised), raised
