@@ -150,7 +150,28 @@ def make_specs(
     sees the same scene and teacher draws whatever the strategy, so strategies are compared on
     equal terms. Every recovery rule runs at every noise level: without noise ``none`` and ``rebuild``
     meet no contradiction from the oracle (they give the same runs), but ``verify`` still asks its
-    checking demonstration, and a plug-in teacher may err without ``--noise``."""
+    checking demonstration, and a plug-in teacher may err without ``--noise``. ``InputError`` for what
+    no trial could run: a string where a list is meant, a noise outside [0, 1], a count below 0, an
+    unknown strategy or recovery rule (a task file and a scene are read as each trial loads them)."""
+    from altl.learning.recovery import RECOVERY_RULES
+    from altl.learning.strategies import get_strategy
+
+    lists = {"task_paths": task_paths, "strategies": strategies, "noises": noises, "recoveries": recoveries,
+             "teacher_errors": teacher_errors}
+    for name, given in lists.items():
+        if isinstance(given, str):
+            raise InputError(f"is a list, got the string {given!r:.60}", field=name)
+    for name, count in (("trials", trials), ("demos", demos)):
+        if count < 0:
+            raise InputError(f"must be 0 or more, got {count}", field=name)
+    for p in noises:
+        if not 0.0 <= p <= 1.0:  # NaN too
+            raise InputError(f"{p} is not a probability in [0, 1]", field="noises")
+    for s in strategies:
+        get_strategy(s)
+    for r in recoveries:
+        if r not in RECOVERY_RULES:
+            raise InputError(f"unknown recovery {r!r} (known: {', '.join(RECOVERY_RULES)})", field="recoveries")
     ov = tuple(sorted((overrides or {}).items()))
     return [
         TrialSpec(p, s, n, scene, seed, t, demos, ov, r, record_dir, e, teacher)

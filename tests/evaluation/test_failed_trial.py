@@ -118,3 +118,21 @@ def test_fewer_than_one_worker_is_refused():
     specs = make_specs([str(TASKS / "coffee.yaml")], ["paper"], [0.0], trials=1, seed=0, scene=None, demos=1)
     with pytest.raises(InputError, match="workers: needs at least 1 worker, got 0"):
         run_trials(specs, workers=0)
+
+
+@pytest.mark.parametrize(("change", "said"), [
+    ({"strategies": "paper"}, "strategies: is a list, got the string 'paper'"),
+    ({"noises": [float("nan")]}, "noises: nan is not a probability in [0, 1]"),
+    ({"noises": [-1.0]}, "noises: -1.0 is not a probability in [0, 1]"),
+    ({"trials": -1}, "trials: must be 0 or more, got -1"),
+    ({"demos": -1}, "demos: must be 0 or more, got -1"),
+    ({"strategies": ["nosuch"]}, "unknown strategy 'nosuch'"),
+    ({"recoveries": ["cautious"]}, "recoveries: unknown recovery 'cautious'"),
+])
+def test_specs_no_trial_could_run_are_refused_as_they_are_made(change, said):
+    from altl.errors import InputError
+
+    given = {"task_paths": [str(TASKS / "coffee.yaml")], "strategies": ["paper"], "noises": [0.0], "trials": 1,
+             "seed": 0, "scene": None, "demos": 1, **change}
+    with pytest.raises(InputError, match=re.escape(said)):
+        make_specs(given.pop("task_paths"), given.pop("strategies"), given.pop("noises"), **given)
