@@ -15,11 +15,13 @@ from __future__ import annotations
 import contextlib
 import csv
 import io
+import os
 import statistics
 from collections.abc import Iterable, Iterator, Mapping, Sequence
 from pathlib import Path
 from typing import IO, Any
 
+from altl.errors import InputError
 from altl.files.replacing import replacing
 
 # The columns that say which run a row belongs to, first in both tables; with ``session_file``
@@ -198,6 +200,10 @@ def write_run_tables(runs: Sequence[Mapping[str, Any]], runs_csv: Target | None,
     """Write the run table and/or the question table of ``runs`` (``times[k]``: run k's response times);
     run k is ``run`` k in both."""
     per_run = list(times) if times is not None else [None] * len(runs)
+    if isinstance(runs_csv, Path) and isinstance(queries_csv, Path) and \
+            os.path.realpath(runs_csv) == os.path.realpath(queries_csv):
+        raise InputError(f"both tables would be written to {str(runs_csv)!r}, the second over the first; give each "
+                         "its own file")
     if runs_csv is not None:
         write_csv(runs_csv, RUN_COLUMNS, (run_row(r, t, k) for k, (r, t) in enumerate(zip(runs, per_run, strict=True))))
     if queries_csv is not None:

@@ -142,3 +142,20 @@ def test_a_condition_whose_runs_were_all_stopped_is_still_named_in_the_legend():
                                                    "an error)"
     finally:
         load_pyplot().close(stopped_only)
+
+
+def test_the_library_keeps_someone_elses_csv_beside_a_figure_and_two_tables_apart(tmp_path):
+    from altl.errors import InputError
+    from altl.evaluation.plots import plot_runs
+    from altl.evaluation.tables import write_run_tables
+
+    runs = run_trials(make_specs([str(TASKS / "coffee.yaml")], ["paper"], [0.0], trials=1, seed=0, scene=None,
+                                 demos=1))
+    (tmp_path / "runs.csv").write_text("task,strategy\nmine,kept\n")
+    with pytest.raises(InputError, match="exists, and is not the data of an altl figure"):
+        plot_runs(runs, tmp_path / "runs.png")
+    assert (tmp_path / "runs.csv").read_text() == "task,strategy\nmine,kept\n" and not (tmp_path / "runs.png").exists()
+    plot_runs(runs, tmp_path / "fig.png")
+    plot_runs(runs, tmp_path / "fig.png")  # its own data of an earlier figure is written over
+    with pytest.raises(InputError, match="both tables would be written to"):
+        write_run_tables(runs, tmp_path / "t.csv", tmp_path / "." / "t.csv")
