@@ -23,7 +23,7 @@ from altl.cli.commands.files import show, validate
 from altl.cli.commands.replay import recover, replay
 from altl.cli.commands.teach import teach
 from altl.cli.help_names import NamedHelp
-from altl.cli.output import BROKEN_PIPE, DEBUG_ENV, debugging, err, error_line
+from altl.cli.output import BROKEN_PIPE, DEBUG_ENV, debugging, err, error_line, say
 from altl.cli.plugins import warn_shadowed_plugins
 from altl.cli.streams import prepared
 from altl.core.stops import Stopped, check_stopped
@@ -160,6 +160,13 @@ def _refused(e: OSError) -> str:
     return f"{f'{e.filename}: ' if e.filename else ''}cannot write: {e.strerror or e}"
 
 
+def _unwritten(stop: BaseException, why: str) -> None:
+    """Which output a stop came in the middle of writing (``replacing`` names it): it is left as it was."""
+    path = getattr(stop, "unwritten", None)
+    if path is not None:
+        say(err(), "", f"{why} while writing {path}: it is left as it was, and the outputs after it are not written")
+
+
 def _flushed() -> None:
     """Standard output written to its end before a command's success is its exit status: what is
     still buffered may meet a full disk, a file-size limit or a reader gone (then the exit is quiet,
@@ -185,9 +192,11 @@ def main() -> None:
     try:
         check_stopped()  # a stop Python dropped while the command line was imported (altl.__main__)
         app()
-    except KeyboardInterrupt:  # before a command took charge of it: nothing to finish
+    except KeyboardInterrupt as e:  # before a command took charge of it: nothing to finish
+        _unwritten(e, "interrupted")
         sys.exit(130)
     except Stopped as e:
+        _unwritten(e, e.why)
         sys.exit(e.exit_code)
     except SystemExit as e:
         # A reader that stopped reading (| head): Click swallows the broken pipe, wraps stdout so

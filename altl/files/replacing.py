@@ -51,6 +51,10 @@ def replacing(path: str | Path) -> Iterator[Path]:
         with _named(path):
             yield part
             os.replace(part, target)
+    except BaseException as e:
+        if not isinstance(e, Exception):  # a stop (Ctrl-C, SIGTERM): the program says what it left unwritten
+            e.unwritten = getattr(e, "unwritten", None) or str(path)  # type: ignore[attr-defined]
+        raise
     finally:
         with contextlib.suppress(OSError):
             os.unlink(part)  # gone when renamed; else what was written of the new content

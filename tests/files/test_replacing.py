@@ -77,3 +77,24 @@ def test_evaluate_cut_off_by_a_file_size_limit_leaves_the_earlier_outputs_whole(
     assert cut.stderr.endswith("altl: error: r.json: cannot write: File too large\n"), cut.stderr
     assert {name: (tmp_path / name).read_bytes() for name in names} == earlier
     assert sorted(os.listdir(tmp_path)) == sorted(names)
+
+
+def test_a_stop_while_writing_leaves_the_file_and_the_program_says_which(tmp_path, monkeypatch, capsys):
+    import importlib
+
+    cli = importlib.import_module("altl.cli.app")  # the module (the package's own 'app' is the Typer app)
+
+    path = tmp_path / "runs.json"
+    path.write_text("earlier")
+
+    def stopped_while_writing() -> None:
+        with replacing(path) as part:
+            part.write_text("half")
+            raise KeyboardInterrupt
+
+    monkeypatch.setattr(cli, "app", stopped_while_writing)
+    with pytest.raises(SystemExit) as ended:
+        cli.main()
+    assert ended.value.code == 130
+    assert f"interrupted while writing {path}: it is left as it was" in " ".join(capsys.readouterr().err.split())
+    assert path.read_text() == "earlier" and os.listdir(tmp_path) == ["runs.json"]
