@@ -153,6 +153,7 @@ def writable_plot(plot: Path) -> None:
     before any work, not after it)."""
     from altl.evaluation.figure_files import CSV_COLUMNS, check_plot_file, csv_path
 
+    not_stdout(plot, "--plot", "a figure cannot go to stdout ('-'): it is a picture file, such as fig.png")
     writable_file(plot, "--plot")
     with contextlib.suppress(OSError):  # a figure is written whole and in one piece: to a file
         if not stat.S_ISREG(os.stat(plot).st_mode):

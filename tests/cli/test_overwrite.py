@@ -204,3 +204,10 @@ def test_the_library_does_not_write_a_table_over_a_session_file(tmp_path):
     with pytest.raises(OutputError, match="is a session file, and altl never overwrites one"):
         write_run_tables([], victim, None)
     assert victim.read_bytes() == before
+
+
+@pytest.mark.parametrize("target", ["-", "/dev/stdout"])
+def test_a_figure_to_stdout_is_refused_as_such(target):
+    result = runner.invoke(app, ["evaluate", "coffee", "--plot", target])
+    assert result.exit_code == 2
+    assert "--plot: a figure cannot go to stdout ('-'): it is a picture file, such as fig.png" in result.output
