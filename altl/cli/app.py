@@ -6,6 +6,7 @@ or a replay diverged (or altl itself failed), 2 bad usage or an invalid input fi
 
 from __future__ import annotations
 
+import contextlib
 import errno
 import os
 import sys
@@ -209,6 +210,11 @@ def main() -> None:
             sys.exit(BROKEN_PIPE)
         if e.code in (0, None):
             _flushed()
+        else:  # the command said what failed: what stdout still holds must not fail again at exit
+            with contextlib.suppress(OSError):
+                sys.stdout.flush()
+            with contextlib.suppress(OSError):
+                os.dup2(os.open(os.devnull, os.O_WRONLY), 1)
         raise
     except OSError as e:  # the system refused (a full disk, a closed pipe): no bug, and nothing to debug
         err().print(error_line(_refused(e)), highlight=False, soft_wrap=True)

@@ -55,10 +55,18 @@ def check_outputs(outputs: dict[str, Path | str | None], pipes: Collection[str] 
         raise InputError(f"only one output can be '-' (stdout), not {' and '.join(piped)}", field=piped[1])
     read = {identity(given) for given in inputs}
     seen: dict[object, str] = {}
+    stdout = _stdout_file()
     for what, path in outputs.items():
-        if path is None or what in piped:
+        if path is None or what in piped or is_stdout(path):  # stdout where an option does not take it: its own
             continue
         key, option = identity(path), what.split("'")[0]
+        if str(path).startswith(("/dev/fd/", "/proc/self/fd/", "/dev/stderr")):
+            raise InputError(f"{str(path)!r} is a descriptor of altl's own; give '-' for standard output, or a file",
+                             field=option)
+        if key == stdout:
+            raise InputError(f"{str(path)!r} is where standard output goes (the shell's > or >>), and writing it "
+                             "would lose what goes there; give '-' to write it to standard output, or another file",
+                             field=option)
         if key in seen:
             raise InputError(f"{seen[key]} and {what} would both write {str(path)!r}; give each its own file",
                              field=option)
@@ -70,6 +78,16 @@ def check_outputs(outputs: dict[str, Path | str | None], pipes: Collection[str] 
             raise InputError(f"{str(path)!r} is one of the session files {made.option} writes, and the output "
                              "would replace it; give the output its own file", field=option)
     return bool(piped)
+
+
+def _stdout_file() -> object:
+    """The regular file standard output is redirected to, as ``identity`` gives it; ``None`` for any
+    other (a terminal, a pipe)."""
+    try:
+        found = os.fstat(1)
+    except OSError:
+        return None
+    return (found.st_dev, found.st_ino) if stat.S_ISREG(found.st_mode) else None
 
 
 @dataclass(frozen=True)
@@ -118,7 +136,17 @@ def _probe(folder: Path, what: str) -> None:
         raise InputError(f"cannot write into {str(folder)!r}: it is a file, not a folder", field=what) from None
     except OSError as e:
         reason = e.strerror or type(e).__name__
+        if not folder.is_absolute() and not _cwd_exists():
+            reason = "the current folder no longer exists (it was deleted or moved)"
         raise InputError(f"cannot write into {str(folder)!r}: {reason}", field=what) from None
+
+
+def _cwd_exists() -> bool:
+    try:
+        os.getcwd()
+    except OSError:
+        return False
+    return True
 
 
 def writable_file(path: Path, what: str) -> Path:

@@ -39,15 +39,15 @@ def replacing(path: str | Path) -> Iterator[Path]:
             yield Path(path)
         return
     part = target.with_name(f".{target.stem}.{secrets.token_hex(4)}.part{target.suffix}")  # a suffix says the format
-    try:  # made with the mode a new file gets (the umask applies); an existing file's is kept
-        os.close(os.open(part, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666))
-        if mode is not None:
-            os.chmod(part, stat.S_IMODE(mode))
-    except OSError:  # no room for a second file beside it (a folder one may write files in, not make them)
-        with _named(path):
-            yield Path(path)
-        return
     try:
+        try:  # made with the mode a new file gets (the umask applies); an existing file's is kept
+            os.close(os.open(part, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666))
+            if mode is not None:
+                os.chmod(part, stat.S_IMODE(mode))
+        except OSError:  # no room for a second file beside it (a folder one may write files in, not make them)
+            with _named(path):
+                yield Path(path)
+            return
         with _named(path):
             yield part
             os.replace(part, target)

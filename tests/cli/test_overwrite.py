@@ -211,3 +211,19 @@ def test_a_figure_to_stdout_is_refused_as_such(target):
     result = runner.invoke(app, ["evaluate", "coffee", "--plot", target])
     assert result.exit_code == 2
     assert "--plot: a figure cannot go to stdout ('-'): it is a picture file, such as fig.png" in result.output
+
+
+def test_an_output_that_is_where_stdout_goes_or_another_descriptor_is_refused(tmp_path):
+    # Replaced by the rename, the shell's >> file lost what it held and what altl printed to it
+    import subprocess
+    import sys
+
+    log = tmp_path / "log.txt"
+    log.write_text("earlier\n")
+    for target, said in ((str(log), "is where standard output goes (the shell's > or >>)"),
+                         ("/dev/stderr", "is a descriptor of altl's own")):
+        with log.open("a") as f:
+            proc = subprocess.run([sys.executable, "-m", "altl", "evaluate", "coffee", "--json", target], stdout=f,
+                                  stderr=subprocess.PIPE, text=True, timeout=300)
+        assert proc.returncode == 2 and said in proc.stderr, proc.stderr
+    assert log.read_text() == "earlier\n"

@@ -353,3 +353,14 @@ def test_teach_whose_reader_stops_reading_says_where_the_session_is_and_records_
     assert replayed.exit_code == 0, replayed.output
     run = json.loads(replayed.stdout)
     assert run["stopped_by"] == "signal: output closed (SIGPIPE)" and run["queries"]["total"] > 0
+
+
+def test_teach_whose_file_and_screen_both_meet_a_file_size_limit_is_one_line_not_a_traceback(tmp_path):
+    out, screen = tmp_path / "s.mcap", tmp_path / "screen.txt"
+    with screen.open("w") as f:
+        proc = subprocess.run([sys.executable, "-m", "altl", "teach", "--out", str(out)], input="\n" * 8 + "y\n" * 60,
+                              stdout=f, stderr=subprocess.PIPE, text=True, timeout=300, cwd=ROOT,
+                              preexec_fn=lambda: resource.setrlimit(resource.RLIMIT_FSIZE, (12 << 10, 12 << 10)))
+    assert proc.returncode == 2, proc.stderr
+    assert "Exception ignored" not in proc.stderr and "Traceback" not in proc.stderr
+    assert "cannot write the session file (File too large)" in proc.stderr

@@ -367,8 +367,8 @@ def test_export_notes_a_teacher_who_taught_the_same_condition_twice_and_keeps_bo
     result = runner.invoke(app, ["export", str(tmp_path), "--csv", str(table)])
     assert result.exit_code == 0, result.output
     text = " ".join(result.output.split())
-    assert (f"{made['a-P07']}: the same teacher_id (P07) and condition (task, strategy, scene, seed and "
-            f"settings) as {made['b-P07']}, recorded before it: both rows are kept") in text
+    assert (f"{made['a-P07']}: recorded after {made['b-P07']}, with the same teacher_id (P07) and condition (task, "
+            "strategy, scene, seed and settings): both rows are kept") in text
     assert text.count("the same teacher_id") == 1  # another strategy is another condition, another id another person
     assert "wrote 4 sessions" in text and len(table.read_text().splitlines()) == 5
 

@@ -110,9 +110,9 @@ def _same_condition(messages: Console, sessions: list[SessionRun]) -> None:
             continue
         key = tuple(run.get(k) for k in RUN_KEYS if k not in ("trial", "run"))
         if key in first:
-            say(messages, "yellow", f"{run['session_file']}: the same teacher_id ({one_line(str(run['teacher_id']))})"
-                f" and condition (task, strategy, scene, seed and settings) as {first[key].run['session_file']}, "
-                "recorded before it: both rows are kept; drop the one that does not count")
+            say(messages, "yellow", f"{run['session_file']}: recorded after {first[key].run['session_file']}, with "
+                f"the same teacher_id ({one_line(str(run['teacher_id']))}) and condition (task, strategy, scene, seed "
+                "and settings): both rows are kept; drop the one that does not count")
         else:
             first[key] = session
 

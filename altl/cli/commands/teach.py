@@ -121,7 +121,7 @@ def _teach(task_name: str | None, scene: str | None, demos: int, seed: int, out_
     config = SessionConfig(task, scene_name, objects, options, strategy=strategy, seed=seed, demos=demos)
     try:
         path = (out_file or default_session_path(task.name)).resolve()
-    except (OSError, RuntimeError):  # a loop of symbolic links (RuntimeError before Python 3.13)
+    except RuntimeError:  # a loop of symbolic links (an OSError from Python 3.13, said as the others are)
         raise InputError(f"{str(out_file)!r} is a loop of symbolic links; give a file name", field="--out") from None
     if sys.stdin is None:  # started with stdin closed (<&-): no answers will come, end at once
         sys.stdin = open(os.devnull)  # noqa: SIM115 - stays open for the life of the process
