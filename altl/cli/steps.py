@@ -148,3 +148,16 @@ def _step_object(task: Task, by_id: dict[int | None, SceneObject], text: str) ->
         raise InputError(f"objects {' and '.join(str(o.id) for o in fits)} on the table are {text!r}: type the id of "
                          f"the one you mean, or its {missing} too")
     raise InputError(f"no object on the table is {text!r}, and a new object needs its {missing} too")
+
+
+def written_like(task: Task, scene: Sequence[SceneObject]) -> tuple[int | None, str | None]:
+    """A parked object's id and a description of one that reads back as that object (in a domain
+    whose attributes share values a description may not), to show how a step is written here."""
+    for obj in scene:
+        text = task.domain.describe(obj)
+        try:
+            if task.domain.parse_object(text).codes == obj.codes:
+                return scene[0].id, text
+        except InputError:
+            continue
+    return scene[0].id, None

@@ -21,7 +21,7 @@ from rich.text import Text
 
 from altl.cli.looks import name
 from altl.cli.render import draw_table
-from altl.cli.steps import PlaceRefused, clear_of_parked, parse_step, picked, step_help
+from altl.cli.steps import PlaceRefused, clear_of_parked, parse_step, picked, step_help, written_like
 from altl.cli.typed import TYPED_AHEAD, TooLong, discard_typed_ahead, typed_line
 from altl.core.domain import DemoStep, SceneObject, Task
 from altl.core.stops import Stopped, check_stopped
@@ -267,10 +267,15 @@ class TerminalTeacher:
                 raise _Ended("quit")
             if word in ("u", "undo"):
                 return None
+            if word in ("y", "yes", "n", "no") and not any(line in vs for _, vs in self.task.domain.attributes):
+                offer = " (Enter takes the offered one)" if default is not None else ""  # an answer, in a step
+                self.console.print(escape(f"  This is a step of a demonstration, not a question: name the object "
+                                          f"you put down{offer}, or ? for help."), style="yellow", highlight=False)
+                continue
             if word in ("?", "h", "help"):
                 shelf = "; ".join(name(self.task.domain, obj) for obj in self.scene)
-                self.console.print(escape(f"{step_help(*self._example(), default is not None)}\nParked beside the "
-                                          f"stack: {shelf}."), style="cyan", highlight=False)
+                self.console.print(escape(f"{step_help(*written_like(self.task, self.scene), default is not None)}"
+                                          f"\nParked beside the stack: {shelf}."), style="cyan", highlight=False)
                 continue
             parked = self.table.parked if self.table is not None else ()
             try:
@@ -281,19 +286,7 @@ class TerminalTeacher:
                     return obj, x
                 return parse_step(self.task, self.by_id, line, parked)
             except InputError as e:  # a place refused says where it can go; other words get an example
-                oid, example = self._example()
+                oid, example = written_like(self.task, self.scene)
                 tries = f"'{oid}', '{example}' or '{example} @ 1.5'" if example else f"'{oid}' or '{oid} @ 1.5'"
                 tries = "" if isinstance(e, PlaceRefused) else f" Try e.g. {tries}."
                 self.console.print(escape(f"  {e.message}.{tries}"), style="yellow", highlight=False)
-
-    def _example(self) -> tuple[int | None, str | None]:
-        """A parked object's id and a description of one that reads back as that object (in a domain
-        whose attributes share values a description may not), to show how a step is written here."""
-        for obj in self.scene:
-            text = self.task.domain.describe(obj)
-            try:
-                if self.task.domain.parse_object(text).codes == obj.codes:
-                    return self.scene[0].id, text
-            except InputError:
-                continue
-        return self.scene[0].id, None

@@ -577,3 +577,28 @@ def test_ctrl_c_midway_through_a_demonstration_says_its_steps_are_not_kept(tmp_p
     assert process.returncode == 130, err
     assert (f"interrupted; the session so far is saved in {out} (the demonstration under way, 2 of 4 steps, is "
             "not kept: a demonstration is recorded whole)") in " ".join(err.split())
+
+
+def test_an_answer_typed_at_a_demonstration_step_says_it_is_a_step(tmp_path):
+    result, _ = _teach(tmp_path, "\n" * 4 + "y\n" + "q\n")  # 'y' at the first step of the second demonstration
+    assert result.exit_code == 0, result.output
+    assert ("This is a step of a demonstration, not a question: name the object you put down (Enter takes the "
+            "offered one), or ? for help.") in " ".join(result.output.split())
+    assert "'y' is not a value of any attribute" not in result.output
+
+
+def test_a_value_spelled_like_an_answer_is_still_a_step(tmp_path):
+    # attributes and values are data: in a domain with the value 'no', 'no' at a step is that object
+    (tmp_path / "d.yaml").write_text(
+        "name: d\nattributes: {fragile: [yes, no], size: [small, large]}\n"
+        "tiles: {by: size, small: {width: 4, thickness: 1}, large: {width: 8, thickness: 1}}\ntable: {surface: 0}\n")
+    (tmp_path / "t.yaml").write_text(
+        "name: t\ndomain: d.yaml\nactions:\n- label: first\n  criteria: {size: large}\n"
+        "  expectations: {mean: [0, 1], std: [1, 0.5]}\n"
+        "scenes:\n  s: [{id: 1, fragile: 'no', size: large}, {id: 2, fragile: 'yes', size: small}]\n")
+    result = runner.invoke(app, ["teach", str(tmp_path / "t.yaml"), "--scene", "s", "--out", str(tmp_path / "s.mcap")],
+                           input="no\nq\n", env={"COLUMNS": "100"})
+    assert result.exit_code == 0, result.output
+    assert "your demonstration, bottom first: 1 no large" in result.output or "1 large no" in result.output, \
+        result.output
+    assert "This is a step of a demonstration" not in result.output
