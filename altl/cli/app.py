@@ -24,9 +24,10 @@ from altl.cli.commands.files import show, validate
 from altl.cli.commands.replay import recover, replay
 from altl.cli.commands.teach import teach
 from altl.cli.help_names import NamedHelp
-from altl.cli.output import BROKEN_PIPE, DEBUG_ENV, debugging, err, error_line, say
+from altl.cli.output import BROKEN_PIPE, DEBUG_ENV, debugging, err, error_line, say, silence_stdout
 from altl.cli.plugins import warn_shadowed_plugins
 from altl.cli.streams import prepared
+from altl.cli.writable import cwd_exists
 from altl.core.stops import Stopped, check_stopped
 from altl.core.version import __version__
 
@@ -143,18 +144,10 @@ def _file_id(file: int | str) -> tuple[int, int] | None:
     return found.st_dev, found.st_ino
 
 
-def _cwd_exists() -> bool:
-    try:
-        os.getcwd()  # "." itself still stats: a deleted folder lives on while it is a process's current one
-    except OSError:
-        return False
-    return True
-
-
 def _refused(e: OSError) -> str:
     """What the system refused, in words: a write, or what no write explains (a folder deleted from
     under altl, too few file descriptors to start the workers)."""
-    if e.filename is None and e.errno == errno.ENOENT and not _cwd_exists():
+    if e.filename is None and e.errno == errno.ENOENT and not cwd_exists():
         return "the current folder no longer exists (it was deleted or moved): change to one that does"
     if e.errno == errno.EMFILE:
         return f"too many open files for the limit of this process ({e.strerror}; ulimit -n raises it)"
@@ -175,7 +168,7 @@ def _flushed() -> None:
     try:
         sys.stdout.flush()
     except OSError as e:
-        os.dup2(os.open(os.devnull, os.O_WRONLY), 1)
+        silence_stdout()
         if isinstance(e, BrokenPipeError):
             sys.exit(BROKEN_PIPE)
         err().print(error_line(_refused(e)), highlight=False, soft_wrap=True)
@@ -213,13 +206,12 @@ def main() -> None:
         else:  # the command said what failed: what stdout still holds must not fail again at exit
             with contextlib.suppress(OSError):
                 sys.stdout.flush()
-            with contextlib.suppress(OSError):
-                os.dup2(os.open(os.devnull, os.O_WRONLY), 1)
+            silence_stdout()
         raise
     except OSError as e:  # the system refused (a full disk, a closed pipe): no bug, and nothing to debug
         err().print(error_line(_refused(e)), highlight=False, soft_wrap=True)
         if e.filename == "standard output":  # what is still buffered for it would only fail again at exit
-            os.dup2(os.open(os.devnull, os.O_WRONLY), 1)
+            silence_stdout()
         sys.exit(1)
     except Exception as e:  # not an input error: those are handled by each command
         if debugging():

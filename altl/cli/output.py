@@ -6,6 +6,7 @@ read as rich markup: ``[/]`` in a task label must neither crash nor vanish.
 
 from __future__ import annotations
 
+import contextlib
 import os
 import sys
 import traceback
@@ -29,8 +30,15 @@ class _Console(Console):
         """A reader that stopped reading (``| head``): end quietly, as a Unix tool ends (rich's own
         way exits 1, the code of a failed run)."""
         self.quiet = True
-        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        silence_stdout()
         raise SystemExit(BROKEN_PIPE)
+
+
+def silence_stdout() -> None:
+    """Standard output pointed at /dev/null: what is still buffered for it (a reader gone, a full disk)
+    is dropped there, so that no later write, nor Python's last flush, fails again."""
+    with contextlib.suppress(OSError):
+        os.dup2(os.open(os.devnull, os.O_WRONLY), 1)
 
 
 def out() -> Console:

@@ -136,12 +136,14 @@ def _probe(folder: Path, what: str) -> None:
         raise InputError(f"cannot write into {str(folder)!r}: it is a file, not a folder", field=what) from None
     except OSError as e:
         reason = e.strerror or type(e).__name__
-        if not folder.is_absolute() and not _cwd_exists():
+        if not folder.is_absolute() and not cwd_exists():
             reason = "the current folder no longer exists (it was deleted or moved)"
         raise InputError(f"cannot write into {str(folder)!r}: {reason}", field=what) from None
 
 
-def _cwd_exists() -> bool:
+def cwd_exists() -> bool:
+    """Whether the current folder still exists ("." itself still stats: a deleted folder lives on while
+    it is a process's current one)."""
     try:
         os.getcwd()
     except OSError:
@@ -151,6 +153,8 @@ def _cwd_exists() -> bool:
 
 def writable_file(path: Path, what: str) -> Path:
     """``path`` as a file that can be written (its folder created); ``what`` names the option."""
+    from altl.files.replacing import is_session_file  # (mcap's import: only when an output is checked)
+
     path = Path(path)
     if _loop(path):
         raise InputError(f"{str(path)!r} is a loop of symbolic links; give a file name", field=what)
@@ -159,7 +163,7 @@ def writable_file(path: Path, what: str) -> Path:
     _probe(path.parent if str(path.parent) else Path("."), what)
     if path.exists() and not os.access(path, os.W_OK):
         raise InputError(f"cannot write {str(path)!r}: permission denied", field=what)
-    if _is_session_file(path):
+    if is_session_file(path):
         raise InputError(f"{str(path)!r} is a session file, and altl never overwrites one; give another name",
                          field=what)
     return path
@@ -179,7 +183,7 @@ def _loop(path: Path) -> bool:
 def writable_plot(plot: Path) -> None:
     """``--plot``'s figure and the data beside it can be written, in a format matplotlib writes (found
     before any work, not after it)."""
-    from altl.evaluation.figure_files import CSV_COLUMNS, check_plot_file, csv_path
+    from altl.evaluation.figure_files import check_own_data, check_plot_file, csv_path
 
     not_stdout(plot, "--plot", "a figure cannot go to stdout ('-'): it is a picture file, such as fig.png")
     writable_file(plot, "--plot")
@@ -187,7 +191,7 @@ def writable_plot(plot: Path) -> None:
         if not stat.S_ISREG(os.stat(plot).st_mode):
             raise InputError(f"{str(plot)!r} is not a regular file (a FIFO, a device); a figure is written to a "
                              "file", field="--plot")
-    own_beside(csv_path(plot), ",".join(CSV_COLUMNS), "--plot")
+    check_own_data(csv_path(plot), "--plot")
     check_plot_file(plot)
 
 
@@ -201,37 +205,6 @@ def write_plot(runs: Sequence[dict[str, Any]], plot: Path) -> None:
     if plotted.missing:
         say(err(), "yellow", f"note: the plot's font has no glyph for {plotted.missing}; those characters of the "
             "names are drawn as boxes")
-
-
-def own_beside(path: Path, header: str, what: str) -> None:
-    """Refuse a file at ``path`` that an option writes without naming it (a figure's data beside it)
-    when one is there that does not start with ``header``: someone's table, not altl's data from the
-    same command run before, which is written over."""
-    head = _head(path, len(header) + 2)  # the header and its line's end
-    if head is not None and head.rstrip(b"\r\n") != header.encode():
-        raise InputError(f"{str(path)!r} exists, and is not the data of an altl figure; the figure's data is "
-                         "written beside it under that name (move the file, or name the figure otherwise)", field=what)
-
-
-def _is_session_file(path: Path) -> bool:
-    """Whether ``path`` is an existing file that starts as an MCAP session file does."""
-    from altl.files.sessionfile import MAGIC
-
-    return _head(path, len(MAGIC)) == MAGIC
-
-
-def _head(path: Path, n: int) -> bytes | None:
-    """The first ``n`` bytes of the regular file at ``path``; ``None`` when there is none to read (a
-    FIFO is a fine output, and opening it to read would wait for a writer)."""
-    from altl.files.bundled import is_path
-
-    if not is_path(path, "file"):
-        return None
-    try:
-        with path.open("rb") as f:
-            return f.read(n)
-    except OSError:
-        return None
 
 
 def writable_folder(path: Path, what: str) -> Path:

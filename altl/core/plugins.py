@@ -24,7 +24,7 @@ from importlib.metadata import entry_points
 from typing import Any
 
 from altl.core.stops import signalled
-from altl.core.text import has_control, one_line
+from altl.core.text import is_name, one_line
 from altl.errors import InputError, PluginError
 
 
@@ -194,6 +194,6 @@ def returned(kind: str, name: str, call: str, value: object, expected: str) -> P
 def registrable(kind: str, name: object, factory: object) -> None:
     """``InputError`` unless ``name`` is a non-empty string of one line and ``factory`` can be called:
     what ``register_strategy`` and ``register_teacher`` take (a name is recorded and listed)."""
-    if not (isinstance(name, str) and name.strip() and not has_control(name)) or not callable(factory):
+    if not is_name(name) or not callable(factory):
         raise InputError(f"register_{kind} takes a name (a non-empty string of one line) and a factory, got "
                          f"{name!r:.60} and {factory!r:.60}")

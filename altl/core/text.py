@@ -10,6 +10,7 @@ whole; only what is shown is made so.
 from __future__ import annotations
 
 import re
+from typing import TypeGuard
 
 SHOWN = 300  # the most characters of a text from elsewhere that a line quotes
 QUIT_SHOWN = 1000  # of a teacher's reason for quitting: the oracle's names every object it tried to stack
@@ -34,3 +35,9 @@ def one_line(text: str, limit: int = SHOWN) -> str:
 def has_control(text: str) -> bool:
     """Whether ``text`` holds a character ``one_line`` would escape."""
     return CONTROL.search(text) is not None
+
+
+def is_name(value: object) -> TypeGuard[str]:
+    """Whether ``value`` can name something altl records and shows (a teacher, its id, a strategy):
+    a string with more than spaces in it and no control character."""
+    return isinstance(value, str) and bool(value.strip()) and not has_control(value)

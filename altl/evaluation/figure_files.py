@@ -6,6 +6,8 @@ knows the CSV beside it, without laying out a figure.
 
 from __future__ import annotations
 
+import contextlib
+import os
 import shutil
 from pathlib import Path
 from typing import Any, NamedTuple
@@ -28,6 +30,18 @@ class Plotted(NamedTuple):
 
     data: Path
     missing: str
+
+
+def check_own_data(data: Path, field: str | None = None) -> None:
+    """Refuse a file at ``data`` (where a figure's CSV goes, unnamed by the user) that does not start
+    with the figure data's header: someone's table. altl's data of an earlier figure is written over."""
+    header, head = ",".join(CSV_COLUMNS).encode(), None
+    if os.path.isfile(data):  # a FIFO is not opened: reading it would wait for a writer
+        with contextlib.suppress(OSError), open(data, "rb") as f:
+            head = f.read(len(header) + 2)  # the header and its line's end
+    if head is not None and head.rstrip(b"\r\n") != header:
+        raise InputError(f"{str(data)!r} exists, and is not the data of an altl figure; the figure's data is written "
+                         "beside it under that name (move the file, or name the figure otherwise)", field=field)
 
 
 def check_plot_file(path: Path) -> None:

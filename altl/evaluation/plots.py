@@ -31,7 +31,7 @@ from typing import Any
 import numpy as np
 
 from altl.errors import InputError
-from altl.evaluation.figure_files import CSV_COLUMNS, Plotted, check_plot_file, csv_path, load_pyplot
+from altl.evaluation.figure_files import CSV_COLUMNS, Plotted, check_own_data, check_plot_file, csv_path, load_pyplot
 from altl.evaluation.intervals import wilson
 from altl.evaluation.summary import stopped
 from altl.files.replacing import replacing
@@ -210,9 +210,7 @@ def plot_runs(runs: Sequence[dict[str, Any]], path: Path) -> Plotted:
         raise InputError("no runs to plot")
     plt = load_pyplot()
     data = csv_path(path)
-    if data.is_file() and data.read_bytes()[:len(",".join(CSV_COLUMNS))] != ",".join(CSV_COLUMNS).encode():
-        raise InputError(f"{str(data)!r} exists, and is not the data of an altl figure; the figure's data is written "
-                         "beside it under that name (move the file, or name the figure otherwise)")
+    check_own_data(data)
     # the figure and its data are both written, then both put in place: a failure leaves the earlier pair
     with replacing(path) as figure, replacing(data) as table, warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")  # matplotlib warns of each missing glyph, as it lays out

@@ -31,7 +31,7 @@ def replacing(path: str | Path) -> Iterator[Path]:
         if e.errno == errno.ELOOP:  # a loop of links is no place to write, nor one to put a file in
             raise OutputError(f"{path}: cannot write: a loop of symbolic links") from None
         mode = None  # a new file (or one the write will say why it cannot make)
-    if mode is not None and stat.S_ISREG(mode) and _is_session_file(target):
+    if mode is not None and is_session_file(target):
         raise OutputError(f"{path}: is a session file, and altl never overwrites one; give another name")
     if mode is not None and not stat.S_ISREG(mode) or str(path).startswith(("/dev/", "/proc/")):
         # a FIFO, a device, a descriptor (/dev/stderr: renamed over, the file it points to would be lost)
@@ -60,12 +60,15 @@ def replacing(path: str | Path) -> Iterator[Path]:
             os.unlink(part)  # gone when renamed; else what was written of the new content
 
 
-def _is_session_file(path: Path) -> bool:
-    """Whether the file at ``path`` starts as an MCAP session file does."""
+def is_session_file(path: str | Path) -> bool:
+    """Whether ``path`` is a regular file that starts as an MCAP session file does (a FIFO is not
+    opened: reading it would wait for a writer)."""
     try:
-        with path.open("rb") as f:
+        if not stat.S_ISREG(os.stat(path).st_mode):
+            return False
+        with open(path, "rb") as f:
             return f.read(len(MAGIC)) == MAGIC
-    except OSError:
+    except (OSError, ValueError):
         return False
 
 

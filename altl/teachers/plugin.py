@@ -17,7 +17,7 @@ import numpy as np
 from altl.core.domain import Domain, Task
 from altl.core.options import Options
 from altl.core.plugins import call_plugin, make_plugin, plugin_attribute, returned, shown
-from altl.core.text import has_control
+from altl.core.text import is_name
 from altl.errors import PluginError
 from altl.teachers.protocol import Answer, Demonstration, Question, Quit, Teacher, reply_problem
 
@@ -36,8 +36,7 @@ class PluginTeacher:
         self.actions = actions
         self.domain = domain
         self.teacher_id = plugin_attribute("teacher", name, teacher, "teacher_id")  # as altl teach --teacher-id
-        if self.teacher_id is not None and not (isinstance(self.teacher_id, str) and self.teacher_id.strip()
-                                                and not has_control(self.teacher_id)):
+        if self.teacher_id is not None and not is_name(self.teacher_id):
             raise PluginError(f"plug-in teacher {name!r} has teacher_id {shown(self.teacher_id)}: it is None or "
                               "a non-empty string without control characters (as --teacher-id)")
 

@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, ClassVar, Protocol
 
 from altl.core.domain import SceneObject
-from altl.core.text import has_control
+from altl.core.text import is_name
 from altl.errors import InputError
 
 if TYPE_CHECKING:
@@ -244,7 +244,7 @@ def kind_of(teacher: Teacher) -> str:
     """``teacher``'s ``kind``; ``InputError`` if it is not a non-empty string of one line (the session
     file records it, and a file that cannot say who taught is not read back)."""
     kind = getattr(teacher, "kind", None)
-    if not (isinstance(kind, str) and kind.strip() and not has_control(kind)):
+    if not is_name(kind):
         raise InputError(f"a teacher's kind is a non-empty string without control characters, got {kind!r:.80}")
     return kind
 
@@ -253,7 +253,7 @@ def teacher_id_of(teacher: Teacher) -> str | None:
     """``teacher``'s optional ``teacher_id`` (see ``Teacher``), ``None`` if it has none; ``InputError``
     if it is not a non-empty string of one line."""
     found = getattr(teacher, "teacher_id", None)
-    if found is not None and not (isinstance(found, str) and found.strip() and not has_control(found)):
+    if found is not None and not is_name(found):
         raise InputError(f"a teacher's teacher_id is None or a non-empty string without control characters, got "
                          f"{found!r:.80}")
     return found
