@@ -174,15 +174,12 @@ def _teach(task_name: str | None, scene: str | None, demos: int, seed: int, out_
     except (KeyboardInterrupt, Stopped) as e:
         _ignore_stops()  # after a stop they stay ignored: a repeat must not kill the exit
         why, code = (e.why, e.exit_code) if isinstance(e, Stopped) else ("interrupted", 130)
-        # a file stopped before its first message is removed: there is no session to speak of
-        kept = f"the session so far is saved in {path}" if path.exists() else "nothing was recorded"
         left = _unfinished(teacher, len(task.actions))
-        say(err(), "", f"{why}; {kept}" + (f" ({left})" if left else ""))
+        say(err(), "", f"{why}; {_kept(path)}" + (f" ({left})" if left else ""))
         raise typer.Exit(code=code) from None
     except SystemExit as e:  # the reader of the screen stopped reading (| head): said where the work is
         if stop_reason(e) is not None:
-            say(err(), "", f"{stop_reason(e)}; " + (f"the session so far is saved in {path}" if path.exists()
-                                                   else "nothing was recorded"))
+            say(err(), "", f"{stop_reason(e)}; {_kept(path)}")
         raise
     except AltlError as e:  # a plug-in's mistake, a full disk: the file holds what came before, finished
         if recording and path.exists():
@@ -195,6 +192,12 @@ def _teach(task_name: str | None, scene: str | None, demos: int, seed: int, out_
         tell(console, "", f"{left[0].upper()}{left[1:]}.")
     say(console, "", f"Saved to {path}")
     say(console, "", f"Replay it: altl replay {path}")  # a line of its own: a long path wraps, not the command
+
+
+def _kept(path: Path) -> str:
+    """What a stop left of the session, in words (a file stopped before its first message is removed:
+    there is no session to speak of)."""
+    return f"the session so far is saved in {path}" if path.exists() else "nothing was recorded"
 
 
 def _unfinished(teacher: TerminalTeacher, steps: int) -> str:
