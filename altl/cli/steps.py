@@ -27,10 +27,9 @@ def step_help(example_id: int | None, example: str | None, offered: bool = True)
         f"e.g. {example_id}) or its description{described}. Add '@ X' to put it X cm right of the assembly "
         f"spot (negative: left; the whole tile must lie on the table, which ends {TABLE_HALF_WIDTH_CM:g} cm either "
         f"side, and clear of the objects parked beside the stack), e.g. '{example_id} @ 1.5'. A description "
-        f"that one parked object fits takes that object (some of its values will do when no other parked "
-        f"object has them all); "
-        f"one that none fits, a new one.{enter} u takes the "
-        "last step back; q ends the session (it is saved)."
+        "that one parked object fits takes that object (some of its values will do when no other parked "
+        f"object has them all); one that none fits, a new one.{enter} u takes the last step back; q ends the "
+        "session (it is saved)."
     )
 
 
