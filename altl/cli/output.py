@@ -19,7 +19,7 @@ from rich.markup import escape
 from rich.table import Table
 
 from altl.core.text import CONTROL, escaped
-from altl.errors import AltlError, PluginError
+from altl.errors import AltlError, InputError, PluginError
 
 BROKEN_PIPE = 128 + 13  # the shell's code for a process ended by SIGPIPE
 DEBUG_ENV = "ALTL_DEBUG"  # set by ``altl --debug``
@@ -81,9 +81,19 @@ def point(xz: Sequence[float], digits: int, sep: str = ", ") -> str:
     return sep.join(f"{round(float(v), digits) + 0.0:.{digits}f}" for v in xz)
 
 
+# The library names a bad value by the parameter that took it (``noise``, ``strategies``); a command
+# names it by the option or argument the user typed.
+_GIVEN_AS = {"task": "TASK", "noises": "--noise", "strategies": "--strategy", "recoveries": "--recovery",
+             "teacher_errors": "--teacher-error", **{name: f"--{name}" for name in (
+                 "scene", "demos", "noise", "recovery", "strategy", "teacher", "seed", "trials", "workers",
+                 "record", "plot")}}
+
+
 def error_line(error: AltlError | str) -> str:
     """The one line an error is printed as (markup already escaped, and every control character: a
-    path with a newline in it stays on the line)."""
+    path with a newline in it stays on the line); a value is named as the command line gives it."""
+    if isinstance(error, InputError) and error.field in _GIVEN_AS:
+        error = InputError(error.message, where=error.where, field=_GIVEN_AS[error.field])
     return f"[bold red]altl: error:[/] {escape(CONTROL.sub(escaped, str(error)))}"
 
 

@@ -85,9 +85,9 @@ def _printing_to_stderr() -> Iterator[None]:
         yield
 
 
-def loaded_factory(kind: str, name: str, load: Callable[[], object], field: str) -> Callable[..., Any]:
+def loaded_factory(kind: str, name: str, load: Callable[[], object]) -> Callable[..., Any]:
     """The callable a plug-in's entry point names; a broken plug-in is an ``InputError`` (the user's
-    input, not altl's bug) naming the ``kind`` (strategy, teacher) and the option ``field``."""
+    input, not altl's bug) naming the ``kind`` (strategy, teacher), which is also its field."""
     try:
         with _printing_to_stderr():
             factory = load()
@@ -95,9 +95,9 @@ def loaded_factory(kind: str, name: str, load: Callable[[], object], field: str)
         if signalled(e):
             raise
         raise InputError(f"the plug-in {kind} {name!r} could not be loaded ({_type(e)}: {_said(e)})",
-                         field=field) from None
+                         field=kind) from None
     if not callable(factory):
-        raise InputError(f"the plug-in {kind} {name!r} names {shown(factory)}, which cannot be called", field=field)
+        raise InputError(f"the plug-in {kind} {name!r} names {shown(factory)}, which cannot be called", field=kind)
     return factory
 
 

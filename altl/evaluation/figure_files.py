@@ -59,7 +59,7 @@ def check_plot_file(path: Path) -> None:
     if suffix not in formats:
         why = (f"matplotlib writes .pgf through {tex}, which is not installed" if suffix == "pgf" else
                "the suffix names no picture format matplotlib writes")
-        raise InputError(f"{str(path)!r}: {why} (give one of {', '.join(sorted(formats))})", field="--plot")
+        raise InputError(f"{str(path)!r}: {why} (give one of {', '.join(sorted(formats))})", field="plot")
 
 
 def load_pyplot() -> Any:

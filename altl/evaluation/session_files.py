@@ -66,7 +66,7 @@ def check_free(files: Sequence[Path | None]) -> None:
         if path is None:
             continue
         if path in seen:
-            raise InputError(f"two runs of the batch would write {path}", field="--record")
+            raise InputError(f"two runs of the batch would write {path}", field="record")
         seen.add(path)
         if os.path.lexists(path):
             raise SessionFileExists(str(path))

@@ -38,7 +38,7 @@ def resolve_task(name_or_path: str | None) -> Path:
     if name_or_path is None:
         return folder / "sandwich.yaml"
     if not name_or_path:
-        raise InputError("no task given: name a task file or a bundled task", field="TASK")
+        raise InputError("no task given: name a task file or a bundled task", field="task")
     path = Path(name_or_path)
     if is_path(path, "any") and not is_path(path, "dir"):
         return path  # a FIFO or a device too: reading it says what it is

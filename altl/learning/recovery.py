@@ -165,4 +165,4 @@ def get_policy(name: str, demo_conflict: str = "newer") -> RecoveryPolicy:
     try:
         return POLICIES[name](demo_conflict)
     except KeyError:
-        raise InputError(f"unknown rule {name!r} ({', '.join(RECOVERY_RULES)})", field="--recovery") from None
+        raise InputError(f"unknown rule {name!r} ({', '.join(RECOVERY_RULES)})", field="recovery") from None

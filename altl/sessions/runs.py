@@ -29,13 +29,13 @@ class SessionConfig:
 
     def __post_init__(self) -> None:
         if self.demos < 0:
-            raise InputError("must be 0 or more", field="--demos")
+            raise InputError("must be 0 or more", field="demos")
         if not 0.0 <= self.noise <= 1.0:  # NaN too: the session file's JSON cannot hold it
-            raise InputError(f"{self.noise} is not a probability in [0, 1]", field="--noise")
+            raise InputError(f"{self.noise} is not a probability in [0, 1]", field="noise")
         if self.recovery not in RECOVERY_RULES:
-            raise InputError(f"unknown rule {self.recovery!r} ({', '.join(RECOVERY_RULES)})", field="--recovery")
+            raise InputError(f"unknown rule {self.recovery!r} ({', '.join(RECOVERY_RULES)})", field="recovery")
         if not self.scene:
-            raise InputError(f"scene {self.scene_name!r} has no objects", field="--scene")
+            raise InputError(f"scene {self.scene_name!r} has no objects", field="scene")
         require_learnable(self.task, self.options)
 
 

@@ -28,7 +28,7 @@ class NoisyTeacher:
 
     def __init__(self, teacher: Teacher, p: float, rng: np.random.Generator) -> None:
         if not 0.0 <= p <= 1.0:
-            raise InputError(f"{p} is not a probability in [0, 1]", field="--noise")
+            raise InputError(f"{p} is not a probability in [0, 1]", field="noise")
         self.teacher = teacher
         self.p = p
         self.rng = rng

@@ -60,8 +60,8 @@ def teacher_factory(name: str) -> TeacherFactory:
         return TEACHERS[name]
     plugins = plugin_teachers()
     if name not in plugins:
-        raise InputError(f"unknown teacher {name!r} (known: {', '.join(teacher_names())})", field="--teacher")
-    return loaded_factory("teacher", name, plugins[name], "--teacher")
+        raise InputError(f"unknown teacher {name!r} (known: {', '.join(teacher_names())})", field="teacher")
+    return loaded_factory("teacher", name, plugins[name])
 
 
 def make_teacher(name: str, task: Task, options: Options, rng: np.random.Generator) -> Teacher:
@@ -86,5 +86,5 @@ def register_teacher(name: str, factory: TeacherFactory) -> None:
     """
     registrable("teacher", name, factory)
     if name in TEACHERS:
-        raise InputError(f"there is already a teacher called {name!r}", field="--teacher")
+        raise InputError(f"there is already a teacher called {name!r}", field="teacher")
     TEACHERS[name] = factory

@@ -27,7 +27,7 @@ def check_scene(task: Task, scene: str) -> None:
     """``InputError`` unless ``scene`` is one of the task's scenes or ``random``."""
     if scene != "random" and scene not in task.scenes:
         known = ", ".join([*task.scenes, "random"])
-        raise InputError(f"task {task.name!r} has no scene {scene!r} (known: {known})", field="--scene")
+        raise InputError(f"task {task.name!r} has no scene {scene!r} (known: {known})", field="scene")
 
 
 def scene_objects(task: Task, scene: str, rng: np.random.Generator,

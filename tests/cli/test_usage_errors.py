@@ -151,3 +151,20 @@ def test_a_table_on_stdout_is_utf8_data_whatever_the_terminals_encoding(tmp_path
                           env={**os.environ, "PYTHONIOENCODING": "ascii"}, capture_output=True, timeout=300)
     assert proc.returncode == 0, proc.stderr
     assert proc.stdout.decode("utf-8").splitlines()[1].startswith("käse-brot,paper,oracle,")
+
+
+def test_a_value_the_library_refuses_is_named_by_its_parameter_there_and_by_its_option_here(tmp_path):
+    from altl import InputError
+    from altl.evaluation.runner import make_specs
+
+    with pytest.raises(InputError) as caught:
+        make_specs(["sandwich"], ["paper"], [2.0], trials=1, seed=0, scene=None, demos=2)
+    assert caught.value.field == "noises" and str(caught.value) == "noises: 2.0 is not a probability in [0, 1]"
+    with pytest.raises(InputError) as caught:
+        make_specs(["sandwich"], ["nosuch"], [0.0], trials=1, seed=0, scene=None, demos=2)
+    assert caught.value.field == "strategy" and str(caught.value).startswith("strategy: unknown strategy 'nosuch'")
+    result = runner.invoke(app, ["evaluate", "sandwich", "--strategy", "nosuch", "--trials", "1"])
+    assert result.exit_code == 2 and "altl: error: --strategy: unknown strategy 'nosuch'" in result.output
+    result = runner.invoke(app, ["teach", "sandwich", "--scene", "kitchen", "--out", str(tmp_path / "s.mcap")])
+    assert result.exit_code == 2
+    assert "altl: error: --scene: task 'make-sandwich' has no scene 'kitchen'" in result.output

@@ -110,7 +110,7 @@ def test_the_default_scene_is_the_first_in_the_file(sandwich, coffee):
 def test_an_unknown_scene_lists_the_known_ones(sandwich):
     with pytest.raises(InputError) as caught:
         check_scene(sandwich, "kitchen")
-    assert caught.value.field == "--scene"
+    assert caught.value.field == "scene"
     assert caught.value.message == "task 'make-sandwich' has no scene 'kitchen' (known: paper, random)"
 
 

@@ -54,7 +54,7 @@ def shadowed_strategies() -> list[str]:
 
 def _loader(name: str, load: Callable[[], object]) -> Callable[[], Strategy]:
     def make() -> Strategy:
-        return plugin_strategy(name, loaded_factory("strategy", name, load, "--strategy"))
+        return plugin_strategy(name, loaded_factory("strategy", name, load))
 
     return make
 
@@ -69,7 +69,7 @@ def register_strategy(name: str, factory: Callable[[], Strategy]) -> None:
     """
     registrable("strategy", name, factory)
     if name in STRATEGIES:
-        raise InputError(f"there is already a strategy called {name!r}", field="--strategy")
+        raise InputError(f"there is already a strategy called {name!r}", field="strategy")
     STRATEGIES[name] = factory
 
 
@@ -88,7 +88,7 @@ def get_strategy(name: str) -> Strategy:
     plugins = plugin_strategies()
     if name in plugins:
         return plugins[name]()
-    raise InputError(f"unknown strategy {name!r} (known: {', '.join(strategy_names())})", field="--strategy")
+    raise InputError(f"unknown strategy {name!r} (known: {', '.join(strategy_names())})", field="strategy")
 
 
 __all__ = ["ENTRY_POINT_GROUP", "STRATEGIES", "Choice", "Strategy", "get_strategy", "plugin_strategies",
