@@ -22,7 +22,7 @@ from rich.text import Text
 from altl.cli.looks import name
 from altl.cli.render import draw_table
 from altl.cli.steps import PlaceRefused, clear_of_parked, parse_step, picked, step_help, written_like
-from altl.cli.typed import TYPED_AHEAD, TooLong, discard_typed_ahead, typed_line
+from altl.cli.typed import TYPED_AHEAD, TooLong, discard_typed_ahead, typed_line, yes_no_help, yes_no_prompt
 from altl.core.domain import DemoStep, SceneObject, Task
 from altl.core.stops import Stopped, check_stopped
 from altl.errors import InputError
@@ -31,16 +31,11 @@ from altl.teachers import Answer, Demonstration, No, Question, Quit, TableSnapsh
 if TYPE_CHECKING:
     from altl.world.table import Placement, Table
 
-HELP = "y = yes, n = no, ? = explain, u = undo the last answer, q = quit (the session is saved)"
 
 
 _WORDS: dict[str, Answer] = {"y": Yes(), "yes": Yes(), "n": No(), "no": No(), "q": Quit("quit"), "quit": Quit("quit")}
 _NOT_UTF8 = re.compile("[\udc80-\udcff]")  # a byte that is not UTF-8, read with errors="surrogateescape"
 QUESTION_SHELF = 3  # rows of parked objects shown with a question; the demonstration steps show every row
-
-
-def _yes_no_prompt(question: str) -> str:
-    return f"{question} [dim]\\[y/n/?/u/q][/] "
 
 
 class _Ended(Exception):  # noqa: N818 - a signal inside this module, turned into ``Quit`` at its edge
@@ -125,17 +120,21 @@ class TerminalTeacher:
 
     def _read_yes_no(self, prompt: str, explain: str, allow_undo: bool) -> Answer:
         while True:
-            word = self._ask(_yes_no_prompt(prompt)).lower()
+            word = self._ask(yes_no_prompt(prompt, allow_undo)).lower()
             said = _WORDS.get(word)
             if said is not None:
                 return said
             if word in ("u", "undo") and allow_undo:
                 return Undo()
+            keys = yes_no_help(allow_undo)
             if word in ("?", "h", "help"):
                 self.console.print(escape(explain or "No more to say about this one."), style="cyan", highlight=False)
-                self.console.print(HELP, style="dim")
+                self.console.print(keys, style="dim")
                 continue
-            self.console.print(f"Please answer y or n: {HELP}.", style="yellow")
+            if word in ("u", "undo"):  # a contradiction: its own n is the way back
+                self.console.print("Here n takes the new one back.", style="yellow")
+                continue
+            self.console.print(f"Please answer y or n: {keys}.", style="yellow")
 
     # -- the protocol ------------------------------------------------------------------------------
     def show(self, table: Table, highlight: int | None = None, caption: str | None = None,
@@ -174,7 +173,7 @@ class TerminalTeacher:
             # a question names its object in words: a long shelf is summed up, not to scroll the stack away
             self.show(table, highlight=len(tiles) - 1 if placed else None, caption=whose, parked_rows=QUESTION_SHELF,
                       legend="here: the placement it asks about", picking=False,
-                      then=(f"[yellow]{escape(again)}[/]" if again else "", _yes_no_prompt(prompt)))
+                      then=(f"[yellow]{escape(again)}[/]" if again else "", yes_no_prompt(prompt)))
         if again:
             self.console.print(f"[yellow]{escape(again)}[/]", highlight=False)
         return self._yes_no(prompt, question.explain, shown=shown)
@@ -184,7 +183,8 @@ class TerminalTeacher:
         self.console.print(f"[bold yellow]A contradiction:[/] {escape(self._name_action(message))}.", highlight=False)
         explain = ("y keeps the new one: the robot rebuilds what it knows of this action, trusting the "
                    "demonstrations most (a new demonstration over an earlier one it conflicts with), then the "
-                   "newer answers, and drops what conflicts. n takes it back.")
+                   "newer answers, and drops what conflicts. n takes the new one back: a demonstration is asked "
+                   "for again, an answer's question is asked again.")
         return self._yes_no("Keep the new one?", explain, allow_undo=False, shown=shown)
 
     def _name_action(self, message: str) -> str:

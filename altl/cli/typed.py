@@ -17,6 +17,20 @@ from typing import Any
 
 from altl.core.stops import check_stopped
 
+_KEYS = ("y = yes", "n = no", "? = explain", "u = undo the last answer", "q = quit (the session is saved)")
+HELP = ", ".join(_KEYS)  # the keys of every question
+
+
+def yes_no_help(undo: bool) -> str:
+    """The keys of a yes/no question; a contradiction's has no ``u`` (its ``n`` is the way back)."""
+    return ", ".join(key for key in _KEYS if undo or not key.startswith("u "))
+
+
+def yes_no_prompt(question: str, undo: bool = True) -> str:
+    """``question`` (markup) with the keys it takes."""
+    return f"{question} [dim]\\[y/n/?/{'u/' if undo else ''}q][/] "
+
+
 MAX_LINE, _MAX_SKIPPED = 10_000, 1 << 20  # characters of one line; read past a longer one
 TYPED_AHEAD = "  (what was typed before this prompt appeared is left out: answer here)"
 

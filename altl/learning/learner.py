@@ -235,7 +235,8 @@ class Learner:
         else:
             new = f"the {thing} {'used' if evidence.answer else 'refused'} in the execution"
         earlier = self.evidence[action] if self.evidence else ()
-        return f"{new} conflicts with {evidence_words(earlier)}: no rule fits both"
+        fits = "them all" if len(earlier) > 1 else "both"  # the new piece and one earlier, or several
+        return f"{new} conflicts with {evidence_words(earlier)}: no rule fits {fits}"
 
     def _replaced(self, action: int, space: VersionSpace, evidence: Evidence) -> Learner:
         spaces = self.spaces[:action] + (space,) + self.spaces[action + 1 :]

@@ -52,13 +52,17 @@ class LoopState(Record):
     given: tuple[Given, ...] = ()
 
 
+# What taking back a contradicting demonstration takes back, in words.
+DEMONSTRATION_TAKEN_BACK = "the demonstration that conflicted with what was shown before; it is asked again"
+
+
 def taken_back(given: tuple[Given, ...], drop: int) -> str | None:
     """What an undo takes back, in words (``drop``: how many of the iteration's last answers go)."""
     if not given:
         return None
     last = given[-drop] if len(given) >= drop else given[0]
     if last.kind == "contradiction":  # the evidence taken back was a demonstration
-        return "the demonstration that conflicted with what was shown before; it is asked again"
+        return DEMONSTRATION_TAKEN_BACK
     return f"{'yes' if last.answer else 'no'!r} to {last.question}"
 
 

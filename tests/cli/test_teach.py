@@ -215,6 +215,24 @@ def test_contradicting_demonstration_asks_to_keep_or_take_back(tmp_path):
     assert run["contradictions"] == []  # taken back: it is not one of the session's contradictions
 
 
+def test_a_contradiction_takes_y_or_n_and_taking_back_a_demonstration_before_the_questions_says_so(tmp_path):
+    # the first two demonstrations as offered; the third's bottom bread (object 2) fits neither earlier one
+    result, out = _teach(tmp_path, "\n" * 8 + "2\n3\n2\n1\n" + "u\nn\nq\n", "--demos", "3")
+    assert result.exit_code == 0, result.output
+    text = " ".join(result.output.split())
+    assert "conflicts with the 2 earlier demonstrations: no rule fits them all." in text
+    assert "Keep the new one? [y/n/?/q] u Here n takes the new one back. Keep the new one? [y/n/?/q] n" in text
+    assert ("n took back: the demonstration that conflicted with what was shown before; it is asked again "
+            "Please show me the whole task (demonstration 3)") in text
+    assert "Nothing to take back" not in text and "u = undo" not in text.split("A contradiction")[1]
+    replayed = runner.invoke(app, ["replay", str(out)], env={"COLUMNS": "200"})
+    assert replayed.exit_code == 0, replayed.output
+    notes = " ".join(replayed.stdout.split())
+    assert ("a contradiction for bread (bottom), taken back before the first question: the teacher took back the "
+            "demonstration that conflicted with what was shown before; it is asked again (undo)") in notes
+    assert "nothing to take back" not in notes
+
+
 @pytest.mark.parametrize("width", [60, 80])
 def test_what_an_undo_took_back_is_wrapped_between_words_as_the_other_messages_are(tmp_path, width):
     contradicting = "\n" * 4 + "small red circle\n" + "\n" * 3

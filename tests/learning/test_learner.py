@@ -222,7 +222,7 @@ def test_observe_refuses_a_contradiction_and_names_the_action(one_demo, sandwich
         learner.observe(1, Evidence("feature", False, attribute=SHAPE))
     assert info.value.action == 1
     assert str(info.value) == ("action 2: the answer that the shape does not matter conflicts with the earlier "
-                               "demonstration and 2 earlier answers: no rule fits both")
+                               "demonstration and 2 earlier answers: no rule fits them all")
     assert learner.spaces[1].size == 1
 
 
@@ -235,7 +235,7 @@ def test_a_contradiction_counts_the_answers_apart_from_the_objects_the_execution
         learner.observe(0, Evidence("demonstration", True, obj=d.parse_object("large red circle")))
     assert str(info.value) == ("action 1: this demonstration's large red circle conflicts with the earlier "
                                "demonstration, an earlier answer and the objects used in 2 earlier executions: "
-                               "no rule fits both")
+                               "no rule fits them all")
 
 
 def test_a_contradiction_in_a_run_gives_the_answers_about_its_action():

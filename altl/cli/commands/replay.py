@@ -79,6 +79,7 @@ def answer_notes(record: SessionRecord, run: dict[str, Any]) -> list[tuple[float
     contradiction is not a query), as ``(iteration, line)``; what is told of the whole session
     comes last, at an infinite iteration."""
     from altl.cli.table_two import row_labels
+    from altl.sessions.state import DEMONSTRATION_TAKEN_BACK
 
     labels = [a["label"] for a in record.session["task"]["actions"]]
     rows = list(zip((e["iteration"] for e in run["trace"]), row_labels(run), strict=True))
@@ -90,9 +91,12 @@ def answer_notes(record: SessionRecord, run: dict[str, Any]) -> list[tuple[float
         return same[0] if same else f"after {before[-1]}" if before else "before the first question"
 
     notes: list[tuple[float, str]] = []
-    for a in record.by_topic("/altl/answer"):
+    answers = record.by_topic("/altl/answer")
+    for before, a in zip([None, *answers], answers, strict=False):
+        refused = before is not None and before["kind"] == "contradiction" and not before["answer"]
         if a["kind"] == "undo":  # what it took back, where the file can say (its schema has took_back)
-            took = a.get("took_back")
+            # a demonstration given before the questions is taken back without words in the file
+            took = a.get("took_back") or (DEMONSTRATION_TAKEN_BACK if refused else None)
             what = (f"took back {took}" if took else "took the last answer back"
                     if "took_back" not in record.fields.get("/altl/answer", ()) else "had nothing to take back")
             said = f"the teacher {what} (undo)"

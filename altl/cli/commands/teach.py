@@ -92,15 +92,17 @@ def _teach(task_name: str | None, scene: str | None, demos: int, seed: int, out_
     from rich.markup import escape
 
     from altl.cli.render import draw_table, learned_table
-    from altl.cli.terminal import HELP, TerminalTeacher
+    from altl.cli.terminal import TerminalTeacher
+    from altl.cli.typed import HELP
     from altl.core.options import task_options
     from altl.core.rngs import make_rngs
     from altl.files.recording import default_session_path, recorded_session
     from altl.files.taskfile import load_task, resolve_task
     from altl.learning.strategies import get_strategy
-    from altl.sessions.events import DemonstrationAsked, ModelUpdated, NothingTakenBack, Undone
+    from altl.sessions.events import AnswerGiven, DemonstrationAsked, ModelUpdated, NothingTakenBack, Undone
     from altl.sessions.loop import Session
     from altl.sessions.runs import SessionConfig
+    from altl.sessions.state import DEMONSTRATION_TAKEN_BACK
     from altl.sessions.wire import EventRecorder
     from altl.teachers.wording import demonstration_reason
     from altl.world.scenes import default_scene, scene_objects
@@ -157,16 +159,20 @@ def _teach(task_name: str | None, scene: str | None, demos: int, seed: int, out_
                 tell(console, "", solvable)
             say(console, "dim", where)
             record = EventRecorder(emit)
+            refused = [False]  # whether the last event refused a contradiction: an undo without words then
 
             def listen(event: object) -> None:
                 record(event)  # type: ignore[arg-type]
                 if isinstance(event, Undone | NothingTakenBack):  # say exactly what the undo took back
-                    took_back = isinstance(event, Undone) and event.took_back
+                    # the file has no words for a demonstration given before the questions: the same words
+                    took_back = isinstance(event, Undone) and (event.took_back
+                                                                or refused[0] and DEMONSTRATION_TAKEN_BACK)
                     tell(console, "yellow", f"took back: {took_back}" if took_back else "Nothing to take back yet.")
                 elif isinstance(event, ModelUpdated) and event.contradiction:  # what keeping it cost
                     tell(console, "yellow", f"kept: {event.contradiction.rpartition('; ')[2]}")
                 elif isinstance(event, DemonstrationAsked):  # the request says why
                     teacher.why = demonstration_reason(event.confidence, options.confidence_threshold)
+                refused[0] = isinstance(event, AnswerGiven) and event.kind == "contradiction" and not event.answer
 
             session = Session(config, teacher, rngs, listen)
             teacher.table_source = lambda: session.table
