@@ -20,7 +20,8 @@ class PlaceRefused(InputError):
 def step_help(example_id: int | None, example: str | None, offered: bool = True) -> str:
     """What a demonstration step may be, with an object of the task's own scene as the example; what
     Enter does when the step ``offered`` an object."""
-    described = f" (e.g. {example}, values in any order)" if example else " (its values, in any order)"
+    described = (f" (e.g. {example}, values in any order and capitals)" if example else
+                 " (its values, in any order and capitals)")
     enter = " Enter takes the offered object in brackets;" if offered else ""
     return (
         "A step names the object you put down for this action: its scene id (the number on its tile, "
@@ -134,7 +135,7 @@ def _step_object(task: Task, by_id: dict[int | None, SceneObject], text: str) ->
             raise InputError(f"there is no object {text} on the table (ids: {', '.join(map(str, by_id))})")
         return obj
     domain = task.domain
-    values = domain.read_values(text)
+    values = domain.read_values(_in_domain_case(task, text))
     if len(values) == len(domain.names):
         return picked(by_id.values(), domain.make_object(values))
     # some values left out: the parked object that has the others, if only one has them
@@ -147,6 +148,17 @@ def _step_object(task: Task, by_id: dict[int | None, SceneObject], text: str) ->
         raise InputError(f"objects {' and '.join(str(o.id) for o in fits)} on the table are {text!r}: type the id of "
                          f"the one you mean, or its {missing} too")
     raise InputError(f"no object on the table is {text!r}, and a new object needs its {missing} too")
+
+
+def _in_domain_case(task: Task, text: str) -> str:
+    """``text`` with each word that is no value of the domain, but is one value in other capitals
+    (``Small`` for ``small``), written as that value: people capitalise, a task file says it exactly."""
+    values = {v for _, vs in task.domain.attributes for v in vs}
+    folded: dict[str, set[str]] = {}
+    for value in values:
+        folded.setdefault(value.casefold(), set()).add(value)
+    alike = {word: folded.get(word.casefold(), set()) for word in text.split() if word not in values}
+    return " ".join(min(alike[word]) if len(alike.get(word, ())) == 1 else word for word in text.split())
 
 
 def written_like(task: Task, scene: Sequence[SceneObject]) -> tuple[int | None, str | None]:

@@ -417,7 +417,7 @@ def test_a_refused_step_is_answered_with_examples_that_read_back(tmp_path):
     assert result.exit_code == 0, result.output
     said = " ".join(result.output.split())
     assert "'x' is ambiguous" in said and "Try e.g. '1' or '1 @ 1.5'." in said
-    assert "its description (its values, in any order)" in said and "e.g. x y" not in said
+    assert "its description (its values, in any order and capitals)" in said and "e.g. x y" not in said
     assert "the whole tile must lie on the table, which ends 500 cm either side" in said  # anywhere on the table
 
 

@@ -57,6 +57,27 @@ def test_a_description_may_give_the_values_in_any_order(sandwich, by_id):
     assert sandwich.domain.object_values(obj) == {"color": "green", "size": "large", "shape": "rectangle"}
 
 
+@pytest.mark.parametrize("line", ["LARGE Green rectangle", "Large green Rectangle @ 0"])
+def test_a_description_may_be_written_in_other_capitals(sandwich, by_id, line):
+    obj, _ = parse_step(sandwich, by_id, line)
+    assert obj is by_id[4]
+
+
+def test_capitals_are_read_as_written_where_the_domain_has_values_that_differ_only_in_them(tmp_path):
+    from altl.files.taskfile import load_task
+
+    (tmp_path / "d.yaml").write_text("name: cased\nattributes: {size: [small, large], mark: [Red, red]}\n"
+                                     "tiles: {by: size, small: {width: 8, thickness: 3}, large: "
+                                     "{width: 12, thickness: 4}}\ntable: {surface: 21}\n")
+    (tmp_path / "t.yaml").write_text("name: marked\ndomain: d.yaml\nactions:\n  - {label: base, criteria: "
+                                     "{mark: Red}, expectations: {mean: [0, 22.5], std: [5, 2]}}\n")
+    task = load_task(tmp_path / "t.yaml")
+    assert task.domain.object_values(parse_step(task, {}, "LARGE red")[0]) == {"size": "large", "mark": "red"}
+    assert task.domain.object_values(parse_step(task, {}, "large Red")[0]) == {"size": "large", "mark": "Red"}
+    with pytest.raises(InputError, match="'RED' is not a value of any attribute"):
+        parse_step(task, {}, "large RED")
+
+
 @pytest.mark.parametrize(("line", "x"), [
     ("large green rectangle @ 1.5", 1.5),
     ("large green rectangle@-2", -2.0),
