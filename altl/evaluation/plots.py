@@ -164,41 +164,55 @@ def _answers_panel(ax: Any, runs: Sequence[dict[str, Any]], task: str, rows: lis
 def _correct_panel(ax: Any, runs: Sequence[dict[str, Any]], rows: list[tuple], halted: Halted,
                    noises: list[float]) -> None:
     # Every recovery rule ran at every noise level, without noise too: each line holds its own runs.
+    # At one noise level (a person's sessions: altl flips none) the conditions are the assumed errors.
+    by_error = len(noises) == 1
     groups: dict[tuple, dict[float, list[bool]]] = defaultdict(lambda: defaultdict(list))
     for r in runs:
-        key = (r["task"], r["strategy"], r["recovery"], r.get("teacher_error", 0.0))
-        groups[key][r["noise"]].append(bool(r["correct"]))
+        noise, eps = r["noise"], r.get("teacher_error", 0.0)
+        groups[(r["task"], r["strategy"], r["recovery"], noise if by_error else eps)][eps if by_error else noise] \
+            .append(bool(r["correct"]))
     tasks = sorted({k[0] for k in groups})
     lines = sorted(groups)
     styles = ["-", "--", ":", "-."]
-    dodge = 0.006 * ((noises[-1] - noises[0]) or 1.0)  # side by side, so the bars do not hide each other
-    for k, (task, strategy, recovery, eps) in enumerate(lines):
-        by_noise = groups[(task, strategy, recovery, eps)]
-        xs = sorted(by_noise)
-        ns = [len(by_noise[x]) for x in xs]
-        ys = [sum(by_noise[x]) / n for x, n in zip(xs, ns, strict=True)]
-        bounds = [wilson(sum(by_noise[x]), n) for x, n in zip(xs, ns, strict=True)]
+    xs_all = sorted({x for by_x in groups.values() for x in by_x})
+    dodge = 0.006 * ((xs_all[-1] - xs_all[0]) if xs_all and xs_all[-1] > xs_all[0] else 1.0)  # bars side by side
+
+    def condition(fixed: float, x: float) -> tuple[float, float]:
+        return (fixed, x) if by_error else (x, fixed)  # (noise, assumed error)
+
+    for k, (task, strategy, recovery, fixed) in enumerate(lines):
+        by_x = groups[(task, strategy, recovery, fixed)]
+        xs = sorted(by_x)
+        ns = [len(by_x[x]) for x in xs]
+        ys = [sum(by_x[x]) / n for x, n in zip(xs, ns, strict=True)]
+        bounds = [wilson(sum(by_x[x]), n) for x, n in zip(xs, ns, strict=True)]
         err = np.array([[y - lo for y, (lo, _) in zip(ys, bounds, strict=True)],
                         [hi - y for y, (_, hi) in zip(ys, bounds, strict=True)]]).clip(min=0.0)
         n_text = f"n={ns[0]}" if len(set(ns)) == 1 else f"n={min(ns)}–{max(ns)}"
-        left_out = [halted.get((task, strategy, recovery, x, eps), 0) for x in xs]
+        left_out = [halted.get((task, strategy, recovery, *condition(fixed, x)), 0) for x in xs]
         n_text += f", {sum(left_out)} stopped left out" if any(left_out) else ""
-        label = f"{task}, {strategy}, {recovery}, assumed error {eps:g} ({n_text})"
+        # (no noise: none named, as for a person's sessions, whose mistakes altl does not know)
+        label = f"{task}, {strategy}, {recovery}" + (f", noise {fixed:g}" * bool(fixed) if by_error else
+                                                     f", assumed error {fixed:g}")
         shift = (k - (len(lines) - 1) / 2) * dodge
         ax.errorbar([x + shift for x in xs], ys, yerr=err, marker="o", capsize=3,
-                    linestyle=styles[tasks.index(task) % 4], label=label)
+                    linestyle=styles[tasks.index(task) % 4], label=f"{label} ({n_text})")
         for x, y, (lo, hi), n, out in zip(xs, ys, bounds, ns, left_out, strict=True):
-            rows.append(("correct", task, strategy, recovery, x, eps, x, y, lo, hi, n, lo, hi, out))
-    for (task, strategy, recovery, noise, eps), out in sorted(halted.items()):  # a line of stopped runs alone
-        if (task, strategy, recovery, eps) not in groups:
+            rows.append(("correct", task, strategy, recovery, *condition(fixed, x), x, y, lo, hi, n, lo, hi, out))
+    for (task, strategy, recovery, noise, eps), out in sorted(halted.items()):  # a point of stopped runs alone
+        if (eps if by_error else noise) not in groups.get((task, strategy, recovery, noise if by_error else eps), {}):
             ax.plot([], [], marker="o", linestyle="none", label=f"{task}, {strategy}, {recovery}, assumed error "
                     f"{eps:g} (noise {noise:g}: n=0, {out} stopped left out)")
-    ax.set_title("learned criteria correct vs. answer noise")
-    ax.set_xlabel("probability a yes/no answer is flipped\nbars: 95 % Wilson intervals")
+    if by_error:
+        ax.set_title("learned criteria correct vs. assumed teacher error")
+        ax.set_xlabel("the teacher error the learner assumes (ε)\nbars: 95 % Wilson intervals")
+    else:
+        ax.set_title("learned criteria correct vs. answer noise")
+        ax.set_xlabel("probability a yes/no answer is flipped\nbars: 95 % Wilson intervals")
     ax.set_ylabel("share of runs correct")
     ax.set_ylim(-0.02, 1.02)
-    if len(noises) == 1:  # its one tick, not ticks of ±0.006 around it (the bars' dodge)
-        ax.set_xticks(noises)
+    if len(xs_all) == 1:  # its one tick, not ticks of ±0.006 around it (the bars' dodge)
+        ax.set_xticks(xs_all)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.33), ncol=1, frameon=False)
 

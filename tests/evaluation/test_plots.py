@@ -159,3 +159,30 @@ def test_the_library_keeps_someone_elses_csv_beside_a_figure_and_two_tables_apar
     plot_runs(runs, tmp_path / "fig.png")  # its own data of an earlier figure is written over
     with pytest.raises(InputError, match="both tables would be written to"):
         write_run_tables(runs, tmp_path / "t.csv", tmp_path / "." / "t.csv")
+
+
+def test_at_one_noise_level_the_share_correct_is_drawn_against_the_assumed_error():
+    # a person's sessions (altl flips no answer: noise 0) differing in assumed error were drawn at noise 0
+    from altl.evaluation.plots import load_pyplot, runs_figure
+
+    runs = run_trials(make_specs([str(TASKS / "coffee.yaml")], ["paper"], [0.0], trials=2, seed=3, scene="random",
+                                 demos=1, teacher_errors=(None, 0.1)))
+    fig, rows = runs_figure(runs)
+    try:
+        panel = fig.axes[-1]
+        assert panel.get_title() == "learned criteria correct vs. assumed teacher error"
+        assert panel.get_xlabel().startswith("the teacher error the learner assumes")
+        points = sorted((r[6], r[5], r[4]) for r in rows if r[0] == "correct")  # (x, teacher_error, noise)
+        assert points == [(0.0, 0.0, 0.0), (0.1, 0.1, 0.0)]
+        legend = [t.get_text() for t in panel.get_legend().get_texts()]
+        assert legend == ["serve-coffee, paper, rebuild (n=2)"]
+    finally:
+        load_pyplot().close(fig)
+    noisy = run_trials(make_specs([str(TASKS / "coffee.yaml")], ["paper"], [0.0, 0.2], trials=2, seed=3,
+                                  scene="random", demos=1))
+    fig, rows = runs_figure(noisy)
+    try:
+        assert fig.axes[-1].get_title() == "learned criteria correct vs. answer noise"
+        assert sorted(r[6] for r in rows if r[0] == "correct") == [0.0, 0.2]
+    finally:
+        load_pyplot().close(fig)
