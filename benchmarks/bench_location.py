@@ -88,13 +88,16 @@ def measure(family: str, models: list[tuple[LocationModel, float]], grid: tuple[
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="fewer models, a coarser grid (a smoke run)")
+    parser.add_argument("--seed", type=int, default=0, help="draws other models (0: those of the docs)")
     parser.add_argument("--json", help="write the figures to this file")
     args = parser.parse_args()
     count, grid = (50, (201, 360)) if args.quick else (200, (401, 1440))
     info = machine()
     print_machine(info)
-    rows = measure("session", list(session_models(count, np.random.default_rng(1))), grid)
-    rows += measure("random", list(random_models(count, np.random.default_rng(2))), grid)
+    rows = measure("session", list(session_models(count, np.random.default_rng([1, args.seed] if args.seed else 1))),
+                   grid)
+    rows += measure("random", list(random_models(count, np.random.default_rng([2, args.seed] if args.seed else 2))),
+                    grid)
     headers = ["models", "rule", "n", "median share", "10th pct", "min share", "µs / query"]
     print_table(headers, rows, title=f"share of the brute-force maximum of U ({grid[0]} radii × {grid[1]} angles)")
     write_json(args.json, {"machine": info, "grid": list(grid), "rows": [dict(zip(headers, r, strict=True))

@@ -184,10 +184,14 @@ def run(task: Task, scene: Sequence[SceneObject], demos: list[list[SceneObject]]
     return {"answers": answers, "min_answers": fewest, "right": right, "confidence": learner.confidence()}
 
 
-def worlds(kind: str, n: int, terms: tuple[int, int], n_demos: int):
-    """``n`` (task, scene, demonstrations) for one row: a synthetic size or a bundled task's path."""
+WORLDS_APART = 1_000_000  # a seed's worlds and rule draws: from 1000 + this × seed, apart from every other seed's
+
+
+def worlds(kind: str, n: int, terms: tuple[int, int], n_demos: int, seed: int = 0):
+    """``n`` (task, scene, demonstrations) for one row: a synthetic size or a bundled task's path; each
+    ``seed`` draws other worlds (0: the ones the docs' tables show)."""
     for w in range(n):
-        rng = np.random.default_rng(1000 + w)
+        rng = np.random.default_rng(1000 + w + WORLDS_APART * seed)
         if kind.startswith("synthetic"):
             a, o, m = (int(x) for x in kind.split(":")[1].split("x"))
             task = synthetic(a, m, terms, rng)
@@ -214,6 +218,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--teacher-error", type=float, default=0.0, help="the error rate the learner assumes")
     p.add_argument("--stop", type=float, help="stop_confidence of a learner that assumes errors (default 0.965)")
     p.add_argument("--no-bundled", action="store_true", help="synthetic worlds only")
+    p.add_argument("--seed", type=int, default=0, help="draws other worlds and other random choices of the rules")
     p.add_argument("--json", help="write the rows here")
     args = p.parse_args(argv)
     lo, hi = (int(x) for x in args.terms.split("-"))
@@ -226,13 +231,13 @@ def main(argv: list[str] | None = None) -> int:
         kinds += [str(path) for path in bundled_task_paths()]
     rows, table = [], []
     for kind in kinds:
-        cases = list(worlds(kind, n, (lo, hi), args.demos))
+        cases = list(worlds(kind, n, (lo, hi), args.demos, args.seed))
         base = None
         for rule in args.rules.split(","):
             for learner_name in args.learners.split(","):
                 t0 = time.perf_counter()
-                out = [run(task, scene, demos, learner_name, RULES[rule], seed, teacher)
-                       for seed, (task, scene, demos) in enumerate(cases)]
+                out = [run(task, scene, demos, learner_name, RULES[rule], w + WORLDS_APART * args.seed, teacher)
+                       for w, (task, scene, demos) in enumerate(cases)]
                 answers = float(np.mean([r["answers"] for r in out]))
                 fewest = float(np.mean([r["min_answers"] for r in out]))
                 base = base if base is not None else answers  # the first row: paper, uniform

@@ -32,28 +32,33 @@ if TYPE_CHECKING:
     from altl.learning.learner import Learner
 
 
-def known_to_answers(evidence: Sequence[Evidence]) -> Sequence[Evidence]:
-    """``evidence`` up to the action's last label or feature answer it keeps: what was known when
-    its criteria answers were given. A demonstration after that one (``verify``'s check, a
-    demonstration query once the action was learned) told the answers nothing. An action without
-    criteria answers keeps all of it."""
-    asked = [k for k, e in enumerate(evidence) if e.cause in ("label", "feature")]
-    return evidence[: asked[-1] + 1] if asked else evidence
-
-
 def demonstrated_space(space: VersionSpace, evidence: Sequence[Evidence]) -> VersionSpace:
-    """The hypotheses of one action before any question: the demonstrations given before its last
-    criteria answer (``known_to_answers``) and, when it was given and still holds, the usable-scene
-    promise (``space`` only lends its attributes, prior and ε)."""
-    out = space.restarted()
-    for e in known_to_answers(evidence):
-        if e.cause == "demonstration":
+    """The hypotheses of one action before any question: the demonstrations known to its criteria
+    answers and, when it was given and still holds, the usable-scene promise (``space`` only lends its
+    attributes, prior and ε). Known to the answers are the demonstrations before the action's last
+    label or feature answer, and one after it that still ruled hypotheses out (a demonstration query
+    that finished what the answers left); not one that told nothing new (``verify``'s check, a
+    demonstration query once the action was learned). An action without criteria answers keeps all."""
+    asked = [k for k, e in enumerate(evidence) if e.cause in ("label", "feature")]
+    last = asked[-1] if asked else len(evidence)
+    out = told = space.restarted()  # ``told``: every piece in order, to see what a late one tells
+    for k, e in enumerate(evidence):
+        after = _applied(told, e)
+        if e.cause == "demonstration" and (k < last or after.size < told.size):
             out = e.apply(out)
+        told = after
     for e in evidence:
         if e.cause == "scene" and out.has_positive:
             with suppress(ContradictionError):  # a table that broke the promise: the learner went on without it
                 out = e.apply(out)
     return out
+
+
+def _applied(space: VersionSpace, e: Evidence) -> VersionSpace:
+    try:
+        return e.apply(space)
+    except ContradictionError:  # evidence the learner kept past a contradiction (a broken promise, ε > 0)
+        return space
 
 
 def ruling_out(space: VersionSpace, truth: Criteria, scene: Sequence[SceneObject]) -> np.ndarray:

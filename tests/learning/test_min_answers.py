@@ -134,6 +134,22 @@ def test_the_usable_scene_promise_counts_and_a_broken_one_is_left_out():
     assert kept.size == 7
 
 
+def test_a_demonstration_after_the_last_answer_counts_when_it_finished_what_the_answers_left():
+    cards, space = (2, 2, 2), VersionSpace((2, 2, 2))
+    first, late = Evidence("demonstration", True, obj=SceneObject((0, 0, 0))), \
+        Evidence("demonstration", True, obj=SceneObject((0, 1, 1)))
+    matters = Evidence("feature", True, attribute=0)  # leaves {a0} with or without a1, a2: 4 hypotheses
+    finished = demonstrated_space(space, [first, matters, late])  # the late one rules out all but {a0}
+    assert [h.terms for h in finished.hypotheses()] == [((0, 0),)]
+    truth = Criteria(((0, 0),))
+    # the run asked one question, so the fewest must not be more (it was 2 counting the first demonstration alone)
+    assert fewest_answers(finished, truth, []) == 0
+    assert brute_force(cards, [first.obj], truth, []) == 2
+    # once the answers had isolated the truth, a later demonstration told them nothing: not counted
+    isolated = [first, matters, Evidence("feature", False, attribute=1), Evidence("feature", False, attribute=2), late]
+    assert demonstrated_space(space, isolated).size == 7
+
+
 @pytest.mark.parametrize("width", [1, 8, 9, 12])
 def test_distinct_rows_are_read_as_little_endian_bitsets_of_any_width(width):
     from altl.learning.min_answers import _row_sets
