@@ -50,9 +50,9 @@ def _children_cpu() -> float:
 
 
 def _adopt_orphans() -> None:
-    """Become the subreaper of every process started below this one (Linux): the workers' fork server,
-    which ``altl evaluate`` leaves to exit on its own, is then ours to wait for, and its CPU time and
-    its workers' are counted in ``RUSAGE_CHILDREN``."""
+    """Become the subreaper of every process started below this one (Linux): a spawned worker (or the
+    resource tracker) that outlives ``altl evaluate`` by a moment is then ours to wait for, and its CPU
+    time is counted in ``RUSAGE_CHILDREN``."""
     import ctypes
 
     pr_set_child_subreaper = 36
@@ -61,7 +61,7 @@ def _adopt_orphans() -> None:
 
 
 def _reap_all(timeout_s: float = 30.0) -> None:
-    """Wait for every descendant left (the fork server exits once ``altl evaluate`` has)."""
+    """Wait for every descendant left (those that exit once ``altl evaluate`` has)."""
     end = time.monotonic() + timeout_s
     while time.monotonic() < end:
         try:
@@ -76,7 +76,7 @@ def _reap_all(timeout_s: float = 30.0) -> None:
 def evaluate_process(trials: int, workers: int, seed: int) -> dict[str, float]:
     """Run ``altl evaluate --trials T --scene random --workers W`` on every bundled task as a new process
     (the runs written as JSON to a temporary file); its wall clock, and the CPU time of it and of every
-    process under it (workers, fork server), once all have exited."""
+    process under it (its spawned workers), once all have exited."""
     with tempfile.TemporaryDirectory() as tmp:
         cmd = [str(Path(sys.executable).with_name("altl")), "evaluate", "--trials", str(trials), "--scene", "random",
                "--seed", str(seed), "--workers", str(workers), "--json", str(Path(tmp) / "runs.json")]
