@@ -15,7 +15,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, replace
 from typing import Protocol
 
-from altl.errors import AltlError, ContradictionError, InputError
+from altl.errors import ContradictionError, InputError
 from altl.learning.learner import Evidence, Learner, Update
 from altl.learning.version_space import VersionSpace
 
@@ -84,7 +84,7 @@ def _applied(space: VersionSpace, evidence: list[Evidence]) -> tuple[VersionSpac
     for e in evidence:
         try:
             space = e.apply(space)
-        except (ContradictionError, AltlError):
+        except ContradictionError:  # any other error is a bug to report, not evidence to drop
             dropped.append(e)
     return space, dropped
 

@@ -205,3 +205,17 @@ def test_the_rebuild_note_counts_an_executions_object_apart_from_the_answers(san
     rebuilt = get_policy("rebuild").resolve(learner, 0, new, "it contradicts")
     assert rebuilt.learner.spaces[0].hypotheses() == [Criteria.from_mapping(d, {"shape": "rectangle"})]
     assert rebuilt.note == "it contradicts; rebuilt, dropping 1 earlier answer and the object of 1 earlier execution"
+
+
+def test_rebuild_drops_only_contradicting_evidence_and_lets_a_broken_piece_raise(sandwich):
+    # A label answer that names no object is a bug of whoever made it, not a contradiction: the
+    # rebuild must not drop it silently (and so lose evidence) but let its error through.
+    from altl.errors import AltlError
+
+    d = sandwich.domain
+    demo = Evidence("demonstration", True, obj=d.parse_object("small yellow triangle"))
+    learner = _observed(sandwich, 1, demo, Evidence("feature", True, attribute=COLOR))
+    broken = Evidence("label", True)  # no obj
+    with pytest.raises(AltlError, match="names no object") as raised:
+        rebuild(learner, 1, broken)
+    assert not isinstance(raised.value, ContradictionError)
