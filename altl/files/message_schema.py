@@ -18,7 +18,6 @@ class _AllFieldsRequired(GenerateJsonSchema):
 # What Foxglove's JSON Schema reader understands: one ``type`` a node, ``properties`` of an object,
 # ``items`` of an array, ``required``, ``enum`` and ``description``. Everything else is left out.
 FOXGLOVE_KEYWORDS = frozenset({"type", "properties", "items", "required", "enum", "description"})
-FOXGLOVE_TYPES = frozenset({"object", "array", "string", "number", "integer", "boolean"})
 
 
 def schema_for(message_type: type) -> dict[str, Any]:

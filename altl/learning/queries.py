@@ -75,15 +75,6 @@ class Candidate:
     value: int | None = None
 
 
-@dataclass(frozen=True)
-class LocationQuery:
-    """"Can it go here?": the commanded point (cm) and its deviation ``dist/θ_dist`` (Eq. 2)."""
-
-    action: int
-    point: tuple[float, float]
-    deviation: float
-
-
 def best_candidates(candidates: list[Candidate]) -> list[Candidate]:
     """The candidates whose gain equals the maximum (within ``GAIN_TIE_TOLERANCE``)."""
     if not candidates:

@@ -42,10 +42,6 @@ class ReplayTeacher:
         self.demonstrated = 0
         self.ran_out = False  # the session ended because the record did, not by a recorded quit
 
-    @property
-    def exhausted(self) -> bool:
-        return self.answered >= len(self._answers)
-
     def _end(self, what: str) -> Quit:
         """The recorded teacher's quit when it comes next, else the end of the record."""
         if self.answered < len(self._answers) and self._answers[self.answered][0] == "quit":
