@@ -1,7 +1,8 @@
 """What happens in a session, as typed events: the loop emits them, consumers fold them.
 
 The recorder (``wire.py``) turns them into the session file's messages, the trace (``trace.py``)
-into Table II and the result, and replay compares the events of a rerun with the record. Events
+into Table II and the result; replay (``replay.py``) compares a rerun's recorder messages, not its
+events, with the recorded ones (the compared topics, field by field). Events
 hold values only (no learner, no table), so two runs that did the same thing emit equal streams.
 """
 

@@ -1,4 +1,4 @@
-"""Replaying a recorded session: rebuild the learner, feed it the record, compare the event streams.
+"""Replaying a recorded session: rebuild the learner, feed it the record, compare the messages.
 
 The learner is rebuilt from ``/altl/session`` alone (the task definition is inlined there), the
 recorded demonstrations are placed again on a fresh table and the recorded answers are given in

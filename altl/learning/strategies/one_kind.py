@@ -1,7 +1,9 @@
 """``label-only`` and ``feature-only``: the highest-gain query of one kind.
 
-``label-only`` is classic pool-based query-by-committee (label queries only, highest vote entropy);
-``feature-only`` asks feature queries only, highest Eq. 3 gain.
+``label-only`` is pool-based query-by-committee: label queries only, the highest gain, which is the
+vote entropy (Eq. 1) for a learner that trusts every answer and, with an assumed teacher error
+ε > 0, the expected information of the answer under that noise (``answer_information``);
+``feature-only`` asks feature queries only, the highest gain so computed from Eq. 3.
 """
 
 from __future__ import annotations
