@@ -181,3 +181,14 @@ def test_the_strategies_contract_is_in_tests_learning_and_the_recipes_name_the_t
     assert "tests/learning/test_strategies.py" in _recipe("A query strategy")
     assert "tests/learning/test_recovery.py" in _recipe("A recovery rule")
     assert "tests/test_docs_architecture.py" in _recipe("A module")
+
+
+@pytest.mark.parametrize(("module", "flagged"), [("altl/core/probe.py", True), ("altl/learning/probe.py", True),
+                                                  ("altl/cli/probe.py", False), ("altl/cli/commands/probe.py", False)])
+def test_ruff_refuses_print_outside_the_cli_as_rule_4_says(module, flagged):
+    # the project's own ruff configuration, on a module that prints, as if it were at ``module``
+    ruff = subprocess.run([sys.executable, "-m", "ruff", "check", "--no-cache", "--stdin-filename", module, "-"],
+                          input="print('hello')\n", capture_output=True, text=True, cwd=ROOT, timeout=60)
+    assert ("T201" in ruff.stdout) is flagged, ruff.stdout + ruff.stderr
+    assert ruff.returncode == (1 if flagged else 0), ruff.stdout + ruff.stderr
+    assert "`T20`" in _rule(4)
