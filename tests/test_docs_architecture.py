@@ -192,3 +192,19 @@ def test_ruff_refuses_print_outside_the_cli_as_rule_4_says(module, flagged):
     assert ("T201" in ruff.stdout) is flagged, ruff.stdout + ruff.stderr
     assert ruff.returncode == (1 if flagged else 0), ruff.stdout + ruff.stderr
     assert "`T20`" in _rule(4)
+
+
+def test_strategies_and_teachers_are_found_the_same_way_in_a_registry_module():
+    # the table by name, the lookup, plug-in loading and registration: one ``registry.py`` each
+    import altl.learning.strategies as strategies
+    from altl.learning.strategies import registry as strategy_registry
+    from altl.teachers import registry as teacher_registry
+
+    for registry, names in ((strategy_registry, ("STRATEGIES", "get_strategy", "register_strategy")),
+                            (teacher_registry, ("TEACHERS", "make_teacher", "register_teacher"))):
+        assert all(hasattr(registry, n) for n in (*names, "BUILT_IN", "ENTRY_POINT_GROUP")), registry.__name__
+    for name in ("STRATEGIES", "BUILT_IN", "get_strategy", "register_strategy", "strategy_names"):
+        assert getattr(strategies, name) is getattr(strategy_registry, name)  # re-exported, not copied
+    recipes = _section("## Where a change goes", "Tests mirror")
+    assert "`STRATEGIES` in `altl/learning/strategies/registry.py`" in " ".join(recipes.split())
+    assert "`TEACHERS` in `altl/teachers/registry.py`" in " ".join(recipes.split())
