@@ -22,7 +22,7 @@ import numpy as np
 from altl.core.domain import Task
 from altl.core.options import Options
 from altl.core.plugins import loaded_factory, registrable, shadowed, usable
-from altl.errors import InputError
+from altl.errors import AltlError, InputError
 from altl.teachers.oracle import OracleTeacher
 from altl.teachers.plugin import plugin_teacher
 from altl.teachers.protocol import Teacher
@@ -66,16 +66,21 @@ def teacher_factory(name: str) -> TeacherFactory:
 
 def make_teacher(name: str, task: Task, options: Options, rng: np.random.Generator) -> Teacher:
     """The teacher called ``name`` for one session of ``task`` drawing from ``rng``; one that is not
-    built in is a ``PluginTeacher`` called ``name``.
+    built in is a ``PluginTeacher`` called ``name``. Its ``kind`` is ``name``: the session file
+    records the kind, the run JSON the name, and the two must agree.
 
     Raises:
         InputError: see ``teacher_factory``.
         PluginError: a plug-in's factory raised or gave no teacher.
+        AltlError: a built-in teacher's ``kind`` is not its name (its class forgot ``kind = NAME``, and
+            inherited another's).
     """
     factory = teacher_factory(name)
-    if name in BUILT_IN:
-        return factory(task, options, rng)
-    return plugin_teacher(name, factory, task, options, rng)
+    teacher = factory(task, options, rng) if name in BUILT_IN else plugin_teacher(name, factory, task, options, rng)
+    if teacher.kind != name:  # a PluginTeacher is always called by its name: only a built-in one can miss
+        raise AltlError(f"built-in teacher {name!r} has kind {teacher.kind!r}, which its session files would "
+                        f"record: give its class kind = {name!r} (TEACHERS in altl/teachers/registry.py)")
+    return teacher
 
 
 def register_teacher(name: str, factory: TeacherFactory) -> None:
