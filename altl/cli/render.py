@@ -144,14 +144,20 @@ def render_show(task_name: str | None, scene: str | None, seed: int) -> AtWidth:
     the width they are printed at (as ``teach`` draws the table)."""
     from altl.core.options import task_options
     from altl.core.rngs import make_rngs
+    from altl.files.sourcemarks import locate_in
     from altl.files.taskfile import load_task, resolve_task
+    from altl.world.checks import scene_problem
     from altl.world.scenes import default_scene, scene_objects
     from altl.world.stacks import canonical_objects
     from altl.world.table import Table
 
-    task = load_task(resolve_task(task_name))
+    path = resolve_task(task_name)
+    task = load_task(path)
     name, objects = scene_objects(task, scene or default_scene(task), make_rngs(seed).scene,
                                   task_options(task).scene_objects)
+    problem = scene_problem(task, name)
+    if problem is not None:  # the file's scene is too wide to park: said at its line, as validate says it
+        raise locate_in(path, problem)
     table = Table(task.domain, objects)
     for action, obj in zip(task.actions, canonical_objects(task), strict=True):
         table.place(obj, action.expectation.mean)

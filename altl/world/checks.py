@@ -51,6 +51,18 @@ def _fits(domain: Domain, objects: tuple[SceneObject, ...]) -> bool:
     return True
 
 
+def scene_problem(task: Task, name: str) -> Problem | None:
+    """Why the task file's scene ``name`` cannot be parked on the table, at its field (``scenes.NAME``,
+    which a command locates in the file); ``None`` when it can, or when it is not one of the file's."""
+    if name not in task.scenes:
+        return None
+    try:
+        Table(task.domain, task.scenes[name])
+    except InputError as e:
+        return Problem(("scenes", name), f"scene {name!r}: {e.message}")
+    return None
+
+
 def runnable_problems(task: Task, accept_radius: float, scene_objects: int = 0) -> list[Problem]:
     """What stops ``task`` from running although it loaded, each at the field to change.
 
@@ -61,12 +73,7 @@ def runnable_problems(task: Task, accept_radius: float, scene_objects: int = 0) 
         scene_objects: the ``scene_objects`` option in force: a random scene that cannot be parked
             even of the narrowest tiles is a problem.
     """
-    problems: list[Problem] = []
-    for name, objects in task.scenes.items():
-        try:
-            Table(task.domain, objects)
-        except InputError as e:
-            problems.append(Problem(("scenes", name), f"scene {name!r}: {e.message}"))
+    problems = [p for p in (scene_problem(task, name) for name in task.scenes) if p is not None]
     d = task.domain
     if scene_objects > task.n_actions and not _fits(d, _with_tiles(d, d.values(d.tile_by), scene_objects)):
         problems.append(Problem(("options", "scene_objects"), f"a random scene of {scene_objects} objects does not "

@@ -97,6 +97,7 @@ def _teach(task_name: str | None, scene: str | None, demos: int, seed: int, out_
     from altl.core.options import task_options
     from altl.core.rngs import make_rngs
     from altl.files.recording import default_session_path, recorded_session
+    from altl.files.sourcemarks import locate_in
     from altl.files.taskfile import load_task, resolve_task
     from altl.learning.strategies import get_strategy
     from altl.sessions.events import AnswerGiven, DemonstrationAsked, ModelUpdated, NothingTakenBack, Undone
@@ -105,11 +106,13 @@ def _teach(task_name: str | None, scene: str | None, demos: int, seed: int, out_
     from altl.sessions.state import DEMONSTRATION_TAKEN_BACK
     from altl.sessions.wire import EventRecorder
     from altl.teachers.wording import demonstration_reason
+    from altl.world.checks import scene_problem
     from altl.world.scenes import default_scene, scene_objects
     from altl.world.table import Table
 
     not_stdout(out_file, "--out", "the session file cannot be stdout ('-'), where the robot talks to you")
-    task = load_task(resolve_task(task_name))
+    task_path = resolve_task(task_name)
+    task = load_task(task_path)
     overrides = parse_sets(sets)
     if teacher_error is not None:
         errors = parse_teacher_errors(teacher_error, overrides)
@@ -119,6 +122,9 @@ def _teach(task_name: str | None, scene: str | None, demos: int, seed: int, out_
     options = task_options(task, overrides)
     rngs = make_rngs(seed)
     scene_name, objects = scene_objects(task, scene or default_scene(task), rngs.scene, options.scene_objects)
+    problem = scene_problem(task, scene_name)
+    if problem is not None:  # the file's scene is too wide to park: said at its line, as validate says it
+        raise locate_in(task_path, problem)
     get_strategy(strategy)  # an unknown name is refused before anything is shown
     config = SessionConfig(task, scene_name, objects, options, strategy=strategy, seed=seed, demos=demos)
     try:
