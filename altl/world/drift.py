@@ -2,8 +2,9 @@
 expectations, so that a run whose demonstration uses one stops there (or, with ``demo_objects:
 redraw``, the teacher draws again).
 
-Every stack is released at the expectation means, as the canonical one (``stacks.settle_task``); the
-teacher's own release points spread by the expectations' std, which is not simulated here.
+Every stack is released at the expectation means, as the canonical one (``stacks.settle_task``), but
+for a written demonstration's steps with ``at``, released there; the teacher's own release points
+spread by the expectations' std, which is not simulated here.
 """
 
 from __future__ import annotations
@@ -81,16 +82,27 @@ def _extreme_stacks(task: Task, accept_radius: float, demo_objects: str, warned:
 
 
 def _written_demonstrations(task: Task, accept_radius: float) -> list[str]:
-    """The task file's demonstrations after the first (the canonical stack): the teacher gives each as
-    written, whatever ``demo_objects`` says, so a step of one whose stack settles outside its accepted
-    region stops a run that asks for it. A step with ``at`` is released there and never checked."""
+    """The task file's demonstrations as written (the first too when a step of it has ``at``: the
+    canonical stack releases every tile at its mean): the teacher gives each as written, whatever
+    ``demo_objects`` says. A step without ``at`` whose tile settles outside its accepted region stops a
+    run that asks for the demonstration; a step with ``at`` is released there and not checked by the
+    teacher, so the learner learns from where it settles, however far outside that is."""
     found = []
-    for n, demo in enumerate(task.demonstrations[1:], start=1):
+    for n, demo in enumerate(task.demonstrations):
+        if n == 0 and all(step.at is None for step in demo):
+            continue  # the canonical stack: checked before (runnable_problems)
         stack = _settled(task, [step.obj for step in demo], [step.at for step in demo])
         for step, s in zip(demo, stack or (), strict=True):
-            if step.at is None and s.distance > accept_radius:
-                found.append(f"demonstrations[{n}]: {s.label}: the {s.object_text} settles at "
-                             f"{shown_point(s.settled)}, outside what the simulated teacher accepts; the teacher "
-                             "gives this demonstration as written, so a run that asks for it stops there")
-                break
+            if s.distance <= accept_radius:
+                continue
+            if step.at is not None:
+                found.append(f"demonstrations[{n}]: {s.label}: the {s.object_text}, released at "
+                             f"{shown_point(step.at)} as written, settles at {shown_point(s.settled)}, outside "
+                             "what the simulated teacher accepts; the teacher gives it there all the same, and "
+                             "the learner learns from where it settles")
+                continue
+            found.append(f"demonstrations[{n}]: {s.label}: the {s.object_text} settles at "
+                         f"{shown_point(s.settled)}, outside what the simulated teacher accepts; the teacher "
+                         "gives this demonstration as written, so a run that asks for it stops there")
+            break
     return found
