@@ -208,3 +208,27 @@ def test_strategies_and_teachers_are_found_the_same_way_in_a_registry_module():
     recipes = _section("## Where a change goes", "Tests mirror")
     assert "`STRATEGIES` in `altl/learning/strategies/registry.py`" in " ".join(recipes.split())
     assert "`TEACHERS` in `altl/teachers/registry.py`" in " ".join(recipes.split())
+
+
+def test_the_attribute_recipe_says_a_new_attribute_breaks_the_tasks_on_its_domain_as_it_does(tmp_path):
+    import shutil
+
+    from typer.testing import CliRunner
+
+    from altl.cli.app import app
+
+    recipe = _recipe("An attribute or a value")
+    for said in ("`phrase:` must name it", "every demonstration step and scene object", "copy the domain",
+                 "`blocks.yaml`"):
+        assert said in recipe, recipe
+    shutil.copytree(ROOT / "tasks" / "domains", tmp_path / "domains")
+    shutil.copy(ROOT / "tasks" / "sandwich.yaml", tmp_path)
+    domain = tmp_path / "domains" / "blocks.yaml"
+    text = domain.read_text().replace("  shape: [circle, triangle, rectangle, square]\n",
+                                      "  shape: [circle, triangle, rectangle, square]\n  weight: [light, heavy]\n")
+    domain.write_text(text)
+    run = CliRunner().invoke(app, ["validate", str(tmp_path / "sandwich.yaml")])
+    assert run.exit_code == 2 and "phrase: must name every attribute once; it lacks weight" in run.output
+    domain.write_text(text.replace("phrase: [size, color, shape]", "phrase: [size, color, shape, weight]"))
+    run = CliRunner().invoke(app, ["validate", str(tmp_path / "sandwich.yaml")])
+    assert run.exit_code == 2 and "demonstrations[0][0]: object lacks weight" in run.output
