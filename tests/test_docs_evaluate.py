@@ -66,3 +66,28 @@ def test_the_strategies_table_has_a_row_for_every_built_in_strategy():
     table = _section("## Strategies\n", "\nAll of them")
     rows = re.findall(r"^\| `([\w-]+)` \|", table, flags=re.M)
     assert rows == [name for name in STRATEGIES if name in BUILT_IN]
+
+
+def _synopsis_values(option: str, separator: str) -> list[str]:
+    synopsis = DOC.split("```\n", 2)[1]
+    [values] = re.findall(rf"\[{option} ([^\]\s]+)\]", synopsis)
+    return [v for v in values.split(separator) if v != "PLUGIN"]
+
+
+def test_the_synopsis_names_exactly_the_built_in_strategies_teachers_and_recovery_rules():
+    # a name added to a registry (or removed from the synopsis) must show in the synopsis, in order
+    from altl.learning.recovery import RECOVERY_RULES
+    from altl.learning.strategies import BUILT_IN, STRATEGIES
+    from altl.teachers.registry import BUILT_IN as BUILT_IN_TEACHERS
+    from altl.teachers.registry import TEACHERS
+
+    assert _synopsis_values("--strategy", ",") == [name for name in STRATEGIES if name in BUILT_IN]
+    assert _synopsis_values("--teacher", "|") == [name for name in TEACHERS if name in BUILT_IN_TEACHERS]
+    assert _synopsis_values("--recovery", ",") == list(RECOVERY_RULES)
+
+
+def test_the_recipes_say_the_synopsis_names_the_built_in_ones():
+    recipes = " ".join((ROOT / "docs" / "architecture.md").read_text().split("## Where a change goes")[1].split())
+    for recipe in ("**A query strategy**", "**A teacher**", "**A recovery rule**"):
+        bullet = recipes.split(recipe, 1)[1].split("- **", 1)[0]
+        assert "the synopsis of `docs/evaluate.md`" in bullet, recipe
