@@ -181,3 +181,54 @@ def test_the_strategies_contract_is_in_tests_learning_and_the_recipes_name_the_t
     assert "tests/learning/test_strategies.py" in _recipe("A query strategy")
     assert "tests/learning/test_recovery.py" in _recipe("A recovery rule")
     assert "tests/test_docs_architecture.py" in _recipe("A module")
+
+
+@pytest.mark.parametrize(("module", "flagged"), [("altl/core/probe.py", True), ("altl/learning/probe.py", True),
+                                                  ("altl/cli/probe.py", False), ("altl/cli/commands/probe.py", False)])
+def test_ruff_refuses_print_outside_the_cli_as_rule_4_says(module, flagged):
+    # the project's own ruff configuration, on a module that prints, as if it were at ``module``
+    ruff = subprocess.run([sys.executable, "-m", "ruff", "check", "--no-cache", "--stdin-filename", module, "-"],
+                          input="print('hello')\n", capture_output=True, text=True, cwd=ROOT, timeout=60)
+    assert ("T201" in ruff.stdout) is flagged, ruff.stdout + ruff.stderr
+    assert ruff.returncode == (1 if flagged else 0), ruff.stdout + ruff.stderr
+    assert "`T20`" in _rule(4)
+
+
+def test_strategies_and_teachers_are_found_the_same_way_in_a_registry_module():
+    # the table by name, the lookup, plug-in loading and registration: one ``registry.py`` each
+    import altl.learning.strategies as strategies
+    from altl.learning.strategies import registry as strategy_registry
+    from altl.teachers import registry as teacher_registry
+
+    for registry, names in ((strategy_registry, ("STRATEGIES", "get_strategy", "register_strategy")),
+                            (teacher_registry, ("TEACHERS", "make_teacher", "register_teacher"))):
+        assert all(hasattr(registry, n) for n in (*names, "BUILT_IN", "ENTRY_POINT_GROUP")), registry.__name__
+    for name in ("STRATEGIES", "BUILT_IN", "get_strategy", "register_strategy", "strategy_names"):
+        assert getattr(strategies, name) is getattr(strategy_registry, name)  # re-exported, not copied
+    recipes = _section("## Where a change goes", "Tests mirror")
+    assert "`STRATEGIES` in `altl/learning/strategies/registry.py`" in " ".join(recipes.split())
+    assert "`TEACHERS` in `altl/teachers/registry.py`" in " ".join(recipes.split())
+
+
+def test_the_attribute_recipe_says_a_new_attribute_breaks_the_tasks_on_its_domain_as_it_does(tmp_path):
+    import shutil
+
+    from typer.testing import CliRunner
+
+    from altl.cli.app import app
+
+    recipe = _recipe("An attribute or a value")
+    for said in ("`phrase:` must name it", "every demonstration step and scene object", "copy the domain",
+                 "`blocks.yaml`"):
+        assert said in recipe, recipe
+    shutil.copytree(ROOT / "tasks" / "domains", tmp_path / "domains")
+    shutil.copy(ROOT / "tasks" / "sandwich.yaml", tmp_path)
+    domain = tmp_path / "domains" / "blocks.yaml"
+    text = domain.read_text().replace("  shape: [circle, triangle, rectangle, square]\n",
+                                      "  shape: [circle, triangle, rectangle, square]\n  weight: [light, heavy]\n")
+    domain.write_text(text)
+    run = CliRunner().invoke(app, ["validate", str(tmp_path / "sandwich.yaml")])
+    assert run.exit_code == 2 and "phrase: must name every attribute once; it lacks weight" in run.output
+    domain.write_text(text.replace("phrase: [size, color, shape]", "phrase: [size, color, shape, weight]"))
+    run = CliRunner().invoke(app, ["validate", str(tmp_path / "sandwich.yaml")])
+    assert run.exit_code == 2 and "demonstrations[0][0]: object lacks weight" in run.output
