@@ -65,7 +65,8 @@ def test_at_80x24_every_step_of_a_lunch_demonstration_fits_with_its_prompt_and_n
     assert prompts[0] - first + 1 <= 24  # the empty table, its parked objects and what follows, to the prompt
     for k in prompts[1:4]:  # after each step: the table as it stands, to the next prompt
         assert k - _drawing_start(lines, k) + 1 <= 24, "\n".join(lines[_drawing_start(lines, k):k + 1])
-    shelf = [line for line in lines if line.startswith("parked beside the stack")]
+    # the shelf's heading ("parked beside the stack (pick by id…"), not a line of the step help
+    shelf = [line for line in lines if line.startswith("parked beside the stack (")]
     # twelve objects of twelve values: one paragraph where it fits (after the first step), else ids alone
     assert len(shelf) == 4 and sum("? describes them" in line for line in shelf) == 3
     assert not any(LONE.fullmatch(line.strip()) for line in lines)  # no lone `triangle\`
