@@ -620,3 +620,20 @@ def test_a_value_spelled_like_an_answer_is_still_a_step(tmp_path):
     assert "your demonstration, bottom first: 1 no large" in result.output or "1 large no" in result.output, \
         result.output
     assert "This is a step of a demonstration" not in result.output
+
+
+def test_replay_ends_with_what_the_session_learned_otherwise_than_the_task_file(tmp_path):
+    # yes to everything: the robot learns two actions more generally than the task file has them
+    result, out = _teach(tmp_path, DEMOS + "y\n" * 40)
+    assert result.exit_code == 0, result.output
+    replayed = runner.invoke(app, ["replay", str(out)], env={"COLUMNS": "200"})
+    assert replayed.exit_code == 0, replayed.output
+    assert ("learned otherwise than the task file: cheese: size: small (the task file: color: yellow, size: small); "
+            "meat: shape: circle (the task file: color: red, shape: circle)") in " ".join(replayed.stdout.split())
+    paper = runner.invoke(app, ["replay", str(Path(__file__).parents[2] / "sessions" / "paper-sandwich.mcap")])
+    assert paper.exit_code == 0 and "learned otherwise" not in paper.stdout and "not learned" not in paper.stdout
+    quit_early = tmp_path / "q"
+    quit_early.mkdir()
+    _, early = _teach(quit_early, DEMOS + "q\n")
+    said = runner.invoke(app, ["replay", str(early)], env={"COLUMNS": "200"}).stdout
+    assert "not learned yet: bread (bottom), cheese, meat, bread (top)" in said

@@ -117,7 +117,25 @@ def answer_notes(record: SessionRecord, run: dict[str, Any]) -> list[tuple[float
         how = "ended by an error" if record.stopped_by == "error" else "stopped"
         notes.append((last + 1, f"{at(last + 1)}: the session was {how}: {one_line(str(record.stopped))}; "
                       "nothing after it was recorded"))
-    return notes + [(math.inf, f"contradiction kept: {c}") for c in run.get("contradictions", [])]
+    notes += [(math.inf, f"contradiction kept: {c}") for c in run.get("contradictions", [])]
+    return notes + [(math.inf, line) for line in _learned_notes(record, run)]
+
+
+def _learned_notes(record: SessionRecord, run: dict[str, Any]) -> list[str]:
+    """What the session ended knowing, where that is not the task file's criteria (which the table's
+    rows do not show): the actions learned otherwise, and those not yet learned."""
+    def words(criteria: dict[str, str]) -> str:
+        return one_line(", ".join(f"{a}: {v}" for a, v in criteria.items()) or "anything", QUIT_SHOWN)
+
+    differ, open_ = [], []
+    for action, learned in zip(record.session["task"]["actions"], run.get("learned") or (), strict=False):
+        label = one_line(str(action["label"]), QUIT_SHOWN)
+        if learned["criteria"] is None:
+            open_.append(label)
+        elif learned["criteria"] != action["criteria"]:
+            differ.append(f"{label}: {words(learned['criteria'])} (the task file: {words(action['criteria'])})")
+    return ([f"learned otherwise than the task file: {'; '.join(differ)}"] * bool(differ)
+            + [f"not learned yet: {', '.join(open_)}"] * bool(open_))
 
 
 def recover(

@@ -259,7 +259,8 @@ def summary_lines(result: SessionResult) -> list[str]:
     if differ:  # the task file's criteria are what the simulated teacher answers by: a person may mean others
         lines.append("The task file says otherwise for " + "; ".join(
             f"{a.label}: {a.criteria.describe(task.domain)} (learned: {learned.describe(task.domain)})"
-            for a, learned in differ) + ". An answer may have been wrong (next time, u takes one back as you go).")
+            for a, learned in differ) + ". An answer or a demonstration step may have been wrong (next time, u takes "
+            "one back as you go; a demonstration's steps until its last one is given).")
     elif not open_criteria:
         lines.append("These are the task file's criteria for every action.")
     if options.teacher_error > 0 and result.confidence < options.stop_confidence:
