@@ -14,6 +14,11 @@ def _release(version: str) -> tuple[int, ...]:
     return tuple(int(part) for part in found.group().split(".")[:8]) if found else ()
 
 
+def names_release(version: str) -> bool:
+    """Whether ``version`` starts with release numbers, as every version altl writes does (``0.1.0``)."""
+    return bool(_release(version))
+
+
 def written_by_newer(recorded: object) -> str | None:
     """``written by altl X, newer than this altl (Y)`` when a file records a later version ``recorded``
     than this one (a later altl may write what this one cannot read); else ``None`` (the same or an

@@ -15,6 +15,7 @@ from pydantic import AfterValidator
 from pydantic_core import PydanticCustomError
 
 from altl.core.records import Record
+from altl.files.message_values import ANSWER_KINDS, QUERY_KINDS, Name, Version, one_of, scene_ids
 from altl.files.taskdata import SessionTaskSchema
 
 
@@ -29,19 +30,19 @@ class ObjectMsg(Record):
 class SessionMsg(Record):
     """``/altl/session``: everything needed to rebuild the learner and re-run the session."""
 
-    altl_version: str
+    altl_version: Annotated[str, Version]
     task: Annotated[dict[str, Any], SessionTaskSchema]  # the task (domain inlined) as taskdata writes it
-    scene_name: str
-    scene: list[ObjectMsg]
+    scene_name: Name
+    scene: Annotated[list[ObjectMsg], scene_ids]
     options: dict[str, Any]
     strategy: str
     seed: int
     trial: int
-    teacher: str
+    teacher: Name
     noise: float
     demos: int
     recovery: str  # every altl version has written it
-    teacher_id: str | None = None  # who taught, in a study (``altl teach --teacher-id``)
+    teacher_id: Name | None = None  # who taught, in a study (``altl teach --teacher-id``)
 
 
 class DemoStepMsg(Record):
@@ -65,7 +66,7 @@ class QueryMsg(Record):
     """``/altl/query``: a question the learner asks (criteria, location or demonstration)."""
 
     iteration: int
-    kind: str  # label | feature | location | demo
+    kind: Annotated[str, one_of(*QUERY_KINDS)]
     action: int | None
     label: str | None
     object: ObjectMsg | None = None
@@ -93,7 +94,7 @@ class AnswerMsg(Record):
     """``/altl/answer``: the teacher's answer to the latest query of ``kind`` in ``iteration``."""
 
     iteration: int
-    kind: str
+    kind: Annotated[str, one_of(*ANSWER_KINDS)]
     action: int | None
     answer: bool
     teacher: str

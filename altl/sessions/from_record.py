@@ -9,6 +9,7 @@ from typing import Any
 from altl.core.domain import SceneObject, Task
 from altl.core.limits import MAX_DEMOS, MAX_SEED
 from altl.core.options import recorded_options
+from altl.core.text import one_line
 from altl.core.validation import brief as cut
 from altl.core.version import written_by_newer
 from altl.errors import AltlError, SessionFileError
@@ -87,7 +88,7 @@ def teacher_from_record(record: SessionRecord, task: Task) -> ReplayTeacher:
                 raise ValueError(f"it has {len(d['steps'])} steps, the task has {len(task.actions)} actions")
             steps = tuple((_object(task, st["object"]), _point(st["commanded"])) for st in d["steps"])
         except (AltlError, KeyError, TypeError, ValueError) as e:
-            raise SessionFileError(f"{record.path}: /altl/demonstration {k} is malformed: {_short(str(e), 300)}") \
+            raise SessionFileError(f"{record.path}: /altl/demonstration {k} is malformed: {one_line(str(e))}") \
                 from None
         demos.append(RecordedDemo(steps))
     return ReplayTeacher(answers, demos, kind=str(record.session.get("teacher", "replay")), quit_reason=quit_reason)

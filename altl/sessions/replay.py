@@ -15,6 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from altl.core.rngs import make_rngs
+from altl.core.text import one_line
 from altl.core.validation import brief as cut
 from altl.core.version import written_by_newer
 from altl.errors import ReplayDivergence
@@ -125,7 +126,7 @@ def replay(path: str | Path) -> ReplayReport:
         # The learner asked something the record does not answer: the first differing message
         # (usually an update just before) says more than the mismatch itself.
         first = _first_difference(recorded, produced, partial=True)
-        raise ReplayDivergence(f"{record.path}: {_with_damage(record, first or _short(str(e), 600))}") from None
+        raise ReplayDivergence(f"{record.path}: {_with_damage(record, first or one_line(str(e), 600))}") from None
     report = ReplayReport(record, result, compared=0)
     if not record.complete:
         report.notes.append(record.end_note)

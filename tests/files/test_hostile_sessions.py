@@ -134,6 +134,26 @@ MALFORMED = {
                             "made with the strategy 'nope', which is not installed here"),
     "a scene object of unknown values": ("/altl/session", lambda m: m["scene"][0].update(values={"x": "y"}),
                                          "unknown attribute 'x'"),
+    "an answer of no kind altl records": (
+        "/altl/answer", lambda m: m.update(kind="bogus"), "message 26 (/altl/answer) is malformed: kind: expected "
+        "one of label, feature, location, demo, undo, empty-undo, contradiction, quit, got 'bogus'"),
+    "a query of no kind altl asks": ("/altl/query", lambda m: m.update(kind="bogus"),
+                                     "(/altl/query) is malformed: kind: expected one of label, feature, location, "
+                                     "demo, got 'bogus'"),
+    "an escape in teacher_id": ("/altl/session", lambda m: m.update(teacher_id="P1\x1b[31m"),
+                                "teacher_id: must not be empty or hold a control character"),
+    "an escape in scene_name": ("/altl/session", lambda m: m.update(scene_name="s\x1b[5m"),
+                                "scene_name: must not be empty or hold a control character"),
+    "a scene id over 2^53 - 1": ("/altl/session", lambda m: m["scene"][0].update(id=2**60),
+                                 "scene: object 0: its id must be from 1 to 2^53 - 1"),
+    "a scene id used twice": ("/altl/session", lambda m: m["scene"][1].update(id=m["scene"][0]["id"]),
+                              "scene: object 1: its id 1 is used twice (by object 0 too)"),
+    "a version that names no release": ("/altl/session", lambda m: m.update(altl_version="not-a-version"),
+                                        "altl_version: expected the version of the altl that wrote the file"),
+    "an empty version": ("/altl/session", lambda m: m.update(altl_version=""), "altl_version: expected"),
+    "a demonstration's object of an unknown value": (
+        "/altl/demonstration", lambda m: m["steps"][0]["object"]["values"].update(color="zzz"),
+        "/altl/demonstration 1 is malformed: 'zzz' is not a value of color"),
     "JSON nested 100,000 deep": ("/altl/session", lambda m: b"[" * 100_000 + b"]" * 100_000, "not valid JSON"),
     "an option nested 100,000 deep": (
         "/altl/session",
@@ -151,7 +171,7 @@ def test_a_malformed_message_is_one_line_naming_the_message_and_field(tmp_path, 
     assert result.returncode == 2, result.stderr
     line = one_error_line(result)
     assert expected in line and str(path) in line
-    assert len(line) < 1000
+    assert len(line) < 1000 and "\x1b" not in line
 
 
 @pytest.mark.parametrize(("edit", "ending"), [
@@ -262,3 +282,20 @@ def test_a_recorded_value_out_of_range_says_got_once(tmp_path):
     path = with_edit(tmp_path, "/altl/session", lambda m: m["task"]["domain"]["tiles"]["small"].update(thickness=0))
     line = one_error_line(altl("replay", str(path)))
     assert "tiles.small.thickness" in line and line.count("got") == 1, line
+
+
+def test_an_escape_in_teacher_id_never_reaches_the_csv(tmp_path):
+    # as `altl teach --teacher-id` refuses one: export writes the field, and a terminal would obey it
+    path = with_edit(tmp_path, "/altl/session", lambda m: m.update(teacher_id="P1\x1b[31m"))
+    result = altl("export", str(path), "--csv", "-")
+    assert result.returncode == 1 and "\x1b" not in result.stdout + result.stderr  # 1: a file left out
+    assert "(/altl/session) is malformed: teacher_id: must not" in result.stderr
+
+
+def test_a_divergence_is_not_quoted_as_a_python_string(tmp_path):
+    # the first answer says it answers a demonstration query where the learner asks another kind
+    path = with_edit(tmp_path, "/altl/answer", lambda m: m.update(kind="demo"))
+    result = altl("replay", str(path))
+    assert result.returncode == 1
+    line = one_error_line(result)
+    assert line.startswith(f"altl: error: {path}: message ") or line.startswith(f"altl: error: {path}: answer 1:"), line

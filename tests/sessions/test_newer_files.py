@@ -123,7 +123,7 @@ def test_a_divergence_in_a_file_of_a_later_altl_names_the_version(tmp_path):
                                         f"({__version__}): upgrade altl to replay it)")
 
 
-@pytest.mark.parametrize("version", [__version__, "0.0.1", "banana", ""])
+@pytest.mark.parametrize("version", [__version__, "0.0.1", "0.1"])
 def test_a_file_of_this_altl_or_an_earlier_one_replays_without_a_word_on_versions(tmp_path, version):
     path = _edited(tmp_path, lambda s: s.update(altl_version=version))
     result = runner.invoke(app, ["replay", str(path)])
