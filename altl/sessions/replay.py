@@ -166,9 +166,30 @@ def _first_difference(recorded: Stream, produced: Stream, partial: bool = False)
                 return (f"message {k + 1} differs: recorded {_describe(topic, payload)}, "
                         f"replayed {_describe(*mine) if mine else 'nothing'}")
             fields = [f for f in payload if not _field_same(f, payload[f], mine[1].get(f))]
+            where, ours, theirs = _where(payload[fields[0]], mine[1].get(fields[0]), fields[0])
+            if where != fields[0]:  # inside a field: the part that differs, which the message's summary would cut
+                more = f" (and {', '.join(fields[1:])})" if fields[1:] else ""
+                return (f"message {k + 1} ({topic}) differs in {where}{more}: recorded {_short(ours, 80)}, replayed "
+                        f"{_short(theirs, 80)}, in recorded {_describe(topic, payload)}")
             return (f"message {k + 1} ({topic}) differs in {', '.join(fields)}: recorded "
                     f"{_describe(topic, payload, fields)}, replayed {_describe(topic, mine[1], fields)}")
     return None
+
+
+def _where(recorded: Any, replayed: Any, path: str) -> tuple[str, Any, Any]:
+    """The first place inside ``recorded`` and ``replayed`` (at ``path``) where they differ, and both values
+    there: ``steps[0].settled``. A list of plain values (a point) is shown whole."""
+    if isinstance(recorded, dict) and isinstance(replayed, dict):
+        for key in [*recorded, *(k for k in replayed if k not in recorded)]:
+            if recorded.get(key) != replayed.get(key):
+                return _where(recorded.get(key), replayed.get(key), f"{path}.{key}")
+    nested = any(isinstance(v, dict | list) for v in [*(recorded or []), *(replayed or [])]) \
+        if isinstance(recorded, list) and isinstance(replayed, list) else False
+    if nested and len(recorded) == len(replayed):
+        for i, (ours, theirs) in enumerate(zip(recorded, replayed, strict=True)):
+            if ours != theirs:
+                return _where(ours, theirs, f"{path}[{i}]")
+    return path, recorded, replayed
 
 
 # How a question is put in words, and the line said before one asked again, are not what the

@@ -222,3 +222,19 @@ def test_a_session_a_teacher_ended_by_raising_says_so_and_not_that_the_teacher_s
     assert shown.exit_code == 0, shown.output
     assert "the session was ended by an error: RuntimeError: lost the connection to the robot; nothing after" in \
         shown.output
+
+
+def test_a_difference_inside_a_field_names_where_and_shows_both_values(recorded, tmp_path):
+    # the demonstration's first step settled elsewhere: the summary of the message would cut before it
+    def move(topic, msg):
+        if topic == "/altl/demonstration" and msg["index"] == 1:
+            msg = dict(msg, steps=[dict(msg["steps"][0], settled=[1.0e6, 2.0e6]), *msg["steps"][1:]])
+        return msg
+
+    bad = tmp_path / "moved.mcap"
+    _rewrite(recorded[0], bad, move)
+    result = runner.invoke(app, ["replay", str(bad)])
+    assert result.exit_code == 1
+    line = " ".join(result.output.split())
+    assert "(/altl/demonstration) differs in steps[0].settled: recorded [1000000.0, 2000000.0], replayed [" \
+        in line, line
