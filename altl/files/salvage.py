@@ -15,47 +15,34 @@ from __future__ import annotations
 import io
 import re
 import struct
+import zlib
 from collections import Counter
 from dataclasses import dataclass, field
 
+from mcap import records as mr
 from mcap.data_stream import ReadDataStream
 from mcap.exceptions import McapError
 from mcap.opcode import Opcode
-from mcap.records import (
-    Attachment,
-    AttachmentIndex,
-    Channel,
-    Chunk,
-    ChunkIndex,
-    DataEnd,
-    Footer,
-    Header,
-    McapRecord,
-    Message,
-    MessageIndex,
-    Metadata,
-    MetadataIndex,
-    Schema,
-    Statistics,
-    SummaryOffset,
-)
+from mcap.records import Channel, Chunk, Footer, Header, McapRecord, Message, Metadata, Schema, Statistics
 from mcap.stream_reader import breakup_chunk
 from zstandard import ZstdError
 
-MAGIC = b"\x89MCAP0\r\n"
+from altl.files.salvage_notes import MAGIC, appended_note, damage_note, summary_note
+
 # What a corrupt record can raise inside mcap's record readers: its own errors, short reads in
 # struct.unpack, bad UTF-8 in a string, failed chunk decompression (zstd/lz4 raise these).
 _UNREADABLE = (McapError, struct.error, ValueError, EOFError, RuntimeError, MemoryError, OverflowError,
                ZstdError)
-_READERS = {Opcode.ATTACHMENT: Attachment.read, Opcode.ATTACHMENT_INDEX: AttachmentIndex.read,
-            Opcode.CHANNEL: Channel.read, Opcode.CHUNK: Chunk.read, Opcode.CHUNK_INDEX: ChunkIndex.read,
-            Opcode.DATA_END: DataEnd.read, Opcode.FOOTER: Footer.read, Opcode.HEADER: Header.read,
-            Opcode.MESSAGE_INDEX: MessageIndex.read,
-            Opcode.METADATA: Metadata.read, Opcode.METADATA_INDEX: MetadataIndex.read, Opcode.SCHEMA: Schema.read,
-            Opcode.STATISTICS: Statistics.read, Opcode.SUMMARY_OFFSET: SummaryOffset.read}
+_READERS = {Opcode.ATTACHMENT: mr.Attachment.read, Opcode.ATTACHMENT_INDEX: mr.AttachmentIndex.read,
+            Opcode.CHANNEL: Channel.read, Opcode.CHUNK: Chunk.read, Opcode.CHUNK_INDEX: mr.ChunkIndex.read,
+            Opcode.DATA_END: mr.DataEnd.read, Opcode.FOOTER: Footer.read, Opcode.HEADER: Header.read,
+            Opcode.MESSAGE_INDEX: mr.MessageIndex.read, Opcode.METADATA: Metadata.read,
+            Opcode.METADATA_INDEX: mr.MetadataIndex.read, Opcode.SCHEMA: Schema.read,
+            Opcode.STATISTICS: Statistics.read, Opcode.SUMMARY_OFFSET: mr.SummaryOffset.read}
 # Where a record may start: a known opcode (the header only opens a file) with a length under 4 GiB.
 _START = re.compile(rb"(?=[\x02-\x0f][\x00-\xff]{4}\x00{4})", re.DOTALL)
 MAX_DAMAGED = 100  # damaged stretches passed over before the rest of a file is given up
+SESSION = "/altl/session"  # the message that opens a session: a file holds one
 _FOOTER_BYTES = 9 + 20  # opcode, length, summary start, summary offset start, summary CRC
 
 
@@ -79,8 +66,9 @@ class Salvage:
     Attributes:
         complete: read to its footer without damage, and nothing after it.
         read_to_end: read to its footer, with damage passed over (``damage`` says where).
-        trailing: how many bytes follow the footer's closing magic (another file appended, or junk):
-            not read, and the file is not complete.
+        trailing: how many bytes follow the footer's closing magic (another file appended, or junk), or
+            follow the place where a file cut off stops and another MCAP file starts: not read, and the
+            file is not complete.
         problem: how the file ends or is damaged, in words ("" when complete).
         lost: by topic, the messages the file's own statistics count that were not read; ``None``
             when the file is damaged and its statistics could not be read, so the loss is not known.
@@ -97,6 +85,7 @@ class Salvage:
     read_to_end: bool = False
     trailing: int = 0
     problem: str = ""
+    summary_start: int = 0  # where the summary section starts, when it fails its CRC (else 0)
 
 
 def _record_at(data: bytes, at: int) -> tuple[McapRecord | None, int, int]:
@@ -163,12 +152,45 @@ def _finished(data: bytes) -> bool:
             and data[at + 1:at + 9] == (20).to_bytes(8, "little"))
 
 
+def _joined(data: bytes, at: int) -> bool:
+    """Whether another MCAP file starts at ``at``: its magic, then a header record that reads."""
+    if not data.startswith(MAGIC, at) or data[at + len(MAGIC):at + len(MAGIC) + 1] != bytes([Opcode.HEADER]):
+        return False
+    try:
+        return isinstance(_record_at(data, at + len(MAGIC))[0], Header)
+    except (_Bad, *_UNREADABLE):
+        return False
+
+
+def _next_joined(data: bytes, start: int, end: int) -> int | None:
+    """Where the first file appended after ``start`` begins, if it begins before ``end``."""
+    at = data.find(MAGIC, start, end + len(MAGIC))
+    while at >= 0 and not _joined(data, at):
+        at = data.find(MAGIC, at + 1, end + len(MAGIC))
+    return None if at < 0 else at
+
+
+def _summary_damaged(data: bytes, footer: Footer, at: int, start: int) -> int:
+    """Where the summary section starts (after the data end record, at ``start``, read where it lies: a byte
+    lost before it moves it) when it fails the CRC the footer at ``at`` gives it, else 0 (as when it has none)."""
+    if not footer.summary_start or not footer.summary_crc:  # no summary, or no CRC computed
+        return 0
+    start = start or footer.summary_start
+    return start if zlib.crc32(data[start:at + 9 + 16]) != footer.summary_crc else 0  # up to the CRC field
+
+
 def salvage(data: bytes) -> Salvage:
-    """Every readable record of ``data`` (which starts with the MCAP magic), and how the file ends."""
+    """Every readable record of ``data`` (which starts with the MCAP magic), and how the file ends.
+
+    A second MCAP file after this one (``cat cut.mcap other.mcap``) is not read: reading stops where it
+    starts, after the footer or where this file stops, cut off, and ``trailing`` counts its bytes."""
     found = Salvage()
     records: list[McapRecord] = []
-    at, stop = len(MAGIC), ""
+    at, stop, joined, after_footer, summary = len(MAGIC), "", None, False, 0
     while True:
+        if _joined(data, at):  # cut off between two records, and another file appended there
+            joined, stop = at, _stopped(data[:at], at, "cut", _Bad("cut"))
+            break
         try:
             record, content_end, end = _record_at(data, at)
             inner = breakup_chunk(record, validate_crc=True) if isinstance(record, Chunk) else [record]
@@ -182,36 +204,38 @@ def salvage(data: bytes) -> Salvage:
         except (_Bad, *_UNREADABLE) as e:
             reason = str(e) if isinstance(e, _Bad) else f"{type(e).__name__}: {e}"
             resumed = None if len(found.damage) >= MAX_DAMAGED else _resume(data, at)
-            if resumed is None:
-                stop = _stopped(data, at, reason, e)
+            joined = _next_joined(data, at + 1, len(data) if resumed is None else resumed)
+            if resumed is None or joined is not None:  # the end, or another file: this one stops here
+                if joined is not None and at + 9 + int.from_bytes(data[at + 1:at + 9], "little") > joined:
+                    e = _Bad("cut")  # the record runs into the file appended: this one was cut off in it
+                stop = _stopped(data if joined is None else data[:joined], at, reason, e)
                 break
             found.damage.append(Damage(at, resumed, reason[:160]))
             at = resumed
             continue
-        records += [r for r in inner if r is not None]
-        at = end
-        if isinstance(record, Footer):
-            if data[at:at + len(MAGIC)] != MAGIC:
-                stop = "it was cut off in its closing magic bytes, after the footer"
-            found.trailing = max(0, len(data) - at - len(MAGIC))
+        joined = _next_joined(data, at + 1, end - 1)
+        if joined is not None:  # "read" across the start of another file: a record cut off, whatever it parsed to
+            stop = _stopped(data[:joined], at, "cut", _Bad("cut"))
             break
+        records += [r for r in inner if r is not None]
+        summary = end if isinstance(record, mr.DataEnd) else summary
+        if isinstance(record, Footer):
+            found.summary_start = _summary_damaged(data, record, at, summary)
+            if data[end:end + len(MAGIC)] != MAGIC:
+                stop = "it was cut off in its closing magic bytes, after the footer"
+            joined, after_footer = (end + len(MAGIC) if len(data) > end + len(MAGIC) else None), True
+            break
+        at = end
     _sort(found, records)
+    found.trailing = 0 if joined is None else len(data) - joined
     found.read_to_end = not stop
-    found.complete = not stop and not found.damage and not found.unusable and not found.trailing
-    found.problem = stop + (f"; before it, {damage_note(found)}" if stop and (found.damage or found.unusable)
-                            else "" if stop else damage_note(found) if found.damage or found.unusable else "")
-    if found.trailing:
-        found.problem = "; ".join(filter(None, [found.problem, _trailing_note(data, found.trailing)]))
+    found.complete = not (stop or found.damage or found.unusable or found.trailing or found.summary_start)
+    damage = damage_note(found.damage, found.unusable, found.lost) if found.damage or found.unusable else ""
+    found.problem = "; ".join(filter(None, [
+        stop, f"before it, {damage}" if stop and damage else damage,
+        summary_note(found.summary_start) if found.summary_start else "",
+        appended_note(data, joined, after_footer) if joined is not None else ""]))
     return found
-
-
-def _trailing_note(data: bytes, n: int) -> str:
-    """The bytes after a file's closing magic, in words: nothing MCAP writes, so not read as this session."""
-    start = len(data) - n
-    joined = data[start:].startswith(MAGIC)
-    return (f"{n:,} byte{'' if n == 1 else 's'} follow its MCAP footer (from byte {start} to the end), which were "
-            "not read" + (": they start as an MCAP file does, so another file was appended to this one (tail -c "
-                          f"+{start + 1} gives it back)" if joined else ""))
 
 
 def _stopped(data: bytes, at: int, reason: str, e: BaseException) -> str:
@@ -231,7 +255,14 @@ def _stopped(data: bytes, at: int, reason: str, e: BaseException) -> str:
 
 
 def _sort(found: Salvage, records: list[McapRecord]) -> None:
-    """Sort ``records`` into ``found``; a message keeps its place when its channel is read later."""
+    """Sort ``records`` into ``found``; a message keeps its place when its channel is read later. A second
+    ``/altl/session`` message is another session's, run together with this one's: it and every record
+    after it are left out."""
+    topics = {r.id: r.topic for r in records if isinstance(r, Channel)}
+    sessions = [k for k, r in enumerate(records) if isinstance(r, Message) and topics.get(r.channel_id) == SESSION]
+    if len(sessions) > 1:
+        found.unusable.append(f"a second {SESSION} message (another session's) and every record after it")
+        records = records[:sessions[1]]
     stats: Statistics | None = None
     for record in records:
         if isinstance(record, Schema):
@@ -240,7 +271,7 @@ def _sort(found: Salvage, records: list[McapRecord]) -> None:
             found.channels.setdefault(record.id, record)
         elif isinstance(record, Metadata):
             found.metadata.append(record)
-        elif isinstance(record, Statistics):
+        elif isinstance(record, Statistics) and not found.summary_start:  # a damaged summary counts nothing
             stats = stats or record
     for channel in list(found.channels.values()):
         if channel.schema_id and channel.schema_id not in found.schemas:
@@ -267,22 +298,3 @@ def _sort(found: Salvage, records: list[McapRecord]) -> None:
             if count > read[channel_id]:
                 lost[topic] = count - read[channel_id]
         found.lost = lost
-
-
-def damage_note(found: Salvage) -> str:
-    """The damage a file was read past, briefly: the first stretch of each kind, and what was lost."""
-    parts = []
-    if found.damage:
-        first, n = found.damage[0], len(found.damage)
-        parts.append(f"{n} damaged stretch{'es' if n > 1 else ''} passed over (the first: the record at byte "
-                     f"{first.start}, {first.reason}; read on at byte {first.resumed})")
-    if found.unusable:
-        n = len(found.unusable)
-        parts.append(f"{n} record{'s' if n > 1 else ''} left out as unusable ({found.unusable[0]})")
-    if found.lost:
-        n = sum(found.lost.values())
-        topics = ", ".join(f"{k} {topic}" for topic, k in sorted(found.lost.items()))
-        parts.append(f"{n} message{'s' if n > 1 else ''} lost ({topics})")
-    elif found.lost is None:
-        parts.append("how many messages were lost cannot be told (the file's statistics are not readable)")
-    return "; ".join(parts) + "; the records around the damage are kept"

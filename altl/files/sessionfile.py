@@ -221,7 +221,7 @@ def _note(found: Salvage, n: int, not_json: int) -> str:
     counted = f"{n} message{'' if n == 1 else 's'}" + (f" ({not_json} not in JSON, left out)" if not_json else "")
     if found.complete:
         return f"the file is complete: {counted}"
-    if found.trailing and not found.damage and not found.unusable:
+    if found.trailing and found.read_to_end and not found.damage and not found.unusable:
         return f"the file holds {counted}, but it goes on past its end: {found.problem}"
     if found.read_to_end:
         return f"the file is read to its end, {counted} in all, but it is damaged: {found.problem}"

@@ -227,3 +227,37 @@ def test_replay_json_counts_the_messages_that_matched_before_a_divergence(record
     check = json.loads(replayed.stdout)["replay"]
     first = int(re.match(r"message (\d+) ", check["divergence"])[1])
     assert check["matches"] is False and check["compared"] == first - 1 > 0
+
+
+SANDWICH = Path(__file__).resolve().parents[2] / "sessions" / "paper-sandwich.mcap"
+
+
+def _summary_records(data: bytes) -> dict[int, int]:
+    """By opcode, where the first record of the summary section of a finished MCAP file starts (the
+    footer, before the closing magic, gives the section's start)."""
+    footer = len(data) - 8 - 29
+    at, first = int.from_bytes(data[footer + 9:footer + 17], "little"), {}
+    while at < footer:
+        first.setdefault(data[at], at)
+        at += 9 + int.from_bytes(data[at + 1:at + 9], "little")
+    return first
+
+
+@pytest.mark.parametrize(("record", "opcode"), [("a schema", 0x03), ("a chunk index", 0x08)])
+def test_a_bit_flipped_in_the_summary_section_is_named_and_the_messages_still_read(tmp_path, record, opcode):
+    data = bytearray(SANDWICH.read_bytes())
+    start = _summary_records(bytes(data))
+    at = start[opcode] + 9 + 12  # inside the record, past its opcode and length: it still reads
+    data[at] ^= 0x04
+    path = tmp_path / "summary.mcap"
+    path.write_bytes(bytes(data))
+    summary = min(start.values())
+    result = runner.invoke(app, ["replay", str(path)])
+    assert result.exit_code == 0, result.output  # every message is in the data section, whose chunks check
+    said = " ".join(result.output.split())
+    assert (f"its summary section (the index at the end, from byte {summary}) fails the footer's CRC, so the "
+            "messages were read from the data section alone") in said, said
+    assert "replay matches the record (60 messages compared)" in said
+    exported = runner.invoke(app, ["export", str(path)])
+    (row,) = csv.DictReader(io.StringIO(exported.stdout))
+    assert row["complete"] == "false"
