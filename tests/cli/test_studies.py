@@ -154,8 +154,9 @@ def test_a_teacher_id_with_a_control_character_is_refused(tmp_path, teacher_id):
     assert not (tmp_path / "s.mcap").exists()
 
 
-def test_replay_shows_a_recorded_teacher_id_escaped(sandwich, tmp_path, monkeypatch):
-    # a file from elsewhere (written by another program, or an altl that took any --teacher-id) may hold one
+def test_replay_refuses_a_recorded_teacher_id_with_an_escape_naming_the_field(sandwich, tmp_path, monkeypatch):
+    # a file from elsewhere (written by another program, or an altl that took any --teacher-id) may hold one:
+    # refused as --teacher-id and a task file's names are, never shown or exported
     monkeypatch.setattr("altl.sessions.loop.teacher_id_of", lambda teacher: getattr(teacher, "teacher_id", None))
     from altl.core.options import task_options
     from altl.core.rngs import make_rngs
@@ -171,10 +172,11 @@ def test_replay_shows_a_recorded_teacher_id_escaped(sandwich, tmp_path, monkeypa
     config = SessionConfig(sandwich, "paper", sandwich.scenes["paper"], task_options(sandwich, {}), seed=0)
     with recorded_session(tmp_path / "s.mcap") as emit:
         Session(config, teacher, make_rngs(0), EventRecorder(emit)).run()
-    assert read_session(tmp_path / "s.mcap").session["teacher_id"] == "P\x1b[31m07"  # the record keeps it whole
     result = runner.invoke(app, ["replay", str(tmp_path / "s.mcap")], env={"COLUMNS": "200"})
-    assert result.exit_code == 0, result.output
-    assert "taught at the terminal by P\\x1b[31m07" in result.output and "\x1b" not in result.output
+    assert result.exit_code == 2, result.output
+    assert ("message 1 (/altl/session) is malformed: teacher_id: must not be empty or hold a control character "
+            "(a newline, a tab, an escape), got 'P\\x1b[31m07'") in " ".join(result.output.split())
+    assert "\x1b" not in result.output
 
 
 def test_export_gives_one_row_per_session_with_teacher_id_and_response_times(tmp_path):
