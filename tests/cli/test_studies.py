@@ -76,9 +76,9 @@ def _terminal_session(tmp_path: Path, lines: list[str], *args: str) -> tuple[Pat
     os.close(child)
     screen = b""
 
-    def prompts() -> int:  # a question ends "[y/n/?/u/q] ", a demonstration step "]: "
+    def prompts() -> int:  # a question ends "[y/n/?/u/q] " (a contradiction's "[y/n/?/q] "), a step "]: "
         text = _ESCAPE.sub("", screen.decode(errors="replace"))
-        return text.count("[y/n/?/u/q] ") + text.count("]: ")
+        return text.count("[y/n/?/u/q] ") + text.count("[y/n/?/q] ") + text.count("]: ")
 
     def read(until: Callable[[], bool]) -> None:
         nonlocal screen
@@ -90,6 +90,8 @@ def _terminal_session(tmp_path: Path, lines: list[str], *args: str) -> tuple[Pat
                 except OSError:  # the program ended: the terminal is closed
                     return
                 screen += chunk
+        if not until() and process.poll() is None:  # a prompt the count missed would type ahead of it
+            raise AssertionError(f"nothing to answer after 60 s: {screen.decode(errors='replace')[-300:]!r}")
     try:
         for k, line in enumerate(lines):
             read(lambda k=k: prompts() > k)
