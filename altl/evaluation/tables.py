@@ -38,7 +38,7 @@ RUN_COLUMNS = (
 
 QUERY_COLUMNS = (
     *RUN_KEYS, "session_file", "iteration", "execution", "action", "label", "kind", "object", "feature", "value",
-    "gain", "n_best", "answer", "V_before", "V_after", "deviation", "again", "response_seconds",
+    "gain", "n_best", "answer", "truth", "V_before", "V_after", "deviation", "again", "response_seconds",
 )
 
 # A question's response time is found by (iteration, kind, action): an answer taken back (undo)
@@ -141,7 +141,8 @@ def query_rows(run: Mapping[str, Any], times: Mapping[AnswerKey, float] | None =
             **keys, "iteration": it, "execution": entry.get("execution"), "action": action,
             "label": entry.get("label"), "kind": kind, "object": query.get("object"),
             "feature": query.get("feature"), "value": query.get("value"), "gain": entry.get("info_gain"),
-            "n_best": entry.get("n_best"), "answer": entry.get("answer"), "V_before": entry.get("V"),
+            "n_best": entry.get("n_best"), "answer": entry.get("answer"), "truth": entry.get("truth"),
+            "V_before": entry.get("V"),
             "V_after": entry.get("V_after"), "deviation": None, "again": entry.get("again"),
             "response_seconds": times.get((it, kind, None if kind == "demo" else action)),
         })
@@ -151,6 +152,7 @@ def query_rows(run: Mapping[str, Any], times: Mapping[AnswerKey, float] | None =
                 **keys, "iteration": it, "execution": entry.get("execution"), "action": action,
                 "label": entry.get("label"), "kind": "location", "object": query.get("object"),
                 "feature": None, "value": None, "gain": None, "n_best": None, "answer": where.get("answer"),
+                "truth": where.get("truth"),
                 "V_before": entry.get("V_after"), "V_after": entry.get("V_after"),
                 "deviation": where.get("deviation"), "again": None,
                 "response_seconds": times.get((it, "location", action)),

@@ -13,7 +13,7 @@ from typing import Any
 
 from altl.learning.min_answers import min_answers
 from altl.sessions.quality import location_quality
-from altl.sessions.runs import SessionResult
+from altl.sessions.runs import SessionConfig, SessionResult, TraceEntry
 
 
 def _learned(result: SessionResult) -> list[dict[str, Any]]:
@@ -37,6 +37,28 @@ def _learned(result: SessionResult) -> list[dict[str, Any]]:
     return out
 
 
+def _truth(c: SessionConfig, t: TraceEntry) -> bool | None:
+    """The answer the task file gives to ``t``'s criteria question (what the simulated teacher answers
+    before any noise): whether its object meets the action's criteria, whether its attribute is one of
+    them; ``None`` for a demonstration query and the stop."""
+    if t.query is None or t.action is None or t.query["kind"] not in ("label", "feature"):
+        return None
+    criteria = c.task.actions[t.action].criteria
+    if t.query["kind"] == "feature":
+        return criteria.constrains(c.task.domain.names.index(t.query["feature"]))
+    return criteria.accepts(next(o for o in c.scene if o.id == t.query["object"]))
+
+
+def _located(c: SessionConfig, t: TraceEntry) -> dict[str, Any] | None:
+    """``t``'s location question, with the task file's answer to it (``truth``): whether the object
+    settled inside the action's accepted region (``accept_radius`` of its expectation)."""
+    settled = t.location.get("settled") if t.location is not None else None
+    if t.location is None or not settled or t.action is None:
+        return t.location
+    inside = c.task.actions[t.action].expectation.mahalanobis(settled) <= c.options.accept_radius
+    return {**t.location, "truth": bool(inside)}
+
+
 def run_json(result: SessionResult, task_path: str | None = None) -> dict[str, Any]:
     """The run object of a finished session (``task_path``: the task file it was loaded from)."""
     c = result.config
@@ -48,10 +70,11 @@ def run_json(result: SessionResult, task_path: str | None = None) -> dict[str, A
             "label": t.label,
             "query": t.query,
             "answer": t.answer,
+            "truth": _truth(c, t),
             "info_gain": t.info_gain,
             "n_best": t.n_best,
             "confidence": t.confidence,
-            "location": t.location,
+            "location": _located(c, t),
             "execution": t.execution,
             "V_after": t.V_after,
             "task_confidence": t.task_confidence,
