@@ -637,3 +637,15 @@ def test_replay_ends_with_what_the_session_learned_otherwise_than_the_task_file(
     _, early = _teach(quit_early, DEMOS + "q\n")
     said = runner.invoke(app, ["replay", str(early)], env={"COLUMNS": "200"}).stdout
     assert "not learned yet: bread (bottom), cheese, meat, bread (top)" in said
+
+
+def test_blind_keeps_the_task_file_s_criteria_from_the_end_screen(tmp_path):
+    # yes to everything learns cheese and meat more generally than the task file: said, unless blind
+    seen, _ = _teach(tmp_path, DEMOS + "y\n" * 40)
+    assert "The task file says otherwise for cheese: color: yellow, size: small" in " ".join(seen.output.split())
+    (tmp_path / "b").mkdir()
+    blind, out = _teach(tmp_path / "b", DEMOS + "y\n" * 40, "--blind")
+    assert blind.exit_code == 0, blind.output
+    end = " ".join(blind.output.split()).split("What the robot learned")[1]
+    assert "task file" not in end and "yellow" not in end and "It is sure which objects every action takes." in end
+    assert _replay_json(out)["correct"] is False  # the file says it all the same
