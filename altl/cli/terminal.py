@@ -35,6 +35,9 @@ if TYPE_CHECKING:
 
 _WORDS: dict[str, Answer] = {"y": Yes(), "yes": Yes(), "n": No(), "no": No(), "q": Quit("quit"), "quit": Quit("quit")}
 _NOT_UTF8 = re.compile("[\udc80-\udcff]")  # a byte that is not UTF-8, read with errors="surrogateescape"
+# What ? adds to a question asked again (only a robot that assumes a teacher error asks one again)
+_ASKED_AGAIN = (" It asks a question again because it allows that an answer can be a slip (it assumes you err now "
+                "and then): answer as you see it now; it weighs both answers.")
 QUESTION_SHELF = 3  # rows of parked objects shown with a question; the demonstration steps show every row
 
 
@@ -176,7 +179,7 @@ class TerminalTeacher:
                       then=(f"[yellow]{escape(again)}[/]" if again else "", yes_no_prompt(prompt)))
         if again:
             self.console.print(f"[yellow]{escape(again)}[/]", highlight=False)
-        return self._yes_no(prompt, question.explain, shown=shown)
+        return self._yes_no(prompt, question.explain + (_ASKED_AGAIN if again else ""), shown=shown)
 
     def confirm_contradiction(self, message: str) -> Answer:
         shown = self._now()

@@ -649,3 +649,14 @@ def test_blind_keeps_the_task_file_s_criteria_from_the_end_screen(tmp_path):
     end = " ".join(blind.output.split()).split("What the robot learned")[1]
     assert "task file" not in end and "yellow" not in end and "It is sure which objects every action takes." in end
     assert _replay_json(out)["correct"] is False  # the file says it all the same
+
+
+def test_question_mark_at_a_question_asked_again_says_why_the_robot_asks_again(tmp_path):
+    # a robot that assumes a teacher error asks doubtful questions again; ? before every answer
+    result, _ = _teach(tmp_path, DEMOS + "?\ny\n" * 60, "--teacher-error", "0.1")
+    assert result.exit_code == 0, result.output
+    text = " ".join(result.output.split())
+    why = "It asks a question again because it allows that an answer can be a slip"
+    first_again = text.index("I am asking this again")
+    assert why not in text[:first_again] and why in text[first_again:]
+    assert text.count(why) == text.count("I am asking this again")  # each asked again explains it, and no other
