@@ -170,7 +170,8 @@ def render_show(task_name: str | None, scene: str | None, seed: int) -> AtWidth:
                   Phrases([f"({e.mean[0]:g}, {e.mean[1]:g})"]), Phrases([f"({e.std[0]:g}, {e.std[1]:g})"]))
     heading = Text(f"The goal stack of {task.name} (scene {name!r} parked beside it):\n", style="bold")
     tiles, parked = table.tiles(), table.parked
-    return AtWidth(lambda console, width: Group(heading, draw_table(task.domain, tiles, parked, columns=width),
+    return AtWidth(lambda console, width: Group(heading, draw_table(task.domain, tiles, parked, columns=width,
+                                                                    picking=False),  # nothing to pick here
                                                 fit(console, t, width, keep=2)))
 
 

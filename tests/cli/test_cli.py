@@ -109,6 +109,7 @@ def test_show_draws_the_goal_and_the_ground_truth():
     assert result.exit_code == 0, result.output
     for word in ("saucer", "cup", "coffee", "shape: square", "small blue triangle"):
         assert word in result.output
+    assert "parked beside the stack:" in result.output and "pick by" not in result.output  # show takes no input
 
 
 def test_show_random_scene_and_unknown_scene():
