@@ -161,3 +161,11 @@ def test_a_batch_stopped_before_any_run_finished_writes_the_partial_document_wit
     assert doc["partial"] is True and doc["runs"] == [] and doc["summary"] == []
     assert (tmp_path / "runs.csv").read_text().count("\n") == 1  # the header alone
     assert [p.name for p in record.iterdir()] == [taken.name] and taken.read_bytes() == b"not ours"
+
+
+def test_evaluate_says_how_many_session_files_it_recorded_and_where(tmp_path):
+    record = tmp_path / "rec"
+    result = evaluate("--record", str(record))
+    assert result.returncode == 0, result.stderr
+    assert f"recorded 3 session files in {record}" in " ".join(result.stderr.split())
+    assert len(list(record.glob("*.mcap"))) == 3

@@ -241,6 +241,9 @@ def _evaluate(tasks: list[str] | None, trials: int, seed: int, scene: str | None
         for what, path in (("runs", tables.runs), ("questions", tables.queries)):
             if path is not None:
                 messages.print(f"wrote the {what} table to {shown_target(path)}", highlight=False, markup=False)
+    if record is not None:  # one file a finished run
+        recorded = counted(sum(1 for r in runs if r.get("session_file")), "session file")
+        messages.print(f"recorded {recorded} in {record}", highlight=False, markup=False)
     if stop is not None:
         raise stop
     if plot is not None:
