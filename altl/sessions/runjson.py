@@ -40,12 +40,15 @@ def _learned(result: SessionResult) -> list[dict[str, Any]]:
 def _truth(c: SessionConfig, t: TraceEntry) -> bool | None:
     """The answer the task file gives to ``t``'s criteria question (what the simulated teacher answers
     before any noise): whether its object meets the action's criteria, whether its attribute is one of
-    them; ``None`` for a demonstration query and the stop."""
+    them; ``None`` for a demonstration query and the stop, and for a feature question about a value the
+    task file's criteria give the attribute another of (``Does the shape (circle) matter?`` of a
+    rectangle, after a contradicting demonstration was kept): "yes" and "no" both read against the file."""
     if t.query is None or t.action is None or t.query["kind"] not in ("label", "feature"):
         return None
     criteria = c.task.actions[t.action].criteria
     if t.query["kind"] == "feature":
-        return criteria.constrains(c.task.domain.names.index(t.query["feature"]))
+        wanted = criteria.as_mapping(c.task.domain).get(t.query["feature"])
+        return None if wanted is not None and wanted != t.query["value"] else wanted is not None
     return criteria.accepts(next(o for o in c.scene if o.id == t.query["object"]))
 
 

@@ -31,8 +31,9 @@ def test_truth_is_the_task_file_s_answer_which_the_oracle_gives_without_noise_an
                 assert entry["truth"] is None
                 continue
             wanted = criteria[entry["action"]]
-            if query["kind"] == "feature":
-                assert entry["truth"] is (query["feature"] in wanted)
+            if query["kind"] == "feature":  # of another value than the file's: neither answer is the file's
+                other = query["feature"] in wanted and wanted[query["feature"]] != query["value"]
+                assert entry["truth"] is (None if other else query["feature"] in wanted)
             else:
                 assert entry["truth"] is all(objects[query["object"]][a] == v for a, v in wanted.items())
             located = entry["location"]
