@@ -55,7 +55,7 @@ def parse_message(topic: str, data: bytes) -> dict[str, Any]:
             # parts in Python (where strict mode would refuse a JSON array for a tuple).
             fill = _filler(TOPICS[topic])
             filled = json.dumps(parsed if fill is None else fill(parsed))
-            _adapter(topic).validate_json(filled, strict=topic != "/altl/session")
+            _adapter(topic).validate_json(filled, strict=True if topic != "/altl/session" else None)
         except ValidationError as e:
             first = e.errors(include_url=False)[0]
             where = ".".join(str(part) for part in first["loc"]) or "the message"

@@ -11,7 +11,7 @@ import math
 from dataclasses import asdict, field
 from typing import Annotated, Any
 
-from pydantic import AfterValidator
+from pydantic import AfterValidator, Strict
 from pydantic_core import PydanticCustomError
 
 from altl.core.records import Record
@@ -22,7 +22,7 @@ from altl.files.taskdata import SessionTaskSchema
 class ObjectMsg(Record):
     """An object: its scene id (``None`` for one drawn from the domain), values and words."""
 
-    id: int | None
+    id: Annotated[int, Strict()] | None  # strict in /altl/session too (read laxly for its task): 1.0 is no id
     values: dict[str, str]
     text: str
 
