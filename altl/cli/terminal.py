@@ -19,10 +19,10 @@ from rich.console import Console
 from rich.markup import escape
 from rich.text import Text
 
+from altl.cli import typed
 from altl.cli.looks import name
 from altl.cli.render import draw_table
 from altl.cli.steps import PlaceRefused, clear_of_parked, parse_step, picked, step_help, written_like
-from altl.cli.typed import TYPED_AHEAD, TooLong, discard_typed_ahead, typed_line, yes_no_help, yes_no_prompt
 from altl.core.domain import DemoStep, SceneObject, Task
 from altl.core.stops import Stopped, check_stopped
 from altl.errors import InputError
@@ -32,21 +32,13 @@ if TYPE_CHECKING:
     from altl.world.table import Placement, Table
 
 
-
 _WORDS: dict[str, Answer] = {"y": Yes(), "yes": Yes(), "n": No(), "no": No(), "q": Quit("quit"), "quit": Quit("quit")}
 _NOT_UTF8 = re.compile("[\udc80-\udcff]")  # a byte that is not UTF-8, read with errors="surrogateescape"
-# What ? adds to a question asked again (only a robot that assumes a teacher error asks one again)
-_ASKED_AGAIN = (" It asks a question again because it allows that an answer can be a slip (it assumes you err now "
-                "and then): answer as you see it now; it weighs both answers.")
 QUESTION_SHELF = 3  # rows of parked objects shown with a question; the demonstration steps show every row
 
 
 class _Ended(Exception):  # noqa: N818 - a signal inside this module, turned into ``Quit`` at its edge
-    """The person quit (``q``) or the input ended."""
-
-    def __init__(self, reason: str) -> None:
-        super().__init__(reason)
-        self.reason = reason
+    """The person quit (``q``) or the input ended: ``args[0]`` says which."""
 
 
 class TerminalTeacher:
@@ -75,6 +67,7 @@ class TerminalTeacher:
         self.table: Table | None = None
         self.table_source: Callable[[], Table] | None = None  # the session's live table
         self._whose = "your demonstration"  # the caption of the drawings during a demonstration
+        self.drawn = False  # whether a table was drawn yet (the command draws the first, empty one)
         self._demo_tiles: list[Any] = []  # the table as the latest demonstration left it
         self.why: str | None = None  # why the robot asks for the next demonstration, in its words
 
@@ -82,15 +75,15 @@ class TerminalTeacher:
     def _ask(self, prompt: str) -> str:
         while True:
             check_stopped()  # a Ctrl-C dropped while the robot worked ends the session before the next prompt
-            if self._read is None and discard_typed_ahead():  # an answer replies to a question seen
-                self.console.print(TYPED_AHEAD, style="yellow", highlight=False)
+            if self._read is None and typed.discard_typed_ahead():  # an answer replies to a question seen
+                self.console.print(typed.TYPED_AHEAD, style="yellow", highlight=False)
             try:  # a stop from the prompt on is told on a line of its own
                 self.console.print(prompt, end="", markup=True, highlight=False)
-                line = typed_line(self._read)  # a Ctrl-C dropped while the prompt was printed ends it too
+                line = typed.typed_line(self._read)  # a Ctrl-C dropped while the prompt was printed ends it too
             except EOFError:
                 self.console.print()
                 raise _Ended("end of input") from None
-            except TooLong as e:
+            except typed.TooLong as e:
                 self.console.print(f"\n  {e}", style="yellow", highlight=False)
                 continue
             except (KeyboardInterrupt, Stopped):
@@ -112,7 +105,7 @@ class TerminalTeacher:
         try:
             answer = self._read_yes_no(prompt, explain, allow_undo)
         except _Ended as e:
-            return Quit(e.reason)
+            return Quit(e.args[0])
         end = self._now()
         if isinstance(answer, (Yes, No)) and start is not None and end is not None:
             return reply(answer.value, round(end - start, 3))
@@ -123,13 +116,13 @@ class TerminalTeacher:
 
     def _read_yes_no(self, prompt: str, explain: str, allow_undo: bool) -> Answer:
         while True:
-            word = self._ask(yes_no_prompt(prompt, allow_undo)).lower()
+            word = self._ask(typed.yes_no_prompt(prompt, allow_undo)).lower()
             said = _WORDS.get(word)
             if said is not None:
                 return said
             if word in ("u", "undo") and allow_undo:
                 return Undo()
-            keys = yes_no_help(allow_undo)
+            keys = typed.yes_no_help(allow_undo)
             if word in ("?", "h", "help"):
                 self.console.print(escape(explain or "No more to say about this one."), style="cyan", highlight=False)
                 self.console.print(keys, style="dim")
@@ -144,6 +137,7 @@ class TerminalTeacher:
              parked_rows: int | None = None, legend: str | None = None, picking: bool = True,
              then: Sequence[str] = ()) -> None:
         """Draw ``table``; on a terminal, in the lines left above what is printed ``then`` (markup)."""
+        self.drawn = True
         self.console.print(draw_table(self.task.domain, table.tiles(), table.parked, highlight=highlight,
                                       legend=legend, caption=caption or self._whose, columns=self.console.width,
                                       height=self.room(*then), parked_rows=parked_rows, picking=picking))
@@ -176,14 +170,22 @@ class TerminalTeacher:
             # a question names its object in words: a long shelf is summed up, not to scroll the stack away
             self.show(table, highlight=len(tiles) - 1 if placed else None, caption=whose, parked_rows=QUESTION_SHELF,
                       legend="here: the placement it asks about", picking=False,
-                      then=(f"[yellow]{escape(again)}[/]" if again else "", yes_no_prompt(prompt)))
+                      then=(f"[yellow]{escape(again)}[/]" if again else "", typed.yes_no_prompt(prompt)))
         if again:
             self.console.print(f"[yellow]{escape(again)}[/]", highlight=False)
-        return self._yes_no(prompt, question.explain + (_ASKED_AGAIN if again else ""), shown=shown)
+        return self._yes_no(prompt, question.explain + (typed.ASKED_AGAIN if again else ""), shown=shown)
 
     def confirm_contradiction(self, message: str) -> Answer:
         shown = self._now()
-        self.console.print(f"[bold yellow]A contradiction:[/] {escape(self._name_action(message))}.", highlight=False)
+        said = f"[bold yellow]A contradiction:[/] {escape(self._name_action(message))}."
+        table = self.table_source() if self.table_source else self.table
+        if table is not None and self.drawn:  # drawn again, to leave room for the lines under it
+            tiles = table.tiles()
+            yours = bool(tiles) and tiles == self._demo_tiles  # the demonstration just given: as its last step
+            self.show(table, highlight=len(tiles) - 1 if yours else None, picking=False,
+                      legend=f"just placed for {self.task.actions[len(tiles) - 1].label}" if yours else None,
+                      then=(said, typed.yes_no_prompt("Keep the new one?", False)))
+        self.console.print(said, highlight=False)
         explain = ("y keeps the new one: the robot rebuilds what it knows of this action, trusting the "
                    "demonstrations most (a new demonstration over an earlier one it conflicts with), then the "
                    "newer answers, and drops what conflicts. n takes the new one back: a demonstration is asked "
@@ -203,7 +205,7 @@ class TerminalTeacher:
         try:
             return self._demonstrate(table, index)
         except _Ended as e:
-            return Quit(e.reason)
+            return Quit(e.args[0])
 
     def intro(self, index: int) -> str:
         """What the robot says (markup) as it asks for demonstration ``index`` (from 0)."""
@@ -228,6 +230,8 @@ class TerminalTeacher:
 
     def _demonstrate(self, table: Table, index: int) -> Demonstration:
         defaults = self.task.demonstrations[index] if index < len(self.task.demonstrations) else None
+        if self.drawn:  # the table cleared for this one, with room for the request and the first step under it
+            self.show(table, then=(self.intro(index), self.step_prompt(index, 0)))
         self.console.print(self.intro(index), highlight=False)
         self.why = None  # said once, for the demonstration it was asked for
         before = list(table.placements)  # whatever was on the table before this demonstration

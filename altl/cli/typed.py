@@ -26,6 +26,11 @@ def yes_no_help(undo: bool) -> str:
     return ", ".join(key for key in _KEYS if undo or not key.startswith("u "))
 
 
+# What ? adds to a question asked again (only a robot that assumes a teacher error asks one again)
+ASKED_AGAIN = (" It asks a question again because it allows that an answer can be a slip (it assumes you err now "
+               "and then): answer as you see it now; it weighs both answers.")
+
+
 def yes_no_prompt(question: str, undo: bool = True) -> str:
     """``question`` (markup) with the keys it takes."""
     return f"{question} [dim]\\[y/n/?/{'u/' if undo else ''}q][/] "

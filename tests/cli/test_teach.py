@@ -222,8 +222,10 @@ def test_a_contradiction_takes_y_or_n_and_taking_back_a_demonstration_before_the
     text = " ".join(result.output.split())
     assert "conflicts with the 2 earlier demonstrations: no rule fits them all." in text
     assert "Keep the new one? [y/n/?/q] u Here n takes the new one back. Keep the new one? [y/n/?/q] n" in text
-    assert ("n took back: the demonstration that conflicted with what was shown before; it is asked again "
-            "Please show me the whole task (demonstration 3)") in text
+    took_back = "n took back: the demonstration that conflicted with what was shown before; it is asked again "
+    assert took_back in text
+    again = text.split(took_back)[1]  # the table cleared for it, then the request again
+    assert "▼ assembly spot (empty)" in again.split("Please show me the whole task (demonstration 3)")[0]
     assert "Nothing to take back" not in text and "u = undo" not in text.split("A contradiction")[1]
     replayed = runner.invoke(app, ["replay", str(out)], env={"COLUMNS": "200"})
     assert replayed.exit_code == 0, replayed.output

@@ -159,3 +159,18 @@ def test_what_the_robot_learned_says_how_sure_it_is_of_every_action(tmp_path):
     assert len(rows) == 4
     sure = [[c.strip() for c in row.split("│")][4] for row in rows]
     assert sure == ["14.3%"] * 4  # 7 hypotheses left for each, each as likely
+
+
+def test_at_80x24_the_next_demonstration_and_a_contradiction_are_asked_under_a_drawing_that_fits(tmp_path):
+    # the request for a demonstration (six lines) and a contradiction's question (three) pushed the
+    # top of the drawing above them off the screen
+    lines, _ = _teach(tmp_path, "\n" * 8 + "2\n3\n2\n1\nn\nq\n", "--demos", "3")
+    second = next(k for k, line in enumerate(lines) if "(demonstration 2)" in line)
+    first_step = next(k for k in range(second, len(lines)) if lines[k].startswith("  1/4 "))
+    start = max(k for k in range(second) if "▼ assembly spot (empty)" in lines[k])  # the table, cleared
+    assert start > max(k for k in range(second) if lines[k].startswith("  4/4 "))  # drawn after the last step
+    assert first_step - start + 1 <= 24
+    keep = next(k for k, line in enumerate(lines) if "Keep the new one?" in line)
+    top = max(k for k in range(keep) if "▼" in lines[k])  # the demonstration drawn again, marker and all
+    assert lines[top:keep].count("") <= 2 and keep - top + 1 <= 24
+    assert any("A contradiction:" in line for line in lines[top:keep])
