@@ -23,6 +23,10 @@ class MalformedMessage(ValueError):
     which field and why, in one line."""
 
 
+class NotJson(MalformedMessage):
+    """A recorded message whose bytes are not a JSON object at all."""
+
+
 @cache
 def _adapter(topic: str) -> TypeAdapter[Any]:
     return TypeAdapter(TOPICS[topic])
@@ -46,9 +50,9 @@ def parse_message(topic: str, data: bytes) -> dict[str, Any]:
     try:
         parsed = json.loads(data)
     except (ValueError, RecursionError) as e:
-        raise MalformedMessage(f"not valid JSON ({type(e).__name__})") from None
+        raise NotJson(f"not valid JSON ({type(e).__name__})") from None
     if not isinstance(parsed, dict):
-        raise MalformedMessage(f"expected a JSON object, got {type(parsed).__name__}")
+        raise NotJson(f"expected a JSON object, got {type(parsed).__name__}")
     if topic in TOPICS:
         try:
             # The session's task is read by the task model itself, whose validators rebuild nested

@@ -16,6 +16,8 @@ class _Stretch(Protocol):  # a damaged stretch passed over (salvage.Damage)
     def resumed(self) -> int: ...
     @property
     def reason(self) -> str: ...
+    @property
+    def topic(self) -> str | None: ...
 
 
 def appended_note(data: bytes, start: int, footer: bool) -> str:
@@ -38,10 +40,16 @@ def summary_note(start: int) -> str:
 def damage_note(damage: Sequence[_Stretch], unusable: Sequence[str], lost: dict[str, int] | None) -> str:
     """The damage a file was read past, briefly: the first stretch of each kind, and what was lost."""
     parts = []
-    if damage:
-        first, n = damage[0], len(damage)
+    stretches = [d for d in damage if d.topic is None]
+    if stretches:
+        first, n = stretches[0], len(stretches)
         parts.append(f"{n} damaged stretch{'es' if n > 1 else ''} passed over (the first: the record at byte "
                      f"{first.start}, {first.reason}; read on at byte {first.resumed})")
+    undecoded = [d for d in damage if d.topic is not None]
+    if undecoded:  # whole records, but no chunk's CRC vouches for them: their bytes were damaged
+        first, n = undecoded[0], len(undecoded)
+        parts.append(f"{n} message{'s' if n > 1 else ''} outside any CRC-checked chunk passed over as damaged "
+                     f"(the first: the record at byte {first.start}, {first.reason})")
     if unusable:
         n = len(unusable)
         parts.append(f"{n} record{'s' if n > 1 else ''} left out as unusable ({unusable[0]})")

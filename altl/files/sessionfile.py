@@ -2,8 +2,10 @@
 
 The reader (``altl.files.salvage``) keeps every record it can read in file order and passes over
 damage, so a file left by a crashed process gives every message written before the crash, and a
-flipped bit costs one record. Every message is checked against its topic's dataclass as it is read:
-a malformed one is a ``SessionFileError`` naming the message and the field, never a crash further on.
+flipped bit costs one record: a message no chunk's CRC vouches for that does not decode is damage too
+(``altl.files.message_damage``). Every message is checked against its topic's dataclass as it is read:
+a malformed one left (the session's, or one a good CRC vouches for) is a ``SessionFileError`` naming the
+message and the field, never a crash further on.
 
 Only regular files are read (a FIFO would block, ``/dev/zero`` never ends), and at most
 ``MAX_SESSION_BYTES`` of them.
@@ -23,6 +25,7 @@ from mcap.records import Schema
 from altl.core.version import __version__, written_by_newer
 from altl.errors import SessionFileError
 from altl.files.message_check import MalformedMessage, parse_message
+from altl.files.message_damage import recorded_version, undecodable
 from altl.files.recording import STOPPED, discard, open_new, os_error, writer_for
 from altl.files.regular import NotRegular, TooLarge, read_regular
 from altl.files.salvage import MAGIC, Salvage, salvage
@@ -49,7 +52,7 @@ def _salvage(data: bytes, name: str) -> Salvage:
         raise SessionFileError(f"{name}: the file is empty (0 bytes); it is not a session file")
     if not data.startswith(MAGIC):
         raise SessionFileError(f"{name}: not an MCAP file (it does not start with the MCAP magic bytes)")
-    return salvage(data)
+    return salvage(data, undecodable)  # the reader and recover pass over the same damaged messages
 
 
 @dataclass(frozen=True)
@@ -143,7 +146,7 @@ def read_session(source: str | Path | BinaryIO) -> SessionRecord:
             other.setdefault(channel.topic, channel.message_encoding)
             continue
         if channel.topic == "/altl/session" and newer is None:
-            newer = written_by_newer(_recorded_version(record.data))
+            newer = written_by_newer(recorded_version(record.data))
         try:
             messages.append((channel.topic, parse_message(channel.topic, record.data)))
         except MalformedMessage as e:
@@ -178,15 +181,6 @@ def read_session(source: str | Path | BinaryIO) -> SessionRecord:
     seconds = (max(times) - min(times)) / 1e9
     return SessionRecord(name, messages, found.complete and not recovered, note, damaged, lost, seconds, stopped,
                          _declared(found), by, min(times) / 1e9 if times else 0.0)
-
-
-def _recorded_version(data: bytes) -> object:
-    """The ``altl_version`` a session message records, read before the message is checked."""
-    try:
-        parsed = json.loads(data)
-    except (ValueError, RecursionError):
-        return None
-    return parsed.get("altl_version") if isinstance(parsed, dict) else None
 
 
 def _declared(found: Salvage) -> dict[str, frozenset[str]]:
