@@ -17,7 +17,7 @@ from pathlib import Path
 
 import pytest
 from mcap.reader import make_reader
-from mcap.writer import Writer
+from mcap.writer import CompressionType, Writer
 from typer.testing import CliRunner
 
 from altl.cli.app import app
@@ -38,11 +38,12 @@ def recorded(tmp_path_factory) -> Path:
     return path
 
 
-def rewritten(source: Path, target: Path, *, chunked: bool = False, edit: tuple[int, bytes] | None = None) -> Path:
+def rewritten(source: Path, target: Path, *, chunked: bool = False, edit: tuple[int, bytes] | None = None,
+              **options: object) -> Path:
     """``source`` written again by mcap's own writer, without chunks unless ``chunked`` (then with the CRCs
-    it computes), ``edit``: the data of the message of that index replaced."""
+    it computes unless ``options`` say otherwise), ``edit``: the data of the message of that index replaced."""
     with source.open("rb") as f, target.open("wb") as g:
-        reader, writer = make_reader(f), Writer(g, use_chunking=chunked)
+        reader, writer = make_reader(f), Writer(g, use_chunking=chunked, **options)
         writer.start()
         summary = reader.get_summary()
         schemas = {k: writer.register_schema(s.name, s.encoding, s.data) for k, s in summary.schemas.items()}
@@ -193,3 +194,21 @@ def test_a_later_altl_s_message_of_a_shape_unknown_here_asks_for_an_upgrade_not_
     assert result.exit_code == 2, result.output
     assert "written by altl 99.0.0" in said(result) and "upgrade altl to read it" in said(result)
     assert "damage" not in result.output
+
+
+def test_a_message_in_a_chunk_without_a_crc_is_damage_too(recorded, tmp_path):
+    # one chunk for the whole session, uncompressed and without CRCs: nothing vouches for its messages
+    bare = rewritten(recorded, tmp_path / "bare.mcap", chunked=True, compression=CompressionType.NONE,
+                     enable_crcs=False)
+    with bare.open("rb") as f:
+        datas = [(channel.topic, message.data) for _, channel, message in make_reader(f).iter_messages()]
+    index = [k for k, (topic, _) in enumerate(datas) if topic == "/altl/table"][2]
+    data = bytearray(bare.read_bytes())
+    at = data.find(datas[index][1])
+    assert at > 0 and data.find(datas[index][1], at + 1) < 0
+    data[at] ^= 0x01
+    broken = tmp_path / "broken.mcap"
+    broken.write_bytes(bytes(data))
+    record = read_session(broken)
+    assert [topic for topic, _ in record.messages] == [t for k, (t, _) in enumerate(datas) if k != index]
+    assert record.damaged and not record.complete and record.lost == {"/altl/table": 1}
