@@ -219,6 +219,7 @@ def test_a_plug_in_teachers_reason_for_quitting_is_shown_as_one_line_and_recorde
     assert result.returncode == 1
     assert result.stderr.splitlines() == [
         "wrote 1 run to k.json",  # a run the teacher stopped is not also one that "did not converge"
+        "recorded 1 session file in rec",
         "altl: error: 1 of 1 runs stopped because the simulated teacher did; the first, make-sandwich paper trial 0: "
         "line1\\nline2\\x00\\x1b[31m"]
     assert json.loads((tmp_path / "k.json").read_text())["runs"][0]["stopped_by"] == "teacher: line1\nline2\x00\x1b[31m"
