@@ -33,7 +33,7 @@ from altl.files.mcap_records import (
     record_at,
     resume_at,
 )
-from altl.files.salvage_notes import MAGIC, appended_note, damage_note, summary_note
+from altl.files.salvage_notes import MAGIC, appended_note, damage_note, missing_note, summary_note
 
 MAX_DAMAGED = 100  # damaged stretches passed over before the rest of a file is given up
 SESSION = "/altl/session"  # the message that opens a session: a file holds one
@@ -128,7 +128,10 @@ def salvage(data: bytes, undecodable: Undecodable | None = None) -> Salvage:
                     e = BadRecord("cut")  # the record runs into the file appended: this one was cut off in it
                 stop = _stopped(data if joined is None else data[:joined], at, reason, e)
                 break
-            found.damage.append(Damage(at, resumed, reason[:160]))
+            if summary:  # past the data end record: the summary (an index, counts) holds no message
+                found.summary_start = found.summary_start or summary
+            else:
+                found.damage.append(Damage(at, resumed, reason[:160]))
             at = resumed
             continue
         joined = next_joined(data, at + 1, end - 1)
@@ -140,7 +143,7 @@ def salvage(data: bytes, undecodable: Undecodable | None = None) -> Salvage:
         records += [r for r in inner if r is not None]
         summary = end if isinstance(record, mr.DataEnd) else summary
         if isinstance(record, Footer):
-            found.summary_start = _summary_damaged(data, record, at, summary)
+            found.summary_start = found.summary_start or _summary_damaged(data, record, at, summary)
             if data[end:end + len(MAGIC)] != MAGIC:
                 stop = "it was cut off in its closing magic bytes, after the footer"
             joined, after_footer = (end + len(MAGIC) if len(data) > end + len(MAGIC) else None), True
@@ -149,8 +152,10 @@ def salvage(data: bytes, undecodable: Undecodable | None = None) -> Salvage:
     _sort(found, records, unvouched, undecodable)
     found.trailing = 0 if joined is None else len(data) - joined
     found.read_to_end = not stop
-    found.complete = not (stop or found.damage or found.unusable or found.trailing or found.summary_start)
-    damage = damage_note(found.damage, found.unusable, found.lost) if found.damage or found.unusable else ""
+    found.complete = not (stop or found.damage or found.unusable or found.trailing or found.summary_start
+                          or found.lost)
+    damage = damage_note(found.damage, found.unusable, found.lost) if found.damage or found.unusable else (
+        missing_note(found.lost) if found.lost else "")
     found.problem = "; ".join(filter(None, [
         stop, f"before it, {damage}" if stop and damage else damage,
         summary_note(found.summary_start) if found.summary_start else "",
@@ -224,7 +229,7 @@ def _sort(found: Salvage, records: list[McapRecord], unvouched: dict[int, tuple[
         found.lost = None
     elif stats is None and dropped:
         found.lost = dict(dropped)
-    elif stats is not None and (found.damage or found.unusable):
+    elif stats is not None:  # a record removed whole leaves no damage: the counts still tell
         lost, read = {}, Counter(m.channel_id for m in found.messages)
         for channel_id, count in stats.channel_message_counts.items():
             known = found.channels.get(channel_id)

@@ -60,3 +60,11 @@ def damage_note(damage: Sequence[_Stretch], unusable: Sequence[str], lost: dict[
     elif lost is None:
         parts.append("how many messages were lost cannot be told (the file's statistics are not readable)")
     return "; ".join(parts) + "; the records around the damage are kept"
+
+
+def missing_note(lost: dict[str, int]) -> str:
+    """Messages the file's statistics count that are not in it, though nothing in it is damaged."""
+    n = sum(lost.values())
+    topics = ", ".join(f"{k} {topic}" for topic, k in sorted(lost.items()))
+    return (f"{n} message{'s' if n > 1 else ''} that the file's statistics count {'are' if n > 1 else 'is'} not in "
+            f"it ({topics}): records were removed from it")
