@@ -20,6 +20,18 @@ from altl.teachers import NoisyTeacher, OracleTeacher
 
 TASKS = Path(__file__).resolve().parent.parent / "tasks"
 
+
+def edited_sandwich(folder: Path, old: str, new: str, name: str = "task.yaml") -> Path:
+    """The bundled sandwich with ``old`` written as ``new``, beside a copy of its domains, in ``folder``."""
+    import shutil
+
+    shutil.copytree(TASKS / "domains", folder / "domains")
+    text = (TASKS / "sandwich.yaml").read_text()
+    assert old in text
+    path = folder / name
+    path.write_text(text.replace(old, new))
+    return path
+
 # A test run started in the background of a shell (`.ci/run &`, nohup) inherits SIGINT ignored, and
 # so would every altl it starts: the tests that press Ctrl-C would find it ignored, as a shell's
 # background job rightly does. Caught here, SIGINT is reset to its default in each child at exec.

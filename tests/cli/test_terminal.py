@@ -63,15 +63,20 @@ def test_a_description_may_be_written_in_other_capitals(sandwich, by_id, line):
     assert obj is by_id[4]
 
 
-def test_capitals_are_read_as_written_where_the_domain_has_values_that_differ_only_in_them(tmp_path):
+def _marked(folder, marks: str, mark: str):
+    """A task of one action over sizes and ``marks`` (YAML list items), whose criteria are ``mark``."""
     from altl.files.taskfile import load_task
 
-    (tmp_path / "d.yaml").write_text("name: cased\nattributes: {size: [small, large], mark: [Red, red]}\n"
-                                     "tiles: {by: size, small: {width: 8, thickness: 3}, large: "
-                                     "{width: 12, thickness: 4}}\ntable: {surface: 21}\n")
-    (tmp_path / "t.yaml").write_text("name: marked\ndomain: d.yaml\nactions:\n  - {label: base, criteria: "
-                                     "{mark: Red}, expectations: {mean: [0, 22.5], std: [5, 2]}}\n")
-    task = load_task(tmp_path / "t.yaml")
+    (folder / "d.yaml").write_text(f"name: marks\nattributes: {{size: [small, large], mark: [{marks}]}}\n"
+                                   "tiles: {by: size, small: {width: 8, thickness: 3}, large: "
+                                   "{width: 12, thickness: 4}}\ntable: {surface: 21}\n")
+    (folder / "t.yaml").write_text("name: marked\ndomain: d.yaml\nactions:\n  - {label: base, criteria: "
+                                   f"{{mark: {mark}}}, expectations: {{mean: [0, 22.5], std: [5, 2]}}}}\n")
+    return load_task(folder / "t.yaml")
+
+
+def test_capitals_are_read_as_written_where_the_domain_has_values_that_differ_only_in_them(tmp_path):
+    task = _marked(tmp_path, "Red, red", "Red")
     assert task.domain.object_values(parse_step(task, {}, "LARGE red")[0]) == {"size": "large", "mark": "red"}
     assert task.domain.object_values(parse_step(task, {}, "large Red")[0]) == {"size": "large", "mark": "Red"}
     with pytest.raises(InputError, match="'RED' is not a value of any attribute"):
@@ -273,14 +278,7 @@ def test_a_question_over_the_robot_s_execution_says_so(sandwich):
 
 
 def test_an_at_sign_inside_a_value_is_part_of_the_description(tmp_path):
-    from altl.files.taskfile import load_task
-
-    (tmp_path / "d.yaml").write_text("name: marks\nattributes: {size: [small, large], mark: [a@b, plain]}\n"
-                                     "tiles: {by: size, small: {width: 8, thickness: 3}, large: "
-                                     "{width: 12, thickness: 4}}\ntable: {surface: 21}\n")
-    (tmp_path / "t.yaml").write_text("name: marked\ndomain: d.yaml\nactions:\n  - {label: base, criteria: "
-                                     "{mark: a@b}, expectations: {mean: [0, 22.5], std: [5, 2]}}\n")
-    task = load_task(tmp_path / "t.yaml")
+    task = _marked(tmp_path, "a@b, plain", "a@b")
     for line, x in (("large a@b", 0.0), ("large a@b @ 1.5", 1.5), ("a@b large@-2", -2.0)):
         obj, got = parse_step(task, {}, line)
         assert task.domain.object_values(obj) == {"size": "large", "mark": "a@b"} and got == x

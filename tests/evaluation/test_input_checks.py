@@ -4,13 +4,13 @@ from __future__ import annotations
 
 import json
 import re
-import shutil
 from pathlib import Path
 
 import pytest
 from typer.testing import CliRunner
 
 from altl.cli.app import app
+from tests.conftest import edited_sandwich
 
 TASKS = Path(__file__).resolve().parents[2] / "tasks"
 runner = CliRunner()
@@ -18,13 +18,8 @@ CHEESE = "expectations: {mean: [0.0, 26.43], std: [5.0, 2.0]}"
 BOTTOM_SCENE = "    - {id: 4, size: large, color: green, shape: rectangle}    # intended: bread (bottom)\n"
 
 
-def _task(tmp_path: Path, old: str, new: str) -> Path:
-    shutil.copytree(TASKS / "domains", tmp_path / "domains")
-    text = (TASKS / "sandwich.yaml").read_text()
-    assert old in text
-    path = tmp_path / "task.yaml"
-    path.write_text(text.replace(old, new))
-    return path
+def _task(folder: Path, old: str, new: str) -> Path:
+    return edited_sandwich(folder, old, new, "task.yaml")
 
 
 def _line_of(path: Path, text: str) -> int:

@@ -3,27 +3,21 @@ and warns of a step that settles outside what the simulated teacher accepts (doc
 
 from __future__ import annotations
 
-import shutil
 from pathlib import Path
 
 from typer.testing import CliRunner
 
 from altl.cli.app import app
 from altl.files.sessionfile import read_session
+from tests.conftest import edited_sandwich
 
 runner = CliRunner()
-TASKS = Path(__file__).resolve().parents[2] / "tasks"
 FIRST = "  - [large blue rectangle, small yellow triangle"
 SECOND = "  - [large green rectangle, small yellow square, large red circle"
 
 
 def _sandwich(folder: Path, old: str, new: str) -> Path:
-    shutil.copytree(TASKS / "domains", folder / "domains")
-    text = (TASKS / "sandwich.yaml").read_text()
-    assert old in text
-    path = folder / "s.yaml"
-    path.write_text(text.replace(old, new))
-    return path
+    return edited_sandwich(folder, old, new, "s.yaml")
 
 
 def _warnings(path: Path) -> str:
