@@ -26,13 +26,8 @@ COMPARED = {"/altl/demonstration", "/altl/query", "/altl/answer", "/altl/update"
 
 
 @pytest.fixture(scope="module")
-def recorded(tmp_path_factory) -> bytes:
-    """The paper's sandwich session, seed 0, as ``altl evaluate --record`` writes it."""
-    root = tmp_path_factory.mktemp("runs")
-    result = runner.invoke(app, ["evaluate", "sandwich", "--scene", "paper", "--seed", "0", "--record", str(root)])
-    assert result.exit_code == 0, result.output
-    (path,) = root.glob("*.mcap")
-    return path.read_bytes()
+def recorded(paper_session: Path) -> bytes:
+    return paper_session.read_bytes()
 
 
 def records(data: bytes) -> list[tuple[int, int, int]]:

@@ -28,14 +28,9 @@ MESSAGE_OPCODE = 0x05
 DATA_AT = 9 + 2 + 4 + 8 + 8  # a message record's data: after opcode, length, channel, sequence and two times
 
 
-@pytest.fixture(scope="module")
-def recorded(tmp_path_factory) -> Path:
-    """The paper's sandwich session, seed 0, as ``altl evaluate --record`` writes it (one chunk a message)."""
-    root = tmp_path_factory.mktemp("runs")
-    result = runner.invoke(app, ["evaluate", "sandwich", "--scene", "paper", "--seed", "0", "--record", str(root)])
-    assert result.exit_code == 0, result.output
-    (path,) = root.glob("*.mcap")
-    return path
+@pytest.fixture
+def recorded(paper_session: Path) -> Path:
+    return paper_session
 
 
 def rewritten(source: Path, target: Path, *, chunked: bool = False, edit: tuple[int, bytes] | None = None,
