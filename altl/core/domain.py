@@ -234,6 +234,10 @@ class Expectation:
         dz = (point[1] - self.mean[1]) / self.std[1]
         return float(np.hypot(dx, dz))
 
+    def accepts(self, point: Sequence[float], radius: float) -> bool:
+        """Whether ``point`` lies in the accepted region: within ``radius`` stds (``accept_radius``) of the mean."""
+        return self.mahalanobis(point) <= radius
+
 
 @dataclass(frozen=True)
 class Action:

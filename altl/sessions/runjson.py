@@ -58,8 +58,7 @@ def _located(c: SessionConfig, t: TraceEntry) -> dict[str, Any] | None:
     settled = t.location.get("settled") if t.location is not None else None
     if t.location is None or not settled or t.action is None:
         return t.location
-    inside = c.task.actions[t.action].expectation.mahalanobis(settled) <= c.options.accept_radius
-    return {**t.location, "truth": bool(inside)}
+    return {**t.location, "truth": c.task.actions[t.action].expectation.accepts(settled, c.options.accept_radius)}
 
 
 def run_json(result: SessionResult, task_path: str | None = None) -> dict[str, Any]:

@@ -74,7 +74,7 @@ class OracleTeacher:
         if isinstance(question, FeatureQuestion):
             return action.criteria.constrains(question.attribute)
         settled = question.placement.settled
-        return bool(action.expectation.mahalanobis(settled) <= self.options.accept_radius)
+        return action.expectation.accepts(settled, self.options.accept_radius)
 
     def answer(self, question: Question) -> Answer:  # a subclass may also answer Undo or Quit
         return reply(self.truth(question))
@@ -135,7 +135,7 @@ class OracleTeacher:
                 if self.options.demo_rule == "stable" and not self._may_stay(table, obj, x, e):
                     continue
                 placement = table.place(obj, (x, z))
-                if e.mahalanobis(placement.settled) <= self.options.accept_radius:
+                if e.accepts(placement.settled, self.options.accept_radius):
                     placements.append(placement)
                     snapshots.append(TableSnapshot.of(table))
                     break
@@ -158,4 +158,4 @@ class OracleTeacher:
         low = z_rest - SINK_PER_CONTACT_CM * (len(table.placements) + 1)
         # (min/max of floats rather than np.clip: the same value, without numpy's call on scalars.)
         nearest = (min(max(float(e.mean[0]), x - X_DRIFT_CM), x + X_DRIFT_CM), min(max(float(e.mean[1]), low), z_rest))
-        return e.mahalanobis(nearest) <= self.options.accept_radius
+        return e.accepts(nearest, self.options.accept_radius)
